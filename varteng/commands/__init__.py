@@ -1,0 +1,1 @@
+"""One module per ``varteng`` subcommand; each has ``register(subparsers)`` and sets ``func``."""

@@ -1,0 +1,47 @@
+"""``varteng validate FILE...``: schema and meaning checks, ``file:line: message`` per problem."""
+
+from __future__ import annotations
+
+import sys
+
+
+def register(sub) -> None:
+    p = sub.add_parser("validate", help="check scene and action files (schema and meaning)")
+    p.add_argument("files", nargs="+", help="V-ART scene or action files")
+    p.add_argument("--scene", help="scene the action files refer to (default: the built-in humanoid)")
+    p.set_defaults(func=run)
+
+
+def check_file(path: str, scene_path: str | None = None) -> list:
+    """Every problem of one file: scene files by their schema and meaning; action files (root
+    ``<action>``) against the scene, when the runtime can read them."""
+    from ..errors import VartengError
+    from ..scene import check_scene
+    from ..xmlio import parse_file
+
+    try:
+        root = parse_file(path)
+    except VartengError as e:
+        return [e]
+    if root.tag == "action":
+        try:
+            from ..runtime import check_action
+        except ImportError:
+            return [VartengError("action files cannot be checked: varteng.runtime is not installed", path)]
+        return check_action(path, scene_path)
+    return check_scene(path)
+
+
+def run(args) -> int:
+    bad = 0
+    for f in args.files:
+        problems = check_file(f, args.scene)
+        for p in problems:
+            print(p)
+        if problems:
+            bad += 1
+        else:
+            print(f"{f}: ok")
+    if bad:
+        print(f"{bad} of {len(args.files)} file(s) have problems", file=sys.stderr)
+    return 1 if bad else 0

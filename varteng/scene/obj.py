@@ -1,0 +1,178 @@
+"""Wavefront OBJ/MTL reading: one file holds several objects (``o`` lines), each used by its own
+``meshobject`` node. Faces are triangulated as fans, vertices are split per (position, normal)
+pair, missing normals are computed (area-weighted), and colours come from the ``.mtl`` ``Kd``.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import FileFormatError
+
+
+@dataclass(eq=False)
+class Mesh:
+    """Triangle geometry ready for the GPU: ``positions`` (V, 3) and ``normals`` (V, 3) float32,
+    ``indices`` (T, 3) uint32, ``color`` rgb in 0–1 (the first material's ``Kd``) or None."""
+
+    name: str
+    positions: np.ndarray
+    normals: np.ndarray
+    indices: np.ndarray
+    color: tuple[float, float, float] | None = None
+
+    @property
+    def n_triangles(self) -> int:
+        return int(self.indices.shape[0])
+
+
+def read_mtl(path: Path) -> dict[str, tuple[float, float, float]]:
+    """Material name → diffuse colour (0–1) from an ``.mtl`` file; a missing file gives {}."""
+    out: dict[str, tuple[float, float, float]] = {}
+    try:
+        text = path.read_text(errors="replace")
+    except OSError:
+        warnings.warn(f"{path}: material library not found; using default colours", stacklevel=3)
+        return out
+    name = None
+    for ln, raw in enumerate(text.splitlines(), 1):
+        parts = raw.split()
+        if not parts:
+            continue
+        if parts[0] == "newmtl" and len(parts) > 1:
+            name = " ".join(parts[1:])
+        elif parts[0] == "Kd" and name is not None:
+            try:
+                out[name] = tuple(float(x) for x in parts[1:4])  # type: ignore[assignment]
+            except ValueError:
+                raise FileFormatError(f"bad Kd colour '{raw.strip()}'", path, ln) from None
+    return out
+
+
+def _face_index(tok: str, n: int, path: Path, ln: int) -> int:
+    i = int(tok)
+    i = i - 1 if i > 0 else n + i
+    return i
+
+
+_cache: dict[tuple[str, float], dict[str, Mesh]] = {}
+
+
+def read_obj(path: str | os.PathLike[str]) -> dict[str, Mesh]:
+    """All objects of the OBJ file at ``path``, by their ``o`` name (faces before any ``o`` line
+    belong to an object named after the file). Cached by path and modification time.
+
+    Faces that index missing vertices are refused (:class:`FileFormatError` with the line).
+    """
+    path = Path(path)
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise FileFormatError("OBJ file not found", path) from None
+    key = (str(path.resolve()), st.st_mtime)
+    if key in _cache:
+        return _cache[key]
+    try:
+        text = path.read_text(errors="replace")
+    except OSError as e:
+        raise FileFormatError(f"cannot read OBJ file: {e.strerror}", path) from None
+
+    v: list[list[float]] = []
+    vn: list[list[float]] = []
+    materials: dict[str, tuple[float, float, float]] = {}
+    objects: dict[str, dict] = {}
+    cur: dict | None = None
+    cur_mtl: str | None = None
+
+    def start(name: str) -> dict:
+        return objects.setdefault(name, {"faces": [], "mtl": None})
+
+    for ln, raw in enumerate(text.splitlines(), 1):
+        parts = raw.split("#", 1)[0].split()
+        if not parts:
+            continue
+        tag = parts[0]
+        try:
+            if tag == "v":
+                v.append([float(x) for x in parts[1:4]])
+                if len(v[-1]) != 3:
+                    raise ValueError
+            elif tag == "vn":
+                vn.append([float(x) for x in parts[1:4]])
+                if len(vn[-1]) != 3:
+                    raise ValueError
+            elif tag in ("o", "g") and len(parts) > 1:
+                if tag == "o" or cur is None:
+                    cur = start(" ".join(parts[1:]))
+                    if cur_mtl and cur["mtl"] is None:
+                        cur["mtl"] = cur_mtl
+            elif tag == "mtllib" and len(parts) > 1:
+                materials.update(read_mtl(path.parent / " ".join(parts[1:])))
+            elif tag == "usemtl" and len(parts) > 1:
+                cur_mtl = " ".join(parts[1:])
+                if cur is not None and cur["mtl"] is None:
+                    cur["mtl"] = cur_mtl
+            elif tag == "f":
+                if cur is None:
+                    cur = start(path.stem)
+                corners = []
+                for tok in parts[1:]:
+                    fields = tok.split("/")
+                    vi = _face_index(fields[0], len(v), path, ln)
+                    ni = _face_index(fields[2], len(vn), path, ln) if len(fields) > 2 and fields[2] else -1
+                    if not 0 <= vi < len(v):
+                        raise FileFormatError(f"face uses vertex {fields[0]} but only {len(v)} are defined",
+                                              path, ln)
+                    if ni != -1 and not 0 <= ni < len(vn):
+                        raise FileFormatError(f"face uses normal {fields[2]} but only {len(vn)} are defined",
+                                              path, ln)
+                    corners.append((vi, ni))
+                if len(corners) < 3:
+                    raise FileFormatError("face with fewer than 3 vertices", path, ln)
+                for k in range(1, len(corners) - 1):
+                    cur["faces"].append((corners[0], corners[k], corners[k + 1]))
+        except ValueError:
+            raise FileFormatError(f"cannot read '{raw.strip()}'", path, ln) from None
+
+    P = np.asarray(v, dtype=np.float64).reshape(-1, 3)
+    N = np.asarray(vn, dtype=np.float64).reshape(-1, 3)
+    out: dict[str, Mesh] = {}
+    for name, ob in objects.items():
+        out[name] = _build(name, ob["faces"], P, N, materials.get(ob["mtl"]) if ob["mtl"] else None, path)
+    _cache[key] = out
+    return out
+
+
+def _build(name, faces, P, N, color, path) -> Mesh:
+    if not faces:
+        return Mesh(name, np.zeros((0, 3), np.float32), np.zeros((0, 3), np.float32),
+                    np.zeros((0, 3), np.uint32), color)
+    corners = np.asarray(faces, dtype=np.int64).reshape(-1, 2)  # (3T, 2): position, normal index
+    missing = corners[:, 1] < 0
+    if missing.any():
+        # compute smooth normals on positions: area-weighted sum of face normals
+        tri = corners[:, 0].reshape(-1, 3)
+        a, b, c = P[tri[:, 0]], P[tri[:, 1]], P[tri[:, 2]]
+        fn = np.cross(b - a, c - a)
+        acc = np.zeros_like(P)
+        for k in range(3):
+            np.add.at(acc, tri[:, k], fn)
+        ln = np.linalg.norm(acc, axis=1, keepdims=True)
+        acc = np.divide(acc, ln, out=np.tile([0.0, 1.0, 0.0], (len(P), 1)), where=ln > 1e-12)
+        base = len(N)
+        N = np.concatenate([N, acc])
+        corners[missing, 1] = corners[missing, 0] + base
+        if missing.all():
+            pass  # a file without normals is ordinary; they are computed silently
+    uniq, inv = np.unique(corners, axis=0, return_inverse=True)
+    pos = P[uniq[:, 0]].astype(np.float32)
+    nor = N[uniq[:, 1]]
+    nl = np.linalg.norm(nor, axis=1, keepdims=True)
+    nor = np.divide(nor, nl, out=np.tile([0.0, 1.0, 0.0], (len(nor), 1)), where=nl > 1e-12).astype(np.float32)
+    idx = inv.reshape(-1, 3).astype(np.uint32)
+    return Mesh(name, pos, nor, idx, color)

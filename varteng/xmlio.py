@@ -1,0 +1,167 @@
+"""The one hardened XML parser varteng reads every file with, and helpers for typed attributes.
+
+No network, no entity expansion, no DTD loading (real V-ART files name DTDs that are not there:
+the ``DOCTYPE`` is kept as text and never resolved), and a bounded size.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+from lxml import etree
+
+from .errors import FileFormatError
+
+MAX_BYTES = 64 * 1024 * 1024  # no body or action file is anywhere near this
+
+
+def _parser() -> etree.XMLParser:
+    return etree.XMLParser(
+        resolve_entities=False,
+        no_network=True,
+        load_dtd=False,
+        dtd_validation=False,
+        huge_tree=False,
+        remove_comments=True,
+        remove_pis=True,
+        remove_blank_text=False,
+    )
+
+
+def parse_bytes(data: bytes, file: str | os.PathLike[str]) -> etree._Element:
+    """Parse ``data`` (the contents of ``file``) and return the root element.
+
+    Raises :class:`FileFormatError` naming the file and line for malformed XML, an empty file,
+    a file over :data:`MAX_BYTES`, or any entity declaration (entity expansion is refused, not
+    just left unexpanded, so that a billion-laughs file is an error rather than a silent mess).
+    """
+    file = os.fspath(file)
+    if len(data) > MAX_BYTES:
+        raise FileFormatError(f"file is {len(data)} bytes, more than the {MAX_BYTES} allowed", file)
+    if not data.strip():
+        raise FileFormatError("file is empty", file)
+    try:
+        tree = etree.fromstring(data, _parser(), base_url=None).getroottree()
+    except etree.XMLSyntaxError as e:
+        line = e.lineno if e.lineno else None
+        msg = e.msg or str(e)
+        # lxml appends "(<string>, line N)": the location is ours to print
+        msg = msg.split(" (<string>, line")[0].split(", line ")[0]
+        raise FileFormatError(f"malformed XML: {msg}", file, line) from None
+    dt = tree.docinfo.internalDTD
+    if dt is not None:
+        for decl in dt.iterentities():
+            raise FileFormatError(
+                f"entity declaration '{decl.name}' refused (varteng never expands entities)", file,
+                getattr(decl, "sourceline", None) or 1)
+    root = tree.getroot()
+    for el in root.iter():
+        if isinstance(el, etree._Entity):
+            raise FileFormatError(f"entity reference '&{el.name};' refused", file, el.sourceline)
+    return root
+
+
+def parse_file(path: str | os.PathLike[str]) -> etree._Element:
+    """Read and parse the file at ``path``; a missing or unreadable file is a :class:`FileFormatError`."""
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_BYTES:
+            raise FileFormatError(f"file is {size} bytes, more than the {MAX_BYTES} allowed", path)
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise FileFormatError("no such file", path) from None
+    except IsADirectoryError:
+        raise FileFormatError("is a directory, not a file", path) from None
+    except OSError as e:
+        raise FileFormatError(f"cannot read: {e.strerror}", path) from None
+    return parse_bytes(data, path)
+
+
+def elements(el: etree._Element) -> list[etree._Element]:
+    """Element children of ``el`` (comments, processing instructions and text skipped)."""
+    return [c for c in el if isinstance(c.tag, str)]
+
+
+class Attrs:
+    """Typed, located access to an element's attributes; every failure names file and line."""
+
+    __slots__ = ("el", "file")
+
+    def __init__(self, el: etree._Element, file: str):
+        self.el = el
+        self.file = file
+
+    def error(self, message: str) -> FileFormatError:
+        return FileFormatError(message, self.file, self.el.sourceline)
+
+    def has(self, name: str) -> bool:
+        return self._raw(name) is not None
+
+    def _raw(self, name: str) -> str | None:
+        v = self.el.get(name)
+        if v is None:
+            # real files write `type = "obj"`; lxml already accepts that. Attribute names are
+            # matched exactly as V-ART writes them.
+            return None
+        return v
+
+    def str(self, name: str, default: str | None = None) -> str:
+        v = self._raw(name)
+        if v is None:
+            if default is None:
+                raise self.error(f"<{self.el.tag}> needs the attribute '{name}'")
+            return default
+        return v.strip()
+
+    def float(self, name: str, default: float | None = None, finite: bool = True) -> float:
+        v = self._raw(name)
+        if v is None:
+            if default is None:
+                raise self.error(f"<{self.el.tag}> needs the attribute '{name}'")
+            return default
+        try:
+            f = float(v.strip())
+        except ValueError:
+            raise self.error(f"<{self.el.tag}> {name}='{v}' is not a number") from None
+        if finite and not math.isfinite(f):
+            raise self.error(f"<{self.el.tag}> {name}='{v}' is not a finite number")
+        return f
+
+    def bool(self, name: str, default: bool | None = None) -> bool:
+        v = self._raw(name)
+        if v is None:
+            if default is None:
+                raise self.error(f"<{self.el.tag}> needs the attribute '{name}'")
+            return default
+        s = v.strip().lower()
+        if s in ("true", "1", "yes"):
+            return True
+        if s in ("false", "0", "no"):
+            return False
+        raise self.error(f"<{self.el.tag}> {name}='{v}' is not true or false")
+
+    def xyz(self, names: tuple[str, str, str] = ("x", "y", "z")) -> tuple[float, float, float]:
+        return (self.float(names[0]), self.float(names[1]), self.float(names[2]))
+
+
+def fmt(x: float) -> str:
+    """Shortest text that reads back to exactly ``x`` (round trips are exact)."""
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
+def write_tree(root: etree._Element, path: str | os.PathLike[str]) -> None:
+    """Write ``root`` to ``path`` pretty-printed, atomically (a temp file renamed over the target)."""
+    path = Path(path)
+    etree.indent(root, space="  ")
+    data = etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise FileFormatError(f"cannot write: {e.strerror}", path) from None
