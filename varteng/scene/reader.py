@@ -270,15 +270,19 @@ class _Reader:
 
 
 def _read(path: str | os.PathLike[str], collect: bool) -> tuple[Scene | None, list[VartengError]]:
+    # The reader's own checks run first: their messages say what is wrong in V-ART's terms
+    # ("dof 'x' has min 3 > max 1"); the schema then catches what the reader tolerates
+    # (misplaced or extra elements and attributes of the wrong type).
     path = Path(path)
     root = parse_file(path)
     r = _Reader(path, collect)
-    errs = schema_errors(root, "vart-scene.xsd", str(path))
-    if errs:
-        if not collect:
-            raise errs[0]
-        r.problems.extend(errs)
     sc = r.scene(root)
+    errs = schema_errors(root, "vart-scene.xsd", str(path))
+    if collect:
+        seen = {e.line for e in r.problems}
+        r.problems.extend(e for e in errs if e.line not in seen)
+    elif errs:
+        raise errs[0]
     return sc, r.problems
 
 
@@ -311,10 +315,10 @@ def from_string(text: str | bytes, path: str = "<string>") -> Scene:
 
     data = text.encode() if isinstance(text, str) else text
     root = parse_bytes(data, path)
+    sc = _Reader(Path(path), False).scene(root)
     errs = schema_errors(root, "vart-scene.xsd", path)
     if errs:
         raise errs[0]
-    sc = _Reader(Path(path), False).scene(root)
     sc.skeleton  # noqa: B018
     return sc
 
