@@ -1,0 +1,8 @@
+#version 330
+// Bodies: the colour lit per vertex, as is.
+in vec3 v_color;
+out vec4 f_color;
+
+void main() {
+    f_color = vec4(v_color, 1.0);
+}

@@ -1,0 +1,51 @@
+#version 330
+// Bodies, instanced: one instance per body, every vertex moved by one of its body's joint matrices.
+// Lighting is computed here, per vertex, so the fragment shader stays trivial (llvmpipe shades
+// pixels on the CPU: a cheap fragment stage is most of the frame rate).
+
+in vec3 in_pos;      // in the joint's coordinates (metres)
+in vec3 in_norm;
+in vec3 in_color;    // albedo, 0-1, sRGB
+in int in_joint;     // matrix slot within the body: a joint, or the body's fixed root frame
+in int in_body;      // per instance: which body
+
+uniform sampler2D u_mats;  // RGBA32F, one texel per matrix column, 4 texels a matrix, 1024 a row
+uniform int u_slots;       // matrices per body (joints + 1)
+uniform mat4 u_viewproj;
+uniform vec4 u_light_pos[4];   // w = 0: direction towards a directional light; w = 1: a point light
+uniform vec3 u_light_col[4];
+uniform int u_n_lights;
+uniform vec3 u_sky;            // hemisphere ambient: from above and from below
+uniform vec3 u_ground;
+uniform int u_sel_joint;       // highlighted matrix slot, -1 for none
+uniform int u_sel_body;        // the body it belongs to, -1 for every body
+uniform vec3 u_sel_color;
+
+out vec3 v_color;
+
+mat4 fetch(int m) {
+    int t = m * 4;
+    ivec2 p = ivec2(t & 1023, t >> 10);
+    return mat4(texelFetch(u_mats, p, 0), texelFetch(u_mats, p + ivec2(1, 0), 0),
+                texelFetch(u_mats, p + ivec2(2, 0), 0), texelFetch(u_mats, p + ivec2(3, 0), 0));
+}
+
+void main() {
+    mat4 M = fetch(in_body * u_slots + in_joint);
+    vec4 wp = M * vec4(in_pos, 1.0);
+    vec3 n = normalize(mat3(M) * in_norm);
+    gl_Position = u_viewproj * wp;
+
+    vec3 albedo = in_color * in_color;  // to linear
+    vec3 glow = vec3(0.0);
+    if (in_joint == u_sel_joint && (u_sel_body < 0 || in_body == u_sel_body)) {
+        albedo = mix(albedo, u_sel_color * u_sel_color, 0.7);
+        glow = 0.25 * u_sel_color * u_sel_color;
+    }
+    vec3 light = mix(u_ground, u_sky, 0.5 + 0.5 * n.y);
+    for (int i = 0; i < u_n_lights; ++i) {
+        vec3 L = normalize(u_light_pos[i].xyz - wp.xyz * u_light_pos[i].w);
+        light += u_light_col[i] * max(dot(n, L), 0.0);
+    }
+    v_color = sqrt(clamp(albedo * light + glow, 0.0, 1.0));  // back to sRGB
+}

@@ -1,0 +1,12 @@
+"""moderngl rendering: an offscreen EGL or GLFW window surface, GPU meshes, the instanced body
+renderer, an orbit camera and frame capture. Draws world matrices; knows nothing of actions."""
+
+from .camera import OrbitCamera
+from .capture import contact_sheet, save_image, write_video
+from .context import Offscreen, Surface, Window, check_size, parse_size
+from .renderer import FrameStats, Renderer, grid_placement
+
+__all__ = [
+    "FrameStats", "Offscreen", "OrbitCamera", "Renderer", "Surface", "Window", "check_size", "contact_sheet",
+    "grid_placement", "parse_size", "save_image", "write_video",
+]

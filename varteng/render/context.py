@@ -1,0 +1,199 @@
+"""Where frames are drawn: an offscreen EGL context with its own framebuffer, or a GLFW window.
+
+Both are a :class:`Surface`: ``ctx`` (a moderngl context), ``fbo`` (the framebuffer to draw into)
+and ``size`` (width, height in pixels), so :class:`varteng.render.Renderer` has one drawing path for
+both, and for a host application's own context and framebuffer as well.
+
+Failures to get OpenGL are :class:`RenderError` that say what is missing and how to get it.
+"""
+
+from __future__ import annotations
+
+import os
+
+import moderngl
+import numpy as np
+
+from ..errors import RenderError
+
+MAX_SIZE = 8192
+EGL_HELP = ("offscreen rendering needs EGL and Mesa's drivers: apt-get install libegl1 libegl-mesa0 "
+            "libgl1-mesa-dri (llvmpipe renders on the CPU, no GPU needed)")
+DISPLAY_HELP = ("a window needs a display: run on a desktop, set DISPLAY, or run under a virtual X server "
+                "(xvfb-run varteng play …; apt-get install xvfb); `varteng render` works headless")
+
+
+def check_size(size: tuple[int, int]) -> tuple[int, int]:
+    """(width, height) as ints in 1..8192, else RenderError."""
+    try:
+        w, h = (int(size[0]), int(size[1]))
+    except (TypeError, ValueError, IndexError):
+        raise RenderError(f"bad image size {size!r}: expected (width, height)") from None
+    if not (1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE):
+        raise RenderError(f"image size {w}x{h} refused: width and height must be 1..{MAX_SIZE} pixels")
+    return w, h
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"640x480"`` → (640, 480), checked by :func:`check_size`."""
+    parts = text.lower().replace("×", "x").split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        raise RenderError(f"bad size '{text}': expected WIDTHxHEIGHT, e.g. 640x480") from None
+    return check_size((w, h))
+
+
+class Surface:
+    """A moderngl context and the framebuffer frames go to. ``size`` is (width, height) pixels."""
+
+    ctx: moderngl.Context
+    fbo: moderngl.Framebuffer
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return tuple(self.fbo.size)  # type: ignore[return-value]
+
+    def read(self) -> np.ndarray:
+        """The framebuffer's pixels as (H, W, 3) uint8, top row first."""
+        return read_pixels(self.ctx, self.fbo)
+
+
+def read_pixels(ctx: moderngl.Context, fbo: moderngl.Framebuffer) -> np.ndarray:
+    """(H, W, 3) uint8 of ``fbo``'s first colour attachment, top row first (GL's rows run bottom-up)."""
+    w, h = fbo.size
+    if fbo.samples:
+        raise RenderError("read a resolved framebuffer, not a multisampled one")
+    data = fbo.read(components=3, alignment=1)
+    return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 3)[::-1].copy()
+
+
+def create_egl_context() -> moderngl.Context:
+    """A standalone OpenGL 3.3+ context on EGL (no display needed)."""
+    try:
+        ctx = moderngl.create_context(standalone=True, backend="egl", require=330)
+    except Exception as e:  # glcontext raises plain Exceptions: library missing, no device, …
+        raise RenderError(f"cannot create an EGL OpenGL context ({str(e).strip() or type(e).__name__}); "
+                          f"{EGL_HELP}") from None
+    return ctx
+
+
+class Offscreen(Surface):
+    """A headless EGL context with an RGBA8 + depth framebuffer of ``size`` pixels.
+
+    ``samples`` > 0 draws multisampled (smoother edges, slower on llvmpipe) and resolves into the
+    read-back framebuffer in :meth:`read`.
+    """
+
+    def __init__(self, size: tuple[int, int] = (640, 480), samples: int = 0,
+                 ctx: moderngl.Context | None = None):
+        w, h = check_size(size)
+        self._own_ctx = ctx is None
+        self.ctx = create_egl_context() if ctx is None else ctx
+        self._objs: list = []
+        self.samples = int(samples)
+        self.resolved = self._framebuffer((w, h), 0)
+        self.fbo = self._framebuffer((w, h), self.samples) if self.samples else self.resolved
+
+    def _framebuffer(self, size, samples) -> moderngl.Framebuffer:
+        color = self.ctx.renderbuffer(size, 4, samples=samples)
+        depth = self.ctx.depth_renderbuffer(size, samples=samples)
+        fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+        self._objs += [fbo, color, depth]
+        return fbo
+
+    def read(self) -> np.ndarray:
+        if self.fbo is not self.resolved:
+            self.ctx.copy_framebuffer(self.resolved, self.fbo)
+        return read_pixels(self.ctx, self.resolved)
+
+    def release(self) -> None:
+        """Free the framebuffers (and the context when this object created it)."""
+        for o in self._objs:
+            o.release()
+        self._objs = []
+        if self._own_ctx:
+            self.ctx.release()
+
+    def __enter__(self) -> Offscreen:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+
+class Window(Surface):
+    """A GLFW window with an OpenGL 3.3 core context; ``fbo`` is its default framebuffer.
+
+    Input arrives through GLFW callbacks set on ``handle`` (see :mod:`varteng.render.viewer`).
+    """
+
+    def __init__(self, size: tuple[int, int] = (960, 720), title: str = "varteng", visible: bool = True,
+                 vsync: bool = False):
+        import glfw
+
+        w, h = check_size(size)
+        if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            raise RenderError(f"no display (DISPLAY is not set); {DISPLAY_HELP}")
+        glfw.set_error_callback(None)
+        if not glfw.init():
+            raise RenderError(f"GLFW cannot open display {os.environ.get('DISPLAY', '')!r}; {DISPLAY_HELP}")
+        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+        glfw.window_hint(glfw.VISIBLE, bool(visible))
+        try:
+            handle = glfw.create_window(w, h, title, None, None)
+        except Exception as e:  # glfw raises GLFWError for a display without GLX
+            glfw.terminate()
+            raise RenderError(f"cannot open an OpenGL 3.3 window ({e}); {DISPLAY_HELP}") from None
+        if not handle:
+            glfw.terminate()
+            raise RenderError(f"cannot open an OpenGL 3.3 window; {DISPLAY_HELP}")
+        self.glfw = glfw
+        self.handle = handle
+        glfw.make_context_current(handle)
+        glfw.swap_interval(1 if vsync else 0)
+        try:
+            self.ctx = moderngl.create_context(require=330)
+        except Exception as e:
+            glfw.destroy_window(handle)
+            glfw.terminate()
+            raise RenderError(f"cannot use the window's OpenGL context ({e}); {DISPLAY_HELP}") from None
+        self.fbo = self.ctx.detect_framebuffer()
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return tuple(self.glfw.get_framebuffer_size(self.handle))  # type: ignore[return-value]
+
+    def begin(self) -> moderngl.Framebuffer:
+        """The framebuffer to draw into this frame, its viewport set to the window's current size."""
+        self.fbo.use()
+        self.fbo.viewport = (0, 0, *self.size)
+        return self.fbo
+
+    @property
+    def should_close(self) -> bool:
+        return bool(self.glfw.window_should_close(self.handle))
+
+    def close(self) -> None:
+        self.glfw.set_window_should_close(self.handle, True)
+
+    def swap(self) -> None:
+        """Show the frame drawn and handle pending input events."""
+        self.glfw.swap_buffers(self.handle)
+        self.glfw.poll_events()
+
+    def release(self) -> None:
+        if self.handle is not None:
+            self.ctx.release()
+            self.glfw.destroy_window(self.handle)
+            self.glfw.terminate()
+            self.handle = None
+
+    def __enter__(self) -> Window:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()

@@ -1,0 +1,263 @@
+"""Triangle meshes of a body, built once per shape and per level of detail.
+
+Every shape of a scene (V-ART sphere, cylinder, OBJ object; a box per bone for a skeleton without
+geometry) is placed by its attachment's fixed matrix and merged into one :class:`BodyMesh` whose
+vertices carry the index of the joint that moves them. One body is then one indexed draw, and a
+crowd is the same draw instanced (:mod:`varteng.render.renderer`).
+
+Unit shapes are generated once per level of detail and cached; triangles wind counter-clockwise
+seen from outside, so back faces can be culled.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from ..scene.model import Cylinder, MeshObject, Sphere
+from ..scene.skeleton import Attachment, Skeleton
+
+
+@dataclass(frozen=True)
+class Detail:
+    """How finely shapes are tessellated at one level of detail.
+
+    ``sphere`` (slices, stacks), ``cylinder`` slices, ``caps`` whether cylinders are closed,
+    ``min_sphere`` spheres of a smaller radius (metres) are left out (joint balls vanish at distance).
+    """
+
+    sphere: tuple[int, int] = (12, 8)
+    cylinder: int = 12
+    caps: bool = True
+    min_sphere: float = 0.0
+
+
+#: full detail, and the cheap set used for distant bodies
+LODS = (Detail((12, 8), 12, True, 0.0), Detail((4, 3), 4, True, 0.07))
+
+
+@dataclass
+class Shape:
+    """Unit geometry: ``positions``/``normals`` (V, 3) float64, ``indices`` (T, 3) uint32."""
+
+    positions: np.ndarray
+    normals: np.ndarray
+    indices: np.ndarray
+
+
+@lru_cache(maxsize=32)
+def unit_sphere(slices: int, stacks: int) -> Shape:
+    """Sphere of radius 1 at the origin: a UV sphere with single poles (slices ≥ 3, stacks ≥ 2)."""
+    rings = []
+    for i in range(1, stacks):
+        phi = math.pi * i / stacks
+        for k in range(slices):
+            th = 2 * math.pi * k / slices
+            rings.append((math.sin(phi) * math.cos(th), math.cos(phi), -math.sin(phi) * math.sin(th)))
+    P = np.array([(0.0, 1.0, 0.0), *rings, (0.0, -1.0, 0.0)])
+    top, bottom = 0, len(P) - 1
+    tris = []
+
+    def ring(i, k):  # vertex of ring i (0-based) at slice k
+        return 1 + i * slices + (k % slices)
+
+    for k in range(slices):
+        tris.append((top, ring(0, k), ring(0, k + 1)))
+        tris.append((bottom, ring(stacks - 2, k + 1), ring(stacks - 2, k)))
+    for i in range(stacks - 2):
+        for k in range(slices):
+            a, b, c, d = ring(i, k), ring(i, k + 1), ring(i + 1, k), ring(i + 1, k + 1)
+            tris += [(a, c, b), (b, c, d)]
+    return Shape(P, P.copy(), np.asarray(tris, dtype=np.uint32))
+
+
+@lru_cache(maxsize=32)
+def unit_cylinder(slices: int, caps: bool) -> Shape:
+    """Cylinder of radius 1 along +Z from z = 0 to z = 1 (V-ART's, i.e. GLU's, cylinder), with
+    flat-shaded caps when ``caps``."""
+    th = 2 * np.pi * np.arange(slices) / slices
+    x, y = np.cos(th), np.sin(th)
+    side_n = np.stack([x, y, np.zeros(slices)], 1)
+    P = [np.stack([x, y, np.zeros(slices)], 1), np.stack([x, y, np.ones(slices)], 1)]
+    N = [side_n, side_n]
+    k = np.arange(slices)
+    k1 = (k + 1) % slices
+    tris = [np.stack([k, k1, slices + k], 1), np.stack([k1, slices + k1, slices + k], 1)]
+    n = 2 * slices
+    if caps:
+        for z, sign in ((0.0, -1.0), (1.0, 1.0)):
+            P.append(np.stack([x, y, np.full(slices, z)], 1))
+            N.append(np.tile([0.0, 0.0, sign], (slices, 1)))
+            fan = np.stack([np.zeros(slices - 2, int), np.arange(1, slices - 1), np.arange(2, slices)], 1) + n
+            tris.append(fan if sign > 0 else fan[:, ::-1])
+            n += slices
+    return Shape(np.concatenate(P), np.concatenate(N), np.concatenate(tris).astype(np.uint32))
+
+
+@lru_cache(maxsize=4)
+def unit_box() -> Shape:
+    """Cube from -1 to 1 on each axis, flat-shaded (24 vertices, 12 triangles)."""
+    P, N, T = [], [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            u = np.zeros(3)
+            u[(axis + 1) % 3] = 1.0
+            v = np.cross(n, u)
+            base = len(P)
+            for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                P.append(n + a * u + b * v)
+                N.append(n)
+            T += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
+    return Shape(np.array(P), np.array(N), np.array(T, dtype=np.uint32))
+
+
+@dataclass
+class BodyMesh:
+    """All geometry of one body at one level of detail, in the joints' own coordinates.
+
+    ``positions``, ``normals``, ``colors`` (V, 3) float32 (colours 0–1), ``joints`` (V,) int32:
+    the matrix slot moving each vertex (0..J-1 a joint, J the body's fixed root frame),
+    ``indices`` (T, 3) uint32, ``parts`` the description of each shape merged, in order.
+    """
+
+    positions: np.ndarray
+    normals: np.ndarray
+    colors: np.ndarray
+    joints: np.ndarray
+    indices: np.ndarray
+    parts: list[str]
+
+    @property
+    def n_triangles(self) -> int:
+        return int(self.indices.shape[0])
+
+    def interleaved(self) -> np.ndarray:
+        """Vertex buffer contents: per vertex 3f position, 3f normal, 3f colour, 1i joint (40 bytes)."""
+        v = np.zeros(len(self.positions), dtype=[("p", "f4", 3), ("n", "f4", 3), ("c", "f4", 3), ("j", "i4")])
+        v["p"], v["n"], v["c"], v["j"] = self.positions, self.normals, self.colors, self.joints
+        return v
+
+
+DEFAULT_COLOR = (0.78, 0.78, 0.78)
+
+
+def _part(shape: Shape, scale: np.ndarray, local: np.ndarray):
+    """Positions and normals of a unit shape scaled then carried by ``local`` (4, 4)."""
+    p = shape.positions * scale
+    n = shape.normals / scale
+    p = p @ local[:3, :3].T + local[:3, 3]
+    n = n @ np.linalg.inv(local[:3, :3])  # inverse transpose, applied to row vectors
+    ln = np.linalg.norm(n, axis=1, keepdims=True)
+    n = np.divide(n, ln, out=np.zeros_like(n), where=ln > 1e-12)
+    return p, n
+
+
+def _attachment_part(a: Attachment, detail: Detail):
+    node = a.node
+    if isinstance(node, Sphere):
+        if node.radius < detail.min_sphere:
+            return None
+        r = float(node.radius)
+        geo = _part(unit_sphere(*detail.sphere), np.array([r, r, r]), a.local)
+        return geo, node.material.rgb, node.description
+    if isinstance(node, Cylinder):
+        r = float(node.radius)
+        sh = unit_cylinder(detail.cylinder, detail.caps)
+        return _part(sh, np.array([r, r, float(node.height)]), a.local), node.material.rgb, node.description
+    if isinstance(node, MeshObject):
+        m = node.mesh
+        if m is None or m.n_triangles == 0:
+            warnings.warn(f"meshobject '{node.description}' has no triangles; drawing nothing", stacklevel=4)
+            return None
+        color = node.material.rgb if node.material is not None else (m.color or DEFAULT_COLOR)
+        p = m.positions.astype(np.float64) @ a.local[:3, :3].T + a.local[:3, 3]
+        n = m.normals.astype(np.float64) @ np.linalg.inv(a.local[:3, :3])
+        ln = np.linalg.norm(n, axis=1, keepdims=True)
+        n = np.divide(n, ln, out=np.zeros_like(n), where=ln > 1e-12)
+        return (p, n, m.indices), color, node.description
+    return None
+
+
+def bone_boxes(sk: Skeleton) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """For a skeleton without geometry: (joint, local (4, 4), scale (3,)) of a box per bone, from a
+    joint's pivot to each child's pivot (a small cube for a leaf), in the joint's own coordinates."""
+    W0 = sk.forward(sk.zero_pose())  # geometry is modelled at zero rotation
+    piv = np.zeros((sk.n_joints, 3))
+    for j in range(sk.n_joints):
+        d = sk.joint_dofs[j, 0]
+        c = sk.centre[d] if d >= 0 else np.zeros(3)
+        # the pivot is given in the parent's coordinates, which the joint shares at zero rotation
+        piv[j] = W0[j, :3, :3] @ c + W0[j, :3, 3]
+    out = []
+    span = float(np.ptp(piv, axis=0).max()) if sk.n_joints > 1 else 1.0
+    thick = max(span * 0.02, 1e-3)
+    inv = np.linalg.inv(W0)
+    for j in range(sk.n_joints):
+        kids = np.flatnonzero(sk.parent == j)
+        ends = [piv[k] for k in kids] or [piv[j] + np.array([0.0, thick * 2, 0.0])]
+        for e in ends:
+            a, b = piv[j], e
+            d = b - a
+            length = float(np.linalg.norm(d))
+            if length < 1e-9:
+                continue
+            z = d / length
+            x = np.cross([0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0], z)
+            x /= np.linalg.norm(x)
+            y = np.cross(z, x)
+            frame = np.eye(4)
+            frame[:3, 0], frame[:3, 1], frame[:3, 2], frame[:3, 3] = x, y, z, (a + b) / 2
+            out.append((j, inv[j] @ frame, np.array([thick, thick, length / 2])))
+    return out
+
+
+def build_body(sk: Skeleton, detail: Detail = LODS[0]) -> BodyMesh:
+    """Merge every attachment of ``sk`` (or a box per bone when it has none) at ``detail``."""
+    P, N, C, J, T, names = [], [], [], [], [], []
+    n = 0
+
+    def add(p, nn, tris, color, joint, name):
+        nonlocal n
+        P.append(p)
+        N.append(nn)
+        C.append(np.tile(np.asarray(color, dtype=np.float64), (len(p), 1)))
+        J.append(np.full(len(p), joint, dtype=np.int32))
+        T.append(np.asarray(tris, dtype=np.int64) + n)
+        names.append(name)
+        n += len(p)
+
+    for a in sk.attachments:
+        got = _attachment_part(a, detail)
+        if got is None:
+            continue
+        geo, color, name = got
+        slot = a.joint if a.joint >= 0 else sk.n_joints
+        if len(geo) == 2:
+            shape_idx = (unit_sphere(*detail.sphere) if isinstance(a.node, Sphere)
+                         else unit_cylinder(detail.cylinder, detail.caps)).indices
+            add(geo[0], geo[1], shape_idx, color, slot, name)
+        else:
+            add(geo[0], geo[1], geo[2], color, slot, name)
+    if not sk.attachments:
+        box = unit_box()
+        for j, local, scale in bone_boxes(sk):
+            p, nn = _part(box, scale, local)
+            add(p, nn, box.indices, DEFAULT_COLOR, j, sk.joint_names[j])
+    if not P:
+        z3 = np.zeros((0, 3), np.float32)
+        return BodyMesh(z3, z3, z3, np.zeros(0, np.int32), np.zeros((0, 3), np.uint32), [])
+    return BodyMesh(np.concatenate(P).astype(np.float32), np.concatenate(N).astype(np.float32),
+                    np.concatenate(C).astype(np.float32), np.concatenate(J),
+                    np.concatenate(T).astype(np.uint32), names)
+
+
+def world_points(mesh: BodyMesh, slots: np.ndarray) -> np.ndarray:
+    """The mesh's vertices (V, 3) placed by ``slots`` (J + 1, 4, 4): where they are in that pose."""
+    M = slots[mesh.joints]
+    return np.einsum("vij,vj->vi", M[:, :3, :3], mesh.positions.astype(np.float64)) + M[:, :3, 3]
