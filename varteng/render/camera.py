@@ -65,15 +65,23 @@ class OrbitCamera:
         """Multiply the distance by ``factor`` (< 1 moves closer)."""
         self.distance = float(np.clip(self.distance * factor, 1e-3, 1e6))
 
-    def frame(self, lo, hi, aspect: float = 4 / 3) -> None:
-        """Aim at the centre of the box ``lo``..``hi`` (3,) and back off until its bounding sphere
-        fits the view (both fields of view), keeping the angles."""
+    def frame(self, lo, hi, aspect: float = 4 / 3, margin: float = 1.1) -> None:
+        """Aim at the centre of the box ``lo``..``hi`` (3,) and set the distance at which all eight
+        corners are in view (both fields of view, ``margin`` to spare), keeping the angles."""
         lo, hi = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
         self.target = (lo + hi) / 2
+        self.distance = 1.0
+        v = self.view()
+        right, up, back = v[0, :3], v[1, :3], v[2, :3]
+        corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                            for z in (lo[2], hi[2])])
+        rel = corners - self.target
+        tan_h = math.tan(math.radians(self.fovy) / 2) / margin
+        tan_w = tan_h * aspect
+        # a corner at (x, y) across the view and z towards the eye fits when |x| <= (d - z) tan_w
+        need = np.maximum(np.abs(rel @ right) / tan_w, np.abs(rel @ up) / tan_h) + rel @ back
         r = max(float(np.linalg.norm(hi - lo)) / 2, 1e-3)
-        half = math.radians(self.fovy) / 2
-        half_w = math.atan(math.tan(half) * aspect)
-        self.distance = r / math.sin(min(half, half_w)) * 1.02
+        self.distance = max(float(need.max()), r * 1.05, 1e-3)
 
     # -- construction ---------------------------------------------------------------------------
     @classmethod

@@ -37,11 +37,11 @@ SELECT = (1.0, 0.55, 0.1)
 @dataclass
 class FrameStats:
     """What the last frame cost: ``draw_calls``, ``triangles`` drawn, bodies at each ``lod`` level
-    (full, low) and ``culled`` outside the view."""
+    (full detail first) and ``culled`` outside the view."""
 
     draw_calls: int = 0
     triangles: int = 0
-    lod: tuple[int, int] = (0, 0)
+    lod: tuple[int, ...] = ()
     culled: int = 0
 
 
@@ -80,21 +80,22 @@ class Renderer:
     """Draws a scene's bodies into any framebuffer of ``ctx``.
 
     ``ctx`` a moderngl context (3.3 core or later), ``scene`` the scene whose skeleton the world
-    matrices belong to. ``lod`` enables the low-detail set for bodies under ``lod_pixels`` pixels
-    tall. Attributes a program may set between frames: ``camera`` (an :class:`OrbitCamera`; by
-    default the scene file's camera or one framing the bodies), ``skeleton`` (overlay on/off),
-    ``selected`` (a joint index or name to highlight, or None) and ``selected_body`` (-1: all).
+    matrices belong to. ``lod`` enables the cheaper mesh sets for bodies whose bounding sphere is
+    under ``lod_pixels`` (full → middle, middle → low detail) pixels across. Attributes a program
+    may set between frames: ``camera`` (an :class:`OrbitCamera`; by default the scene file's camera
+    or one framing the bodies), ``skeleton`` (overlay on/off), ``selected`` (a joint index or name
+    to highlight, or None) and ``selected_body`` (-1: all).
     """
 
-    def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True, lod_pixels: float = 140.0,
-                 skeleton: bool = False):
+    def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True,
+                 lod_pixels: tuple[float, float] = (200.0, 70.0), skeleton: bool = False):
         self.ctx = ctx
         self.scene = scene
         sk = scene.skeleton
         self.sk = sk
         self.n_joints = sk.n_joints
         self.slots = sk.n_joints + 1
-        self.lod_pixels = float(lod_pixels)
+        self.lod_pixels = tuple(float(p) for p in lod_pixels)
         self.skeleton = bool(skeleton)
         self.selected: int | str | None = None
         self.selected_body = -1
@@ -106,7 +107,7 @@ class Renderer:
         self._scene_camera = scene.cameras[0] if scene.cameras else None
 
         self.meshes: list[BodyMesh] = [build_body(sk, d) for d in (LODS if lod else LODS[:1])]
-        if lod and self.meshes[1].n_triangles >= self.meshes[0].n_triangles:
+        if lod and self.meshes[-1].n_triangles >= self.meshes[0].n_triangles:
             self.meshes = self.meshes[:1]  # nothing to gain (e.g. an OBJ-only scene)
         self._progs = {name: self._keep(load_program(ctx, name))
                        for name in ("body", "floor", "shadow", "overlay")}
@@ -265,21 +266,21 @@ class Renderer:
         return placed
 
     def _visible(self, vp: np.ndarray, eye: np.ndarray, height_px: float, fovy: float):
-        """Body ids at full and low detail, and the number culled (bounding spheres vs frustum)."""
+        """Body ids (int32) per level of detail, and the number culled (bounding spheres vs frustum)."""
         c = self._centres
         rows = np.array([vp[3] + vp[k // 2] * (1 - 2 * (k % 2)) for k in range(6)])  # Gribb–Hartmann planes
         rows /= np.linalg.norm(rows[:, :3], axis=1, keepdims=True)
         dist = c @ rows[:, :3].T + rows[:, 3]
         # poses move limbs beyond the rest extent: cull with a margin
         visible = (dist > -1.5 * self._radii[:, None]).all(axis=1)
+        culled = int(len(c) - visible.sum())
         if len(self.meshes) == 1:
-            return np.flatnonzero(visible).astype(np.int32), np.zeros(0, np.int32), int((~visible).sum())
+            return [np.flatnonzero(visible).astype(np.int32)], culled
         d = np.linalg.norm(c - eye, axis=1)
         px = 2 * self._radii / np.maximum(d, 1e-6) / (2 * math.tan(math.radians(fovy) / 2)) * height_px
-        near = visible & (px >= self.lod_pixels)
-        far = visible & ~near
-        ids = (np.flatnonzero(near).astype(np.int32), np.flatnonzero(far).astype(np.int32))
-        return ids[0], ids[1], int((~visible).sum())
+        level = np.searchsorted(-np.asarray(self.lod_pixels[: len(self.meshes) - 1]), -px, side="right")
+        return [np.flatnonzero(visible & (level == k)).astype(np.int32)
+                for k in range(len(self.meshes))], culled
 
     def _lights(self, prog, cam: OrbitCamera) -> None:
         lights = scene_lights(self.scene)[:4]
@@ -379,7 +380,7 @@ class Renderer:
         calls, tris = calls + 1, tris + 2
 
         # bodies
-        near, far, culled = self._visible(vp, cam.eye, h, cam.fovy)
+        levels, culled = self._visible(vp, cam.eye, h, cam.fovy)
         prog = self._progs["body"]
         prog["u_mats"].value = 0
         prog["u_slots"].value = self.slots
@@ -388,7 +389,7 @@ class Renderer:
         prog["u_sel_joint"].value = self.selected_slot()
         prog["u_sel_body"].value = int(self.selected_body)
         prog["u_sel_color"].value = SELECT
-        for (inst, vao), mesh, ids in zip(self._inst, self.meshes, (near, far), strict=False):
+        for (inst, vao), mesh, ids in zip(self._inst, self.meshes, levels, strict=True):
             if len(ids) == 0 or mesh.n_triangles == 0:
                 continue
             inst.write(ids.tobytes())
@@ -418,7 +419,7 @@ class Renderer:
         if self.skeleton and J:
             calls += self._draw_overlay(placed, vp_gl, h)
         ctx.enable(moderngl.CULL_FACE)
-        self.stats = FrameStats(calls, tris, (len(near), len(far)), culled)
+        self.stats = FrameStats(calls, tris, tuple(len(ids) for ids in levels), culled)
         return self.stats
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
