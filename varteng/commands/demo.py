@@ -1,25 +1,48 @@
-"""``varteng demo``: the main job on the built-in humanoid. Until the renderer lands it prints
-the humanoid's tree and its joints' rest positions."""
+"""``varteng demo`` (``make demo``): the built-in humanoid walking for 4 s at 30 fps, 640×480,
+rendered headless to ``out/walk.mp4``, with a contact sheet of 8 frames in ``out/walk.png``."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 
 def register(sub) -> None:
-    p = sub.add_parser("demo", help="run the demo on the built-in humanoid")
+    p = sub.add_parser("demo", help="render the humanoid walking to out/walk.mp4 and out/walk.png")
+    p.add_argument("--out", default="out", help="folder for walk.mp4 and walk.png (default out/)")
+    p.add_argument("--seconds", type=float, default=4.0, help="length in seconds (default 4)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from ..scene import humanoid
-    from .info import scene_tree
+    import numpy as np
+    from PIL import Image
 
+    from ..render import Offscreen, Renderer, contact_sheet, save_image, write_video
+    from ..scene import humanoid
+    from .render import frames, make_player, video_ticks, walk
+
+    fps, size = 30.0, (640, 480)
+    out = Path(args.out)
     scene = humanoid()
-    print(scene_tree(scene))
-    sk = scene.skeleton
-    world = sk.forward(sk.rest_pose())
-    print("\njoint positions at rest (m):")
-    for j, name in enumerate(sk.joint_names):
-        d = sk.joint_dofs[j, 0]
-        x, y, z = (world[j] @ [*sk.centre[d], 1.0])[:3]
-        print(f"  {name:<16} {x:+.3f} {y:+.3f} {z:+.3f}")
+    player = make_player(scene, [walk(scene)])
+    ticks = video_ticks(args.seconds, fps, float(getattr(player, "rate", 60.0)))
+    pick = set(np.linspace(0, len(ticks) - 1, 8).round().astype(int).tolist())
+    kept = []
+    with Offscreen(size, samples=4) as surf:
+        r = Renderer(surf.ctx, scene)
+        r.set_view(35.0, 12.0)
+
+        def keep(it):
+            for k, f in enumerate(it):
+                if k in pick:
+                    small = Image.fromarray(f).resize((size[0] // 2, size[1] // 2), Image.LANCZOS)
+                    kept.append(np.asarray(small))
+                yield f
+
+        n = write_video(out / "walk.mp4", keep(frames(player, r, surf, ticks)), fps, total=len(ticks))
+        r.release()
+    save_image(out / "walk.png", contact_sheet(kept, columns=4))
+    print(f"varteng demo: the humanoid walking, {n} frames at {fps:g} fps, {size[0]}x{size[1]}")
+    print(f"  video:         {(out / 'walk.mp4').resolve()}")
+    print(f"  contact sheet: {(out / 'walk.png').resolve()} (8 frames)")
     return 0

@@ -1,0 +1,165 @@
+"""``varteng render``: a scene playing its actions, drawn headless to a PNG (one frame), an MP4 or
+a GIF. Also the helpers ``play`` and ``demo`` share: reading the SCENE / ACTION arguments and
+driving a player tick by tick."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from ..errors import VartengError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("render", help="render a scene playing actions to a PNG, MP4 or GIF (headless)")
+    add_scene_args(p)
+    p.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="OUT.png (the frame at --at), OUT.mp4 or OUT.gif (--seconds at --fps)")
+    p.add_argument("--seconds", type=float, default=4.0, help="length of a video in seconds (default 4)")
+    p.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
+    p.add_argument("--at", type=float, default=0.0, metavar="T",
+                   help="time of a PNG's frame in seconds (default 0)")
+    p.add_argument("--size", default="640x480", metavar="WxH", help="image size in pixels (default 640x480)")
+    p.add_argument("--bodies", type=int, default=1, metavar="N",
+                   help="a crowd of N bodies on a grid one metre apart (default 1)")
+    p.add_argument("--camera", metavar="AZ,EL,DIST",
+                   help="azimuth and elevation in degrees, distance in metres (default: frame the bodies)")
+    p.add_argument("--skeleton", action="store_true", help="draw the skeleton overlay (pivots and bones)")
+    p.add_argument("--samples", type=int, default=0, help="multisampling for smoother edges (0, 2, 4)")
+    p.set_defaults(func=run)
+
+
+def add_scene_args(p) -> None:
+    p.add_argument("scene", nargs="?", metavar="SCENE",
+                   help="V-ART scene file (default: the built-in humanoid); an action file here means "
+                        "the humanoid playing it")
+    p.add_argument("actions", nargs="*", metavar="ACTION",
+                   help="action files to play at once (default: the built-in walk on the humanoid)")
+
+
+def load_inputs(scene_arg: str | None, action_args: list[str]):
+    """(scene, actions) from the command line: ``actions`` are paths, or the built-in walk when
+    none is given and the scene has the humanoid's joints."""
+    from ..scene import humanoid, load_scene
+    from ..xmlio import parse_file
+
+    actions: list = list(action_args)
+    if scene_arg is None:
+        scene = humanoid()
+    else:
+        root = parse_file(scene_arg)
+        if root.tag == "action":
+            scene, actions = humanoid(), [scene_arg, *actions]
+        else:
+            scene = load_scene(scene_arg)
+    for a in actions:
+        if not Path(a).is_file():
+            raise VartengError("action file not found", a)
+    if not actions and scene.skeleton.has_joint("L_thighJoint") and scene.skeleton.has_joint("R_legJoint"):
+        actions = [walk(scene)]
+    return scene, actions
+
+
+def runtime():
+    """The runtime's Player and walk (imported late: the renderer does not depend on them)."""
+    try:
+        import varteng
+
+        return varteng.Player, varteng.walk_action
+    except AttributeError:
+        raise VartengError("varteng's runtime (Player, walk_action) is not installed in this build") from None
+
+
+def walk(scene):
+    return runtime()[1](scene)
+
+
+def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool = False, seed: int = 0):
+    """A player with every action playing from time 0; a crowd starts each body at its own phase."""
+    import numpy as np
+
+    Player, _ = runtime()
+    if bodies < 1:
+        raise VartengError(f"--bodies must be at least 1 (got {bodies})")
+    p = Player(scene, rate=rate, bodies=bodies, seed=seed)
+    offsets = 0.0
+    if bodies > 1:  # a crowd walking in step looks mechanical: spread the starts over one second
+        offsets = np.random.default_rng(seed).uniform(0.0, 1.0, bodies)
+    for a in actions:
+        if watch and isinstance(a, (str, Path)):
+            p.play(a, offset=offsets, watch=True)
+        else:
+            p.play(a, offset=offsets)
+    return p
+
+
+def advance_to(player, tick: int) -> None:
+    """Step ``player`` forward to ``tick`` (never backwards)."""
+    n = int(tick) - int(player.tick)
+    if n > 0:
+        player.step(n)
+
+
+def apply_camera(renderer, text: str | None, aspect: float) -> None:
+    from ..render.camera import OrbitCamera
+
+    if text:
+        az, el, dist = OrbitCamera.parse(text)
+        renderer.set_view(az, el, dist, aspect)
+
+
+def frames(player, renderer, surface, ticks):
+    """Rendered frames (H, W, 3) uint8 at each tick of ``ticks`` (ascending)."""
+    for t in ticks:
+        advance_to(player, t)
+        renderer.draw(player.world, surface.fbo)
+        yield surface.read()
+
+
+def video_ticks(seconds: float, fps: float, rate: float) -> list[int]:
+    """Player ticks of the frames of a video of ``seconds`` at ``fps``: frame k at time k / fps."""
+    if not (seconds > 0 and math.isfinite(seconds)):
+        raise VartengError(f"--seconds must be > 0 (got {seconds})")
+    if not (fps > 0 and math.isfinite(fps)):
+        raise VartengError(f"--fps must be > 0 (got {fps})")
+    n = int(round(seconds * fps))
+    return [int(round(k * rate / fps)) for k in range(max(n, 1))]
+
+
+def run(args) -> int:
+    from ..render import Offscreen, Renderer, parse_size, save_image, write_video
+
+    out = Path(args.output)
+    ext = out.suffix.lower()
+    if ext not in (".png", ".mp4", ".gif"):
+        raise VartengError(f"cannot write '{out.suffix or out.name}': the output must end in .png, .mp4 "
+                           "or .gif")
+    size = parse_size(args.size)
+    if args.at < 0 or not math.isfinite(args.at):
+        raise VartengError(f"--at must be a time >= 0 in seconds (got {args.at})")
+    scene, actions = load_inputs(args.scene, args.actions)
+    player = make_player(scene, actions, args.bodies)
+    rate = float(player.rate) if hasattr(player, "rate") else 60.0
+    with Offscreen(size, samples=args.samples) as surf:
+        r = Renderer(surf.ctx, scene, skeleton=args.skeleton)
+        r.set_placement(_placement(args.bodies))
+        apply_camera(r, args.camera, size[0] / size[1])
+        if ext == ".png":
+            (img,) = frames(player, r, surf, [int(round(args.at * rate))])
+            save_image(out, img)
+            print(f"wrote {out} ({size[0]}x{size[1]}, t = {args.at:g} s)")
+        else:
+            ticks = video_ticks(args.seconds, args.fps, rate)
+            n = write_video(out, frames(player, r, surf, ticks), args.fps, total=len(ticks),
+                            progress=None if len(ticks) >= 30 else False)
+            print(f"wrote {out} ({n} frames, {size[0]}x{size[1]} at {args.fps:g} fps)")
+        r.release()
+    sys.stdout.flush()
+    return 0
+
+
+def _placement(n: int):
+    from ..render import grid_placement
+
+    return grid_placement(n)
