@@ -1,129 +1,307 @@
 """Batched forward kinematics: normalised poses (..., D) → world matrices (..., J, 4, 4).
 
-:class:`FKPlan` holds everything precomputed once per skeleton (rotation bases per DOF, padded
-DOF slots per joint, fixed offsets split into rotation and translation, one index pair per tree
-level). :func:`forward` is then a fixed sequence of numpy calls over all bodies at once: DOF
-rotations (Rodrigues' formula), joint products, and one batched matrix product per tree level.
+Three stages, the first shared by both back ends:
+
+1. **angles** (numpy, whole batch): positions clamped to [0, 1] and to coupled limits
+   (modifiers), angles ``lo + p·span``, their cosines and sines (numpy's SIMD ``sin``/``cos``),
+   and the moving rotation centres of evoluta DOFs;
+2. **composition**: every DOF's affine matrix ``[R | c - R c]`` (Rodrigues about the pivot
+   ``c``), joint locals ``offset · A1 · A2 · A3``, world matrices parent before child;
+3. the result written as (..., J, 4, 4) column-vector matrices.
+
+Stage 2 has two implementations that give the same numbers (``tests/test_fk.py`` checks it):
+
+- :func:`forward_numpy`: pure numpy, struct of arrays ``(row, col, joint, body)`` so every call
+  is a long contiguous loop, bodies in blocks of :data:`BLOCK` that keep the working set in L2,
+  joints reordered internally level by level so a tree level is one slice.
+- the JIT kernel (:mod:`varteng.scene._fk_jit`, numba, compiled lazily on first use and cached
+  on disk): one pass per body over the joints, everything in registers, no temporaries.
+
+:func:`forward` uses the JIT when numba imports and ``VARTENG_NO_JIT`` is not set to a true
+value (``1``, ``true``, ``yes``); otherwise numpy.
 """
 
 from __future__ import annotations
 
+import os
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .skeleton import bezier3
-
 if TYPE_CHECKING:
     from .skeleton import Skeleton
 
+#: bodies per block in the numpy path: (3, 4, D + 1, BLOCK) float32 DOF matrices are ~0.6 MB
+BLOCK = 512
+
 
 class FKPlan:
-    """Precomputed arrays of one skeleton for :func:`forward` (float64 and float32 copies)."""
+    """Everything :func:`forward` needs of one skeleton, precomputed once (float64 and float32).
+
+    Per DOF (D): ``axis`` (D, 3), ``centre`` (D, 3) m, ``lo``/``span`` (D,) rad, the Rodrigues
+    bases ``K`` and ``aaT`` (D, 3, 3). Per joint (J): ``jdofs`` (J, 3) DOF indices (-1 pad),
+    ``ndof`` (J,), ``offset`` (J, 3, 4), ``parent`` (J,). Coupled limits ``mods`` and evoluta
+    ``evo`` (indices) with ``evo_ctrl`` (E, 4, 3). For the numpy path the same per-joint data in
+    level order: ``order`` (internal → original joint), ``level_slices``, ``iparent``, ``slots``
+    (J, n_slots) with padding pointing at an identity DOF at index D.
+    """
 
     def __init__(self, sk: Skeleton):
         D, J = sk.n_dofs, sk.n_joints
+        self.n_dofs, self.n_joints = D, J
         a = sk.axis
+        self.axis = a.copy()
         K = np.zeros((D, 3, 3))
         K[:, 0, 1], K[:, 0, 2] = -a[:, 2], a[:, 1]
         K[:, 1, 0], K[:, 1, 2] = a[:, 2], -a[:, 0]
         K[:, 2, 0], K[:, 2, 1] = -a[:, 1], a[:, 0]
         self.K = K
         self.aaT = a[:, :, None] * a[:, None, :]
-        self.lo = sk.lo
+        self.lo = sk.lo.copy()
         self.span = sk.hi - sk.lo
-        self.centre = sk.centre
-        # DOF slots per joint, padding pointing at an extra identity DOF (index D)
-        self.slots = np.where(sk.joint_dofs >= 0, sk.joint_dofs, D)
-        self.n_slots = int((sk.joint_dofs >= 0).sum(axis=1).max(initial=0))
-        self.off_R = sk.offset[:, :3, :3].copy()
-        self.off_t = sk.offset[:, :3, 3].copy()
+        self.centre = sk.centre.copy()
+        self.parent = sk.parent.copy()
+        self.jdofs = sk.joint_dofs.copy()
+        self.ndof = (sk.joint_dofs >= 0).sum(axis=1).astype(np.int64)
+        self.offset = sk.offset[:, :3, :4].copy()
         self.off_identity = bool(np.allclose(sk.offset[:, :3, :3], np.eye(3)))
-        self.levels = []
-        for idx in sk.levels:
-            par = sk.parent[idx]
-            self.levels.append((idx, par if (par >= 0).all() else None))
+
+        # coupled limits: (dof, other dof, grid, lower curve, upper curve), the skeleton's tables
+        self.mods = [(d, o, xs, ylo, yhi) for (d, o, _), (xs, ylo, yhi)
+                     in zip(sk.modifiers, sk._modifier_tables, strict=True)]
+        self.mod_rel = np.asarray([o for _, o, *_ in self.mods], dtype=np.int64)
         self.evo = np.flatnonzero(sk.has_evoluta)
-        self.evo_ctrl = sk.evoluta[self.evo]
-        self.n_dofs, self.n_joints = D, J
-        self._f32: dict[str, np.ndarray] | None = None
+        self.evo_ctrl = sk.evoluta[self.evo].copy()
+        # per DOF: its row in the evoluta centre array, or -1
+        self.evo_row = np.full(D, -1, dtype=np.int64)
+        self.evo_row[self.evo] = np.arange(self.evo.size)
 
-    def arrays(self, dtype) -> dict[str, np.ndarray]:
-        names = ("K", "aaT", "lo", "span", "centre", "off_R", "off_t", "evo_ctrl")
-        if dtype == np.float32:
-            if self._f32 is None:
-                self._f32 = {n: getattr(self, n).astype(np.float32) for n in names}
-            return self._f32
-        return {n: getattr(self, n) for n in names}
+        # numpy path: joints in level order (depth, then original index)
+        order = np.lexsort((np.arange(J), sk.depth)) if J else np.zeros(0, np.int64)
+        inv = np.empty(J, dtype=np.int64)
+        inv[order] = np.arange(J)
+        self.order = order
+        self.iparent = np.where(sk.parent[order] >= 0, inv[np.maximum(sk.parent[order], 0)], -1)
+        depth = sk.depth[order]
+        self.level_slices = [slice(int(np.searchsorted(depth, d)), int(np.searchsorted(depth, d, "right")))
+                             for d in range(int(depth.max(initial=-1)) + 1)]
+        self.n_slots = int(self.ndof.max(initial=0))
+        jd = sk.joint_dofs[order, :max(self.n_slots, 1)]
+        self.slots = np.where(jd >= 0, jd, D)
+        self.ioffset = np.ascontiguousarray(self.offset[order].transpose(1, 2, 0))  # (3, 4, J)
 
+        # JIT path: R = RA + c RC + s RS (rows of 9), t = (1 - c) U - s V for a fixed pivot
+        self.RA = self.aaT.reshape(D, 9)
+        self.RC = (np.eye(3) - self.aaT).reshape(D, 9)
+        self.RS = K.reshape(D, 9)
+        ap = (a * self.centre).sum(axis=1, keepdims=True)
+        self.U = self.centre - a * ap
+        self.V = np.cross(a, self.centre) if D else np.zeros((0, 3))
+        self.offset12 = self.offset.reshape(J, 12)
+        self.off_rot = ~np.all(np.isclose(sk.offset[:, :3, :3], np.eye(3), rtol=0.0, atol=0.0), axis=(1, 2))
+        self._cache: dict[type, dict[str, np.ndarray]] = {}
+
+    def arrays(self, dtype: type) -> dict[str, np.ndarray]:
+        """The float arrays of the plan in ``dtype`` (float32 copies are made once)."""
+        got = self._cache.get(dtype)
+        if got is None:
+            names = ("axis", "K", "aaT", "lo", "span", "centre", "ioffset", "evo_ctrl",
+                     "RA", "RC", "RS", "U", "V", "offset12")
+            got = {n: np.ascontiguousarray(getattr(self, n), dtype=dtype) for n in names}
+            self._cache[dtype] = got
+        return got
+
+
+# -- switch ------------------------------------------------------------------------------------
+
+_jit_state: dict[str, object] = {}
+
+
+def jit_enabled() -> bool:
+    """True when :func:`forward` uses the numba kernel: numba imports and ``VARTENG_NO_JIT`` is
+    unset or false. Decided once per process, at the first call (importing varteng stays fast)."""
+    if "on" not in _jit_state:
+        off = os.environ.get("VARTENG_NO_JIT", "").strip().lower() in ("1", "true", "yes", "on")
+        kernel = None
+        if not off:
+            try:
+                from . import _fk_jit
+
+                kernel = _fk_jit.compose
+            except ImportError:  # numba not installed: the numpy path serves
+                kernel = None
+        _jit_state["on"] = kernel is not None
+        _jit_state["kernel"] = kernel
+    return bool(_jit_state["on"])
+
+
+# -- entry points ------------------------------------------------------------------------------
 
 def forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """See :meth:`Skeleton.forward`."""
-    plan = sk.plan
+    """See :meth:`Skeleton.forward`: world matrices (..., J, 4, 4) of ``pose`` (..., D);
+    float32 for a float32 pose, float64 otherwise. ``out``, if given, must be a C-contiguous
+    array of that shape and dtype; it is filled and returned."""
+    return _forward(sk, pose, out, jit_enabled())
+
+
+def forward_numpy(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """:func:`forward` through the pure numpy path, whatever the switch says."""
+    return _forward(sk, pose, out, False)
+
+
+def forward_jit(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """:func:`forward` through the numba kernel; ImportError if numba is not installed."""
+    from . import _fk_jit
+
+    _jit_state.setdefault("kernel", _fk_jit.compose)
+    return _forward(sk, pose, out, True, _fk_jit.compose)
+
+
+def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, kernel=None) -> np.ndarray:
+    plan: FKPlan = sk.plan
     pose = np.asarray(pose)
+    D, J = plan.n_dofs, plan.n_joints
+    if pose.shape[-1:] != (D,):
+        raise ValueError(f"pose has shape {pose.shape}, expected (..., {D})")
     dtype = np.float32 if pose.dtype == np.float32 else np.float64
-    if pose.shape[-1:] != (plan.n_dofs,):
-        raise ValueError(f"pose has shape {pose.shape}, expected (..., {plan.n_dofs})")
     batch = pose.shape[:-1]
-    p = pose.reshape(-1, plan.n_dofs).astype(dtype, copy=False)
-    if sk.modifiers:
-        p = sk.clamp(p).astype(dtype, copy=False)
-    else:
-        p = np.clip(p, 0.0, 1.0)
-    A = plan.arrays(dtype)
-    B, D, J = p.shape[0], plan.n_dofs, plan.n_joints
-
-    th = A["lo"] + p * A["span"]
-    c = np.cos(th)
-    s = np.sin(th)
-    # R = c I + s K + (1 - c) a aᵀ, with one extra identity DOF at index D for padding
-    R = np.empty((B, D + 1, 3, 3), dtype)
-    Rd = R[:, :D]
-    np.multiply(A["K"], s[:, :, None, None], out=Rd)
-    Rd += A["aaT"] * (1.0 - c)[:, :, None, None]
-    for i in range(3):
-        Rd[:, :, i, i] += c
-    R[:, D] = np.eye(3, dtype=dtype)
-    cen = np.broadcast_to(A["centre"], (B, D, 3))
-    if plan.evo.size:
-        cen = cen.copy()
-        cen[:, plan.evo] += bezier3(A["evo_ctrl"], p[:, plan.evo])
-    T = np.empty((B, D + 1, 3), dtype)
-    T[:, :D] = cen - np.einsum("bdij,bdj->bdi", Rd, cen)
-    T[:, D] = 0.0
-
-    # joint local matrices: M = A1 A2 A3 (column vectors)
-    sl = plan.slots
-    MR = R[:, sl[:, 0]]
-    Mt = T[:, sl[:, 0]]
-    for k in range(1, plan.n_slots):
-        Rk, tk = R[:, sl[:, k]], T[:, sl[:, k]]
-        Mt = Mt + np.einsum("bjik,bjk->bji", MR, tk)
-        MR = MR @ Rk
-    # fixed offsets: L = O M
-    if not plan.off_identity:
-        Mt = np.einsum("jik,bjk->bji", A["off_R"], Mt) + A["off_t"]
-        MR = A["off_R"] @ MR
-    else:
-        Mt = Mt + A["off_t"]
-
     if out is None:
         out = np.empty(batch + (J, 4, 4), dtype)
+    elif out.shape != batch + (J, 4, 4) or out.dtype != dtype or not out.flags.c_contiguous:
+        raise ValueError(f"out must be a C-contiguous {np.dtype(dtype).name} array of shape "
+                         f"{batch + (J, 4, 4)}, got {out.dtype.name} {out.shape}")
+    p = pose.reshape(-1, D)
+    B = p.shape[0]
     W = out.reshape(B, J, 4, 4)
-    WR = W[:, :, :3, :3]
-    Wt = W[:, :, :3, 3]
-    for idx, par in plan.levels:
-        if par is None:  # roots (and, at level 0, only roots)
-            roots = idx[sk.parent[idx] < 0]
-            WR[:, roots] = MR[:, roots]
-            Wt[:, roots] = Mt[:, roots]
-            rest = idx[sk.parent[idx] >= 0]
-            if rest.size == 0:
-                continue
-            idx, par = rest, sk.parent[rest]
-        PR = WR[:, par]
-        WR[:, idx] = PR @ MR[:, idx]
-        Wt[:, idx] = np.einsum("bjik,bjk->bji", PR, Mt[:, idx]) + Wt[:, par]
+    if B == 0 or J == 0:
+        return out
+    A = plan.arrays(dtype)
+    c, s, cen = _angles(plan, A, p, dtype)
+    if jit:
+        (kernel or _jit_state["kernel"])(c, s, cen, plan.evo_row, A["RA"], A["RC"], A["RS"], A["U"], A["V"],
+                                         A["axis"], plan.jdofs, plan.ndof, A["offset12"], plan.off_rot,
+                                         plan.parent, W.reshape(B, J * 16), dtype(1.0))
+    else:
+        _compose_numpy(plan, A, c, s, cen, W)
+    return out
+
+
+# -- stage 1: angles ---------------------------------------------------------------------------
+
+def _angles(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, dtype: type):
+    """Cosines and sines (D, B) of the clamped angles, evoluta pivots (E, 3, B) in metres.
+
+    Bodies last: one transposed copy of the pose, then every operation is over contiguous rows."""
+    q = np.clip(p.T, 0.0, 1.0, dtype=dtype, order="C")
+    if plan.mods:
+        # every coupled limit reads the positions as clipped, before any is clamped (Skeleton.clamp)
+        rel = q[plan.mod_rel].astype(np.float64)
+        for i, (d, _, xs, ylo, yhi) in enumerate(plan.mods):
+            x = rel[i]
+            lo_d, span_d = plan.lo[d], plan.span[d]
+            lo = np.maximum(lo_d, _table(x, xs, ylo))
+            hi = np.maximum(np.minimum(lo_d + span_d, _table(x, xs, yhi)), lo)
+            ang = np.clip(lo_d + q[d] * span_d, lo, hi)
+            q[d] = (ang - lo_d) / span_d if span_d > 0 else 0.0
+    th = q * A["span"][:, None]
+    th += A["lo"][:, None]
+    c = np.cos(th)
+    s = np.sin(th, out=th)
+    E = plan.evo.size
+    if E:
+        t = q[plan.evo][:, None, :]                       # (E, 1, B)
+        u = 1.0 - t
+        k = A["evo_ctrl"][:, :, :, None]                  # (E, 4, 3, 1)
+        cen = A["centre"][plan.evo][:, :, None] + (u * u * u * k[:, 0] + 3.0 * u * u * t * k[:, 1]
+                                                   + 3.0 * u * t * t * k[:, 2] + t * t * t * k[:, 3])
+        cen = np.ascontiguousarray(cen, dtype=dtype)
+    else:
+        cen = np.zeros((0, 3, p.shape[0]), dtype)
+    return c, s, cen
+
+
+def _table(x: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """``np.interp(x, xs, ys)`` for the evenly spaced grid ``xs`` over [0, 1] of the modifier
+    tables: the sample index is computed, not searched for (x in [0, 1])."""
+    n = xs.size - 1
+    f = x * n
+    i = np.minimum(f.astype(np.int64), n - 1)
+    f -= i
+    y0 = ys[i]
+    return y0 + f * (ys[i + 1] - y0)
+
+
+# -- stage 2, numpy ----------------------------------------------------------------------------
+
+def _affine(A: np.ndarray, B: np.ndarray, out: np.ndarray, tmp: np.ndarray) -> np.ndarray:
+    """``out = A ∘ B`` for affine 3×4 matrices stored (3, 4, ...) (implicit last row 0 0 0 1);
+    ``tmp`` is scratch of ``out``'s shape. ``out`` must not alias ``A`` or ``B``."""
+    np.multiply(A[:, 0:1], B[0:1], out=out)
+    np.multiply(A[:, 1:2], B[1:2], out=tmp)
+    out += tmp
+    np.multiply(A[:, 2:3], B[2:3], out=tmp)
+    out += tmp
+    out[:, 3] += A[:, 3]
+    return out
+
+
+def _compose_numpy(plan: FKPlan, A: dict[str, np.ndarray], c: np.ndarray, s: np.ndarray,
+                   cen: np.ndarray, W: np.ndarray) -> None:
+    D, B = c.shape
+    J = plan.n_joints
+    dtype = c.dtype
+    nb = min(B, BLOCK)
+    K = A["K"].transpose(1, 2, 0)[:, :, :, None]       # (3, 3, D, 1)
+    aaT = A["aaT"].transpose(1, 2, 0)[:, :, :, None]
+    centre = A["centre"].T[:, :, None]                  # (3, D, 1)
+    off = A["ioffset"][:, :, :, None]                    # (3, 4, J, 1)
+    evo = plan.evo
+    # scratch, reused by every block
+    M = np.empty((3, 4, D + 1, nb), dtype)             # DOF matrices, identity at index D
+    M[:, :, D] = 0.0
+    for i in range(3):
+        M[i, i, D] = 1.0
+    L = np.empty((3, 4, J, nb), dtype)
+    tmp = np.empty_like(L)
+    Wi = np.empty((3, 4, J, nb), dtype)
     W[:, :, 3, :3] = 0.0
     W[:, :, 3, 3] = 1.0
-    return out
+    for b0 in range(0, B, nb):
+        b1 = min(b0 + nb, B)
+        n = b1 - b0
+        if n != nb:  # the last, short block: views of the scratch
+            M, L, tmp, Wi = (x[..., :n] for x in (M, L, tmp, Wi))
+        cT = c[:, b0:b1]                                  # (D, n)
+        sT = s[:, b0:b1]
+        R = M[:, :3, :D]
+        np.multiply(K, sT, out=R)
+        R += aaT * (1.0 - cT)
+        for i in range(3):
+            R[i, i] += cT
+        # translation of a rotation about the pivot: c - R c
+        T = M[:, 3, :D]
+        np.multiply(R[:, 0], centre[0], out=T)
+        T += R[:, 1] * centre[1]
+        T += R[:, 2] * centre[2]
+        np.subtract(centre, T, out=T)
+        if evo.size:
+            ce = cen[:, :, b0:b1].transpose(1, 0, 2)      # (3, E, n)
+            Re = R[:, :, evo]
+            M[:, 3, evo] = ce - (Re[:, 0] * ce[0] + Re[:, 1] * ce[1] + Re[:, 2] * ce[2])
+        # joint locals: A1 ∘ A2 ∘ A3, then the fixed offset
+        cur = M[:, :, plan.slots[:, 0]]                    # a gathered copy, (3, 4, J, n)
+        for k in range(1, plan.n_slots):
+            _affine(cur, M[:, :, plan.slots[:, k]], L, tmp)
+            cur, L = L, cur
+        if plan.off_identity:
+            cur[:, 3] += off[:, 3]
+        else:
+            _affine(off, cur, L, tmp)
+            cur, L = L, cur
+        # world matrices, level by level (level 0 is every root)
+        for li, sl in enumerate(plan.level_slices):
+            if li == 0:
+                Wi[:, :, sl] = cur[:, :, sl]
+            else:
+                _affine(Wi[:, :, plan.iparent[sl]], cur[:, :, sl], Wi[:, :, sl], tmp[:, :, sl])
+        W[b0:b1, plan.order, :3, :] = Wi.transpose(3, 2, 0, 1)
