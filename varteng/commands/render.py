@@ -84,8 +84,8 @@ def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool
         raise VartengError(f"--bodies must be at least 1 (got {bodies})")
     p = Player(scene, rate=rate, bodies=bodies, seed=seed)
     offsets = 0.0
-    if bodies > 1:  # a crowd walking in step looks mechanical: spread the starts over one second
-        offsets = np.random.default_rng(seed).uniform(0.0, 1.0, bodies)
+    if bodies > 1:  # a crowd walking in step looks mechanical: start each part-way in, up to 1 s
+        offsets = -np.random.default_rng(seed).uniform(0.0, 1.0, bodies)
     for a in actions:
         if watch and isinstance(a, (str, Path)):
             p.play(a, offset=offsets, watch=True)

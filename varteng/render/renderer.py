@@ -140,6 +140,7 @@ class Renderer:
         self._bone_child = np.flatnonzero(sk.parent >= 0)
         self._bone_parent = sk.parent[self._bone_child]
         self.n_bodies = 0
+        self.view_proj = np.eye(4)  # the last frame's projection @ view (4, 4)
         self.set_placement(grid_placement(1))
 
     # -- resources ------------------------------------------------------------------------------
@@ -353,11 +354,12 @@ class Renderer:
         cam = self._camera
         placed = self._upload(world)
         vp = cam.projection(aspect, float(np.linalg.norm(self.bounds[1] - self.bounds[0])) / 2) @ cam.view()
+        self.view_proj = vp
         vp_gl = glmath.to_gl(vp)
         calls = tris = 0
 
-        if clear:
-            fbo.clear(*self.background, 1.0, depth=1.0)
+        if clear:  # only the viewport: a host may draw the rest of its framebuffer itself
+            fbo.clear(*self.background, 1.0, depth=1.0, viewport=viewport)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
         ctx.depth_func = "<"
