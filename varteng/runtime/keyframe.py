@@ -1,0 +1,705 @@
+"""Keyframe actions: the thesis' format (VART-FORMATS §3) as an editable model.
+
+A :class:`KeyframeAction` holds what the author wrote: per DOF channel a sorted list of
+:class:`Key` (time in seconds from the action's start, normalised position), interpolation
+settings at action, joint, DOF and key level, the thesis' time control (action ``speed`` and
+``duration``, per-DOF start ``delay`` and end ``advance``), a loop mode and named markers. Every
+edit method validates first and changes nothing when it raises; it bumps the version of the
+channels it touched, so a :class:`~varteng.runtime.clip.Clip` compiled from the action recompiles
+only those at the next tick (:meth:`Clip.refresh`).
+
+XML (``schemas/varteng-keyframe.xsd``; the thesis' DTD plus varteng's extensions, all optional)::
+
+    <action action_name="wave" speed="1" cycle="true" numframes="3"
+            [model=".."] [loop="once|repeat|ping-pong"] [duration="seconds"]>
+      <interpolation type="catmull-rom" [min max tension continuity bias]/>   action default
+      <track joint_name="L_armJoint" [dofID="FLEX"] [interpolation=".."]
+             [tension continuity bias min max] [delay="s"] [advance="s"]/>    joint / DOF settings
+      <marker name="contact" time="0.5"/>
+      <frame time="0">
+        <joint joint_name="L_armJoint">
+          [<interpolation type=".."/>]                   this joint's keys in this frame
+          <dof dofID="FLEX" position="0.3" [interpolation=".."]
+               [in_slope out_slope] [tension continuity bias]
+               [in_dt in_dv out_dt out_dv]/>             one key (and its tangents)
+        </joint>
+      </frame> ...
+    </action>
+
+A key's ``interpolation`` is the type of the segment that leaves it. Resolution of every setting:
+key → DOF track → joint track → action → default (``linear``; the sine ease is the default of
+joint-mover files only, as V-ART's). Tangent parameters: ``hermite`` takes slopes per second
+(``in_slope``, ``out_slope``; a missing one is the Catmull-Rom slope at that key, so hermite
+without slopes is a smooth spline); ``tcb`` takes ``tension``, ``continuity``, ``bias`` (default 0);
+``bezier`` takes handles relative to the key in seconds and value (``out_dt``/``out_dv`` for the
+segment after the key, ``in_dt``/``in_dv`` for the one before; defaults ±1/3 of the segment and
+0: flat handles); ``range_sine`` takes ``min``/``max``, the sub-range of the ease (default 0, 1).
+``numframes`` is written for the thesis' readers and checked on load (a mismatch is a warning:
+the frames themselves are the truth).
+
+Positions outside [0, 1] are an error, not clamped: V-ART clamps every DOF move to [0, 1], so such a
+file cannot mean what it says (it is most often radians written where a normalised position
+belongs); naming the line is more useful than a silently flattened curve.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from lxml import etree
+
+from ..errors import FileFormatError, UnknownNameError, VartengError
+from ..scene.model import DOF_IDS
+from ..scene.skeleton import DOF_ALIASES
+from ..xmlio import Attrs, elements, fmt, write_tree
+from . import interp
+
+if TYPE_CHECKING:
+    from ..scene.skeleton import Skeleton
+    from .clip import Clip
+
+LOOP_MODES = ("once", "repeat", "ping-pong")
+_LOOP_ALIASES = {"once": "once", "repeat": "repeat", "loop": "repeat", "cycle": "repeat",
+                 "ping-pong": "ping-pong", "pingpong": "ping-pong", "ping_pong": "ping-pong"}
+KEY_PARAMS = ("in_slope", "out_slope", "tension", "continuity", "bias", "in_dt", "in_dv", "out_dt", "out_dv")
+SETTING_PARAMS = ("tension", "continuity", "bias", "min", "max", "delay", "advance")
+
+
+def dof_id(dof: str | int) -> str:
+    """Canonical DOF id (FLEX, ADDUCT, TWIST) of ``dof`` (an alias or 0/1/2)."""
+    if isinstance(dof, int):
+        if not 0 <= dof < 3:
+            raise UnknownNameError(f"DOF slot {dof} (expected 0, 1 or 2)")
+        return DOF_IDS[dof]
+    k = DOF_ALIASES.get(str(dof).strip().upper())
+    if k is None:
+        raise UnknownNameError(f"unknown DOF id '{dof}' (expected FLEX, ADDUCT or TWIST)")
+    return DOF_IDS[k]
+
+
+def _interp_name(name: str | None, where: str = "") -> str | None:
+    if name is None:
+        return None
+    c = interp.canonical(name)
+    if c is None:
+        raise VartengError(f"unknown interpolation '{name}'{where} (known: {', '.join(interp.TYPES)})")
+    return c
+
+
+@dataclass
+class Key:
+    """One key of a channel: ``time`` (s), ``value`` (normalised position, [0, 1]), the type of the
+    segment leaving it (None: inherited) and optional tangent parameters (see the module doc)."""
+
+    time: float
+    value: float
+    interpolation: str | None = None
+    in_slope: float | None = None
+    out_slope: float | None = None
+    tension: float | None = None
+    continuity: float | None = None
+    bias: float | None = None
+    in_dt: float | None = None
+    in_dv: float | None = None
+    out_dt: float | None = None
+    out_dv: float | None = None
+    line: int | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass
+class Settings:
+    """Interpolation and timing settings of the action, a joint or a DOF (None: inherited).
+    ``min``/``max``: range_sine's sub-range; ``delay``/``advance``: seconds the channel starts
+    later / ends earlier than the action (the thesis' per-DOF time control)."""
+
+    interpolation: str | None = None
+    tension: float | None = None
+    continuity: float | None = None
+    bias: float | None = None
+    min: float | None = None
+    max: float | None = None
+    delay: float | None = None
+    advance: float | None = None
+    line: int | None = field(default=None, compare=False, repr=False)
+
+    def empty(self) -> bool:
+        return all(getattr(self, f.name) is None for f in fields(self) if f.name != "line")
+
+
+@dataclass
+class Channel:
+    """The keys of one DOF, sorted by time, and that DOF's own settings."""
+
+    keys: list[Key] = field(default_factory=list)
+    settings: Settings = field(default_factory=Settings)
+
+
+@dataclass
+class Marker:
+    """A named instant (seconds of action time); the player reports it as a ``marker`` event."""
+
+    name: str
+    time: float
+    line: int | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(eq=False)
+class KeyframeAction:
+    """An editable keyframe action (see the module doc for the file format and the rules).
+
+    ``channels`` maps ``(joint_name, dof_id)`` to a :class:`Channel`; ``duration`` (s) is None
+    when the file gives none (then it is the time of the last key: :attr:`length`).
+    """
+
+    name: str = "action"
+    speed: float = 1.0
+    loop: str = "once"
+    model: str | None = None
+    duration: float | None = None
+    settings: Settings = field(default_factory=Settings)
+    joint_settings: dict[str, Settings] = field(default_factory=dict)
+    channels: dict[tuple[str, str], Channel] = field(default_factory=dict)
+    markers: list[Marker] = field(default_factory=list)
+    path: Path | None = None
+    skeleton: Skeleton | None = None
+
+    kind = "keyframe"
+
+    def __post_init__(self) -> None:
+        self._chan_version: dict[tuple[str, str], int] = {}
+        self._version = 0  # bumped by any edit (timing, markers, channels)
+        self._timing_version = 0
+
+    # -- equality: content only ------------------------------------------------------------------
+    def _content(self):
+        return (self.name, self.speed, self.loop, self.model, self.duration, self.settings,
+                {j: s for j, s in self.joint_settings.items() if not s.empty()},
+                self.channels, self.markers)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, KeyframeAction):
+            return NotImplemented
+        return self._content() == other._content()
+
+    __hash__ = None  # type: ignore[assignment]
+
+    # -- derived ----------------------------------------------------------------------------------
+    @property
+    def cycle(self) -> bool:
+        """True when the action loops (``repeat`` or ``ping-pong``)."""
+        return self.loop != "once"
+
+    @property
+    def length(self) -> float:
+        """Duration in seconds of action time: ``duration`` if set, else the last key's time."""
+        if self.duration is not None:
+            return self.duration
+        return max((c.keys[-1].time for c in self.channels.values() if c.keys), default=0.0)
+
+    @property
+    def numframes(self) -> int:
+        """Number of distinct key times (the frames the file is written as)."""
+        return len({k.time for c in self.channels.values() for k in c.keys})
+
+    @property
+    def version(self) -> int:
+        return self._version
+
+    def channel_version(self, key: tuple[str, str]) -> int:
+        return self._chan_version.get(key, 0)
+
+    def resolve(self, joint: str, dof: str, name: str, key: Key | None = None):
+        """The value of setting ``name`` for DOF ``dof`` of ``joint``: key → DOF → joint → action."""
+        if key is not None and name in KEY_PARAMS + ("interpolation",):
+            v = getattr(key, name, None)
+            if v is not None:
+                return v
+        ch = self.channels.get((joint, dof))
+        for s in (ch.settings if ch else None, self.joint_settings.get(joint), self.settings):
+            if s is not None:
+                v = getattr(s, name, None)
+                if v is not None:
+                    return v
+        return None
+
+    def compile(self, skeleton: Skeleton) -> Clip:
+        """The compiled :class:`~varteng.runtime.clip.Clip` of this action for ``skeleton``."""
+        from .clip import compile_keyframe
+
+        return compile_keyframe(self, skeleton)
+
+    # -- checks -----------------------------------------------------------------------------------
+    def _check_target(self, joint: str, dof: str) -> tuple[str, str]:
+        d = dof_id(dof)
+        if self.skeleton is not None:
+            self.skeleton.dof_index(joint, d)  # UnknownNameError naming what is missing
+        return joint, d
+
+    @staticmethod
+    def _check_value(value: float, what: str = "position") -> float:
+        v = float(value)
+        if not math.isfinite(v):
+            raise VartengError(f"{what} {value!r} is not a finite number")
+        if not 0.0 <= v <= 1.0:
+            raise VartengError(f"{what} {v} is outside [0, 1] (normalised DOF positions)")
+        return v
+
+    @staticmethod
+    def _check_time(time: float) -> float:
+        t = float(time)
+        if not math.isfinite(t) or t < 0:
+            raise VartengError(f"key time {time!r} must be a finite number of seconds >= 0")
+        return t
+
+    def validate(self) -> None:
+        """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
+        where = os.fspath(self.path) if self.path else None
+        if not any(c.keys for c in self.channels.values()):
+            raise FileFormatError(f"action '{self.name}' has no keys", where, 1 if where else None)
+        if not math.isfinite(self.speed) or self.speed <= 0:
+            raise FileFormatError(f"action speed {self.speed} must be > 0", where, 1 if where else None)
+        last = max(c.keys[-1].time for c in self.channels.values() if c.keys)
+        if self.duration is not None and self.duration < last:
+            raise FileFormatError(f"duration {self.duration} s is shorter than the last key at {last} s",
+                                  where, 1 if where else None)
+        T = self.length
+        for (j, d), ch in self.channels.items():
+            a = self.resolve(j, d, "delay") or 0.0
+            b = self.resolve(j, d, "advance") or 0.0
+            if a < 0 or b < 0 or (T > 0 and a + b >= T):
+                line = ch.settings.line or (self.joint_settings[j].line if j in self.joint_settings else None)
+                raise FileFormatError(f"{j}.{d}: delay {a} s and advance {b} s must be >= 0 and leave "
+                                      f"some of the {T} s action", where, line)
+        for m in self.markers:
+            if not 0.0 <= m.time <= T:
+                raise FileFormatError(f"marker '{m.name}' at {m.time} s is outside the action (0 to {T} s)",
+                                      where, m.line)
+
+    # -- edits (each applies at the player's next tick) ------------------------------------------
+    def _touch(self, *keys: tuple[str, str]) -> None:
+        for k in keys:
+            self._chan_version[k] = self._chan_version.get(k, 0) + 1
+        self._version += 1
+
+    def _touch_timing(self) -> None:
+        self._timing_version += 1
+        self._version += 1
+        # periodic tangents depend on the loop mode and the length: recompile channels using them
+        self._touch(*[k for k, c in self.channels.items() if c.keys])
+
+    def _find(self, joint: str, dof: str, time: float) -> tuple[Channel, int]:
+        key = self._check_target(joint, dof)
+        ch = self.channels.get(key)
+        if ch is not None:
+            for i, k in enumerate(ch.keys):
+                if k.time == time:
+                    return ch, i
+        raise VartengError(f"{joint}.{key[1]} has no key at {time} s")
+
+    def keys(self, joint: str, dof: str | int) -> list[Key]:
+        """The keys of one DOF (a copy of the list)."""
+        ch = self.channels.get((joint, dof_id(dof)))
+        return list(ch.keys) if ch else []
+
+    def add_key(self, joint: str, dof: str | int, time: float, value: float, **params) -> Key:
+        """Key ``value`` at ``time`` (s) on DOF ``dof`` of ``joint``; ``params``: the :class:`Key`
+        fields (interpolation, slopes, TCB, Bézier handles). A key already at that time is an error
+        (use :meth:`set_key`)."""
+        key = self._check_target(joint, dof)
+        k = self._make_key(time, value, params)
+        ch = self.channels.get(key)
+        if ch is not None and any(x.time == k.time for x in ch.keys):
+            raise VartengError(f"{joint}.{key[1]} already has a key at {k.time} s")
+        if ch is None:
+            ch = self.channels[key] = Channel()
+        ch.keys.append(k)
+        ch.keys.sort(key=lambda x: x.time)
+        self._touch(key)
+        return k
+
+    def _make_key(self, time, value, params) -> Key:
+        bad = set(params) - set(KEY_PARAMS) - {"interpolation"}
+        if bad:
+            raise VartengError(f"unknown key parameter(s): {', '.join(sorted(bad))}")
+        p = dict(params)
+        if p.get("interpolation") is not None:
+            p["interpolation"] = _interp_name(p["interpolation"])
+        for n in KEY_PARAMS:
+            if p.get(n) is not None:
+                p[n] = float(p[n])
+                if not math.isfinite(p[n]):
+                    raise VartengError(f"key parameter {n}={params[n]!r} is not finite")
+        return Key(self._check_time(time), self._check_value(value), **p)
+
+    def set_key(self, joint: str, dof: str | int, time: float, value: float | None = None, **params) -> Key:
+        """Change the value and/or parameters of the key at ``time`` (a parameter set to None is
+        cleared, back to inherited)."""
+        ch, i = self._find(joint, dof, float(time))
+        old = ch.keys[i]
+        merged = {n: getattr(old, n) for n in KEY_PARAMS + ("interpolation",)}
+        merged.update(params)
+        k = self._make_key(old.time, old.value if value is None else value, merged)
+        k.line = old.line
+        ch.keys[i] = k
+        self._touch((joint, dof_id(dof)))
+        return k
+
+    def set_tangents(self, joint: str, dof: str | int, time: float, **params) -> Key:
+        """Set tangent parameters (in_slope, out_slope, tension, continuity, bias, in_dt, in_dv,
+        out_dt, out_dv) of the key at ``time``."""
+        bad = set(params) - set(KEY_PARAMS)
+        if bad:
+            raise VartengError(f"not tangent parameters: {', '.join(sorted(bad))}")
+        return self.set_key(joint, dof, time, None, **params)
+
+    def move_key(self, joint: str, dof: str | int, time: float, new_time: float) -> Key:
+        """Move the key at ``time`` to ``new_time`` (s); another key there is an error."""
+        ch, i = self._find(joint, dof, float(time))
+        nt = self._check_time(new_time)
+        if any(k.time == nt for j, k in enumerate(ch.keys) if j != i):
+            raise VartengError(f"{joint}.{dof_id(dof)} already has a key at {nt} s")
+        if self.duration is not None and nt > self.duration:
+            raise VartengError(f"key time {nt} s is after the action's duration {self.duration} s")
+        ch.keys[i] = replace(ch.keys[i], time=nt)
+        ch.keys.sort(key=lambda x: x.time)
+        self._touch((joint, dof_id(dof)))
+        return ch.keys[[k.time for k in ch.keys].index(nt)]
+
+    def delete_key(self, joint: str, dof: str | int, time: float) -> None:
+        """Remove the key at ``time``; a channel left without keys is removed (the DOF is then
+        not animated by this action). The last key of the whole action cannot be removed."""
+        ch, i = self._find(joint, dof, float(time))
+        key = (joint, dof_id(dof))
+        if len(ch.keys) == 1 and sum(len(c.keys) for c in self.channels.values()) == 1:
+            raise VartengError("cannot delete the action's last key (an action needs at least one)")
+        del ch.keys[i]
+        if not ch.keys:
+            del self.channels[key]
+        self._touch(key)
+
+    def set_interpolation(self, kind: str | None, joint: str | None = None, dof: str | int | None = None,
+                          time: float | None = None, **params) -> None:
+        """Set the interpolation type (and optional ``tension``/``continuity``/``bias``/``min``/``max``)
+        of the whole action (no joint), one joint, one DOF, or one key (``time`` given)."""
+        kind = _interp_name(kind) if kind is not None else None
+        if time is not None:
+            if joint is None or dof is None:
+                raise VartengError("a key's interpolation needs joint, dof and time")
+            kp = {n: v for n, v in params.items() if n in KEY_PARAMS}
+            self.set_key(joint, dof, time, None, interpolation=kind, **kp)
+            return
+        bad = set(params) - set(SETTING_PARAMS)
+        if bad:
+            raise VartengError(f"unknown interpolation parameter(s): {', '.join(sorted(bad))}")
+        self._set_settings(joint, dof, interpolation=kind, **params)
+
+    def set_delay(self, joint: str, dof: str | int | None = None, delay: float | None = None,
+                  advance: float | None = None) -> None:
+        """The thesis' per-DOF time control: ``joint``'s (or one DOF's) channel starts ``delay``
+        seconds later and ends ``advance`` seconds earlier than the action."""
+        p = {}
+        if delay is not None:
+            p["delay"] = float(delay)
+        if advance is not None:
+            p["advance"] = float(advance)
+        self._set_settings(joint, dof, **p)
+
+    def _set_settings(self, joint: str | None, dof, **values) -> None:
+        for n, v in values.items():
+            if n != "interpolation" and v is not None and not math.isfinite(float(v)):
+                raise VartengError(f"{n}={v!r} is not finite")
+        if joint is None:
+            target = self.settings
+            touched = [k for k, c in self.channels.items() if c.keys]
+        elif dof is None:
+            if self.skeleton is not None:
+                self.skeleton.joint_index(joint)
+            target = self.joint_settings.get(joint) or Settings()
+            touched = [k for k in self.channels if k[0] == joint]
+        else:
+            key = self._check_target(joint, dof)
+            ch = self.channels.get(key)
+            if ch is None:
+                raise VartengError(f"{joint}.{key[1]} has no keys in this action")
+            target = ch.settings
+            touched = [key]
+        new = replace(target, **values)
+        self._check_settings(new, touched)
+        if joint is None:
+            self.settings = new
+        elif dof is None:
+            self.joint_settings[joint] = new
+        else:
+            self.channels[touched[0]].settings = new
+        self._touch(*touched)
+
+    def _check_settings(self, s: Settings, touched) -> None:
+        T = self.length
+        for n in ("delay", "advance"):
+            v = getattr(s, n)
+            if v is not None and (v < 0 or (T > 0 and v >= T)):
+                raise VartengError(f"{n} {v} s must be >= 0 and shorter than the action ({T} s)")
+
+    def set_speed(self, speed: float) -> None:
+        s = float(speed)
+        if not math.isfinite(s) or s <= 0:
+            raise VartengError(f"speed {speed!r} must be > 0")
+        self.speed = s
+        self._version += 1
+        self._timing_version += 1
+
+    def set_loop(self, loop: str | bool) -> None:
+        """``once``, ``repeat``, ``ping-pong``, or a bool (the file's ``cycle``)."""
+        self.loop = parse_loop(loop)
+        self._touch_timing()
+
+    set_cycle = set_loop
+
+    def set_duration(self, duration: float | None) -> None:
+        if duration is not None:
+            d = float(duration)
+            last = max((c.keys[-1].time for c in self.channels.values() if c.keys), default=0.0)
+            if not math.isfinite(d) or d < last:
+                raise VartengError(f"duration {duration!r} s must be finite and >= the last key ({last} s)")
+            duration = d
+        self.duration = duration
+        self._touch_timing()
+
+    def add_marker(self, name: str, time: float) -> Marker:
+        t = self._check_time(time)
+        if t > self.length:
+            raise VartengError(f"marker time {t} s is after the action's end ({self.length} s)")
+        m = Marker(str(name), t)
+        self.markers.append(m)
+        self.markers.sort(key=lambda x: x.time)
+        self._version += 1
+        return m
+
+    def remove_marker(self, name: str) -> None:
+        n = len(self.markers)
+        self.markers = [m for m in self.markers if m.name != name]
+        if len(self.markers) == n:
+            raise UnknownNameError(f"no marker '{name}'")
+        self._version += 1
+
+    def copy(self) -> KeyframeAction:
+        """A deep copy (same content, fresh versions)."""
+        a = KeyframeAction(
+            self.name, self.speed, self.loop, self.model, self.duration, replace(self.settings),
+            {j: replace(s) for j, s in self.joint_settings.items()},
+            {k: Channel([replace(x) for x in c.keys], replace(c.settings)) for k, c in self.channels.items()},
+            [replace(m) for m in self.markers], self.path, self.skeleton)
+        return a
+
+    # -- files ------------------------------------------------------------------------------------
+    def to_tree(self) -> etree._Element:
+        return write_keyframe_tree(self)
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the action as keyframe XML (atomic; ``load_action(path) == self``)."""
+        write_tree(self.to_tree(), path)
+
+
+def parse_loop(loop: str | bool) -> str:
+    if isinstance(loop, bool):
+        return "repeat" if loop else "once"
+    m = _LOOP_ALIASES.get(str(loop).strip().lower())
+    if m is None:
+        if str(loop).strip().lower() in ("true", "1", "yes"):
+            return "repeat"
+        if str(loop).strip().lower() in ("false", "0", "no"):
+            return "once"
+        raise VartengError(f"unknown loop mode '{loop}' (expected {', '.join(LOOP_MODES)})")
+    return m
+
+
+# -- reading ------------------------------------------------------------------------------------
+
+def _opt(a: Attrs, name: str) -> float | None:
+    return a.float(name) if a.has(name) else None
+
+
+def _settings(a: Attrs, el) -> Settings:
+    s = Settings(line=el.sourceline)
+    if a.has("interpolation") or a.has("type"):
+        name = a.str("interpolation") if a.has("interpolation") else a.str("type")
+        c = interp.canonical(name)
+        if c is None:
+            raise a.error(f"unknown interpolation '{name}' (known: {', '.join(interp.TYPES)})")
+        s.interpolation = c
+    for n in SETTING_PARAMS:
+        setattr(s, n, _opt(a, n))
+    return s
+
+
+def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) -> KeyframeAction:
+    """Build a :class:`KeyframeAction` from a parsed ``<action>`` with ``<frame>`` children.
+    Names are checked against ``skeleton`` (when given); every error names file and line."""
+    from ..schema import schema_errors
+
+    errs = schema_errors(root, "varteng-keyframe.xsd", file)
+    if errs:
+        raise errs[0]
+    a = Attrs(root, file)
+    loop = "repeat" if a.bool("cycle") else "once"
+    if a.has("loop"):
+        try:
+            loop = parse_loop(a.str("loop"))
+        except VartengError as e:
+            raise a.error(e.message) from None
+    act = KeyframeAction(name=a.str("action_name"), speed=a.float("speed"), loop=loop,
+                         model=a.str("model") if a.has("model") else None,
+                         duration=_opt(a, "duration"), path=Path(file), skeleton=skeleton)
+    if act.speed <= 0:
+        raise a.error(f"speed {act.speed} must be > 0")
+
+    def check_joint(name: str, el) -> None:
+        if skeleton is not None and not skeleton.has_joint(name):
+            raise FileFormatError(f"unknown joint '{name}'", file, el.sourceline)
+
+    def check_dof(joint: str, dof: str, el) -> str:
+        try:
+            d = dof_id(dof)
+            if skeleton is not None:
+                skeleton.dof_index(joint, d)
+        except UnknownNameError as e:
+            raise FileFormatError(e.message, file, el.sourceline) from None
+        return d
+
+    frames = []
+    for el in elements(root):
+        ea = Attrs(el, file)
+        if el.tag == "interpolation":
+            act.settings = _settings(ea, el)
+        elif el.tag == "track":
+            j = ea.str("joint_name")
+            check_joint(j, el)
+            s = _settings(ea, el)
+            if ea.has("dofID"):
+                d = check_dof(j, ea.str("dofID"), el)
+                ch = act.channels.setdefault((j, d), Channel())
+                ch.settings = s
+            else:
+                act.joint_settings[j] = s
+        elif el.tag == "marker":
+            act.markers.append(Marker(ea.str("name"), ea.float("time"), el.sourceline))
+        elif el.tag == "frame":
+            frames.append(el)
+    last_t = -math.inf
+    for fr in frames:
+        fa = Attrs(fr, file)
+        t = fa.float("time")
+        if t < 0:
+            raise fa.error(f"frame time {t} s is negative")
+        if t == last_t:
+            raise fa.error(f"duplicated frame at time {t} s")
+        if t < last_t:
+            raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
+                           "(frames must be in time order)")
+        last_t = t
+        for jel in elements(fr):
+            ja = Attrs(jel, file)
+            jn = ja.str("joint_name")
+            check_joint(jn, jel)
+            joint_interp = None
+            for del_ in elements(jel):
+                if del_.tag == "interpolation":
+                    joint_interp = _settings(Attrs(del_, file), del_).interpolation
+            seen = set()
+            for del_ in elements(jel):
+                if del_.tag != "dof":
+                    continue
+                da = Attrs(del_, file)
+                d = check_dof(jn, da.str("dofID"), del_)
+                if d in seen:
+                    raise da.error(f"DOF {jn}.{d} appears twice in the frame at {t} s")
+                seen.add(d)
+                pos = da.float("position")
+                if not 0.0 <= pos <= 1.0:
+                    raise da.error(f"position {pos} of {jn}.{d} is outside [0, 1] (normalised DOF positions)")
+                k = Key(t, pos, line=del_.sourceline)
+                ki = joint_interp
+                for c in elements(del_):
+                    if c.tag == "interpolation":
+                        ki = _settings(Attrs(c, file), c).interpolation
+                if da.has("interpolation"):
+                    ki = _settings(da, del_).interpolation
+                k.interpolation = ki
+                for n in KEY_PARAMS:
+                    setattr(k, n, _opt(da, n))
+                act.channels.setdefault((jn, d), Channel()).keys.append(k)
+    if a.has("numframes"):
+        n = a.float("numframes")
+        if n != len(frames):
+            warnings.warn(f"{file}:{root.sourceline}: numframes=\"{a.str('numframes')}\" but the file has "
+                          f"{len(frames)} frames (the frames are used)", stacklevel=3)
+    for (j, d), ch in act.channels.items():
+        if not ch.keys:
+            raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
+    act.validate()
+    return act
+
+
+# -- writing ------------------------------------------------------------------------------------
+
+def _put(el, name: str, v) -> None:
+    if v is not None:
+        el.set(name, v if isinstance(v, str) else fmt(v))
+
+
+def _put_settings(el, s: Settings) -> None:
+    _put(el, "interpolation", s.interpolation)
+    for n in SETTING_PARAMS:
+        _put(el, n, getattr(s, n))
+
+
+def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
+    """The keyframe XML tree of ``act`` (numbers in their shortest exact form)."""
+    root = etree.Element("action", action_name=act.name, speed=fmt(act.speed),
+                         cycle="true" if act.cycle else "false", numframes=str(act.numframes))
+    if act.model is not None:
+        root.set("model", act.model)
+    if act.loop == "ping-pong":
+        root.set("loop", act.loop)
+    _put(root, "duration", act.duration)
+    s = act.settings
+    if not s.empty():
+        el = etree.SubElement(root, "interpolation", type=s.interpolation or "linear")
+        for n in SETTING_PARAMS:
+            _put(el, n, getattr(s, n))
+    for j, js in act.joint_settings.items():
+        if not js.empty():
+            el = etree.SubElement(root, "track", joint_name=j)
+            _put_settings(el, js)
+    for (j, d), ch in act.channels.items():
+        if not ch.settings.empty():
+            el = etree.SubElement(root, "track", joint_name=j, dofID=d)
+            _put_settings(el, ch.settings)
+    for m in act.markers:
+        etree.SubElement(root, "marker", name=m.name, time=fmt(m.time))
+    # frames: every distinct key time, joints in their first appearance order, DOFs in slot order
+    joint_order: dict[str, None] = {}
+    for j, _ in act.channels:
+        joint_order.setdefault(j, None)
+    by_time: dict[float, dict[str, list[tuple[str, Key]]]] = {}
+    for (j, d), ch in act.channels.items():
+        for k in ch.keys:
+            by_time.setdefault(k.time, {}).setdefault(j, []).append((d, k))
+    for t in sorted(by_time):
+        fr = etree.SubElement(root, "frame", time=fmt(t))
+        joints = by_time[t]
+        for j in joint_order:
+            if j not in joints:
+                continue
+            jel = etree.SubElement(fr, "joint", joint_name=j)
+            for d, k in sorted(joints[j], key=lambda x: DOF_IDS.index(x[0])):
+                kel = etree.SubElement(jel, "dof", dofID=d, position=fmt(k.value))
+                _put(kel, "interpolation", k.interpolation)
+                for n in KEY_PARAMS:
+                    _put(kel, n, getattr(k, n))
+    return root

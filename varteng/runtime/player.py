@@ -1,0 +1,652 @@
+"""The player: actions on a fixed-rate clock, mixed into one pose per body (DESIGN.md "Time").
+
+The body's pose is state (as in V-ART): a DOF keeps whatever value it was last given, so when an
+action ends its DOFs stay where it left them. One tick (:meth:`Player.tick_once`) runs, in order:
+
+1. **boundary**: commands queued from other threads (:meth:`Player.call_soon`, used by
+   :meth:`Handle.replace`), then every playing action's live edits (its clip recompiles the
+   touched channels only);
+2. **sample**: each playing action evaluates its channels for all bodies at its own time;
+3. **blend**: DOF claims are cleared; *override* actions write in priority order (higher
+   first; equal priority: the one started first), each taking ``weight × fade × mask`` of what is
+   left of every DOF it writes, so an action of priority P writes a DOF only if nothing of higher
+   priority took all of it this tick (V-ART's rule: at weight 1 the first writer wins, a higher
+   priority always wins), and two actions fading across each other share it. What no action
+   covers comes from the pose state, which is updated wherever the override actions covered a DOF
+   completely. *Additive* actions then add ``weight × (value − value at the action's start)``.
+   Positions are clamped to [0, 1];
+4. **constraints**: each item of :attr:`Player.constraints` gets ``item.apply(player, pose)``
+   with ``pose`` the (bodies, n_dofs) float array of this tick, to modify in place (IK pins);
+   the result is :attr:`Player.pose` but not the animation state (removing a constraint gives the
+   animated pose back);
+5. **FK**: :attr:`Player.world` ← ``scene.skeleton.forward(pose)``.
+
+Events (``loop``, ``finished``, ``marker``, ``stopped``, and ``reload``/``reload_failed`` posted by
+a file watcher) are collected during the tick and delivered after it: to every callable in
+:attr:`Player.callbacks` and to the queue read by :meth:`Player.poll_events`. Loop and marker
+events follow body 0's time; ``finished`` comes when every body has finished.
+
+:attr:`Player.timings` holds the seconds each stage took in the last tick (``boundary``,
+``sample``, ``blend``, ``constraints``, ``fk``, ``total``).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+import time as _time
+from collections import deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import VartengError
+from ..scene.model import Scene
+from .clock import Clock
+
+LAYERS = ("override", "additive")
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened during a tick. ``kind``: ``loop``, ``finished``, ``marker``,
+    ``stopped``, ``reload`` or ``reload_failed``; ``name``: the marker's name (or the action's);
+    ``detail``: the loop count, or the error of a failed reload."""
+
+    kind: str
+    handle: Handle | None
+    tick: int
+    time: float
+    name: str | None = None
+    detail: Any = field(default=None, compare=False)
+
+
+class Handle:
+    """One action playing on a :class:`Player` (returned by :meth:`Player.play`).
+
+    Attributes a program may change at any time (they take effect at the next tick): ``weight``
+    (0–1), ``priority`` (int), ``layer`` (``override`` or ``additive``). Methods: :meth:`pause`,
+    :meth:`resume`, :meth:`stop`, :meth:`seek`, :meth:`set_speed`, :meth:`replace`.
+    """
+
+    def __init__(self, player: Player, action, clip, weight: float, speed: float, priority: int,
+                 fade: float, offset, layer: str, mask, ttl: float | None, seq: int):
+        self.player = player
+        self.action = action
+        self.clip = clip
+        self.weight = float(weight)
+        self.priority = int(priority)
+        self.layer = layer
+        self.path: Path | None = None
+        self._seq = seq
+        self._speed = float(speed)
+        self._clip_speed = clip.speed
+        tick = player.clock.tick
+        self._anchor_tick = tick
+        self._anchor_local = 0.0
+        self._paused = False
+        self._fade_tick = tick
+        self._fade_in = float(fade)
+        self._stop_tick: int | None = None
+        self._fade_out = 0.0
+        self._stop_from = 1.0
+        self._ttl_tick = None if ttl is None else tick + int(round(ttl * player.rate))
+        self.finished = False
+        self.stopped = False
+        off = np.asarray(offset, dtype=np.float64)
+        if off.ndim not in (0, 1) or (off.ndim == 1 and off.shape[0] != player.bodies):
+            raise VartengError(f"offset must be a scalar or one value per body ({player.bodies}), "
+                               f"not shape {off.shape}")
+        if not np.all(np.isfinite(off)):
+            raise VartengError("offset must be finite")
+        # seconds of player time → action time at the speed of the start
+        self._offsets = np.broadcast_to(off * self._rate(), (player.bodies,)).astype(np.float64)
+        self._has_offsets = bool(np.any(self._offsets != 0))
+        self._mask_spec = mask
+        self._mask_dofs = player._dof_mask(mask)
+        self._colmask_for: Any = None
+        self._colmask: np.ndarray | None = None
+        self._prev_local: float | None = None
+        self._loops = 0
+        self.state = clip.start(player.bodies, np.random.default_rng([player.seed, seq]))
+        self.ghost = False
+
+    # -- time -------------------------------------------------------------------------------------
+    def _rate(self) -> float:
+        return self._speed * self.clip.speed
+
+    def local_time(self, tick: int | None = None) -> float:
+        """Action time (s) of body 0 at ``tick`` (default: the player's), before the loop mode."""
+        tick = self.player.clock.tick if tick is None else tick
+        if self._paused:
+            return self._anchor_local - self._offsets[0]
+        run = (tick - self._anchor_tick) / self.player.rate * self._rate()
+        return self._anchor_local + run - self._offsets[0]
+
+    @property
+    def time(self) -> float:
+        """Seconds inside the action for body 0 now (loop mode applied)."""
+        return float(self.clip.local_time(np.array([max(self.local_time(), 0.0)]))[0])
+
+    @property
+    def speed(self) -> float:
+        return self._speed
+
+    def _reanchor(self) -> None:
+        tick = self.player.clock.tick
+        if not self._paused:
+            self._anchor_local += (tick - self._anchor_tick) / self.player.rate * self._rate()
+        self._anchor_tick = tick
+
+    def set_speed(self, speed: float) -> None:
+        """Play at ``speed`` × the action's own speed from now on (time stays continuous)."""
+        s = float(speed)
+        if not math.isfinite(s) or s < 0:
+            raise VartengError(f"speed {speed!r} must be a finite number >= 0")
+        self._reanchor()
+        self._speed = s
+
+    def pause(self) -> None:
+        if not self._paused:
+            self._reanchor()
+            self._paused = True
+
+    def resume(self) -> None:
+        if self._paused:
+            self._anchor_tick = self.player.clock.tick
+            self._paused = False
+
+    @property
+    def paused(self) -> bool:
+        return self._paused
+
+    def seek(self, seconds: float) -> None:
+        """Jump to ``seconds`` of action time (body 0; other bodies keep their offsets)."""
+        s = float(seconds)
+        if not math.isfinite(s) or s < 0:
+            raise VartengError(f"cannot seek to {seconds!r} s")
+        self._anchor_tick = self.player.clock.tick
+        self._anchor_local = s + self._offsets[0]
+        self._prev_local = None
+        if self.clip.stateful:
+            rng = np.random.default_rng([self.player.seed, self._seq])
+            self.state = self.clip.start(self.player.bodies, rng, at=s)
+
+    def stop(self, fade: float = 0.0) -> None:
+        """Stop: at once (the DOFs stay where they are), or fading out over ``fade`` seconds."""
+        if self._stop_tick is not None:
+            return
+        self._stop_from = self._envelope(self.player.clock.tick)
+        self._stop_tick = self.player.clock.tick
+        self._fade_out = max(float(fade), 0.0)
+
+    @property
+    def playing(self) -> bool:
+        return not (self.finished or self.stopped)
+
+    def replace(self, action, crossfade: float = 0.1) -> None:
+        """Swap in ``action`` (an action object or a path) at the next tick boundary, crossfading
+        from the old one over ``crossfade`` seconds (0: at once). The action time carries on, so a
+        reloaded cycle stays in phase. Safe to call from another thread (a file watcher)."""
+        act = self.player._as_action(action)  # load errors are raised here, nothing changes
+        self.player.call_soon(lambda p: self._swap(act, float(crossfade)))
+
+    def _swap(self, action, crossfade: float) -> None:
+        p = self.player
+        new_clip = action.compile(p.skeleton)
+        if crossfade > 0 and self.playing:
+            g = Handle.__new__(Handle)
+            g.__dict__.update(self.__dict__)
+            g.ghost = True
+            g._stop_tick = None
+            g.stop(crossfade)
+            p._handles.append(g)
+        self._reanchor()
+        self.action = action
+        self.clip = new_clip
+        self._clip_speed = new_clip.speed
+        self._colmask_for = None
+        self.state = new_clip.start(p.bodies, np.random.default_rng([p.seed, self._seq]))
+        if crossfade > 0:
+            self._fade_tick = p.clock.tick
+            self._fade_in = crossfade
+
+    # -- per tick ---------------------------------------------------------------------------------
+    def _envelope(self, tick: int) -> float:
+        rate = self.player.rate
+        w = 1.0
+        if self._fade_in > 0:
+            w = min(max((tick - self._fade_tick) / rate / self._fade_in, 0.0), 1.0)
+        if self._stop_tick is not None:
+            if self._fade_out <= 0:
+                return 0.0
+            w = min(w, self._stop_from * (1.0 - (tick - self._stop_tick) / rate / self._fade_out))
+        return max(w, 0.0)
+
+    def _columns_mask(self) -> np.ndarray | None:
+        if self._mask_dofs is None:
+            return None
+        if self._colmask_for is not self.clip.dofs:
+            self._colmask = self._mask_dofs[self.clip.dofs]
+            self._colmask_for = self.clip.dofs
+        return self._colmask
+
+    def __repr__(self) -> str:
+        st = ("finished" if self.finished else "stopped" if self.stopped
+              else "paused" if self._paused else "playing")
+        return f"<Handle '{getattr(self.action, 'name', '?')}' {st} t={self.local_time():.3f}s>"
+
+
+class Player:
+    """Plays actions on ``bodies`` copies of ``scene``'s skeleton at ``rate`` ticks per second.
+
+    ``seed`` seeds the random generator of natural-motion noise (replays are identical).
+    ``dtype``: float64 (default) or float32 for the pose and world arrays (float32 halves the FK
+    work of a large crowd). See the module doc for what a tick does.
+    """
+
+    def __init__(self, scene: Scene | str | os.PathLike[str], rate: float = 60.0, bodies: int = 1,
+                 seed: int = 0, dtype=np.float64):
+        if not isinstance(scene, Scene):
+            from ..scene import load_scene
+
+            scene = load_scene(scene)
+        self.scene = scene
+        self.skeleton = scene.skeleton
+        self.clock = Clock(rate)
+        self.rate = self.clock.rate
+        bodies = int(bodies)
+        if bodies < 1:
+            raise VartengError(f"a player needs at least one body, not {bodies}")
+        self.bodies = bodies
+        self.seed = int(seed)
+        self.dtype = np.dtype(dtype)
+        D = self.skeleton.n_dofs
+        rest = self.skeleton.rest_pose()
+        self._state = np.tile(rest, (bodies, 1))          # the pose state (override result)
+        self._anim = self._state.copy()                   # last tick's animated pose
+        self._pose = self._anim.astype(self.dtype)        # after constraints: what .pose shows
+        self._acc = np.zeros((bodies, D))
+        self._rem = np.ones((bodies, D))
+        self._world: np.ndarray | None = None
+        self._handles: list[Handle] = []
+        self._seq = 0
+        self.constraints: list = []
+        self.callbacks: list[Callable[[Event], None]] = []
+        self._mailbox: deque[Event] = deque()
+        self._events: list[Event] = []
+        self._posted: deque[Event] = deque()
+        self._pending: deque[Callable[[Player], None]] = deque()
+        self._lock = threading.Lock()
+        self.timings: dict[str, float] = {}
+
+    # -- time -------------------------------------------------------------------------------------
+    @property
+    def tick(self) -> int:
+        return self.clock.tick
+
+    @property
+    def time(self) -> float:
+        """Seconds: exactly ``tick / rate``."""
+        return self.clock.time
+
+    @property
+    def dt(self) -> float:
+        return self.clock.dt
+
+    # -- state ------------------------------------------------------------------------------------
+    @property
+    def pose(self) -> np.ndarray:
+        """The pose at :attr:`time`: (n_dofs,) for one body, (bodies, n_dofs) for a crowd
+        (normalised positions; a read-only view, copy it to keep it)."""
+        v = self._pose[0] if self.bodies == 1 else self._pose
+        v = v.view()
+        v.flags.writeable = False
+        return v
+
+    @property
+    def world(self) -> np.ndarray:
+        """World matrices of :attr:`pose`: (n_joints, 4, 4) for one body, (bodies, n_joints, 4, 4)
+        for a crowd, column vectors (``scene.skeleton.forward``)."""
+        if self._world is None:
+            self._world = self.skeleton.forward(self._pose)
+        w = self._world[0] if self.bodies == 1 else self._world
+        w = w.view()
+        w.flags.writeable = False
+        return w
+
+    def set_pose(self, pose: np.ndarray) -> None:
+        """Set the pose state of every body (``(n_dofs,)`` or ``(bodies, n_dofs)``), as if the
+        body had been moved there; takes effect at once."""
+        p = np.broadcast_to(np.asarray(pose, dtype=np.float64), self._state.shape)
+        self._state[:] = np.clip(p, 0.0, 1.0)
+        self._anim[:] = self._state
+        self._pose[:] = self._state
+        self._world = None
+
+    @property
+    def handles(self) -> list[Handle]:
+        """Actions playing now (in the order they were started)."""
+        return [h for h in self._handles if not h.ghost]
+
+    # -- playing ----------------------------------------------------------------------------------
+    def _as_action(self, action):
+        if isinstance(action, (str, os.PathLike)):
+            from .action import load_action
+
+            return load_action(action, self.scene)
+        if not hasattr(action, "compile"):
+            raise VartengError(f"cannot play {type(action).__name__}: expected an action or a path")
+        return action
+
+    def _dof_mask(self, mask) -> np.ndarray | None:
+        """Per-DOF weights (n_dofs,) of a mask: None (all), joint names (those joints), or
+        {joint name or "joint.DOF": weight}."""
+        if mask is None:
+            return None
+        sk = self.skeleton
+        m = np.zeros(sk.n_dofs)
+        items = mask.items() if isinstance(mask, dict) else ((n, 1.0) for n in mask)
+        for name, w in items:
+            if "." in name and not sk.has_joint(name):
+                m[sk.dof_by_name(name)] = float(w)
+            else:
+                j = sk.joint_index(name)
+                d = sk.joint_dofs[j]
+                m[d[d >= 0]] = float(w)
+        return m
+
+    def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
+             fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
+             layer: str = "override", mask=None, ttl: float | None = None) -> Handle:
+        """Start an action at the player's current time (plus ``offset`` seconds, a scalar or one
+        per body; a negative offset starts a body part-way into the action).
+
+        ``weight`` 0–1; ``speed`` multiplies the action's own speed; ``priority``: V-ART's rule
+        (see the module doc); ``fade``: seconds of fade-in (and of fade-out when ``ttl`` ends it);
+        ``layer``: ``override`` or ``additive``; ``mask``: joints it may move (names, or a dict
+        name → weight; "joint.DOF" names a single DOF); ``ttl``: stop after this many seconds
+        (V-ART's time-to-live). ``watch=True`` needs hot reload (not in this build)."""
+        if watch:
+            raise VartengError("hot reload not available: play(..., watch=True) needs varteng's file "
+                               "watcher, which this build does not have")
+        if layer not in LAYERS:
+            raise VartengError(f"unknown layer '{layer}' (expected override or additive)")
+        for n, v in (("weight", weight), ("speed", speed), ("fade", fade)):
+            if not math.isfinite(float(v)) or float(v) < 0:
+                raise VartengError(f"{n} must be a finite number >= 0, not {v!r}")
+        if ttl is not None and (not math.isfinite(float(ttl)) or ttl < 0):
+            raise VartengError(f"ttl must be a finite number of seconds >= 0, not {ttl!r}")
+        path = action_or_path if isinstance(action_or_path, (str, os.PathLike)) else None
+        action = self._as_action(action_or_path)
+        clip = action.compile(self.skeleton)
+        self._seq += 1
+        h = Handle(self, action, clip, weight, speed, priority, fade, offset, layer, mask, ttl, self._seq)
+        h.path = Path(path) if path is not None else None
+        self._handles.append(h)
+        return h
+
+    def crossfade(self, handle: Handle, action_or_path, seconds: float = 0.3, **play_args) -> Handle:
+        """Fade ``handle`` out and a new action in over ``seconds``; returns the new handle (same
+        priority as the old one unless given)."""
+        play_args.setdefault("priority", handle.priority)
+        new = self.play(action_or_path, fade=seconds, **play_args)
+        handle.stop(fade=seconds)
+        return new
+
+    def stop_all(self, fade: float = 0.0) -> None:
+        for h in self._handles:
+            h.stop(fade)
+
+    # -- threads and events -----------------------------------------------------------------------
+    def call_soon(self, fn: Callable[[Player], None]) -> None:
+        """Run ``fn(player)`` at the next tick boundary (thread-safe; how a watcher swaps actions)."""
+        with self._lock:
+            self._pending.append(fn)
+
+    def post_event(self, kind: str, handle: Handle | None = None, name: str | None = None,
+                   detail: Any = None) -> None:
+        """Queue an event from outside the tick (thread-safe; a watcher's ``reload`` and
+        ``reload_failed``); it is delivered after the next tick with that tick's events."""
+        with self._lock:
+            self._posted.append(Event(kind, handle, -1, math.nan, name, detail))
+
+    def poll_events(self) -> list[Event]:
+        """Events delivered since the last call, oldest first."""
+        out = list(self._mailbox)
+        self._mailbox.clear()
+        return out
+
+    # -- ticking ----------------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Run ``n`` ticks."""
+        for _ in range(int(n)):
+            self.tick_once()
+
+    def advance(self, seconds: float) -> int:
+        """Run as many whole ticks as ``seconds`` of real time hold (the remainder is kept);
+        returns how many ran."""
+        n = self.clock.consume(seconds)
+        self.step(n)
+        return n
+
+    def tick_once(self, profile: dict[str, float] | None = None) -> None:
+        """Run one tick (see the module doc). ``profile``, if given, receives the seconds of each
+        stage (as :attr:`timings` does)."""
+        pc = _time.perf_counter
+        t0 = pc()
+        self._boundary()
+        self.clock.step(1)
+        tick = self.clock.tick
+        self._events = []
+        t1 = pc()
+        samples = self._sample(tick)
+        t2 = pc()
+        self._blend(samples)
+        t3 = pc()
+        pose = self._pose
+        if pose.dtype == np.float64:
+            np.copyto(pose, self._anim)
+        else:
+            pose[:] = self._anim
+        for c in self.constraints:
+            c.apply(self, pose)
+        t4 = pc()
+        if self._world is None:
+            self._world = self.skeleton.forward(pose)
+        else:
+            self.skeleton.forward(pose, out=self._world)
+        t5 = pc()
+        self._deliver()
+        t6 = pc()
+        tm = {"boundary": t1 - t0, "sample": t2 - t1, "blend": t3 - t2, "constraints": t4 - t3,
+              "fk": t5 - t4, "events": t6 - t5, "total": t6 - t0}
+        self.timings = tm
+        if profile is not None:
+            profile.update(tm)
+
+    def _boundary(self) -> None:
+        with self._lock:
+            pending = list(self._pending)
+            self._pending.clear()
+        for fn in pending:
+            fn(self)
+        tick = self.clock.tick
+        for h in self._handles:
+            if h.clip.refresh():
+                h._colmask_for = None
+            if h.clip.speed != h._clip_speed:
+                # the action's speed was edited: keep its time continuous at this boundary
+                s = h.clip.speed
+                h.clip.speed = h._clip_speed
+                h._reanchor()
+                h.clip.speed = h._clip_speed = s
+            if h._ttl_tick is not None and tick >= h._ttl_tick and h._stop_tick is None:
+                h.stop(h._fade_in)
+
+    def _sample(self, tick: int) -> list:
+        out = []
+        base = self._anim
+        keep = []
+        for h in self._handles:
+            env = h._envelope(tick)
+            if h._stop_tick is not None and env <= 0.0:
+                h.stopped = True
+                if not h.ghost:
+                    self._events.append(Event("stopped", h, tick, self.time, h.action.name))
+                continue
+            keep.append(h)
+            L0 = h.local_time(tick)
+            L = (L0 + h._offsets[0]) - h._offsets if h._has_offsets else np.full(self.bodies, L0)
+            vals, written = h.clip.sample(L, None, h.state, base)
+            started = None
+            if h._has_offsets:
+                started = L >= 0
+                if started.all():
+                    started = None
+            out.append((h, env * h.weight, vals, written, started))
+            self._handle_events(h, tick, L0, L)
+        self._handles = [h for h in keep if not h.finished]
+        return out
+
+    def _handle_events(self, h: Handle, tick: int, L0: float, L: np.ndarray) -> None:
+        clip = h.clip
+        T = clip.length
+        prev = h._prev_local
+        h._prev_local = L0
+        if h.ghost:
+            return
+        time = self.time
+        if T > 0 and prev is not None and L0 > prev and clip.loop != "once":
+            n = int(math.floor(L0 / T)) - int(math.floor(max(prev, 0.0) / T))
+            for _ in range(max(n, 0)):
+                h._loops += 1
+                self._events.append(Event("loop", h, tick, time, h.action.name, h._loops))
+        if clip.markers and L0 >= 0:
+            lo = -1e-12 if prev is None or prev < 0 else prev
+            for name, m in clip.markers:
+                for occ in _occurrences(m, T, clip.loop, lo, L0):
+                    self._events.append(Event("marker", h, tick, time, name, occ))
+        if clip.loop == "once" and float(L.min()) >= T:
+            h.finished = True
+            self._events.append(Event("finished", h, tick, time, h.action.name))
+
+    def _blend(self, samples: list) -> None:
+        acc, rem, state = self._acc, self._rem, self._state
+        D = state.shape[1]
+        over = sorted((s for s in samples if s[0].layer == "override"),
+                      key=lambda s: (-s[0].priority, s[0]._seq))
+        free = np.ones(D, dtype=bool)     # columns no handle has written yet this tick
+        full = np.zeros(D, dtype=bool)    # columns fully taken (rem == 0 for every body)
+        partial = False
+        for h, w, vals, written, started in over:
+            if w <= 0:
+                continue
+            cols = h.clip.dofs
+            cm = h._columns_mask()
+            simple = (w >= 1.0 and cm is None and written is None and started is None)
+            if simple and free[cols].all():
+                # the common case: first to write these DOFs, at full weight: straight into the state
+                state[:, cols] = vals
+                full[cols] = True
+                free[cols] = False
+                continue
+            # general case: take what is left of each DOF, per body
+            fresh = cols[free[cols]]
+            if fresh.size:
+                acc[:, fresh] = 0.0
+                rem[:, fresh] = 1.0
+            took = cols[full[cols]]
+            if took.size:
+                # written in full by the fast path above (into the state): nothing is left of them
+                acc[:, took] = state[:, took]
+                rem[:, took] = 0.0
+                full[took] = False
+            wb = np.full(vals.shape, min(w, 1.0)) if cm is None else np.broadcast_to(np.minimum(w * cm, 1.0),
+                                                                                      vals.shape).copy()
+            if written is not None:
+                wb *= written
+            if started is not None:
+                wb *= started[:, None]
+            r = rem[:, cols]
+            take = np.minimum(wb, r)
+            acc[:, cols] += take * vals
+            rem[:, cols] = r - take
+            free[cols] = False
+            partial = True
+        anim = self._anim
+        if partial:
+            touched = np.flatnonzero(~free)
+            fullc = touched[full[touched]]
+            if fullc.size:
+                acc[:, fullc] = state[:, fullc]
+                rem[:, fullc] = 0.0
+            r = rem[:, touched]
+            mixed = acc[:, touched] + r * state[:, touched]
+            state[:, touched] = np.where(r <= 0.0, mixed, state[:, touched])
+            np.copyto(anim, state)
+            anim[:, touched] = mixed
+        else:
+            # every written DOF was fully covered (and written into the state): the rest hold
+            np.copyto(anim, state)
+        for h, w, vals, written, started in samples:
+            if h.layer != "additive" or w <= 0:
+                continue
+            cols = h.clip.dofs
+            cm = h._columns_mask()
+            d = (vals - h.clip.reference) * w
+            if cm is not None:
+                d *= cm
+            if written is not None:
+                d *= written
+            if started is not None:
+                d *= started[:, None]
+            anim[:, cols] += d
+        np.clip(anim, 0.0, 1.0, out=anim)
+
+    def _deliver(self) -> None:
+        with self._lock:
+            posted = list(self._posted)
+            self._posted.clear()
+        events = self._events
+        for e in posted:
+            events.append(Event(e.kind, e.handle, self.tick, self.time, e.name, e.detail))
+        self._events = []
+        for e in events:
+            self._mailbox.append(e)
+            for cb in list(self.callbacks):
+                cb(e)
+
+    def __repr__(self) -> str:
+        return (f"<Player {self.bodies} bodies, {len(self.handles)} actions, tick {self.tick} "
+                f"({self.time:.3f} s @ {self.rate:g} Hz)>")
+
+
+def _occurrences(m: float, T: float, loop: str, lo: float, hi: float) -> list[int]:
+    """Indices k of the times marker ``m`` is passed in action time (lo, hi]."""
+    if T <= 0:
+        return [0] if lo < 0 <= hi else []
+    if loop == "once":
+        return [0] if lo < m <= hi else []
+    out = []
+    if loop == "repeat":
+        k = math.floor((lo - m) / T) + 1
+        while m + k * T <= hi:
+            if m + k * T > lo:
+                out.append(k)
+            k += 1
+        return out
+    # ping-pong: forward passes at m + 2kT, backward at 2T - m + 2kT
+    for first in (m, 2 * T - m):
+        if first == 2 * T - m and (m == T or m == 0.0) and first != m:
+            continue  # a marker at an end is passed once per bounce
+        k = math.floor((lo - first) / (2 * T)) + 1
+        while first + 2 * k * T <= hi:
+            if first + 2 * k * T > lo:
+                out.append(k)
+            k += 1
+    return out
