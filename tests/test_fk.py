@@ -169,6 +169,21 @@ def test_numpy_path_equals_jit_path(dtype):
     np.testing.assert_allclose(a, b, atol=1e-12 if dtype == np.float64 else 2e-6)
 
 
+def test_threaded_split_equals_one_thread():
+    sk = varteng.humanoid().skeleton
+    pose = np.random.default_rng(6).random((fk.PARALLEL_MIN * 2 + 37, sk.n_dofs)).astype(np.float32)
+    before = fk._threads()
+    try:
+        fk.set_threads(1)
+        one = fk.forward_jit(sk, pose)
+        fk.set_threads(3)
+        three = fk.forward_jit(sk, pose)
+    finally:
+        fk.set_threads(before)
+    np.testing.assert_array_equal(one, three)
+    np.testing.assert_allclose(one, fk.forward_numpy(sk, pose), atol=2e-6)
+
+
 def test_numpy_equals_jit_with_rotated_offsets_and_evoluta(write):
     evo = ('<evoluta><ponto1 x="0" y="0" z="0"/><ponto2 x="0" y="0.1" z="0"/>'
            '<ponto3 x="0.2" y="0.1" z="0"/><ponto4 x="0.3" y="0" z="0.1"/></evoluta>')

@@ -18,7 +18,9 @@ Stage 2 has two implementations that give the same numbers (``tests/test_fk.py``
   on disk): one pass per body over the joints, everything in registers, no temporaries.
 
 :func:`forward` uses the JIT when numba imports and ``VARTENG_NO_JIT`` is not set to a true
-value (``1``, ``true``, ``yes``); otherwise numpy.
+value (``1``, ``true``, ``yes``); otherwise numpy. A JIT call of at least :data:`PARALLEL_MIN`
+bodies is split across ``VARTENG_FK_THREADS`` threads (default: 2, or 1 on a single core); the
+kernel runs without the GIL, so the halves run on both cores.
 """
 
 from __future__ import annotations
@@ -33,6 +35,8 @@ if TYPE_CHECKING:
 
 #: bodies per block in the numpy path: (3, 4, D + 1, BLOCK) float32 DOF matrices are ~0.6 MB
 BLOCK = 512
+#: a JIT call with at least this many bodies is split across threads (see :func:`_threads`)
+PARALLEL_MIN = 2048
 
 
 class FKPlan:
@@ -176,14 +180,55 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
     if B == 0 or J == 0:
         return out
     A = plan.arrays(dtype)
-    c, s, cen = _angles(plan, A, p, dtype)
-    if jit:
-        (kernel or _jit_state["kernel"])(c, s, cen, plan.evo_row, A["RA"], A["RC"], A["RS"], A["U"], A["V"],
-                                         A["axis"], plan.jdofs, plan.ndof, A["offset12"], plan.off_rot,
-                                         plan.parent, W.reshape(B, J * 16), dtype(1.0))
+    if not jit:
+        _compose_numpy(plan, A, *_angles(plan, A, p, dtype), W)
+        return out
+    kernel = kernel or _jit_state["kernel"]
+    parts = _threads() if B >= PARALLEL_MIN else 1
+    if parts > 1:
+        # the kernel and numpy's big ufuncs release the GIL: split the bodies across threads
+        cuts = [B * k // parts for k in range(parts + 1)]
+        futs = [_pool().submit(_run_jit, plan, A, p[a:b], W[a:b], dtype, kernel)
+                for a, b in zip(cuts[1:-1], cuts[2:], strict=True)]
+        _run_jit(plan, A, p[:cuts[1]], W[:cuts[1]], dtype, kernel)
+        for f in futs:
+            f.result()
     else:
-        _compose_numpy(plan, A, c, s, cen, W)
+        _run_jit(plan, A, p, W, dtype, kernel)
     return out
+
+
+def _run_jit(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, W: np.ndarray, dtype: type,
+             kernel) -> None:
+    c, s, cen = _angles(plan, A, p, dtype)
+    kernel(c, s, cen, plan.evo_row, A["RA"], A["RC"], A["RS"], A["U"], A["V"], A["axis"], plan.jdofs,
+           plan.ndof, A["offset12"], plan.off_rot, plan.parent, W.reshape(W.shape[0], -1), dtype(1.0))
+
+
+def _threads() -> int:
+    """Threads for one large JIT call: ``VARTENG_FK_THREADS`` if set, else min(2, CPU count)."""
+    n = _jit_state.get("threads")
+    if n is None:
+        env = os.environ.get("VARTENG_FK_THREADS", "").strip()
+        n = int(env) if env.isdigit() and int(env) > 0 else min(2, os.cpu_count() or 1)
+        _jit_state["threads"] = n
+    return int(n)
+
+
+def set_threads(n: int) -> None:
+    """Use ``n`` threads (>= 1) for large JIT calls from now on (the benchmark measures 1 and 2)."""
+    _jit_state["threads"] = max(1, int(n))
+
+
+def _pool():
+    pool = _jit_state.get("pool")
+    want = _threads() - 1
+    if pool is None or pool._max_workers != want:  # noqa: SLF001
+        from concurrent.futures import ThreadPoolExecutor
+
+        pool = ThreadPoolExecutor(max_workers=want, thread_name_prefix="varteng-fk")
+        _jit_state["pool"] = pool
+    return pool
 
 
 # -- stage 1: angles ---------------------------------------------------------------------------
