@@ -97,7 +97,7 @@ def test_round_trip_every_scene_is_exact(tmp_path):
     assert len(files) >= 2
     for f in files:
         sc = varteng.load_scene(f)
-        out = f.parent / f".roundtrip-{f.name}" if (f.parent / "parts.obj").exists() else tmp_path / f.name
+        out = f.parent / f".roundtrip-{f.name}" if any(f.parent.glob("*.obj")) else tmp_path / f.name
         try:
             varteng.save_scene(sc, out)
             again = varteng.load_scene(out)

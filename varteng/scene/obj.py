@@ -109,17 +109,15 @@ def read_obj(path: str | os.PathLike[str]) -> dict[str, Mesh]:
             elif tag in ("o", "g") and len(parts) > 1:
                 if tag == "o" or cur is None:
                     cur = start(" ".join(parts[1:]))
-                    if cur_mtl and cur["mtl"] is None:
-                        cur["mtl"] = cur_mtl
             elif tag == "mtllib" and len(parts) > 1:
                 materials.update(read_mtl(path.parent / " ".join(parts[1:])))
             elif tag == "usemtl" and len(parts) > 1:
                 cur_mtl = " ".join(parts[1:])
-                if cur is not None and cur["mtl"] is None:
-                    cur["mtl"] = cur_mtl
             elif tag == "f":
                 if cur is None:
                     cur = start(path.stem)
+                if cur["mtl"] is None:  # an object's colour: the material in use at its first face
+                    cur["mtl"] = cur_mtl
                 corners = []
                 for tok in parts[1:]:
                     fields = tok.split("/")
