@@ -61,3 +61,40 @@ def background_mask(img: np.ndarray, background=(0.80, 0.83, 0.87)) -> np.ndarra
     """True where ``img`` (H, W, 3) is not the clear colour."""
     bg = np.round(np.asarray(background) * 255).astype(np.int16)
     return np.abs(img.astype(np.int16) - bg).max(axis=2) > 3
+
+
+class Xvfb:
+    """A virtual X server for the window tests: ``with Xvfb() as display:`` starts ``Xvfb`` on a
+    display number it picks itself (``-displayfd``), yields ``":N"`` and kills it afterwards."""
+
+    def __init__(self, size: str = "1024x768x24"):
+        self.size = size
+        self.proc = None
+
+    def __enter__(self) -> str:
+        import shutil
+        import subprocess
+
+        exe = shutil.which("Xvfb")
+        if exe is None:
+            raise AssertionError("Xvfb is not installed (apt-get install xvfb; .ci/run installs it)")
+        r, w = os.pipe()
+        cmd = [exe, "-displayfd", str(w), "-screen", "0", self.size, "-nolisten", "tcp"]
+        self.proc = subprocess.Popen(cmd, pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        os.close(w)
+        with os.fdopen(r) as f:
+            num = f.readline().strip()
+        if not num:
+            self.proc.kill()
+            raise AssertionError("Xvfb did not start")
+        self.display = f":{num}"
+        return self.display
+
+    def __exit__(self, *exc) -> None:
+        if self.proc is not None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=10)
+            except Exception:
+                self.proc.kill()
+                self.proc.wait()

@@ -435,7 +435,8 @@ class Renderer:
         calls = 0
         ov = self._progs["overlay"]
         ov["u_viewproj"].write(vp_gl)
-        ov["u_point_size"].value = max(3.0, height / 90)
+        # pivots shrink in a crowd so they do not bury the bodies
+        ov["u_point_size"].value = max(2.0, height / 90 * min(1.0, 3.0 / math.sqrt(n)))
         ctx.disable(moderngl.DEPTH_TEST)
         if len(self._bone_child):
             seg = np.empty((n, len(self._bone_child), 2, 6), np.float32)
