@@ -110,13 +110,15 @@ def test_bezier_against_parametric_curve():
 
 
 def test_bezier_third_handles_on_the_chord_is_linear():
-    got = interp.evaluate("bezier", U, V0, V1, x1=1 / 3, y1=V0 + (V1 - V0) / 3, x2=2 / 3, y2=V0 + 2 * (V1 - V0) / 3)
+    d = V1 - V0
+    got = interp.evaluate("bezier", U, V0, V1, x1=1 / 3, y1=V0 + d / 3, x2=2 / 3, y2=V0 + 2 * d / 3)
     np.testing.assert_allclose(got, V0 + (V1 - V0) * U, atol=1e-10)
 
 
 @pytest.mark.parametrize("kind,kw", [
     ("step", {}), ("linear", {}), ("sine", {}), ("range_sine", {"lo": 0.1, "hi": 0.8}),
-    ("hermite", {"m0": 0.3, "m1": -1.2}), ("catmull-rom", {"m0": 0.5, "m1": 0.1}), ("tcb", {"m0": -0.2, "m1": 0.9}),
+    ("hermite", {"m0": 0.3, "m1": -1.2}), ("catmull-rom", {"m0": 0.5, "m1": 0.1}),
+    ("tcb", {"m0": -0.2, "m1": 0.9}),
 ])
 def test_basis_coefficients_match_formula(kind, kw):
     name = interp.canonical(kind)

@@ -14,11 +14,23 @@ and the built-in walk. Knows nothing of OpenGL.
 from .action import action_from_string, check_action, detect_format, load_action
 from .clip import Clip, loop_time
 from .clock import Clock
+from .jointmover import (
+    DofMovement,
+    JointMovement,
+    JointMoverAction,
+    JointMoverClip,
+    MoveError,
+    Noise,
+    to_joint_mover,
+    to_keyframe,
+)
 from .keyframe import Channel, Key, KeyframeAction, Marker, Settings
 from .player import Event, Handle, Player
 from .walk import walk_action
 
 __all__ = [
-    "Channel", "Clip", "Clock", "Event", "Handle", "Key", "KeyframeAction", "Marker", "Player", "Settings",
-    "action_from_string", "check_action", "detect_format", "load_action", "loop_time", "walk_action",
+    "Channel", "Clip", "Clock", "DofMovement", "Event", "Handle", "JointMovement", "JointMoverAction",
+    "JointMoverClip", "Key", "KeyframeAction", "Marker", "MoveError", "Noise", "Player", "Settings",
+    "action_from_string", "check_action", "detect_format", "load_action", "loop_time", "to_joint_mover",
+    "to_keyframe", "walk_action",
 ]
