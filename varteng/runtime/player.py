@@ -114,6 +114,7 @@ class Handle:
         self._loops = 0
         self.state = clip.start(player.bodies, np.random.default_rng([player.seed, seq]))
         self.ghost = False
+        self.watcher = None  # a FileWatcher when played with watch=True
 
     # -- time -------------------------------------------------------------------------------------
     def _rate(self) -> float:
@@ -283,6 +284,7 @@ class Player:
         self._pending: deque[Callable[[Player], None]] = deque()
         self._lock = threading.Lock()
         self.timings: dict[str, float] = {}
+        self._watchers: list = []
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -362,7 +364,8 @@ class Player:
 
     def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
              fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
-             layer: str = "override", mask=None, ttl: float | None = None) -> Handle:
+             layer: str = "override", mask=None, ttl: float | None = None,
+             reload_fade: float = 0.1) -> Handle:
         """Start an action at the player's current time (plus ``offset`` seconds, a scalar or one
         per body; a negative offset starts a body part-way into the action).
 
@@ -370,10 +373,12 @@ class Player:
         (see the module doc); ``fade``: seconds of fade-in (and of fade-out when ``ttl`` ends it);
         ``layer``: ``override`` or ``additive``; ``mask``: joints it may move (names, or a dict
         name → weight; "joint.DOF" names a single DOF); ``ttl``: stop after this many seconds
-        (V-ART's time-to-live). ``watch=True`` needs hot reload (not in this build)."""
-        if watch:
-            raise VartengError("hot reload not available: play(..., watch=True) needs varteng's file "
-                               "watcher, which this build does not have")
+        (V-ART's time-to-live). ``watch=True`` (with a path) hot-reloads the file when it changes:
+        each valid version is swapped in at a tick boundary with a ``reload_fade`` crossfade
+        (seconds, 0 allowed) and a ``reload`` event; an invalid one keeps the playing action and
+        posts ``reload_failed`` (:mod:`varteng.runtime.watch`). :meth:`close` stops the watchers."""
+        if watch and not isinstance(action_or_path, (str, os.PathLike)):
+            raise VartengError("play(..., watch=True) needs the action's file path, not an action object")
         if layer not in LAYERS:
             raise VartengError(f"unknown layer '{layer}' (expected override or additive)")
         for n, v in (("weight", weight), ("speed", speed), ("fade", fade)):
@@ -388,7 +393,24 @@ class Player:
         h = Handle(self, action, clip, weight, speed, priority, fade, offset, layer, mask, ttl, self._seq)
         h.path = Path(path) if path is not None else None
         self._handles.append(h)
+        if watch:
+            from .watch import watch_handle
+
+            h.watcher = watch_handle(self, h, h.path, crossfade=float(reload_fade))
+            self._watchers.append(h.watcher)
         return h
+
+    def close(self) -> None:
+        """Stop every file watcher this player started (hot reload); the player still plays."""
+        for w in self._watchers:
+            w.close()
+        self._watchers.clear()
+
+    def __enter__(self) -> Player:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     def crossfade(self, handle: Handle, action_or_path, seconds: float = 0.3, **play_args) -> Handle:
         """Fade ``handle`` out and a new action in over ``seconds``; returns the new handle (same

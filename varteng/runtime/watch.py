@@ -163,3 +163,34 @@ class FileWatcher:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def watch_handle(player, handle, path: str | os.PathLike[str], crossfade: float = 0.1) -> FileWatcher:
+    """Hot reload for one playing action (what ``Player.play(path, watch=True)`` sets up).
+
+    Each valid change of ``path`` is loaded and compiled against the player's scene in the
+    watcher's thread, then swapped in at the next tick boundary with a ``crossfade`` (seconds, 0
+    allowed) by :meth:`Handle.replace`, and a ``reload`` event is posted. An invalid, truncated or
+    deleted file posts ``reload_failed`` (``detail`` is the :class:`VartengError`), logs a
+    warning, and leaves the playing action as it was."""
+    import logging
+
+    from .action import load_action
+
+    log = logging.getLogger("varteng.reload")
+    skeleton = player.skeleton
+
+    def load(p: Path):
+        action = load_action(p, player.scene)
+        action.compile(skeleton)  # meaning errors surface here, in the watcher's thread
+        return action
+
+    def on_reload(r: Reload) -> None:
+        if r.ok:
+            handle.replace(r.value, crossfade=crossfade)
+            player.post_event("reload", handle, getattr(r.value, "name", None), r)
+        else:
+            log.warning("hot reload failed, keeping the playing action: %s", r.error)
+            player.post_event("reload_failed", handle, None, r.error)
+
+    return FileWatcher(path, load, on_reload=on_reload)
