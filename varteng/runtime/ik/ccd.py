@@ -1,0 +1,150 @@
+"""Cyclic coordinate descent (Welman 1993), the method of the thesis (§4.6), on V-ART DOFs.
+
+One iteration visits the chain's movable DOFs from the effector back to the base. For each DOF it
+takes the vectors from the DOF's world pivot to the effector (``u``) and to the target (``v``),
+projects both on the plane normal to the DOF's world axis ``w``, and turns the DOF by the signed
+angle between the projections — the rotation about that axis that brings the effector closest to
+the target. With several effectors the angle is ``atan2(Σ w_k w·(u_k × v_k), Σ w_k u_k·v_k)``,
+which minimises the weighted sum of squared distances over that one rotation. The new angle is
+then brought into the DOF's limits: if it is outside ``[lo, hi]`` the same rotation 2π away is
+tried, else the limit nearest (in angle) to it is taken, which is the best angle the limits allow.
+So every step lowers the error or keeps it, and an iteration never leaves a DOF out of range.
+
+A per-joint ``stiffness`` s in [0, 1] scales the joint's turns by ``1 - s`` (1 locks it), which
+spreads the motion toward the base.
+
+Bookkeeping: one chain FK per iteration gives every DOF's world pivot and axis; visiting from the
+effector toward the base, turning DOF i moves only what hangs below it, and the pivots and axes of
+the DOFs still to visit (above it) do not change, so the effector is simply rotated about DOF i's
+axis (exactly, with the evoluta's moving centre included).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .common import TAU, Body, Chain, dof_centre, rotate_about
+
+MAX_TURN = 3.2
+FACTORS = (1.0, 3.0, 7.0, 15.0, 31.0, 63.0, 127.0)
+
+
+def sweep(body: Body, gain: list[float]) -> None:
+    """One CCD iteration on ``body`` (one body or a batch), in place."""
+    ch: Chain = body.chain
+    bk = body.bk
+    cos, sin, atan2, where = bk.cos, bk.sin, bk.atan2, bk.where
+    W, P, E, Fin, _ = body.fk()
+    E = [list(e) for e in E]
+    p = body.p
+    T, wts = body.T, body.w
+    los, spans = ch.lo, ch.span
+    for i in range(ch.n - 1, -1, -1):
+        aff = ch.affects[i]
+        wx, wy, wz = W[i]
+        px, py, pz = P[i]
+        S = C = 0.0
+        for k in aff:
+            ex, ey, ez = E[k]
+            tx, ty, tz = T[k]
+            ux, uy, uz = ex - px, ey - py, ez - pz
+            vx, vy, vz = tx - px, ty - py, tz - pz
+            du = ux * wx + uy * wy + uz * wz
+            dv = vx * wx + vy * wy + vz * wz
+            ux, uy, uz = ux - du * wx, uy - du * wy, uz - du * wz
+            vx, vy, vz = vx - dv * wx, vy - dv * wy, vz - dv * wz
+            uu = ux * ux + uy * uy + uz * uz
+            dot = ux * vx + uy * vy + uz * vz
+            crs = wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) + wz * (ux * vy - uy * vx)
+            # an effector on the axis (a forearm's twist and the wrist) gives no direction
+            ok = uu > 1e-20 * (du * du + uu)
+            wk = wts[k]
+            S = S + where(ok, wk * crs, 0.0)
+            C = C + where(ok, wk * dot, 0.0)
+        lo_s, span = los[i], spans[i]
+        th = lo_s + p[i] * span
+        g = th + bk.clip(atan2(S, C), -MAX_TURN, MAX_TURN) * gain[i]
+        lo, hi = ch.limits(i, p, bk, body.pose_cols)
+        g1 = where(g > hi, g - TAU, where(g < lo, g + TAU, g))
+        inside = (g1 >= lo) & (g1 <= hi)
+        nearest = where(cos(lo - g) > cos(hi - g), lo, hi)
+        pn = bk.clip((where(inside, g1, nearest) - lo_s) / span, 0.0, 1.0)
+        d = (lo_s + pn * span) - th
+        cd, sd = cos(d), sin(d)
+        if not ch.evoluta[i]:
+            for k in aff:
+                E[k] = list(rotate_about(*E[k], W[i], P[i], cd, sd))
+        else:
+            # the centre moves too: e' = P_n + R(θ_n)(P_o − P_n) + R(Δ)(e − P_o)
+            f = Fin[i]
+            (ox, oy, oz), (nx, ny, nz) = dof_centre(ch.geoms[i], p[i]), dof_centre(ch.geoms[i], pn)
+            mx, my, mz = nx - ox, ny - oy, nz - oz
+            Pn = (px + f[0] * mx + f[1] * my + f[2] * mz, py + f[3] * mx + f[4] * my + f[5] * mz,
+                  pz + f[6] * mx + f[7] * my + f[8] * mz)
+            tn = lo_s + pn * span
+            hx, hy, hz = rotate_about(px, py, pz, W[i], Pn, cos(tn), sin(tn))
+            for k in aff:
+                rx, ry, rz = rotate_about(*E[k], W[i], P[i], cd, sd)
+                E[k] = [rx + hx - px, ry + hy - py, rz + hz - pz]
+        p[i] = pn
+    ch.reclamp(p, bk, body.pose_cols)
+    body.fkc = None
+
+
+def gains(ch: Chain, stiffness) -> list[float]:
+    """Per movable DOF ``1 - stiffness`` of its joint (``stiffness``: {joint index: s} or None)."""
+    if not stiffness:
+        return [1.0] * ch.n
+    sk = ch.sk
+    return [1.0 - float(stiffness.get(int(sk.dof_joint[d]), 0.0)) for d in ch.movable]
+
+
+def objective(body: Body, E) -> Any:
+    """Σ w_k |e_k − t_k|² (float or (B,))."""
+    f = 0.0
+    for (ex, ey, ez), (tx, ty, tz), w in zip(E, body.T, body.w, strict=True):
+        dx, dy, dz = ex - tx, ey - ty, ez - tz
+        f = f + w * (dx * dx + dy * dy + dz * dz)
+    return f
+
+
+class CCD:
+    """CCD iterations with a pattern move (see the module text): ``step(body)`` is one sweep,
+    then extrapolation along the sweep's change while it keeps lowering the error."""
+
+    def __init__(self, body: Body, stiffness=None, accelerate: bool = True):
+        self.gain = gains(body.chain, stiffness)
+        self.accelerate = accelerate
+
+    def step(self, body: Body) -> None:
+        ch, bk = body.chain, body.bk
+        p0 = list(body.p)
+        sweep(body, self.gain)
+        if not self.accelerate:
+            return
+        p1 = body.p
+        fk1 = body.fk()
+        f_best = objective(body, fk1[2])
+        d = [a - b for a, b in zip(p1, p0, strict=True)]
+        best_p, best_fk = p1, fk1
+        going = True
+        for factor in FACTORS:
+            p_try = [bk.clip(a + factor * b, 0.0, 1.0) for a, b in zip(p1, d, strict=True)]
+            ch.reclamp(p_try, bk, body.pose_cols)
+            fk_try = ch.fk(body.steps, body.q, p_try, bk)
+            f_try = objective(body, fk_try[2])
+            better = f_try < f_best
+            if bk.batched:
+                better &= going  # a body stops at its first failed try, as one body alone does
+                going = better
+                if not better.any():
+                    break
+                best_p = [bk.where(better, a, b) for a, b in zip(p_try, best_p, strict=True)]
+                best_fk = None
+                f_best = bk.where(better, f_try, f_best)
+            else:
+                if not better:
+                    break
+                best_p, best_fk, f_best = p_try, fk_try, f_try
+        body.p = best_p
+        body.fkc = best_fk

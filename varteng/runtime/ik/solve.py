@@ -1,0 +1,212 @@
+"""The entry points: :func:`solve` (one effector) and :func:`solve_many` (several, with weights),
+for one body (pose (n_dofs,)) or a batch (pose (B, n_dofs), targets (3,) or (B, 3))."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ...errors import VartengError
+from . import twobone
+from .ccd import CCD
+from .common import (
+    ARRAY,
+    SCALAR,
+    Body,
+    IKResult,
+    _skeleton_cache,
+    as_points,
+    as_pose,
+    chain_ids,
+    get_chain,
+    joint_id,
+    local_point,
+    multistart,
+)
+from .dls import DLS
+
+METHODS = ("ccd", "dls", "two-bone")
+
+
+@dataclass
+class Goal:
+    """One effector's goal: ``joint`` (name or index), ``target`` world point(s) (3,) or (B, 3),
+    ``weight`` (> 0, relative), ``point`` the effector point in rest coordinates (None: the pivot
+    of the joint's first DOF, :func:`effector_point`), ``orientation`` a world rotation (3, 3) or
+    (B, 3, 3) for the joint's frame (DLS only) or None."""
+
+    joint: str | int
+    target: Any
+    weight: float = 1.0
+    point: Any = None
+    orientation: Any = None
+
+
+def _skeleton(sk):
+    s = getattr(sk, "skeleton", None)  # a Scene gives its compiled skeleton
+    return s if s is not None and not hasattr(sk, "forward") else sk
+
+
+def _goals(goals) -> list[Goal]:
+    if isinstance(goals, Mapping):
+        goals = list(goals.items())
+    out = []
+    for g in goals:
+        if isinstance(g, Goal):
+            out.append(g)
+        elif isinstance(g, Mapping):
+            unknown = set(g) - {"joint", "target", "weight", "point", "orientation"}
+            if unknown or "joint" not in g or "target" not in g:
+                raise VartengError(f"an IK goal needs 'joint' and 'target' (and may have 'weight', 'point', "
+                                   f"'orientation'), not {sorted(g)}")
+            out.append(Goal(**g))
+        elif isinstance(g, (tuple, list)) and len(g) in (2, 3):
+            out.append(Goal(*g))
+        else:
+            raise VartengError(f"an IK goal is (joint, target), (joint, target, weight) or a dict, not {g!r}")
+    if not out:
+        raise VartengError("no IK goal given")
+    return out
+
+
+def _local(sk, j: int, point):
+    if point is not None:
+        return local_point(sk, j, point)
+    pts = _skeleton_cache(sk).setdefault("points", {})
+    if j not in pts:
+        pts[j] = local_point(sk, j, None)
+    return pts[j]
+
+
+def _score(body: Body):
+    errs = body.errors(body.fk()[2])
+    err = errs[0]
+    for e in errs[1:]:
+        err = body.bk.maximum(err, e)
+    return err, errs, None
+
+
+def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=None, tol: float = 1e-4,
+               max_iter: int = 100, *, stiffness: Mapping | None = None, pole=None, rot_weight: float = 0.1,
+               rot_tol: float = 1e-3, accelerate: bool = True, restarts: int = 8,
+               cap: int | None = None) -> IKResult:
+    """Solve IK for several effectors at once.
+
+    ``goals``: :class:`Goal` objects, ``(joint, target)`` or ``(joint, target, weight)`` tuples,
+    dicts with those keys (plus ``point``, ``orientation``), or a mapping ``{joint: target}``.
+    With weights the solvers minimise ``Σ weight_k · |effector_k − target_k|²``; ``error`` is the
+    largest distance and ``errors`` each one (metres). ``chain``: joints that may move (names or
+    indices; default: every joint from each effector's parent up to the root). ``method``:
+    ``"ccd"`` or ``"dls"`` (``"two-bone"`` takes one effector). ``stiffness`` {joint: s in [0, 1]}
+    (CCD): turns of that joint are scaled by ``1 - s``. ``tol`` metres, ``max_iter`` iterations
+    (CCD: sweeps from effector to base; DLS: Jacobian steps). ``rot_weight`` (metres per radian)
+    and ``rot_tol`` (radians) apply to orientation goals (DLS).
+
+    ``sk`` is a :class:`~varteng.Skeleton` (or a Scene); ``pose`` (n_dofs,) or (B, n_dofs)
+    normalised positions (None: the rest pose). Returns an :class:`IKResult`; an unreachable
+    target gives the closest pose found, never an exception.
+    """
+    sk = _skeleton(sk)
+    if method not in METHODS:
+        raise VartengError(f"unknown IK method '{method}' (use one of {', '.join(METHODS)})")
+    tol = float(tol)
+    if not (tol > 0 and math.isfinite(tol)):
+        raise VartengError(f"IK tolerance must be a positive number of metres, not {tol}")
+    if int(max_iter) != max_iter or max_iter < 0:
+        raise VartengError(f"max_iter must be a whole number >= 0, not {max_iter}")
+    max_iter = int(max_iter)
+    gl = _goals(goals)
+    P0 = as_pose(sk, pose)
+    batched = P0.ndim == 2
+    B = P0.shape[0] if batched else None
+    joints = [joint_id(sk, g.joint) for g in gl]
+    if len(set(joints)) != len(joints):
+        raise VartengError("two IK goals for the same joint; give one goal a different joint or point")
+    weights = []
+    for j, g in zip(joints, gl, strict=True):
+        w = float(g.weight)
+        if not (w > 0 and math.isfinite(w)):
+            raise VartengError(f"IK goal weight must be > 0, not {g.weight} (joint '{sk.joint_names[j]}')")
+        weights.append(w)
+    if method == "two-bone" and len(gl) != 1:
+        raise VartengError("the two-bone solver takes one effector; use 'ccd' or 'dls' for several")
+    orient = [g.orientation for g in gl]
+    if any(o is not None for o in orient) and method != "dls":
+        raise VartengError("orientation goals need method='dls'")
+    effectors = tuple((j, _local(sk, j, g.point)) for j, g in zip(joints, gl, strict=True))
+    ids = chain_ids(sk, chain, joints, up_to=2 if method == "two-bone" else None)
+    ch = get_chain(sk, effectors, ids)
+    if stiffness:
+        stiffness = {joint_id(sk, k): float(v) for k, v in stiffness.items()}
+        bad = [v for v in stiffness.values() if not 0.0 <= v <= 1.0]
+        if bad:
+            raise VartengError(f"stiffness must be in [0, 1], not {bad[0]}")
+    tgts = [as_points(g.target, B, f"the IK target of '{sk.joint_names[j]}'")
+            for j, g in zip(joints, gl, strict=True)]
+    if batched:
+        bk = ARRAY
+        cols = [np.ascontiguousarray(P0[:, d]) for d in range(sk.n_dofs)]
+        T = [(t[:, 0].copy(), t[:, 1].copy(), t[:, 2].copy()) for t in tgts]
+    else:
+        bk = SCALAR
+        cols = P0.tolist()
+        T = [(float(t[0]), float(t[1]), float(t[2])) for t in tgts]
+    if batched and B == 0:
+        return IKResult(P0.copy(), np.zeros(0), np.zeros((0, len(gl))), np.zeros(0, dtype=np.int64),
+                        np.zeros(0, dtype=bool), method)
+    body = Body(ch, bk, cols, T, weights)
+    rot = None
+    if method == "ccd":
+        c = CCD(body, stiffness, accelerate)
+        p, _, errs, _, its = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
+    elif method == "dls":
+        def make(b):
+            d = DLS(b, orient, rot_weight, rot_tol, tol)
+            return d.step, d.score
+
+        p, _, errs, rot, its = multistart(body, make, tol, max_iter, restarts, cap)
+    else:
+        p, errs, its = twobone.solve(body, pole, tol, max_iter)
+    out = P0.copy()
+    if batched:
+        out[:, ch.movable] = np.stack(p, axis=1)
+        errors = np.stack([np.asarray(e, dtype=np.float64) for e in errs], axis=1)
+        error = errors.max(axis=1)
+        reached = error <= tol
+        if rot is not None:
+            reached &= rot <= rot_tol
+        return IKResult(out, error, errors, np.asarray(its, dtype=np.int64), reached, method, rot)
+    out[ch.movable] = p
+    errors = np.asarray(errs, dtype=np.float64)
+    error = float(errors.max())
+    reached = bool(error <= tol and (rot is None or rot <= rot_tol))
+    return IKResult(out, error, errors, int(its), reached, method, None if rot is None else float(rot))
+
+
+def solve(sk, pose, effector: str | int, target, method: str = "ccd", chain=None, tol: float = 1e-4,
+          max_iter: int = 100, *, point=None, orientation=None, stiffness: Mapping | None = None, pole=None,
+          rot_weight: float = 0.1, rot_tol: float = 1e-3, accelerate: bool = True, restarts: int = 8,
+          cap: int | None = None) -> IKResult:
+    """Move the joints of ``chain`` so that ``effector``'s point reaches ``target``.
+
+    ``sk``: a :class:`~varteng.Skeleton` (or Scene). ``pose``: (n_dofs,) normalised start pose
+    or (B, n_dofs) for a batch (None: rest). ``effector``: joint name or index; ``point``: its
+    point in rest coordinates (default :func:`effector_point`: the pivot of its first DOF).
+    ``target``: world point (3,) metres, or (B, 3). ``method``: ``"ccd"`` (cyclic coordinate
+    descent), ``"dls"`` (damped least squares; takes ``orientation``, a world (3, 3) rotation
+    for the effector joint's frame) or ``"two-bone"`` (analytic limb; ``pole``: world direction
+    the middle joint bends toward). ``chain``: joints that may move (default: from the
+    effector's parent to the root; for two-bone the two joints above the effector).
+
+    Returns an :class:`IKResult`: ``pose``, ``error`` (true distance after solving, metres),
+    ``iterations``, ``reached`` (``error <= tol``). An unreachable target gives the closest pose
+    the solver finds, not an exception. See :func:`solve_many` for the other options.
+    """
+    goal = Goal(effector, target, 1.0, point, orientation)
+    return solve_many(sk, pose, [goal], method, chain, tol, max_iter, stiffness=stiffness, pole=pole,
+                      rot_weight=rot_weight, rot_tol=rot_tol, accelerate=accelerate, restarts=restarts,
+                      cap=cap)
