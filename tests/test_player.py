@@ -316,10 +316,11 @@ def test_timings_by_stage(scene):
     assert all(v >= 0 for v in prof.values())
 
 
-def test_watch_not_available(scene):
+def test_watch_needs_a_path(scene):
     p = varteng.Player(scene)
-    with pytest.raises(varteng.VartengError, match="hot reload not available"):
+    with pytest.raises(varteng.VartengError, match="file path"):
         p.play(varteng.walk_action(scene), watch=True)
+    assert p.handles == []
 
 
 def test_replace_swaps_at_next_tick_with_crossfade(scene):

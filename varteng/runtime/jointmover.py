@@ -371,6 +371,11 @@ class JointMoverClip:
         self.markers: list[tuple[str, float]] = []
         self.reference = np.zeros(self.n_channels)
         self._ar = np.arange(M)
+        # the movement before each one on the same DOF (movements are sorted by DOF, then end)
+        self._prev = np.maximum(self._ar - 1, 0)
+        self._has_prev = np.zeros(M, dtype=bool)
+        if M > 1:
+            self._has_prev[1:] = self.m_dof[1:] == self.m_dof[:-1]
 
     def _draw_noise(self, st: _State, rows: np.ndarray) -> None:
         """New noise sub-goals for bodies ``rows``: index i sits at u = i·length; index 0 and every
@@ -468,9 +473,13 @@ class JointMoverClip:
         ti, tf = self.ti, self.tf
         tcol = tau[:, None]
         newly = (status == 0) & (tcol > ti)
-        if newly.any():
-            st.start = np.where(newly, cur, st.start)
         ended = (status != 2) & (tcol >= tf)
+        if newly.any():
+            # a movement starts from the DOF's current position, or from the target of the
+            # movement of the same DOF just before it if that one ended within this very tick
+            pv = self._prev
+            start = np.where(self._has_prev & ended[:, pv], goal[pv], cur)
+            st.start = np.where(newly, start, st.start)
         active = (tcol > ti) & (tcol < tf) & (status != 2)
         u = np.clip((tcol - ti) * self.inv_span, 0.0, 1.0)
         vals = self._curve(u, st.start)
