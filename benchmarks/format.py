@@ -1,0 +1,131 @@
+"""Format benchmark results (the dict ``varteng bench --json`` writes) as the printed table and
+as ``benchmarks/RESULTS.md``, each figure beside its target with a met/missed mark.
+
+    python benchmarks/format.py results.json > benchmarks/RESULTS.md
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+
+def num(v: float | None) -> str:
+    """A figure with about three significant digits."""
+    if v is None:
+        return "—"
+    a = abs(v)
+    if a >= 1000:
+        return f"{v:,.0f}"
+    if a >= 100:
+        return f"{v:.0f}"
+    if a >= 10:
+        return f"{v:.1f}"
+    if a >= 1:
+        return f"{v:.2f}"
+    if a >= 0.01:
+        return f"{v:.3f}"
+    return f"{v:.2g}"
+
+
+def mark(f: dict) -> str:
+    if f["status"] != "ok":
+        return f["status"]
+    if f.get("met") is None:
+        return ""
+    return "met" if f["met"] else "MISSED"
+
+
+def _target(f: dict) -> str:
+    t = f.get("target")
+    return "" if not t else t.replace("<=", "≤").replace(">=", "≥") + " " + f["unit"]
+
+
+def header_lines(res: dict) -> list[str]:
+    h = res["header"]
+    jit = "on" if h.get("jit") else "off"
+    return [
+        f"date: {h['date']}   {'quick run' if res.get('quick') else 'full run'}"
+        + (f" ({res['elapsed_s']:.0f} s)" if "elapsed_s" in res else ""),
+        f"cpu: {h['cpu']}, {h['cores']} cores   python {h['python']}",
+        f"numpy {h['numpy']}, BLAS {h['blas']}   numba {h.get('numba') or 'not installed'} (JIT {jit}, "
+        f"FK threads {h.get('fk_threads')})"
+        + (f"   load average {', '.join(map(str, h['load_average']))}" if h.get("load_average") else ""),
+    ]
+
+
+def table(res: dict) -> str:
+    """The plain-text table ``varteng bench`` prints."""
+    lines = header_lines(res)
+    w = max([len(f["label"]) for s in res["sections"] for f in s["figures"]] + [20])
+    for s in res["sections"]:
+        lines.append("")
+        lines.append(f"{s['title']}")
+        lines.append(f"  {'figure':<{w}}  {'median':>10}  {'min':>10}  {'max':>10}  {'unit':<9} target")
+        for f in s["figures"]:
+            if f["status"] != "ok":
+                lines.append(f"  {f['label']:<{w}}  {f['status']}: {f['note']}")
+                continue
+            nums = f"{num(f['median']):>10}  {num(f['min']):>10}  {num(f['max']):>10}"
+            lines.append(f"  {f['label']:<{w}}  {nums}  {f['unit']:<9} {_target(f):<14} {mark(f)}")
+    return "\n".join(lines)
+
+
+def _extra(f: dict) -> str:
+    parts = []
+    ex = f.get("extra") or {}
+    if "draw_calls" in ex:
+        parts.append(f"{ex['draw_calls']} draw calls, {ex['triangles']:,} triangles")
+    if "reached" in ex:
+        parts.append(f"reached {ex['reached']:.0%}")
+    if "bodies_per_s" in ex:
+        parts.append(f"{ex['bodies_per_s']:,.0f} bodies/s")
+    if f.get("note"):
+        parts.append(f["note"])
+    return "; ".join(parts)
+
+
+def markdown(res: dict) -> str:
+    """``benchmarks/RESULTS.md``."""
+    out = ["# varteng benchmark results", "",
+           "Written by `varteng bench --json results.json --md benchmarks/RESULTS.md` (or "
+           "`python benchmarks/format.py results.json`). Each figure is the median of repeated runs "
+           "after a warm-up, with the fastest and slowest run.", ""]
+    out += [f"- {line}" for line in header_lines(res)]
+    misses = []
+    for s in res["sections"]:
+        out += ["", f"## {s['title']}", "", "| figure | median | min – max | target | |",
+                "|---|---:|---:|---|---|"]
+        for f in s["figures"]:
+            if f["status"] != "ok":
+                out.append(f"| {f['label']} | — | — | {_target(f)} | {f['status']}: {f['note']} |")
+                continue
+            m = mark(f)
+            if m == "MISSED":
+                misses.append(f)
+            ex = _extra(f)
+            verdict = ("**missed**" if m == "MISSED" else m) + ("; " + ex if ex else "")
+            rng = f"{num(f['min'])} – {num(f['max'])}"
+            med = f"{num(f['median'])} {f['unit']}"
+            out.append(f"| {f['label']} | {med} | {rng} | {_target(f)} | {verdict} |")
+    out += ["", "## Targets", ""]
+    targeted = [f for s in res["sections"] for f in s["figures"] if f.get("target")]
+    met = sum(1 for f in targeted if f.get("met"))
+    out.append(f"{met} of {len(targeted)} targeted figures met"
+               + (f"; missed: {', '.join(f['label'] for f in misses)}." if misses else "."))
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    with open(argv[0], encoding="utf-8") as fh:
+        res = json.load(fh)
+    sys.stdout.write(markdown(res))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

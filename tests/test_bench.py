@@ -1,0 +1,128 @@
+"""The benchmark suite: the V-ART-style baseline computes the same matrices as varteng, the
+harness and formatter report what they measured, and ``varteng bench`` runs end to end.
+No timing is asserted here."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import varteng
+from varteng.commands.bench import bench_dir, load_suite
+
+suite = load_suite(bench_dir())
+from varteng_benchmarks import baseline, harness  # noqa: E402
+from varteng_benchmarks import format as fmt  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return varteng.humanoid()
+
+
+def test_baseline_world_matrices_equal_skeleton_forward(scene):
+    sk = scene.skeleton
+    body = baseline.Body(scene)
+    body.traverse()
+    np.testing.assert_allclose(body.world_matrices(), sk.forward(sk.rest_pose()), atol=1e-12)
+    rng = np.random.default_rng(0)
+    for pose in rng.random((6, sk.n_dofs)) * 1.2 - 0.1:
+        body.set_pose(pose)
+        body.traverse()
+        # coupled limits: the skeleton tabulates the modifier curves (within 1e-6 rad)
+        np.testing.assert_allclose(body.world_matrices(), sk.forward(pose), atol=1e-6)
+
+
+def test_baseline_walk_equals_the_player(scene):
+    walk = varteng.walk_action(scene)
+    phase = 0.37
+    body = baseline.Body(scene, walk)
+    shifted = baseline.Body(scene, walk, phase=phase)
+    p = varteng.Player(scene, rate=60)
+    p.play(walk)
+    q = varteng.Player(scene, rate=60)
+    q.play(walk, offset=-phase)
+    for k in (1, 17, 66, 133, 200):
+        while p.tick < k:
+            p.tick_once()
+            q.tick_once()
+        body.update(k / 60)
+        shifted.update(k / 60)
+        np.testing.assert_allclose(body.world_matrices(), p.world, atol=1e-12)
+        np.testing.assert_allclose(shifted.world_matrices(), q.world, atol=1e-12)
+    # and it is moving: two ticks apart the legs differ
+    a = body.world_matrices().copy()
+    body.update(201 / 60)
+    assert np.abs(body.world_matrices() - a).max() > 1e-4
+
+
+def test_measure_reports_runs_and_range():
+    calls = []
+    st = harness.measure(lambda: calls.append(1), runs=5, warmup=3, min_time=0.0)
+    assert st.runs == 5 and len(calls) >= 3 + 1 + 5
+    assert st.min <= st.median <= st.max
+    s = harness.summarise([3.0, 1.0, 2.0])
+    assert (s.median, s.min, s.max, s.runs) == (2.0, 1.0, 3.0, 3)
+
+
+def test_figure_targets():
+    f = harness.Figure("a", "a", "ms", median=4.0, target="<= 5")
+    assert f.met is True
+    f.median = 6.0
+    assert f.met is False
+    assert harness.Figure("b", "b", "×", median=900.0, target=">= 800").met is True
+    assert harness.Figure("c", "c", "ms", target="<= 5", status="not available").met is None
+    assert harness.Figure("d", "d", "ms", median=1.0).met is None
+
+
+def _results():
+    sec = harness.Section("fk", quick=True)
+    sec.add("fk.10000", "FK alone, 10,000", "ms", harness.Stats(0.004, 0.0035, 0.006, 9), 1e3, target="<= 5")
+    sec.add("tick.total", "tick, 10,000", "ms", harness.Stats(0.012, 0.011, 0.02, 9), 1e3, target="<= 8")
+    sec.missing("ik.ccd.single", "IK CCD", "ms", "IK not available (no module)", target="<= 0.2")
+    return {"header": harness.header(), "quick": True, "elapsed_s": 1.0,
+            "sections": [{"name": "fk", "title": "Forward kinematics", "elapsed_s": 1.0,
+                          "figures": [f.as_dict() for f in sec.figures]}]}
+
+
+def test_markdown_marks_met_missed_and_missing():
+    md = fmt.markdown(_results())
+    rows = {line.split("|")[1].strip(): line for line in md.splitlines() if line.startswith("| ")}
+    assert "4.00 ms" in rows["FK alone, 10,000"] and "≤ 5 ms" in rows["FK alone, 10,000"]
+    assert "| met" in rows["FK alone, 10,000"]
+    assert "**missed**" in rows["tick, 10,000"]
+    assert "not available: IK not available" in rows["IK CCD"]
+    assert "1 of 3 targeted figures met" in md
+    text = fmt.table(_results())
+    assert "MISSED" in text and "not available" in text and "cpu:" in text
+
+
+def test_cli_bench_quick_writes_json_and_markdown(tmp_path):
+    js, md = tmp_path / "r.json", tmp_path / "RESULTS.md"
+    r = subprocess.run([sys.executable, "-m", "varteng", "bench", "--quick", "--only", "load",
+                        "--json", str(js), "--md", str(md)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    res = json.loads(js.read_text())
+    assert set(res["header"]) >= {"date", "cpu", "cores", "numpy", "blas"}
+    figs = {f["key"]: f for s in res["sections"] for f in s["figures"]}
+    load = figs["load.humanoid"]
+    assert load["status"] == "ok" and load["runs"] >= 5 and load["min"] <= load["median"] <= load["max"]
+    assert load["target"] == "<= 20" and load["met"] in (True, False)
+    assert "load humanoid scene" in r.stdout and "load humanoid scene" in md.read_text()
+
+
+def test_cli_bench_unknown_section():
+    r = subprocess.run([sys.executable, "-m", "varteng", "bench", "--only", "nosuch"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1 and "unknown section" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_suite_lists_its_sections():
+    here = Path(suite.__file__).parent
+    for name in suite.SECTIONS:
+        assert (here / f"{name}.py").is_file()
