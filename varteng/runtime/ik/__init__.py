@@ -3,9 +3,15 @@
 - :func:`solve` / :func:`solve_many`: one effector or several with weights, for one body or a
   batch, by ``"ccd"`` (:mod:`.ccd`), ``"dls"`` (:mod:`.dls`) or ``"two-bone"`` (:mod:`.twobone`).
 - :func:`effector_point`: an effector's default point (the pivot of its joint's first DOF).
+- :class:`Pin`: a player constraint holding an effector on a world point while actions play.
+- :func:`key_ik_pose`: solved DOF values as keys of a keyframe action; :func:`pose_action`.
+- :mod:`.bench`: the functions the benchmarks time.
 """
 
 from .common import IKResult, effector_point
+from .keys import key_ik_pose, pose_action
+from .pin import Pin
 from .solve import METHODS, Goal, solve, solve_many
 
-__all__ = ["METHODS", "Goal", "IKResult", "effector_point", "solve", "solve_many"]
+__all__ = ["METHODS", "Goal", "IKResult", "Pin", "effector_point", "key_ik_pose", "pose_action", "solve",
+           "solve_many"]

@@ -1,0 +1,136 @@
+"""IK during playback: :class:`Pin`, a :class:`~varteng.runtime.Player` constraint.
+
+The player calls ``constraint.apply(player, pose)`` for each item of ``player.constraints`` every
+tick, after blending and before FK, with ``pose`` the (bodies, n_dofs) array to change in place.
+A pin solves IK from that animated pose (so the animation keeps everything the pin does not need to
+change) and blends the result in with its current weight.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...errors import VartengError
+from .common import as_points
+from .solve import METHODS, solve
+
+
+class Pin:
+    """Hold ``effector``'s point at world point ``target`` while actions play (feet on the floor
+    during a walk, a hand on a rail).
+
+    ``target``: (3,) metres, or (bodies, 3) one per body; it can be changed at any time
+    (:attr:`target`). ``weight`` in [0, 1]: how much of the IK pose replaces the animated one
+    (a linear blend of normalised positions of the chain's DOFs). ``fade``: seconds over which the
+    weight ramps up from 0 after the first tick the pin runs; :meth:`release` ramps it down again.
+    ``method``, ``chain``, ``point``, ``pole``, ``tol`` (metres), ``max_iter``: as for
+    :func:`~varteng.runtime.ik.solve`, except that the default chain is the limb — the two joints
+    above the effector (thigh and leg for a foot) — so that a pinned foot does not tilt the body.
+    Each tick starts from the animated pose and does not restart elsewhere, so the solution moves
+    smoothly with the animation. :attr:`last` is the last tick's :class:`IKResult`.
+    """
+
+    def __init__(self, effector: str | int, target, weight: float = 1.0, fade: float = 0.0,
+                 method: str = "dls",
+                 chain=None, *, point=None, pole=None, tol: float = 1e-4, max_iter: int = 20):
+        if method not in METHODS:
+            raise VartengError(f"unknown IK method '{method}' (use one of {', '.join(METHODS)})")
+        self.effector = effector
+        self.target = target
+        self.weight = weight
+        self.fade = fade
+        self.method = method
+        self.chain = chain
+        self.point = point
+        self.pole = pole
+        self.tol = float(tol)
+        self.max_iter = int(max_iter)
+        self.last = None
+        self._start: float | None = None     # player time of the first tick
+        self._release: float | None = None   # player time release() took effect
+        self._release_fade = 0.0
+        self._released = False
+
+    # -- settings ------------------------------------------------------------------------------
+    @property
+    def target(self) -> np.ndarray:
+        """World point(s), (3,) or (bodies, 3), metres."""
+        return self._target
+
+    @target.setter
+    def target(self, value) -> None:
+        t = np.array(value, dtype=np.float64)
+        as_points(t, t.shape[0] if t.ndim == 2 else None, "the pin's target")
+        self._target = t
+
+    @property
+    def weight(self) -> float:
+        return self._weight
+
+    @weight.setter
+    def weight(self, w: float) -> None:
+        w = float(w)
+        if not 0.0 <= w <= 1.0:
+            raise VartengError(f"a pin's weight must be in [0, 1], not {w}")
+        self._weight = w
+
+    @property
+    def fade(self) -> float:
+        return self._fade
+
+    @fade.setter
+    def fade(self, seconds: float) -> None:
+        s = float(seconds)
+        if not (s >= 0 and math.isfinite(s)):
+            raise VartengError(f"a pin's fade must be >= 0 seconds, not {seconds}")
+        self._fade = s
+
+    def release(self, fade: float | None = None) -> None:
+        """Fade the pin out over ``fade`` seconds (default: its fade-in time) from the next tick;
+        it then does nothing (remove it from ``player.constraints`` when done)."""
+        s = self.fade if fade is None else float(fade)
+        if not (s >= 0 and math.isfinite(s)):
+            raise VartengError(f"a release fade must be >= 0 seconds, not {fade}")
+        self._released, self._release, self._release_fade = True, None, s
+
+    def current_weight(self, time: float) -> float:
+        """The weight at player time ``time`` (seconds), fades included."""
+        if self._start is None:
+            self._start = time
+        w = self.weight
+        if self.fade > 0:
+            w *= min(1.0, (time - self._start) / self.fade)
+        if self._released:
+            if self._release is None:
+                self._release = time
+            if self._release_fade <= 0:
+                return 0.0
+            w *= max(0.0, 1.0 - (time - self._release) / self._release_fade)
+        return w
+
+    # -- the constraint --------------------------------------------------------------------------
+    def apply(self, player, pose: np.ndarray) -> None:
+        """Pin the effector in ``pose`` ((bodies, n_dofs), changed in place) for ``player``'s
+        skeleton at ``player.time``."""
+        w = self.current_weight(float(player.time))
+        if w <= 0.0:
+            return
+        sk = player.scene.skeleton
+        start = np.asarray(pose, dtype=np.float64)
+        up_to = self.chain
+        if up_to is None:
+            from .common import default_chain, joint_id
+
+            up_to = default_chain(sk, joint_id(sk, self.effector), 2)
+        r = solve(sk, start, self.effector, self._target, self.method, up_to, self.tol, self.max_iter,
+                  point=self.point, pole=self.pole, restarts=0)
+        self.last = r
+        if w >= 1.0:
+            pose[...] = r.pose
+        else:
+            pose[...] = start + w * (r.pose - start)
+
+    def __repr__(self) -> str:
+        return f"<Pin {self.effector} → {np.round(self._target, 4).tolist()} weight {self.weight:g}>"
