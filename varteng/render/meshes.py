@@ -123,7 +123,8 @@ class BodyMesh:
 
     ``positions``, ``normals``, ``colors`` (V, 3) float32 (colours 0–1), ``joints`` (V,) int32:
     the matrix slot moving each vertex (0..J-1 a joint, J the body's fixed root frame),
-    ``indices`` (T, 3) uint32, ``parts`` the description of each shape merged, in order.
+    ``indices`` (T, 3) uint32, ``parts`` the description of each shape merged, in order, and
+    ``ranges`` the (first, end) vertex of each (a part's vertices are contiguous).
     """
 
     positions: np.ndarray
@@ -132,6 +133,7 @@ class BodyMesh:
     joints: np.ndarray
     indices: np.ndarray
     parts: list[str]
+    ranges: list[tuple[int, int]]
 
     @property
     def n_triangles(self) -> int:
@@ -219,7 +221,7 @@ def bone_boxes(sk: Skeleton) -> list[tuple[int, np.ndarray, np.ndarray]]:
 
 def build_body(sk: Skeleton, detail: Detail = LODS[0]) -> BodyMesh:
     """Merge every attachment of ``sk`` (or a box per bone when it has none) at ``detail``."""
-    P, N, C, J, T, names = [], [], [], [], [], []
+    P, N, C, J, T, names, ranges = [], [], [], [], [], [], []
     n = 0
 
     def add(p, nn, tris, color, joint, name):
@@ -230,6 +232,7 @@ def build_body(sk: Skeleton, detail: Detail = LODS[0]) -> BodyMesh:
         J.append(np.full(len(p), joint, dtype=np.int32))
         T.append(np.asarray(tris, dtype=np.int64) + n)
         names.append(name)
+        ranges.append((n, n + len(p)))
         n += len(p)
 
     for a in sk.attachments:
@@ -251,10 +254,10 @@ def build_body(sk: Skeleton, detail: Detail = LODS[0]) -> BodyMesh:
             add(p, nn, box.indices, DEFAULT_COLOR, j, sk.joint_names[j])
     if not P:
         z3 = np.zeros((0, 3), np.float32)
-        return BodyMesh(z3, z3, z3, np.zeros(0, np.int32), np.zeros((0, 3), np.uint32), [])
+        return BodyMesh(z3, z3, z3, np.zeros(0, np.int32), np.zeros((0, 3), np.uint32), [], [])
     return BodyMesh(np.concatenate(P).astype(np.float32), np.concatenate(N).astype(np.float32),
                     np.concatenate(C).astype(np.float32), np.concatenate(J),
-                    np.concatenate(T).astype(np.uint32), names)
+                    np.concatenate(T).astype(np.uint32), names, ranges)
 
 
 def world_points(mesh: BodyMesh, slots: np.ndarray) -> np.ndarray:
