@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from ..scene.skeleton import Skeleton
     from .keyframe import KeyframeAction
 
-# below this many bodies a gather of each body's coefficients is cheaper than sorting by segment
+# below this many bodies a gather of each body's coefficients is cheaper than a pass per segment
 _SMALL_BATCH = 48
 
 
@@ -156,6 +156,9 @@ class _Group:
     bez_cols: np.ndarray   # (Cb,) positions inside the group of channels with Bézier segments
     bez: np.ndarray | None  # (S, 4, Cb)
     contiguous: slice | None
+    cols_full: np.ndarray   # (Cg,) pose indices of the group's channels
+    table_full: np.ndarray  # (S, 5, n_dofs): table spread to pose columns, zero elsewhere
+    gather_full: np.ndarray
 
 
 class Clip:
@@ -167,6 +170,7 @@ class Clip:
     """
 
     stateful = False
+    stateless_full = True  # sample(..., full=True) gives pose-wide values (the player's fast path)
 
     def __init__(self, action: KeyframeAction, skeleton: Skeleton):
         self.action = action
@@ -214,6 +218,9 @@ class Clip:
         codes.sort(key=lambda c: c.dof)
         self.dofs = np.array([c.dof for c in codes], dtype=np.int64)
         C = len(codes)
+        D = self.skeleton.n_dofs
+        self.dof_mask = np.zeros(D, dtype=bool)
+        self.dof_mask[self.dofs] = True
         groups: dict[tuple, list[int]] = {}
         for col, c in enumerate(codes):
             groups.setdefault((c.times.tobytes(), c.delay, c.advance), []).append(col)
@@ -228,8 +235,13 @@ class Clip:
             contiguous = (slice(int(cols_a[0]), int(cols_a[-1]) + 1)
                           if np.array_equal(cols_a, np.arange(cols_a[0], cols_a[-1] + 1)) else None)
             gather = np.ascontiguousarray(table.transpose(0, 2, 1)).reshape(table.shape[0], -1)
+            cols_full = np.array([c.dof for c in cs], dtype=np.int64)
+            table_full = np.zeros((table.shape[0], interp.N_BASIS, D))
+            table_full[:, :, cols_full] = table
+            gather_full = np.ascontiguousarray(table_full.transpose(0, 2, 1)).reshape(table.shape[0], -1)
             self.groups.append(_Group(cols_a, c0.start, c0.t0, c0.inv_dt, table, gather,
-                                      c0.delay, c0.advance, bcols, bez, contiguous))
+                                      c0.delay, c0.advance, bcols, bez, contiguous, cols_full, table_full,
+                                      gather_full))
         self.n_channels = C
         # values at the action's start: the reference of an additive layer
         self.reference = self.sample(np.zeros(1))[0] if C else np.zeros(0)
@@ -243,15 +255,19 @@ class Clip:
         """Time inside the action for action times ``t`` (loop mode applied)."""
         return loop_time(t, self.length, self.loop)
 
-    def sample(self, t: np.ndarray, out: np.ndarray | None = None, state=None, base=None):
-        """Values (N, C) of every channel at action times ``t`` (N,) (seconds since the action
-        started; the loop mode maps them into the action). Returns ``(values, None)``: a keyframe
-        clip writes every channel at every time."""
+    def sample(self, t: np.ndarray, out: np.ndarray | None = None, state=None, base=None, full: bool = False):
+        """Values of every channel at action times ``t`` (N,) (seconds since the action started;
+        the loop mode maps them into the action). Returns ``(values, None)`` (a keyframe clip
+        writes every channel at every time): values (N, C) in the order of :attr:`dofs`, or with
+        ``full=True`` (N, n_dofs) in pose order, where only the columns of :attr:`dof_mask` are
+        meaningful (the player copies them into the pose with one masked copy)."""
         tau = self.local_time(t)
         N = tau.shape[0]
+        width = self.skeleton.n_dofs if full else self.n_channels
         if out is None:
-            out = np.empty((N, self.n_channels))
+            out = np.empty((N, width))
         T = self.length
+        first = True
         for g in self.groups:
             tg = tau
             if g.delay or g.advance:
@@ -260,35 +276,41 @@ class Clip:
             u = (tg - g.t0[seg]) * g.inv_dt[seg]
             np.clip(u, 0.0, 1.0, out=u)
             W = interp.basis(u)  # (N, 5)
-            Cg = g.cols.size
+            table = g.table_full if full else g.table
+            # a lone group fills ``out`` itself; several add up (each is zero outside its columns)
+            dst = out if (full and first and len(self.groups) == 1) else None
             if N <= _SMALL_BATCH:
-                vals = np.einsum("nk,nck->nc", W, g.gather[seg].reshape(N, Cg, interp.N_BASIS))
+                G = (g.gather_full if full else g.gather)[seg].reshape(N, table.shape[2], interp.N_BASIS)
+                vals = np.einsum("nk,nck->nc", W, G)
             else:
-                vals = np.empty((N, Cg))
-                order = np.argsort(seg, kind="stable")
-                bounds = np.searchsorted(seg[order], np.arange(g.start.size + 1))
+                vals = dst if dst is not None else np.empty((N, table.shape[2]))
                 for s in range(g.start.size):
-                    a, b = bounds[s], bounds[s + 1]
-                    if a == b:
-                        continue
-                    rows = order[a:b]
-                    vals[rows] = W[rows] @ g.table[s]
+                    rows = np.flatnonzero(seg == s)
+                    if rows.size:
+                        vals[rows] = W[rows] @ table[s]
             if g.bez is not None:
+                src = g.cols_full[g.bez_cols] if full else g.bez_cols
                 bz = g.bez[seg]  # (N, 4, Cb)
                 isb = ~np.isnan(bz[:, 0, :])
                 if isb.any():
                     x1 = np.where(isb, bz[:, 0, :], 1.0 / 3.0)
                     x2 = np.where(isb, bz[:, 2, :], 2.0 / 3.0)
                     uu = np.broadcast_to(u[:, None], x1.shape)
-                    v0 = g.table[seg, 0, :][:, g.bez_cols]
-                    v1 = v0 + g.table[seg, 1, :][:, g.bez_cols]
-                    bv = _bezier.value(uu, v0, v1, x1, bz[:, 1, :], x2, bz[:, 3, :])
-                    sub = vals[:, g.bez_cols]
-                    vals[:, g.bez_cols] = np.where(isb, bv, sub)
-            if g.contiguous is not None:
+                    c0 = g.table[seg, 0, :][:, g.bez_cols]
+                    c1 = g.table[seg, 1, :][:, g.bez_cols]
+                    bv = _bezier.value(uu, c0, c0 + c1, x1, bz[:, 1, :], x2, bz[:, 3, :])
+                    vals[:, src] = np.where(isb, bv, vals[:, src])
+            if full:
+                if vals is not out:
+                    if first:
+                        out[:] = vals
+                    else:
+                        out += vals
+            elif g.contiguous is not None:
                 out[:, g.contiguous] = vals
             else:
                 out[:, g.cols] = vals
+            first = False
         return out, None
 
     def __repr__(self) -> str:

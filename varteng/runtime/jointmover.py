@@ -316,6 +316,7 @@ class JointMoverClip:
     (DOF, end time). :meth:`sample` runs V-ART's semantics for every body at once."""
 
     stateful = True
+    stateless_full = False
 
     def __init__(self, action: JointMoverAction, skeleton: Skeleton):
         self.action = action

@@ -114,6 +114,7 @@ class Handle:
         self._loops = 0
         self.state = clip.start(player.bodies, np.random.default_rng([player.seed, seq]))
         self.ghost = False
+        self._buf: np.ndarray | None = None  # (bodies, n_dofs) sampling buffer, reused every tick
         self.watcher = None  # a FileWatcher when played with watch=True
 
     # -- time -------------------------------------------------------------------------------------
@@ -203,6 +204,7 @@ class Handle:
             g = Handle.__new__(Handle)
             g.__dict__.update(self.__dict__)
             g.ghost = True
+            g._buf = None
             g._stop_tick = None
             g.stop(crossfade)
             p._handles.append(g)
@@ -524,13 +526,19 @@ class Player:
             keep.append(h)
             L0 = h.local_time(tick)
             L = (L0 + h._offsets[0]) - h._offsets if h._has_offsets else np.full(self.bodies, L0)
-            vals, written = h.clip.sample(L, None, h.state, base)
+            wide = h.clip.stateless_full
+            if wide:
+                if h._buf is None:
+                    h._buf = np.empty(self._state.shape)
+                vals, written = h.clip.sample(L, h._buf, h.state, base, full=True)
+            else:
+                vals, written = h.clip.sample(L, None, h.state, base)
             started = None
             if h._has_offsets:
                 started = L >= 0
                 if started.all():
                     started = None
-            out.append((h, env * h.weight, vals, written, started))
+            out.append((h, env * h.weight, vals, written, started, wide))
             self._handle_events(h, tick, L0, L)
         self._handles = [h for h in keep if not h.finished]
         return out
@@ -558,6 +566,11 @@ class Player:
             self._events.append(Event("finished", h, tick, time, h.action.name))
 
     def _blend(self, samples: list) -> None:
+        """Override actions by priority into the state, then additive ones (see the module doc).
+
+        ``samples``: (handle, weight × envelope, values, written mask or None, started mask or
+        None, wide) per playing action; ``wide`` values are (bodies, n_dofs) in pose order (only
+        the clip's columns meaningful), others (bodies, C) in the order of ``clip.dofs``."""
         acc, rem, state = self._acc, self._rem, self._state
         D = state.shape[1]
         over = sorted((s for s in samples if s[0].layer == "override"),
@@ -565,7 +578,7 @@ class Player:
         free = np.ones(D, dtype=bool)     # columns no handle has written yet this tick
         full = np.zeros(D, dtype=bool)    # columns fully taken (rem == 0 for every body)
         partial = False
-        for h, w, vals, written, started in over:
+        for h, w, vals, written, started, wide in over:
             if w <= 0:
                 continue
             cols = h.clip.dofs
@@ -573,10 +586,15 @@ class Player:
             simple = (w >= 1.0 and cm is None and written is None and started is None)
             if simple and free[cols].all():
                 # the common case: first to write these DOFs, at full weight: straight into the state
-                state[:, cols] = vals
+                if wide:
+                    np.putmask(state, np.broadcast_to(h.clip.dof_mask, state.shape), vals)
+                else:
+                    state[:, cols] = vals
                 full[cols] = True
                 free[cols] = False
                 continue
+            if wide:
+                vals = vals[:, cols]
             # general case: take what is left of each DOF, per body
             fresh = cols[free[cols]]
             if fresh.size:
@@ -588,8 +606,10 @@ class Player:
                 acc[:, took] = state[:, took]
                 rem[:, took] = 0.0
                 full[took] = False
-            wb = np.full(vals.shape, min(w, 1.0)) if cm is None else np.broadcast_to(np.minimum(w * cm, 1.0),
-                                                                                      vals.shape).copy()
+            if cm is None:
+                wb = np.full(vals.shape, min(w, 1.0))
+            else:
+                wb = np.broadcast_to(np.minimum(w * cm, 1.0), vals.shape).copy()
             if written is not None:
                 wb *= written
             if started is not None:
@@ -608,17 +628,21 @@ class Player:
                 acc[:, fullc] = state[:, fullc]
                 rem[:, fullc] = 0.0
             r = rem[:, touched]
-            mixed = acc[:, touched] + r * state[:, touched]
+            mixed = np.clip(acc[:, touched] + r * state[:, touched], 0.0, 1.0)
             state[:, touched] = np.where(r <= 0.0, mixed, state[:, touched])
             np.copyto(anim, state)
             anim[:, touched] = mixed
         else:
             # every written DOF was fully covered (and written into the state): the rest hold
+            np.clip(state, 0.0, 1.0, out=state)
             np.copyto(anim, state)
-        for h, w, vals, written, started in samples:
+        additive = False
+        for h, w, vals, written, started, wide in samples:
             if h.layer != "additive" or w <= 0:
                 continue
             cols = h.clip.dofs
+            if wide:
+                vals = vals[:, cols]
             cm = h._columns_mask()
             d = (vals - h.clip.reference) * w
             if cm is not None:
@@ -628,7 +652,9 @@ class Player:
             if started is not None:
                 d *= started[:, None]
             anim[:, cols] += d
-        np.clip(anim, 0.0, 1.0, out=anim)
+            additive = True
+        if additive:
+            np.clip(anim, 0.0, 1.0, out=anim)
 
     def _deliver(self) -> None:
         with self._lock:
