@@ -537,3 +537,65 @@ def test_keyframe_to_joint_mover_refuses_what_it_cannot_say(sk):
         c.add_key("L_armJoint", "FLEX", 0, 0.2)
         c.add_key("L_armJoint", "FLEX", 1, 0.3)
         assert to_joint_mover(c).length == 1
+
+
+def test_names_checked_at_play_time_keep_file_and_line(scene, tmp_path):
+    p = write(tmp_path, kf_xml("\n" + frame(0, ("FLEX", 0.5, ""), joint="ghostJoint")))
+    a = load_action(p)                     # no scene: names are not checked yet
+    player = varteng.Player(scene)
+    with pytest.raises(VartengError, match="ghostJoint") as e:
+        player.play(a)
+    assert e.value.file == str(p) and e.value.line == 2 and player.handles == []
+    q = write(tmp_path, "<?xml version='1.0'?>\n" + jm_xml("\n" + jm("ghostJoint", 1, "linear",
+                                                                    ("FLEX", 0, 1, 0.5, ""))), "jm.xml")
+    with pytest.raises(VartengError, match="ghostJoint") as e:
+        player.play(load_action(q))
+    assert e.value.file == str(q) and e.value.line == 3
+
+
+def test_joint_mover_edit_while_playing(scene, sk):
+    d = sk.dof_index("R_armJoint", "FLEX")
+    a = action_from_string(jm_xml(jm("R_armJoint", 2.0, "linear", ("FLEX", 0, 1, 0.9, ""))), scene)
+    p = varteng.Player(scene, rate=10)
+    p.play(a)
+    p.step(10)
+    mid = p.pose[d]
+    from varteng.runtime import DofMovement
+    a.movements[0].dofs.append(DofMovement("ADDUCT", 0.5, 1.0, 0.1))
+    a.movements[0].dofs[0].target = 0.3
+    a.touch()
+    p.step(10)
+    assert p.pose[d] == 0.3 and mid != 0.3
+    assert p.pose[sk.dof_index("R_armJoint", "ADDUCT")] == 0.1
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.xml")), ids=lambda p: p.name)
+def test_every_example_loads_plays_and_round_trips(scene, tmp_path, path):
+    a = load_action(path, scene)
+    out = tmp_path / path.name
+    a.save(out)
+    assert load_action(out, scene) == a
+    p = varteng.Player(scene, rate=30)
+    p.play(a)
+    p.step(30)
+    assert np.all((p.pose >= 0) & (p.pose <= 1))
+
+
+def test_walk_example_file_is_the_built_in_walk(scene):
+    assert load_action(EXAMPLES / "walk.xml", scene) == varteng.walk_action(scene)
+
+
+def test_cyclic_vpat_style_joint_mover(scene, sk):
+    a = load_action(EXAMPLES / "nod.xml", scene)
+    assert a.cycle and a.movements[0].overshoot == 0.15 and a.movements[2].attribute_style
+    d = sk.dof_index("headJoint", "FLEX")
+    p = varteng.Player(scene, rate=50)
+    p.play(a)
+    vals = []
+    for _ in range(160):
+        p.step()
+        vals.append(p.pose[d])
+    vals = np.array(vals)
+    assert vals.max() > 0.65                      # the overshoot passes the target
+    assert vals[63] == pytest.approx(0.4545)      # back down at 0.8 × 1.6 s, in both cycles
+    assert vals[143] == pytest.approx(0.4545)

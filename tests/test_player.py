@@ -357,3 +357,29 @@ def test_bad_play_arguments(scene):
 def test_key_class_roundtrip_fields():
     k = Key(0.5, 0.25, "hermite", in_slope=1.0)
     assert k.interpolation == "hermite" and k.out_slope is None
+
+
+def test_seek_reports_only_markers_passed_after_it(scene):
+    sk = scene.skeleton
+    a = ramp(sk, T=2.0, loop="repeat")
+    a.add_marker("early", 0.2)
+    a.add_marker("late", 1.5)
+    p = varteng.Player(scene, rate=10)
+    h = p.play(a)
+    p.step(1)
+    h.seek(1.0)
+    p.step(6)
+    assert [(e.name, e.tick) for e in p.poll_events() if e.kind == "marker"] == [("late", 6)]
+
+
+def test_ping_pong_markers_and_loops(scene):
+    sk = scene.skeleton
+    a = ramp(sk, T=1.0, loop="ping-pong")
+    a.add_marker("end", 1.0)
+    a.add_marker("q", 0.25)
+    p = varteng.Player(scene, rate=4)
+    p.play(a)
+    p.step(12)          # 3 s: forward, back, forward
+    got = [(e.kind, e.name, e.tick) for e in p.poll_events()]
+    assert got == [("marker", "q", 1), ("marker", "end", 4), ("loop", "ramp", 4), ("marker", "q", 7),
+                   ("loop", "ramp", 8), ("marker", "q", 9), ("marker", "end", 12), ("loop", "ramp", 12)]

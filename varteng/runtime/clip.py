@@ -19,11 +19,13 @@ channel compilations, which is how the tests see that an edit touched one channe
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import FileFormatError, UnknownNameError
 from . import interp
 from .interp import bezier as _bezier
 
@@ -200,7 +202,14 @@ class Clip:
                 continue
             ver = act.channel_version(k)
             if force or k not in self._codes or self._versions.get(k) != ver:
-                self._codes[k] = compile_channel(act, k[0], k[1], self.skeleton)
+                try:
+                    self._codes[k] = compile_channel(act, k[0], k[1], self.skeleton)
+                except UnknownNameError as e:
+                    # an action loaded without a scene meets its skeleton here: keep file and line
+                    keys = act.channels[k].keys
+                    line = keys[0].line if keys else act.channels[k].settings.line
+                    where = os.fspath(act.path) if act.path else None
+                    raise FileFormatError(e.message, where, line) from None
                 self._versions[k] = ver
                 self.channel_compiles += 1
                 changed = True

@@ -339,7 +339,13 @@ class JointMoverClip:
             for dm in jm.dofs:
                 err = dm.error or (MoveError(jm.overshoot or 0.0, jm.offset or 0.0)
                                    if (jm.overshoot or jm.offset) else None)
-                rows.append((sk.dof_index(jm.joint, dm.dof), dm.initial * jm.duration, dm.final * jm.duration,
+                try:
+                    dof = sk.dof_index(jm.joint, dm.dof)
+                except UnknownNameError as e:
+                    # an action loaded without a scene meets its skeleton here: keep file and line
+                    where = os.fspath(act.path) if act.path else None
+                    raise FileFormatError(e.message, where, dm.line or jm.line) from None
+                rows.append((dof, dm.initial * jm.duration, dm.final * jm.duration,
                              dm.target, _CODE[jm.interpolation], 0.0 if jm.lo is None else jm.lo,
                              1.0 if jm.hi is None else jm.hi, err, dm.noise))
         rows.sort(key=lambda r: (r[0], r[2], r[1]))
@@ -370,7 +376,8 @@ class JointMoverClip:
         self.loop = act.loop
         self.speed = float(act.speed)
         self.markers: list[tuple[str, float]] = []
-        self.reference = np.zeros(self.n_channels)
+        # an additive joint-mover adds its DOFs' angles from zero rotation
+        self.reference = sk.zero[self.dofs].copy()
         self._ar = np.arange(M)
         # the movement before each one on the same DOF (movements are sorted by DOF, then end)
         self._prev = np.maximum(self._ar - 1, 0)

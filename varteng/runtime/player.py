@@ -173,7 +173,8 @@ class Handle:
             raise VartengError(f"cannot seek to {seconds!r} s")
         self._anchor_tick = self.player.clock.tick
         self._anchor_local = s + self._offsets[0]
-        self._prev_local = None
+        # the next tick reports markers passed after this point (from 0: including one at 0)
+        self._prev_local = s if s > 0 else None
         if self.clip.stateful:
             rng = np.random.default_rng([self.player.seed, self._seq])
             self.state = self.clip.start(self.player.bodies, rng, at=s)
@@ -503,6 +504,11 @@ class Player:
         for h in self._handles:
             if h.clip.refresh():
                 h._colmask_for = None
+                if h.clip.stateful:
+                    # a joint-mover edit: movements may have come or gone; restart the per-body
+                    # state at the current time (DOFs carry on from where they are)
+                    rng = np.random.default_rng([self.seed, h._seq, tick])
+                    h.state = h.clip.start(self.bodies, rng, at=max(h.local_time(tick), 0.0))
             if h.clip.speed != h._clip_speed:
                 # the action's speed was edited: keep its time continuous at this boundary
                 s = h.clip.speed
@@ -551,16 +557,23 @@ class Player:
         if h.ghost:
             return
         time = self.time
+        # loops and markers passed in this tick, in the order of action time (a marker at the
+        # end of a pass comes before the loop that follows it)
+        found: list[tuple[float, int, str, str, int]] = []
         if T > 0 and prev is not None and L0 > prev and clip.loop != "once":
-            n = int(math.floor(L0 / T)) - int(math.floor(max(prev, 0.0) / T))
-            for _ in range(max(n, 0)):
-                h._loops += 1
-                self._events.append(Event("loop", h, tick, time, h.action.name, h._loops))
+            for k in range(int(math.floor(max(prev, 0.0) / T)) + 1, int(math.floor(L0 / T)) + 1):
+                found.append((k * T, 1, "loop", h.action.name, 0))
         if clip.markers and L0 >= 0:
             lo = -1e-12 if prev is None or prev < 0 else prev
             for name, m in clip.markers:
-                for occ in _occurrences(m, T, clip.loop, lo, L0):
-                    self._events.append(Event("marker", h, tick, time, name, occ))
+                for k, at in _occurrences(m, T, clip.loop, lo, L0):
+                    found.append((at, 0, "marker", name, k))
+        found.sort(key=lambda f: (f[0], f[1]))
+        for _, _, kind, name, k in found:
+            if kind == "loop":
+                h._loops += 1
+                k = h._loops
+            self._events.append(Event(kind, h, tick, time, name, k))
         if clip.loop == "once" and float(L.min()) >= T:
             h.finished = True
             self._events.append(Event("finished", h, tick, time, h.action.name))
@@ -674,27 +687,21 @@ class Player:
                 f"({self.time:.3f} s @ {self.rate:g} Hz)>")
 
 
-def _occurrences(m: float, T: float, loop: str, lo: float, hi: float) -> list[int]:
-    """Indices k of the times marker ``m`` is passed in action time (lo, hi]."""
+def _occurrences(m: float, T: float, loop: str, lo: float, hi: float) -> list[tuple[int, float]]:
+    """(pass number, action time) of each time marker ``m`` is passed in action time (lo, hi]."""
     if T <= 0:
-        return [0] if lo < 0 <= hi else []
+        return [(0, 0.0)] if lo < 0 <= hi else []
     if loop == "once":
-        return [0] if lo < m <= hi else []
+        return [(0, m)] if lo < m <= hi else []
+    period = T if loop == "repeat" else 2 * T
+    # ping-pong passes forward at m + 2kT and back at 2T - m + 2kT (an end once per bounce)
+    firsts = (m,) if loop == "repeat" or m in (0.0, T) else (m, 2 * T - m)
     out = []
-    if loop == "repeat":
-        k = math.floor((lo - m) / T) + 1
-        while m + k * T <= hi:
-            if m + k * T > lo:
-                out.append(k)
-            k += 1
-        return out
-    # ping-pong: forward passes at m + 2kT, backward at 2T - m + 2kT
-    for first in (m, 2 * T - m):
-        if first == 2 * T - m and (m == T or m == 0.0) and first != m:
-            continue  # a marker at an end is passed once per bounce
-        k = math.floor((lo - first) / (2 * T)) + 1
-        while first + 2 * k * T <= hi:
-            if first + 2 * k * T > lo:
-                out.append(k)
+    for first in firsts:
+        k = math.floor((lo - first) / period) + 1
+        while first + k * period <= hi:
+            at = first + k * period
+            if at > lo:
+                out.append((k, at))
             k += 1
     return out
