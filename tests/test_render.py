@@ -251,9 +251,13 @@ def test_selection_highlights_only_that_joint(surf, human):
     px = project(r.view_proj, pts @ M[:3, :3].T + M[:3, 3], SMALL)
     assert xs.min() >= px[:, 0].min() - 2 and xs.max() <= px[:, 0].max() + 2
     assert ys.min() >= px[:, 1].min() - 2 and ys.max() <= px[:, 1].max() + 2
+    assert r.selected == j
     with pytest.raises(VartengError, match="unknown joint"):
         r.selected = "noSuchJoint"
-        r.draw(world, surf.fbo)
+    assert r.selected == j  # a bad name leaves the selection as it was
+    r.selected = None
+    r.draw(world, surf.fbo)
+    np.testing.assert_array_equal(surf.read(), plain)
     r.release()
 
 
@@ -415,3 +419,86 @@ def test_no_display_is_a_clear_message(monkeypatch):
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     with pytest.raises(RenderError, match="xvfb"):
         Window((64, 64))
+
+
+# -- camera ----------------------------------------------------------------------------------------
+@pytest.mark.parametrize("az,el,aspect", [(30, 15, 4 / 3), (-120, 60, 1.0), (90, 0, 2.0), (0, -20, 0.5)])
+def test_framing_keeps_every_corner_in_view_and_is_tight(az, el, aspect):
+    lo, hi = np.array([-2.0, 0.0, -1.0]), np.array([3.0, 1.8, 4.0])
+    cam = OrbitCamera(azimuth=az, elevation=el)
+    cam.frame(lo, hi, aspect=aspect)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    vp = cam.projection(aspect, 5.0) @ cam.view()
+    h = np.c_[corners, np.ones(8)] @ vp.T
+    ndc = h[:, :2] / h[:, 3:]
+    assert (np.abs(ndc) <= 1.0).all() and (h[:, 3] > 0).all()
+    assert np.abs(ndc).max() > 0.85  # not needlessly far away
+
+
+def test_camera_from_a_scene_look_and_interaction():
+    cam = OrbitCamera.from_look((2.0, 3.0, 4.0), (0.0, 1.0, 0.0))
+    np.testing.assert_allclose(cam.eye, [2, 3, 4], atol=1e-12)
+    front = OrbitCamera(azimuth=0, elevation=0, distance=3, target=np.zeros(3))
+    np.testing.assert_allclose(front.eye, [0, 0, 3], atol=1e-12)  # azimuth 0: in front of a +Z facer
+    left = OrbitCamera(azimuth=90, elevation=0, distance=3, target=np.zeros(3))
+    np.testing.assert_allclose(left.eye, [3, 0, 0], atol=1e-12)  # 90: on the body's left (+X)
+    front.orbit(0, 200)
+    assert front.elevation == 89
+    front.zoom(0.5)
+    assert front.distance == 1.5
+    before = front.target.copy()
+    front.pan(0.5, 0)
+    assert np.linalg.norm(front.target - before) > 0
+
+
+def test_camera_text():
+    assert OrbitCamera.parse("30,15,4") == (30, 15, 4)
+    assert OrbitCamera.parse(" -45 , 10 ") == (-45, 10, None)
+    for bad in ("north", "1,2,3,4", "1,2,-3", "nan,1,2", "1"):
+        with pytest.raises(VartengError, match="camera"):
+            OrbitCamera.parse(bad)
+
+
+# -- capture ---------------------------------------------------------------------------------------
+def test_contact_sheet_tiles_frames_in_order():
+    from varteng.render import contact_sheet
+
+    frames = [np.full((10, 20, 3), k * 30, np.uint8) for k in range(6)]
+    sheet = contact_sheet(frames, columns=4, gap=2)
+    assert sheet.shape == (2 * 10 + 3 * 2, 4 * 20 + 5 * 2, 3)
+    assert (sheet[2:12, 2:22] == 0).all() and (sheet[14:24, 24:44] == 150).all()
+    assert (sheet[0, :] == 255).all()
+    with pytest.raises(VartengError):
+        contact_sheet([])
+
+
+def test_capture_refuses_what_it_cannot_write(tmp_path):
+    from varteng.render import save_image, write_video
+
+    img = np.zeros((4, 4, 3), np.uint8)
+    with pytest.raises(VartengError, match=".png"):
+        save_image(tmp_path / "a.jpg", img)
+    with pytest.raises(VartengError, match="uint8"):
+        save_image(tmp_path / "a.png", img.astype(np.float32))
+    with pytest.raises(VartengError, match=".mp4 or .gif"):
+        write_video(tmp_path / "a.avi", [img], 30)
+    with pytest.raises(VartengError, match="> 0"):
+        write_video(tmp_path / "a.mp4", [img], 0)
+    save_image(tmp_path / "sub" / "a.png", img)
+    assert (tmp_path / "sub" / "a.png").is_file()
+
+
+def test_progress_bar_counts_frames():
+    import io
+
+    from varteng.render.capture import Progress
+
+    out = io.StringIO()
+    bar = Progress(3, "writing x.mp4", force=True, stream=out)
+    for _ in range(3):
+        bar.update()
+    text = out.getvalue()
+    assert "writing x.mp4 1/3" in text and "3/3 [" + "#" * 30 + "]" in text and text.endswith("\n")
+    quiet = io.StringIO()
+    Progress(3, stream=quiet).update()  # not a terminal: silent
+    assert quiet.getvalue() == ""

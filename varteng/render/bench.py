@@ -122,3 +122,18 @@ def bare_fps(n_instances: int, triangles_each: int = 512, size: tuple[int, int] 
     finally:
         surf.release()
     return {"fps": frames / dt, "ms": 1000 * dt / frames, "triangles": int(len(sh.indices)) * n_instances}
+
+
+def main() -> None:
+    """``python -m varteng.render.bench``: the renderer's figures at 640×480 and the floor loop."""
+    print(f"{'bodies':>7} {'fps':>8} {'ms':>7} {'draw calls':>10} {'triangles':>10}  lod (full, mid, low)")
+    for n, frames in ((1, 300), (100, 60), (1000, 30)):
+        r = render_fps(n, frames=frames)
+        print(f"{n:>7} {r['fps']:8.1f} {r['ms']:7.2f} {r['draw_calls']:>10} {r['triangles']:>10}  {r['lod']}")
+    b = bare_fps(1000, 512, frames=30)
+    rate = b["triangles"] / b["ms"] / 1e3
+    print(f"bare instanced loop, 1000 × 512 triangles: {b['fps']:.1f} fps ({rate:.1f} M triangles/s)")
+
+
+if __name__ == "__main__":
+    main()

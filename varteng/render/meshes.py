@@ -36,8 +36,9 @@ class Detail:
     min_sphere: float = 0.0
 
 
-#: full detail, a middle set, and the cheap set used for distant bodies
-LODS = (Detail((12, 8), 12, True, 0.0), Detail((8, 5), 8, True, 0.04), Detail((4, 3), 4, True, 0.07))
+#: full detail, a middle set, and the cheap set used for distant bodies: there, open cylinders
+#: (their ends are hidden by the joint spheres kept, or a pixel wide) save a fifth of the triangles
+LODS = (Detail((12, 8), 12, True, 0.0), Detail((8, 5), 8, True, 0.04), Detail((4, 3), 4, False, 0.07))
 
 
 @dataclass

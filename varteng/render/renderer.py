@@ -97,8 +97,9 @@ class Renderer:
         self.slots = sk.n_joints + 1
         self.lod_pixels = tuple(float(p) for p in lod_pixels)
         self.skeleton = bool(skeleton)
-        self.selected: int | str | None = None
+        self._selected = -1
         self.selected_body = -1
+        self.refresh_lights()
         self.background = BACKGROUND
         self.stats = FrameStats()
         self._objs: list = []
@@ -283,8 +284,12 @@ class Renderer:
         return [np.flatnonzero(visible & (level == k)).astype(np.int32)
                 for k in range(len(self.meshes))], culled
 
+    def refresh_lights(self) -> None:
+        """Read the scene graph's lights again (after an edit); drawing uses what this found."""
+        self._scene_lights = scene_lights(self.scene)[:4]
+
     def _lights(self, prog, cam: OrbitCamera) -> None:
-        lights = scene_lights(self.scene)[:4]
+        lights = self._scene_lights
         pos = np.zeros((4, 4), np.float32)
         col = np.zeros((4, 3), np.float32)
         if lights:
@@ -316,15 +321,24 @@ class Renderer:
         prog["u_sky"].value = tuple(map(float, sky))
         prog["u_ground"].value = tuple(map(float, ground))
 
-    def selected_slot(self) -> int:
-        if self.selected is None:
-            return -1
-        if isinstance(self.selected, str):
-            return self.sk.joint_index(self.selected)
-        j = int(self.selected)
-        if not -1 <= j < self.n_joints:
+    @property
+    def selected(self) -> int | None:
+        """Index of the highlighted joint, or None. Set it to an index, a joint name or None
+        (an unknown name raises :class:`UnknownNameError` at once)."""
+        return None if self._selected < 0 else self._selected
+
+    @selected.setter
+    def selected(self, joint: int | str | None) -> None:
+        if joint is None:
+            self._selected = -1
+            return
+        j = self.sk.joint_index(joint) if isinstance(joint, str) else int(joint)
+        if not 0 <= j < self.n_joints:
             raise VartengError(f"selected joint {j} out of range (the scene has {self.n_joints})")
-        return j
+        self._selected = j
+
+    def selected_slot(self) -> int:
+        return self._selected
 
     def draw(self, world: np.ndarray, framebuffer: moderngl.Framebuffer | None = None,
              viewport: tuple[int, int, int, int] | None = None, clear: bool = True) -> FrameStats:
