@@ -114,3 +114,16 @@ def test_the_scene_camera_is_used(surf, robot):
     np.testing.assert_allclose(r.camera.eye, cam.position, atol=1e-9)
     np.testing.assert_allclose(r.camera.target, cam.target, atol=1e-9)
     r.release()
+
+
+def test_the_robot_plays_its_joint_mover_action(surf, robot):
+    player = varteng.Player(robot, rate=60)
+    player.play(varteng.load_action(ROBOT / "reach.xml", robot))
+    r = Renderer(surf.ctx, robot)
+    shots = []
+    for tick in (1, 96, 150):
+        player.step(tick - player.tick)
+        r.draw(player.world, surf.fbo)
+        shots.append(surf.read())
+    r.release()
+    assert not np.array_equal(shots[0], shots[1]) and not np.array_equal(shots[1], shots[2])
