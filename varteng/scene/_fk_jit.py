@@ -1,16 +1,18 @@
-"""The numba kernel of forward kinematics (stage 2 of :mod:`varteng.scene.fk`).
+"""The numba kernel of forward kinematics (the JIT path of :mod:`varteng.scene.fk`).
 
 Imported only when :func:`varteng.scene.fk.forward` first runs with the JIT on, so importing
 varteng does not import numba; compiled on first call per dtype and cached on disk
 (``cache=True``).
 
-Layout: struct of arrays with bodies last, in blocks of :data:`NB` bodies. For each joint (in
-topological order) and each of its DOFs, one loop over the block's bodies builds the DOF's
-affine matrix ``[R | t]`` from its cosine and sine and multiplies it in. The scratch rows are
-``NB`` apart with ``NB`` a compile-time constant, so LLVM can prove the rows disjoint and
-vectorises these branch-free loops (checked: the float32 kernel runs in AVX registers). A
-block's world matrices stay in a (J · 12 · NB) scratch that fits in L2; the last loop writes
-them out as (B, J, 4, 4). ``fastmath={"contract"}`` only lets LLVM fuse multiply-adds.
+Layout: struct of arrays with bodies last, in blocks of :data:`NB` bodies. Per block: the poses
+are clipped and transposed into DOF rows, coupled limits clamp them, a branch-free polynomial
+``sincos`` (float64 inside) gives every DOF's cosine and sine; then for each joint (in
+topological order) and each of its DOFs one loop over the block's bodies multiplies the DOF's
+affine matrix ``[R | t]`` in. The scratch rows are ``NB`` apart with ``NB`` a compile-time
+constant, so LLVM can prove them disjoint and vectorises these loops (a helper called inside a
+loop would not be inlined, so the loop bodies are written out). A block's world matrices stay
+in a (J · 12 · NB) scratch that fits in L2; the last loop writes them out as (B, J, 4, 4).
+``fastmath={"contract"}`` only lets LLVM fuse multiply-adds.
 
 With ``R = aaᵀ + c (I - aaᵀ) + s K`` (K the cross-product matrix of the unit axis a), the
 translation of a rotation about the pivot p is ``t = p - R p = (1 - c) u - s v`` with
@@ -18,6 +20,8 @@ translation of a rotation about the pivot p is ``t = p - R p = (1 - c) u - s v``
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
@@ -29,37 +33,62 @@ _jit = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract
 
 
 @_jit
-def compose(cT: np.ndarray, sT: np.ndarray, cen: np.ndarray, evo_row: np.ndarray, RA: np.ndarray,
-            RC: np.ndarray, RS: np.ndarray, U: np.ndarray, V: np.ndarray, axis: np.ndarray,
+def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarray, mod_o: np.ndarray,
+            mod_lo: np.ndarray, mod_hi: np.ndarray, evo_row: np.ndarray, evo_ctrl: np.ndarray,
+            centre: np.ndarray, axis: np.ndarray, RA: np.ndarray, RC: np.ndarray, RS: np.ndarray,
+            U: np.ndarray, V: np.ndarray, akind: np.ndarray, asign: np.ndarray, pivot: np.ndarray,
             jdofs: np.ndarray, ndof: np.ndarray, offset: np.ndarray, off_rot: np.ndarray,
             parent: np.ndarray, out: np.ndarray, one: float) -> None:
-    """Fill ``out`` (B, J · 16), the rows of (B, J, 4, 4), with world matrices.
+    """Fill ``out`` (B, J · 16), the rows of (B, J, 4, 4), with the world matrices of ``pose``
+    (B, D) normalised positions.
 
-    ``cT``, ``sT`` (D, B): cosine and sine of every DOF's angle; ``cen`` (E, 3, B) the moving
-    pivots of evoluta DOFs, ``evo_row`` (D,) a DOF's row in it or -1. Per DOF (rows of 9 are a
-    3×3 matrix row-major): ``RA`` = aaᵀ, ``RC`` = I - aaᵀ, ``RS`` = K; ``U``, ``V`` (D, 3) as
-    above; ``axis`` (D, 3). Per joint: ``jdofs`` (J, 3) DOF indices, ``ndof`` (J,) used;
-    ``offset`` (J, 12) the fixed affine transform above the joint, ``off_rot`` (J,) whether its
-    rotation part is not the identity; ``parent`` (J,), ``parent[j] < j``, -1 for a root.
-    ``one`` is 1 in the working dtype (so float32 stays float32).
+    Per DOF: ``lo``, ``span`` (D,) radians (float64); coupled limits ``mod_d``/``mod_o`` (m,) the
+    clamped DOF and the one it reads, ``mod_lo``/``mod_hi`` (m, 1025) the limit curves tabulated
+    over [0, 1]; ``evo_row`` (D,) a DOF's row in ``evo_ctrl`` (E, 4, 3) or -1; ``centre``,
+    ``axis`` (D, 3) float64. In the working dtype, rows of 9 being 3×3 matrices row-major:
+    ``RA`` = aaᵀ, ``RC`` = I - aaᵀ, ``RS`` = K; ``U``, ``V`` (D, 3) as above; ``akind`` (D,)
+    0, 1, 2 for an axis along ±x, ±y, ±z (the cheaper rotation), 3 otherwise, with ``asign``
+    (D,) its sign and ``pivot`` (D, 3) the fixed centres. Per joint:
+    ``jdofs`` (J, 3) DOF indices, ``ndof`` (J,) used; ``offset`` (J, 12) the fixed affine
+    transform above the joint, ``off_rot`` (J,) whether its rotation is not the identity;
+    ``parent`` (J,), ``parent[j] < j``, -1 for a root. ``one`` is 1 in the working dtype.
     """
-    D, B = cT.shape
+    B, D = pose.shape
     J = jdofs.shape[0]
-    W = np.empty(J * 12 * NB, cT.dtype)
-    M = np.empty(12 * NB, cT.dtype)
-    P = np.empty((6, NB), cT.dtype)
+    dt = out.dtype
+    Q = np.empty(D * NB)                     # clamped positions, float64, DOF rows
+    C = np.empty(D * NB, dt)                 # cosines and sines, DOF rows
+    S = np.empty(D * NB, dt)
+    X = np.empty((max(mod_d.shape[0], 1), NB))
+    W = np.empty(J * 12 * NB, dt)
+    M = np.empty(12 * NB, dt)
+    P = np.empty((6, NB), dt)
     for b0 in range(0, B, NB):
         n = min(NB, B - b0)
+        _load(Q, pose, b0, n)
+        if mod_d.shape[0]:
+            _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n)
+        for d in range(D):
+            _sincos(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
         for j in range(J):
             _identity(M, n, one)
             for kk in range(ndof[j]):
                 d = jdofs[j, kk]
                 e = evo_row[d]
-                if e < 0:
-                    _dof_fixed(M, cT[d, b0:b0 + n], sT[d, b0:b0 + n], RA[d], RC[d], RS[d], U[d], V[d], n, one)
+                c = C[d * NB:d * NB + n]
+                s = S[d * NB:d * NB + n]
+                kind = akind[d]
+                if e < 0 and kind == 0:
+                    _dof_x(M, c, s, asign[d], pivot[d, 1], pivot[d, 2], n, one)
+                elif e < 0 and kind == 1:
+                    _dof_y(M, c, s, asign[d], pivot[d, 2], pivot[d, 0], n, one)
+                elif e < 0 and kind == 2:
+                    _dof_z(M, c, s, asign[d], pivot[d, 0], pivot[d, 1], n, one)
+                elif e < 0:
+                    _dof_fixed(M, c, s, RA[d], RC[d], RS[d], U[d], V[d], n, one)
                 else:
-                    _pivots(P, cen[e, :, b0:b0 + n], axis[d], n)
-                    _dof_moving(M, cT[d, b0:b0 + n], sT[d, b0:b0 + n], RA[d], RC[d], RS[d], P, n, one)
+                    _pivots(P, Q[d * NB:d * NB + n], evo_ctrl[e], centre[d], axis[d], n)
+                    _dof_moving(M, c, s, RA[d], RC[d], RS[d], P, n, one)
             if off_rot[j]:
                 _offset(M, offset[j], n)
             else:
@@ -89,6 +118,72 @@ def compose(cT: np.ndarray, sT: np.ndarray, cen: np.ndarray, evo_row: np.ndarray
 
 
 @_jit
+def _load(Q, pose, b0, n):
+    """The block's positions clipped to [0, 1], transposed into DOF rows of ``Q``."""
+    D = pose.shape[1]
+    for i in range(n):
+        row = pose[b0 + i]
+        for d in range(D):
+            v = np.float64(row[d])
+            Q[d * NB + i] = min(max(v, 0.0), 1.0)
+
+
+@_jit
+def _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n):
+    """Coupled limits: every modifier reads the positions as clipped, then all are clamped
+    (as :meth:`Skeleton.clamp`); the curves are linear between their 1025 samples."""
+    m_count = mod_d.shape[0]
+    last = mod_lo.shape[1] - 1
+    for m in range(m_count):
+        d, o = mod_d[m], mod_o[m]
+        lo_d, span_d = lo[d], span[d]
+        tl, th = mod_lo[m], mod_hi[m]
+        for i in range(n):
+            f = Q[o * NB + i] * last
+            k = min(int(f), last - 1)
+            f -= k
+            ylo = tl[k] + f * (tl[k + 1] - tl[k])
+            yhi = th[k] + f * (th[k + 1] - th[k])
+            a = max(lo_d, ylo)
+            b = max(min(lo_d + span_d, yhi), a)
+            ang = min(max(lo_d + Q[d * NB + i] * span_d, a), b)
+            X[m, i] = (ang - lo_d) / span_d if span_d > 0 else 0.0
+    for m in range(m_count):
+        d = mod_d[m]
+        for i in range(n):
+            Q[d * NB + i] = X[m, i]
+
+
+# sin and cos of r in [-π/4, π/4]: Taylor to r^15 and r^16 (truncation below 1e-16)
+_S1, _S2, _S3, _S4 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
+_S5, _S6, _S7 = -1.0 / 39916800.0, 1.0 / 6227020800.0, -1.0 / 1307674368000.0
+_C1, _C2, _C3, _C4 = -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0
+_C5, _C6, _C7, _C8 = -1.0 / 3628800.0, 1.0 / 479001600.0, -1.0 / 87178291200.0, 1.0 / 20922789888000.0
+_TWO_OVER_PI = 0.6366197723675814
+_PIO2_HI = 1.5707963267948966          # π/2 in two parts (Cody and Waite)
+_PIO2_LO = 6.123233995736766e-17
+
+
+@_jit
+def _sincos(q, lo, span, c, s, n):
+    """``c``, ``s`` = cos and sin of ``lo + q · span`` (float64 inside), branch-free so that the
+    loop vectorises: reduction to [-π/4, π/4] by the nearest multiple of π/2, two polynomials,
+    the quadrant picking and signing them."""
+    for i in range(n):
+        x = lo + q[i] * span
+        k = math.floor(x * _TWO_OVER_PI + 0.5)
+        r = (x - k * _PIO2_HI) - k * _PIO2_LO
+        z = r * r
+        sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * (_S6 + z * _S7))))))
+        cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * (_C6 + z * (_C7 + z * _C8)))))))
+        quad = int(k) & 3
+        sv = cr if quad & 1 else sr
+        cv = sr if quad & 1 else cr
+        s[i] = -sv if quad & 2 else sv
+        c[i] = -cv if (quad + 1) & 2 else cv
+
+
+@_jit
 def _identity(M, n, one):
     zero = one - one
     for k in range(12):
@@ -98,11 +193,17 @@ def _identity(M, n, one):
 
 
 @_jit
-def _pivots(P, cen, a, n):
-    """Rows u (0..2) and v (3..5) of each body's moving pivot ``cen`` (3, n) into ``P`` (6, NB)."""
+def _pivots(P, q, k, centre, a, n):
+    """Rows u (0..2) and v (3..5) of each body's moving pivot ``centre + B(q)`` into ``P``, with
+    ``k`` (4, 3) the evoluta's control points and ``a`` the unit axis."""
     ax, ay, az = a[0], a[1], a[2]
     for i in range(n):
-        px, py, pz = cen[0, i], cen[1, i], cen[2, i]
+        t = q[i]
+        u = 1.0 - t
+        b0, b1, b2, b3 = u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t
+        px = centre[0] + b0 * k[0, 0] + b1 * k[1, 0] + b2 * k[2, 0] + b3 * k[3, 0]
+        py = centre[1] + b0 * k[0, 1] + b1 * k[1, 1] + b2 * k[2, 1] + b3 * k[3, 1]
+        pz = centre[2] + b0 * k[0, 2] + b1 * k[1, 2] + b2 * k[2, 2] + b3 * k[3, 2]
         ap = ax * px + ay * py + az * pz
         P[0, i] = px - ax * ap
         P[1, i] = py - ay * ap
@@ -238,3 +339,78 @@ def _world(Q, M, n):
         M[9 * NB + i] = q20 * m01 + q21 * m11 + q22 * m21
         M[10 * NB + i] = q20 * m02 + q21 * m12 + q22 * m22
         M[11 * NB + i] = q20 * m03 + q21 * m13 + q22 * m23 + q23
+
+
+# A rotation about ±e_k turns columns i1, i2 of M (the two other axes, cyclic after k):
+# col_i1' = c col_i1 + s' col_i2, col_i2' = c col_i2 - s' col_i1 with s' = ±s, and adds M t with
+# t_i1 = (1 - c) p_i1 + s' p_i2, t_i2 = (1 - c) p_i2 - s' p_i1 (t_k = 0). One function per axis
+# so that the rows are compile-time offsets (LLVM then vectorises).
+
+
+@_jit
+def _dof_x(M, c, s, sg, p1, p2, n, one):
+    """``M = M [R | t]`` for a DOF about ±x with a fixed pivot (p_y, p_z = p1, p2)."""
+    for i in range(n):
+        cc = c[i]
+        ss = sg * s[i]
+        t = one - cc
+        t1 = t * p1 + ss * p2
+        t2 = t * p2 - ss * p1
+        a1, a2 = M[NB + i], M[2 * NB + i]
+        M[NB + i] = cc * a1 + ss * a2
+        M[2 * NB + i] = cc * a2 - ss * a1
+        M[3 * NB + i] += a1 * t1 + a2 * t2
+        a1, a2 = M[5 * NB + i], M[6 * NB + i]
+        M[5 * NB + i] = cc * a1 + ss * a2
+        M[6 * NB + i] = cc * a2 - ss * a1
+        M[7 * NB + i] += a1 * t1 + a2 * t2
+        a1, a2 = M[9 * NB + i], M[10 * NB + i]
+        M[9 * NB + i] = cc * a1 + ss * a2
+        M[10 * NB + i] = cc * a2 - ss * a1
+        M[11 * NB + i] += a1 * t1 + a2 * t2
+
+
+@_jit
+def _dof_y(M, c, s, sg, p1, p2, n, one):
+    """``M = M [R | t]`` for a DOF about ±y with a fixed pivot (p_z, p_x = p1, p2)."""
+    for i in range(n):
+        cc = c[i]
+        ss = sg * s[i]
+        t = one - cc
+        t1 = t * p1 + ss * p2
+        t2 = t * p2 - ss * p1
+        a1, a2 = M[2 * NB + i], M[i]
+        M[2 * NB + i] = cc * a1 + ss * a2
+        M[i] = cc * a2 - ss * a1
+        M[3 * NB + i] += a1 * t1 + a2 * t2
+        a1, a2 = M[6 * NB + i], M[4 * NB + i]
+        M[6 * NB + i] = cc * a1 + ss * a2
+        M[4 * NB + i] = cc * a2 - ss * a1
+        M[7 * NB + i] += a1 * t1 + a2 * t2
+        a1, a2 = M[10 * NB + i], M[8 * NB + i]
+        M[10 * NB + i] = cc * a1 + ss * a2
+        M[8 * NB + i] = cc * a2 - ss * a1
+        M[11 * NB + i] += a1 * t1 + a2 * t2
+
+
+@_jit
+def _dof_z(M, c, s, sg, p1, p2, n, one):
+    """``M = M [R | t]`` for a DOF about ±z with a fixed pivot (p_x, p_y = p1, p2)."""
+    for i in range(n):
+        cc = c[i]
+        ss = sg * s[i]
+        t = one - cc
+        t1 = t * p1 + ss * p2
+        t2 = t * p2 - ss * p1
+        a1, a2 = M[i], M[NB + i]
+        M[i] = cc * a1 + ss * a2
+        M[NB + i] = cc * a2 - ss * a1
+        M[3 * NB + i] += a1 * t1 + a2 * t2
+        a1, a2 = M[4 * NB + i], M[5 * NB + i]
+        M[4 * NB + i] = cc * a1 + ss * a2
+        M[5 * NB + i] = cc * a2 - ss * a1
+        M[7 * NB + i] += a1 * t1 + a2 * t2
+        a1, a2 = M[8 * NB + i], M[9 * NB + i]
+        M[8 * NB + i] = cc * a1 + ss * a2
+        M[9 * NB + i] = cc * a2 - ss * a1
+        M[11 * NB + i] += a1 * t1 + a2 * t2

@@ -1,26 +1,27 @@
 """Batched forward kinematics: normalised poses (..., D) → world matrices (..., J, 4, 4).
 
-Three stages, the first shared by both back ends:
+The stages:
 
-1. **angles** (numpy, whole batch): positions clamped to [0, 1] and to coupled limits
-   (modifiers), angles ``lo + p·span``, their cosines and sines (numpy's SIMD ``sin``/``cos``),
-   and the moving rotation centres of evoluta DOFs;
+1. **angles**: positions clamped to [0, 1] and to coupled limits (modifiers), angles
+   ``lo + p·span``, their cosines and sines, and the moving rotation centres of evoluta DOFs;
 2. **composition**: every DOF's affine matrix ``[R | c - R c]`` (Rodrigues about the pivot
    ``c``), joint locals ``offset · A1 · A2 · A3``, world matrices parent before child;
 3. the result written as (..., J, 4, 4) column-vector matrices.
 
-Stage 2 has two implementations that give the same numbers (``tests/test_fk.py`` checks it):
+Two implementations give the same numbers (``tests/test_fk.py`` checks it):
 
-- :func:`forward_numpy`: pure numpy, struct of arrays ``(row, col, joint, body)`` so every call
+- :func:`forward_numpy`: pure numpy. Stage 1 over the whole batch with bodies last (numpy's
+  SIMD ``sin``/``cos``); stage 2 on a struct of arrays ``(row, col, joint, body)`` so every call
   is a long contiguous loop, bodies in blocks of :data:`BLOCK` that keep the working set in L2,
-  joints reordered internally level by level so a tree level is one slice.
+  joints reordered internally level by level so that a tree level is one slice.
 - the JIT kernel (:mod:`varteng.scene._fk_jit`, numba, compiled lazily on first use and cached
-  on disk): one pass per body over the joints, everything in registers, no temporaries.
+  on disk): all three stages fused per block of 128 bodies in vectorised loops, with a cheaper
+  rotation for axes along ±x, ±y, ±z; the only memory traffic is the pose and the result.
 
 :func:`forward` uses the JIT when numba imports and ``VARTENG_NO_JIT`` is not set to a true
 value (``1``, ``true``, ``yes``); otherwise numpy. A JIT call of at least :data:`PARALLEL_MIN`
 bodies is split across ``VARTENG_FK_THREADS`` threads (default: 2, or 1 on a single core); the
-kernel runs without the GIL, so the halves run on both cores.
+kernel runs without the GIL, so the parts run on both cores. Float32 poses are the fast path.
 """
 
 from __future__ import annotations
@@ -71,9 +72,17 @@ class FKPlan:
         self.off_identity = bool(np.allclose(sk.offset[:, :3, :3], np.eye(3)))
 
         # coupled limits: (dof, other dof, grid, lower curve, upper curve), the skeleton's tables
-        self.mods = [(d, o, xs, ylo, yhi) for (d, o, _), (xs, ylo, yhi)
-                     in zip(sk.modifiers, sk._modifier_tables, strict=True)]
+        # (resampled onto an even grid over [0, 1] if the skeleton's is not one)
+        grid = np.linspace(0.0, 1.0, 1025)
+        self.mods = []
+        for (d, o, _), (xs, ylo, yhi) in zip(sk.modifiers, sk._modifier_tables, strict=True):
+            if xs.shape != grid.shape or not np.array_equal(xs, grid):
+                ylo, yhi = np.interp(grid, xs, ylo), np.interp(grid, xs, yhi)
+            self.mods.append((d, o, grid, ylo, yhi))
+        self.mod_d = np.asarray([d for d, *_ in self.mods], dtype=np.int64)
         self.mod_rel = np.asarray([o for _, o, *_ in self.mods], dtype=np.int64)
+        self.mod_lo = np.asarray([m[3] for m in self.mods], dtype=np.float64).reshape(-1, grid.size)
+        self.mod_hi = np.asarray([m[4] for m in self.mods], dtype=np.float64).reshape(-1, grid.size)
         self.evo = np.flatnonzero(sk.has_evoluta)
         self.evo_ctrl = sk.evoluta[self.evo].copy()
         # per DOF: its row in the evoluta centre array, or -1
@@ -102,6 +111,13 @@ class FKPlan:
         self.U = self.centre - a * ap
         self.V = np.cross(a, self.centre) if D else np.zeros((0, 3))
         self.offset12 = self.offset.reshape(J, 12)
+        # axis along ±x, ±y or ±z (kind 0, 1, 2; 3: any other), its sign; the JIT's cheaper case
+        self.akind = np.full(D, 3, dtype=np.int64)
+        self.asign = np.ones(D)
+        for d in range(D):
+            k = int(np.argmax(np.abs(a[d])))
+            if abs(a[d, k]) == 1.0 and np.count_nonzero(a[d]) == 1:
+                self.akind[d], self.asign[d] = k, a[d, k]
         self.off_rot = ~np.all(np.isclose(sk.offset[:, :3, :3], np.eye(3), rtol=0.0, atol=0.0), axis=(1, 2))
         self._cache: dict[type, dict[str, np.ndarray]] = {}
 
@@ -110,7 +126,7 @@ class FKPlan:
         got = self._cache.get(dtype)
         if got is None:
             names = ("axis", "K", "aaT", "lo", "span", "centre", "ioffset", "evo_ctrl",
-                     "RA", "RC", "RS", "U", "V", "offset12")
+                     "RA", "RC", "RS", "U", "V", "offset12", "asign")
             got = {n: np.ascontiguousarray(getattr(self, n), dtype=dtype) for n in names}
             self._cache[dtype] = got
         return got
@@ -131,7 +147,7 @@ def jit_enabled() -> bool:
             try:
                 from . import _fk_jit
 
-                kernel = _fk_jit.compose
+                kernel = _fk_jit.forward
             except ImportError:  # numba not installed: the numpy path serves
                 kernel = None
         _jit_state["on"] = kernel is not None
@@ -157,8 +173,8 @@ def forward_jit(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -
     """:func:`forward` through the numba kernel; ImportError if numba is not installed."""
     from . import _fk_jit
 
-    _jit_state.setdefault("kernel", _fk_jit.compose)
-    return _forward(sk, pose, out, True, _fk_jit.compose)
+    _jit_state.setdefault("kernel", _fk_jit.forward)
+    return _forward(sk, pose, out, True, _fk_jit.forward)
 
 
 def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, kernel=None) -> np.ndarray:
@@ -184,6 +200,7 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
         _compose_numpy(plan, A, *_angles(plan, A, p, dtype), W)
         return out
     kernel = kernel or _jit_state["kernel"]
+    p = np.ascontiguousarray(p, dtype=dtype)
     parts = _threads() if B >= PARALLEL_MIN else 1
     if parts > 1:
         # the kernel and numpy's big ufuncs release the GIL: split the bodies across threads
@@ -200,9 +217,10 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
 
 def _run_jit(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, W: np.ndarray, dtype: type,
              kernel) -> None:
-    c, s, cen = _angles(plan, A, p, dtype)
-    kernel(c, s, cen, plan.evo_row, A["RA"], A["RC"], A["RS"], A["U"], A["V"], A["axis"], plan.jdofs,
-           plan.ndof, A["offset12"], plan.off_rot, plan.parent, W.reshape(W.shape[0], -1), dtype(1.0))
+    kernel(p, plan.lo, plan.span, plan.mod_d, plan.mod_rel, plan.mod_lo, plan.mod_hi, plan.evo_row,
+           plan.evo_ctrl, plan.centre, plan.axis, A["RA"], A["RC"], A["RS"], A["U"], A["V"], plan.akind,
+           A["asign"], A["centre"], plan.jdofs, plan.ndof, A["offset12"], plan.off_rot, plan.parent,
+           W.reshape(W.shape[0], -1), dtype(1.0))
 
 
 def _threads() -> int:
