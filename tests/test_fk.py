@@ -130,6 +130,14 @@ def test_coupled_limits_clamp_before_fk(write, forward):
     np.testing.assert_allclose(W, forward(sk, sk.clamp(pose)), atol=1e-9)
 
 
+def test_wide_ranges_reduce_angles_exactly(write, forward):
+    # angles far outside [-π, π]: the kernel's sincos reduces them to a quarter turn
+    sk = scene(write, joint("j", [dof(axis="0 1 0", pos="0 0 2", lo=-40.0, hi=40.0)])).skeleton
+    for angle in (-39.5, -7.0, -3.3, 0.4, 12.25, 33.0):
+        W = forward(sk, np.array([p_of(angle, -40.0, 40.0)]))
+        np.testing.assert_allclose(W[0], rot([0, 1, 0], [0, 0, 2], angle), atol=1e-12)
+
+
 def test_positions_clip_to_unit_range(write, forward):
     sk = scene(write, joint("j", [dof(axis="0 0 1", lo=0.0, hi=PI / 2)])).skeleton
     np.testing.assert_allclose(forward(sk, np.array([1.7])), forward(sk, np.array([1.0])), atol=1e-15)
