@@ -27,9 +27,9 @@ def test_wheel_carries_and_finds_its_resources(tmp_path):
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
     code = ("import varteng, varteng.resources as r; "
-            "assert varteng.__file__.startswith(%r), varteng.__file__; "
-            "assert str(r.schema_dir()).startswith(%r); "
-            "s = varteng.humanoid(); print(s.skeleton.n_joints)") % (str(site), str(site))
+            f"assert varteng.__file__.startswith({str(site)!r}), varteng.__file__; "
+            f"assert str(r.schema_dir()).startswith({str(site)!r}); "
+            "s = varteng.humanoid(); print(s.skeleton.n_joints)")
     env = dict(os.environ, PYTHONPATH=str(site))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env,
                        timeout=120)

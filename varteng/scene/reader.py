@@ -113,13 +113,15 @@ class _Reader:
             raise self.err(content, "<node> starts with another <node>: its first element must be its content")
         fn = getattr(self, "n_" + content.tag, None)
         if fn is None:
-            raise self.err(content, f"unknown node kind <{content.tag}> (expected one of {', '.join(CONTENT_KINDS)})")
+            raise self.err(content, f"unknown node kind <{content.tag}> "
+                                    f"(expected one of {', '.join(CONTENT_KINDS)})")
         n: Node = fn(content)
         n.line = content.sourceline
         for c in rest:
             try:
                 if c.tag != "node":
-                    raise self.err(c, f"unexpected <{c.tag}> after the content of a <node> (only <node> children follow)")
+                    raise self.err(c, f"unexpected <{c.tag}> after the content of a <node> "
+                                      "(only <node> children follow)")
                 n.children.append(self.node(c))
             except VartengError as e:
                 self.report(e)
