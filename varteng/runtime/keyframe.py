@@ -29,8 +29,9 @@ XML (``schemas/varteng-keyframe.xsd``; the thesis' DTD plus varteng's extensions
 A key's ``interpolation`` is the type of the segment that leaves it. Resolution of every setting:
 key → DOF track → joint track → action → default (``linear``; the sine ease is the default of
 joint-mover files only, as V-ART's). Tangent parameters: ``hermite`` takes slopes per second
-(``in_slope``, ``out_slope``; a missing one is the Catmull-Rom slope at that key, so hermite
-without slopes is a smooth spline); ``tcb`` takes ``tension``, ``continuity``, ``bias`` (default 0);
+(``in_slope``, ``out_slope``; a missing one is the key's other slope, and with neither the
+Catmull-Rom slope at that key, so hermite without slopes is a smooth spline); ``tcb`` takes
+``tension``, ``continuity``, ``bias`` (default 0);
 ``bezier`` takes handles relative to the key in seconds and value (``out_dt``/``out_dv`` for the
 segment after the key, ``in_dt``/``in_dv`` for the one before; defaults ±1/3 of the segment and
 0: flat handles); ``range_sine`` takes ``min``/``max``, the sub-range of the ease (default 0, 1).

@@ -196,11 +196,12 @@ class Handle:
         from the old one over ``crossfade`` seconds (0: at once). The action time carries on, so a
         reloaded cycle stays in phase. Safe to call from another thread (a file watcher)."""
         act = self.player._as_action(action)  # load errors are raised here, nothing changes
-        self.player.call_soon(lambda p: self._swap(act, float(crossfade)))
+        # compiled here, in the caller's thread (a watcher's): the tick only swaps it in
+        clip = act.compile(self.player.skeleton)
+        self.player.call_soon(lambda p: self._swap(act, clip, float(crossfade)))
 
-    def _swap(self, action, crossfade: float) -> None:
+    def _swap(self, action, new_clip, crossfade: float) -> None:
         p = self.player
-        new_clip = action.compile(p.skeleton)
         if crossfade > 0 and self.playing:
             g = Handle.__new__(Handle)
             g.__dict__.update(self.__dict__)
