@@ -599,3 +599,34 @@ def test_cyclic_vpat_style_joint_mover(scene, sk):
     assert vals.max() > 0.65                      # the overshoot passes the target
     assert vals[63] == pytest.approx(0.4545)      # back down at 0.8 × 1.6 s, in both cycles
     assert vals[143] == pytest.approx(0.4545)
+
+
+def test_round_trip_is_exact_for_random_actions(sk, tmp_path):
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    kinds = list(interp.TYPES)
+    finite = st.floats(-10, 10, allow_nan=False)
+    names = sk.dof_names
+
+    @settings(max_examples=40, deadline=None)
+    @given(st.lists(st.tuples(st.sampled_from(names), st.floats(0, 50, allow_nan=False), st.floats(0, 1),
+                              st.sampled_from(kinds + [None]), st.one_of(st.none(), finite)),
+                    min_size=1, max_size=30),
+           st.sampled_from(["once", "repeat", "ping-pong"]), st.floats(0.01, 100))
+    def check(keys, loop, speed):
+        a = KeyframeAction(name="h", speed=speed, loop=loop, skeleton=sk)
+        for name, t, v, kind, slope in keys:
+            j, d = name.rsplit(".", 1)
+            if any(k.time == t for k in a.keys(j, d)):
+                continue
+            a.add_key(j, d, t, v, interpolation=kind, out_slope=slope, tension=slope and slope / 10)
+        out = tmp_path / "h.xml"
+        a.save(out)
+        b = load_action(out, sk)
+        assert b == a
+        clip_a, clip_b = a.compile(sk), b.compile(sk)
+        t = np.linspace(0, 60, 97)
+        assert clip_a.sample(t)[0].tobytes() == clip_b.sample(t)[0].tobytes()
+
+    check()
