@@ -45,7 +45,23 @@ def test_play_on_a_display_that_does_not_exist():
     assert p.returncode == 1 and "Traceback" not in p.stderr and "display" in p.stderr
 
 
-def test_window_keys_and_mouse(display, monkeypatch):
+# Mesa/GLVND cannot make a GLX (window) context current in a process that has already created an
+# EGL context: Xlib's error handler then ends the whole process. The other test files create EGL
+# contexts in the pytest process, so the in-process window test runs in a child pytest of its own.
+IN_CHILD = os.environ.get("VARTENG_WINDOW_TEST_CHILD") == "1"
+
+
+def test_window_keys_and_mouse(display):
+    env = dict(os.environ, DISPLAY=display, VARTENG_WINDOW_TEST_CHILD="1")
+    r = subprocess.run([sys.executable, "-m", "pytest", "-o", "addopts=", "-q", "-p", "no:cacheprovider",
+                        f"{__file__}::test_window_keys_and_mouse_child"], capture_output=True, text=True,
+                       timeout=180, env=env, cwd=os.path.dirname(__file__))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "1 passed" in r.stdout
+
+
+def _window_keys_and_mouse(monkeypatch):
+    display = os.environ["DISPLAY"]
     from varteng.commands.play import Session
     from varteng.render import Renderer, Window
     from varteng.render.viewer import Controls
@@ -107,6 +123,11 @@ def test_window_keys_and_mouse(display, monkeypatch):
         c.on_key(win.handle, g.KEY_ESCAPE, 0, g.PRESS, 0)
         assert win.should_close
         r.release()
+
+
+if IN_CHILD:
+    def test_window_keys_and_mouse_child(monkeypatch):
+        _window_keys_and_mouse(monkeypatch)
 
 
 def test_window_refuses_bad_sizes(display, monkeypatch):
