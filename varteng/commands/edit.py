@@ -1,0 +1,75 @@
+"""``varteng edit``: the editor — a window with the 3D view, the joint panel, the timeline and the
+curve editor, all editing the playing action live (see :mod:`varteng.editor.app` for the keys);
+``--screenshot`` draws one frame of it offscreen (EGL) to a PNG and exits."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from ..errors import VartengError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("edit", help="edit an action in a window (3D view, joint panel, timeline, curves)")
+    p.add_argument("scene", nargs="?", metavar="SCENE",
+                   help="V-ART scene file (default: the built-in humanoid); an action file here means "
+                        "the humanoid with that action")
+    p.add_argument("action", nargs="?", metavar="ACTION",
+                   help="action file to edit, keyframe or joint-mover (default: the built-in walk)")
+    p.add_argument("--size", default="1280x800", metavar="WxH", help="window or screenshot size (1280x800)")
+    p.add_argument("--screenshot", metavar="OUT.png", help="draw one frame offscreen to OUT.png and exit")
+    p.add_argument("--at", type=float, default=0.0, metavar="T", help="show the action at T seconds")
+    p.add_argument("--select", metavar="JOINT", help="select this joint")
+    p.add_argument("--watch", action="store_true", help="reload the action file when it changes on disk")
+    p.add_argument("--frames", type=int, default=0, metavar="N", help="close the window after N frames")
+    p.set_defaults(func=run)
+
+
+def inputs(scene_arg: str | None, action_arg: str | None):
+    """(scene, action path or None) from the command line."""
+    from ..scene import humanoid, load_scene
+    from ..xmlio import parse_file
+
+    if scene_arg is None:
+        return humanoid(), action_arg
+    if not Path(scene_arg).is_file():
+        raise VartengError("file not found", scene_arg)
+    if parse_file(scene_arg).tag == "action":
+        if action_arg is not None:
+            raise VartengError(f"two actions given ({scene_arg}, {action_arg}); the editor edits one")
+        return humanoid(), scene_arg
+    return load_scene(scene_arg), action_arg
+
+
+def run(args) -> int:
+    from ..editor import Editor
+    from ..render import parse_size
+
+    size = parse_size(args.size)
+    if not math.isfinite(args.at) or args.at < 0:
+        raise VartengError(f"--at must be a time >= 0 in seconds (got {args.at})")
+    scene, action = inputs(args.scene, args.action)
+    if action is not None and not Path(action).is_file():
+        raise VartengError("action file not found", action)
+    editor = Editor(scene, action, watch=args.watch and not args.screenshot)
+    try:
+        if args.select:
+            editor.select(args.select)
+        editor.seek(args.at)
+        if args.screenshot:
+            from ..editor.app import screenshot
+
+            out = Path(args.screenshot)
+            if out.suffix.lower() != ".png":
+                raise VartengError(f"cannot write '{out.name}': the screenshot must be a .png")
+            screenshot(editor, out, size)
+            print(f"wrote {out} ({size[0]}x{size[1]}, t = {editor.time:g} s)")
+            return 0
+        from ..editor.app import run_window
+
+        n = run_window(editor, size, args.frames)
+        print(f"edited for {n} frames")
+        return 0
+    finally:
+        editor.close()

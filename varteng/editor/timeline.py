@@ -1,0 +1,265 @@
+"""The timeline: play / pause / step / loop, speed and duration, a scrubber, one track per joint
+with its key frames as marks (drag them in time; click to select, Shift+click to add), key /
+delete / copy / paste, and under the selected joint one bar per DOF from its start to its end with
+handles for the thesis' per-DOF delay and end advance."""
+
+from __future__ import annotations
+
+from ..runtime.keyframe import LOOP_MODES
+from .commands import KeyRef, key_time
+
+NAME_W = 118.0
+ROW = 17.0
+RULER = 20.0
+MARK = 5.0
+
+
+class Timeline:
+    def __init__(self, app):
+        self.app = app
+        self.ed = app.editor
+        self.only_selected = False
+        self._drag: tuple | None = None   # ("scrub",) | ("keys", t0) | ("delay"|"advance", joint, dof, t0)
+        self._press_x = 0.0
+        self._speed: float | None = None
+        self._geom = (0.0, 0.0, 1.0)      # x of time 0, pixels per second, top y
+
+    # -- geometry ---------------------------------------------------------------------------------
+    def x_of(self, t: float) -> float:
+        x0, pps, _ = self._geom
+        return x0 + t * pps
+
+    def t_of(self, x: float) -> float:
+        x0, pps, _ = self._geom
+        return (x - x0) / pps
+
+    def snap(self, t: float) -> float:
+        """Times snap to the player's ticks."""
+        r = self.ed.player.rate
+        return key_time(round(t * r) / r)
+
+    def rows(self) -> list[tuple[str, str | None]]:
+        """(joint, None) for each joint track and (joint, dof) for the selected joint's DOF bars."""
+        ed = self.ed
+        names = ed.skeleton.joint_names
+        if self.only_selected and ed.selected is not None:
+            names = [ed.selected_name]
+        out: list[tuple[str, str | None]] = []
+        for n in names:
+            out.append((n, None))
+            if n == ed.selected_name:
+                out += [(n, d) for _, d in ed.joint_dofs(n) if (n, d) in ed.action.channels]
+        return out
+
+    # -- drawing ----------------------------------------------------------------------------------
+    def draw(self) -> None:
+        imgui = self.app.imgui
+        self._toolbar(imgui)
+        imgui.begin_child("tracks", imgui.ImVec2(0, 0), imgui.ChildFlags_.borders)
+        self._tracks(imgui)
+        imgui.end_child()
+
+    def _toolbar(self, imgui) -> None:
+        ed, app = self.ed, self.app
+        if imgui.button("|<"):
+            ed.seek(0.0)
+        imgui.same_line()
+        if imgui.arrow_button("##back", imgui.Dir.left):
+            ed.step(-1)
+        imgui.same_line()
+        if imgui.button("Pause" if ed.playing else "Play", imgui.ImVec2(52, 0)):
+            ed.toggle_play()
+        imgui.same_line()
+        if imgui.arrow_button("##fwd", imgui.Dir.right):
+            ed.step(1)
+        imgui.same_line()
+        imgui.set_next_item_width(92)
+        cur = LOOP_MODES.index(ed.action.loop)
+        ch, i = imgui.combo("##loop", cur, list(LOOP_MODES))
+        if ch and i != cur:
+            app.run_safely(ed.set_loop, LOOP_MODES[i])
+        imgui.same_line()
+        imgui.set_next_item_width(70)
+        # the value being dragged is shown live and applied once, on release (one undo step)
+        shown = self._speed if self._speed is not None else float(ed.action.speed)
+        _, s = imgui.drag_float("speed", shown, 0.01, 0.05, 10.0, "%.2f")
+        self._speed = s if imgui.is_item_active() else None
+        if imgui.is_item_deactivated_after_edit():
+            app.run_safely(ed.set_speed, s)
+        imgui.same_line()
+        imgui.set_next_item_width(70)
+        ch, dur = imgui.input_float("duration", float(ed.length), 0.0, 0.0, "%.3f",
+                                    imgui.InputTextFlags_.enter_returns_true)
+        if ch:
+            app.run_safely(ed.set_duration, dur)
+        imgui.same_line()
+        imgui.text(f"t = {ed.time:6.3f} s / {ed.length:.3f} s")
+        imgui.same_line()
+        if imgui.button("Key"):
+            app.run_safely(ed.key)
+        imgui.same_line()
+        if imgui.button("Key body"):
+            app.run_safely(ed.key, whole_body=True)
+        imgui.same_line()
+        if imgui.button("Delete"):
+            app.run_safely(ed.delete_keys)
+        imgui.same_line()
+        if imgui.button("Copy"):
+            app.run_safely(ed.copy)
+        imgui.same_line()
+        if imgui.button("Paste"):
+            app.run_safely(ed.paste)
+        imgui.same_line()
+        _, self.only_selected = imgui.checkbox("selected only", self.only_selected)
+
+    def _tracks(self, imgui) -> None:
+        ed = self.ed
+        dl = imgui.get_window_draw_list()
+        origin = imgui.get_cursor_screen_pos()
+        width = max(imgui.get_content_region_avail().x, NAME_W + 50)
+        rows = self.rows()
+        height = RULER + ROW * len(rows) + 4
+        T = max(ed.length, 1e-6)
+        self._geom = (origin.x + NAME_W, (width - NAME_W - 12) / T, origin.y)
+        imgui.invisible_button("##area", imgui.ImVec2(width, height))
+        hovered = imgui.is_item_hovered()
+        u32 = imgui.get_color_u32
+        V4 = imgui.ImVec4
+        V2 = imgui.ImVec2
+        c_text, c_dim = u32(V4(0.85, 0.85, 0.85, 1)), u32(V4(0.45, 0.45, 0.48, 1))
+        c_mark, c_sel = u32(V4(0.95, 0.8, 0.3, 1)), u32(V4(1.0, 0.45, 0.15, 1))
+        c_line, c_head = u32(V4(0.3, 0.3, 0.33, 1)), u32(V4(0.3, 0.75, 1.0, 1))
+        x_end = self.x_of(T)
+        # ruler
+        dl.add_rect_filled(V2(origin.x, origin.y), V2(origin.x + width, origin.y + RULER), u32(V4(0.16, 0.16, 0.18, 1)))
+        step = _nice_step(T, (width - NAME_W) / 70)
+        k = 0
+        while k * step <= T + 1e-9:
+            x = self.x_of(k * step)
+            dl.add_line(V2(x, origin.y + RULER - 6), V2(x, origin.y + RULER), c_dim)
+            dl.add_text(V2(x + 2, origin.y + 2), c_dim, f"{k * step:g}")
+            k += 1
+        # tracks
+        drag_dt = self._drag_dt(imgui) if self._drag and self._drag[0] == "keys" else 0.0
+        sel = ed.selected_keys
+        self._hits: list[tuple[float, float, tuple]] = []
+        for i, (joint, dof) in enumerate(rows):
+            y = origin.y + RULER + i * ROW + ROW / 2
+            if dof is None:
+                col = c_sel if joint == ed.selected_name else c_text
+                dl.add_text(V2(origin.x + 4, y - 7), col, joint)
+                dl.add_line(V2(self.x_of(0), y), V2(x_end, y), c_line)
+                for t in ed.key_times(joint):
+                    refs = ed.keys_at(joint, t)
+                    chosen = any(r in sel for r in refs)
+                    x = self.x_of(t + (drag_dt if chosen else 0.0))
+                    _diamond(dl, V2, x, y, MARK + (1 if chosen else 0), c_sel if chosen else c_mark)
+                    self._hits.append((self.x_of(t), y, ("mark", joint, t)))
+            else:
+                a = ed.action.resolve(joint, dof, "delay") or 0.0
+                b = ed.action.resolve(joint, dof, "advance") or 0.0
+                if self._drag and self._drag[0] in ("delay", "advance") and self._drag[1:3] == (joint, dof):
+                    v = self._handle_value(imgui)
+                    a, b = (v, b) if self._drag[0] == "delay" else (a, v)
+                dl.add_text(V2(origin.x + 16, y - 7), c_dim, dof)
+                xa, xb = self.x_of(a), self.x_of(T - b)
+                colr = _dof_color(u32, V4, dof)
+                dl.add_rect_filled(V2(xa, y - 3), V2(xb, y + 3), colr, 2.0)
+                for x, kind in ((xa, "delay"), (xb, "advance")):
+                    dl.add_rect_filled(V2(x - 3, y - 6), V2(x + 3, y + 6), c_text)
+                    self._hits.append((x, y, (kind, joint, dof)))
+        # playhead
+        xh = self.x_of(ed.time)
+        dl.add_line(V2(xh, origin.y), V2(xh, origin.y + height), c_head, 2.0)
+        self._mouse(imgui, hovered, origin)
+
+    # -- mouse ------------------------------------------------------------------------------------
+    def _drag_dt(self, imgui) -> float:
+        mx = imgui.get_io().mouse_pos.x
+        return self.snap((mx - self._press_x) / self._geom[1])
+
+    def _handle_value(self, imgui) -> float:
+        kind, joint, dof, v0 = self._drag
+        d = (imgui.get_io().mouse_pos.x - self._press_x) / self._geom[1]
+        v = v0 + d if kind == "delay" else v0 - d
+        return max(self.snap(v), 0.0)
+
+    def _mouse(self, imgui, hovered: bool, origin) -> None:
+        ed, app = self.ed, self.app
+        io = imgui.get_io()
+        m = io.mouse_pos
+        if hovered and imgui.is_mouse_clicked(0):
+            self._press_x = m.x
+            hit = self._hit(m.x, m.y)
+            if m.y < origin.y + RULER:
+                self._drag = ("scrub",)
+            elif hit is not None and hit[0] == "mark":
+                _, joint, t = hit
+                refs = ed.keys_at(joint, t)
+                if not io.key_shift and not any(r in ed.selected_keys for r in refs):
+                    ed.selected_keys.clear()
+                ed.selected_keys.update(refs)
+                ed.select(joint)
+                self._drag = ("keys",)
+            elif hit is not None:
+                kind, joint, dof = hit
+                v0 = ed.action.resolve(joint, dof, kind) or 0.0
+                self._drag = (kind, joint, dof, v0)
+            else:
+                if not io.key_shift:
+                    ed.selected_keys.clear()
+                row = int((m.y - origin.y - RULER) // ROW)
+                rows = self.rows()
+                if 0 <= row < len(rows):
+                    ed.select(rows[row][0])
+                if m.x >= self._geom[0]:
+                    ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+        if hovered and imgui.is_mouse_double_clicked(0) and m.x >= self._geom[0] and ed.selected is not None:
+            ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+            app.run_safely(ed.key)
+        if self._drag is None:
+            return
+        if self._drag[0] == "scrub" and imgui.is_mouse_down(0):
+            ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+        if not imgui.is_mouse_down(0):
+            kind = self._drag[0]
+            if kind == "keys":
+                dt = self._drag_dt(imgui)
+                if dt and ed.selected_keys:
+                    app.run_safely(ed.move_keys, None, dt)
+            elif kind in ("delay", "advance"):
+                v = self._handle_value(imgui)
+                if v != self._drag[3]:
+                    _, joint, dof, _ = self._drag
+                    app.run_safely(ed.set_delay, joint, dof, **{kind: v})
+            self._drag = None
+
+    def _hit(self, x: float, y: float):
+        best = None
+        for hx, hy, what in getattr(self, "_hits", []):
+            d = abs(hx - x) + abs(hy - y)
+            if d <= MARK + 3 and (best is None or d < best[0]):
+                best = (d, what)
+        return None if best is None else best[1]
+
+
+def _nice_step(T: float, n: float) -> float:
+    raw = T / max(n, 1.0)
+    import math
+
+    p = 10 ** math.floor(math.log10(max(raw, 1e-9)))
+    return min((p * k for k in (1, 2, 5, 10) if p * k >= raw), default=p * 10)
+
+
+def _diamond(dl, V2, x: float, y: float, r: float, col: int) -> None:
+    dl.add_quad_filled(V2(x, y - r), V2(x + r, y), V2(x, y + r), V2(x - r, y), col)
+
+
+def _dof_color(u32, V4, dof: str) -> int:
+    from .curves import DOF_COLORS
+
+    c = DOF_COLORS[("FLEX", "ADDUCT", "TWIST").index(dof)]
+    return u32(V4(*c, 1.0))
+
+
+__all__ = ["KeyRef", "Timeline"]

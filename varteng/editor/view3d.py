@@ -1,0 +1,149 @@
+"""The editor's 3D view: the renderer's image of the pose shown, in an ImGui image, with the
+selected joint highlighted; click to pick a joint (ID buffer), drag to orbit / pan / zoom, drag the
+selected joint to turn its DOFs, or in IK mode to pull it to a target."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .picking import Picker, project, unproject
+
+CLICK_PIXELS = 3.0       # a press and release closer than this is a click, not a drag
+DOF_PER_PIXEL = 1 / 300  # normalised DOF change per pixel dragged
+
+
+class View3D:
+    def __init__(self, app):
+        from ..render import Renderer
+
+        self.app = app
+        self.ed = app.editor
+        self.ctx = app.ctx
+        self.renderer = Renderer(self.ctx, self.ed.scene)
+        self.picker = Picker(self.renderer)
+        self.size = (0, 0)
+        self._fbo = self._tex = self._depth = None
+        self._drag: str | None = None
+        self._press = (0.0, 0.0)
+        self._press_joint: int | None = None
+        self._drag_start_pose: np.ndarray | None = None
+        self._ik_depth: np.ndarray | None = None
+        self.ik_target: np.ndarray | None = None
+        self.origin = (0.0, 0.0)
+
+    def _target(self, w: int, h: int) -> None:
+        if (w, h) == self.size and self._fbo is not None:
+            return
+        for o in (self._fbo, self._tex, self._depth):
+            if o is not None:
+                o.release()
+        self._tex = self.ctx.texture((w, h), 4)
+        self._depth = self.ctx.depth_renderbuffer((w, h))
+        self._fbo = self.ctx.framebuffer([self._tex], self._depth)
+        self.size = (w, h)
+
+    def render(self) -> None:
+        """Draw the pose shown into the view's texture."""
+        r, ed = self.renderer, self.ed
+        r.selected = ed.selected
+        r.skeleton = self.app.show_skeleton or self.app.ik_mode
+        r.draw(ed.world, self._fbo, viewport=(0, 0, *self.size))
+
+    def draw(self) -> None:
+        imgui = self.app.imgui
+        avail = imgui.get_content_region_avail()
+        w, h = max(int(avail.x), 16), max(int(avail.y), 16)
+        self._target(w, h)
+        self.render()
+        pos = imgui.get_cursor_screen_pos()
+        self.origin = (pos.x, pos.y)
+        imgui.image(imgui.ImTextureRef(self._tex.glo), imgui.ImVec2(w, h), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        hovered = imgui.is_item_hovered()
+        self._overlay(imgui)
+        self._mouse(imgui, hovered)
+
+    def _overlay(self, imgui) -> None:
+        ed, dl = self.ed, imgui.get_window_draw_list()
+        ox, oy = self.origin
+        label = ed.selected_name or "click a body part to select its joint"
+        if self.app.ik_mode:
+            label = "IK: drag a joint to pull it  |  " + label
+        dl.add_text(imgui.ImVec2(ox + 6, oy + 4), imgui.get_color_u32(imgui.ImVec4(0.1, 0.1, 0.12, 1.0)), label)
+        if self.app.ik_mode and self.ik_target is not None:
+            x, y = project(self.renderer.view_proj, self.ik_target, self.size)
+            col = imgui.get_color_u32(imgui.ImVec4(0.9, 0.1, 0.6, 1.0))
+            dl.add_circle(imgui.ImVec2(ox + x, oy + y), 7.0, col, 0, 2.0)
+
+    # -- mouse ------------------------------------------------------------------------------------
+    def local_mouse(self, imgui) -> tuple[float, float]:
+        m = imgui.get_io().mouse_pos
+        return m.x - self.origin[0], m.y - self.origin[1]
+
+    def pick(self, x: float, y: float) -> int | None:
+        """The joint under view pixel (``x``, ``y``) of the last frame."""
+        return self.picker.pick(x, y, self.size)
+
+    def _mouse(self, imgui, hovered: bool) -> None:
+        io = imgui.get_io()
+        ed, cam = self.ed, self.renderer.camera
+        x, y = self.local_mouse(imgui)
+        if hovered and imgui.is_mouse_clicked(0):
+            self._press = (x, y)
+            j = self.pick(x, y)
+            self._press_joint = j
+            if j is not None and self.app.ik_mode:
+                ed.select(j)
+                self._drag = "ik"
+                self._ik_depth = ed.effector(j)
+                self.ik_target = self._ik_depth.copy()
+            elif j is not None and j == ed.selected:
+                self._drag = "dof"
+                self._drag_start_pose = np.array(ed.pose)
+            else:
+                self._drag = "orbit"
+        elif hovered and (imgui.is_mouse_clicked(1) or imgui.is_mouse_clicked(2)):
+            self._drag = "pan"
+        if self._drag is not None:
+            d = io.mouse_delta
+            dx, dy = d.x, d.y
+            if self._drag == "orbit" and imgui.is_mouse_down(0) and (dx or dy):
+                cam.orbit(-dx * 0.4, dy * 0.4)
+            elif self._drag == "pan" and (imgui.is_mouse_down(1) or imgui.is_mouse_down(2)) and (dx or dy):
+                cam.pan(-dx / max(self.size[1], 1), dy / max(self.size[1], 1))
+            elif self._drag == "dof" and imgui.is_mouse_down(0):
+                tx, ty = x - self._press[0], y - self._press[1]
+                if abs(tx) + abs(ty) > 0:
+                    self._turn_dofs(tx, ty, io.key_shift)
+            elif self._drag == "ik" and imgui.is_mouse_down(0) and (dx or dy):
+                self.ik_target = unproject(self.renderer.view_proj, x, y, self._ik_depth, self.size)
+                self.app.run_safely(ed.ik_drag, self._press_joint, self.ik_target)
+            if not (imgui.is_mouse_down(0) or imgui.is_mouse_down(1) or imgui.is_mouse_down(2)):
+                moved = abs(x - self._press[0]) + abs(y - self._press[1])
+                if self._drag in ("orbit", "dof") and moved < CLICK_PIXELS:
+                    ed.select(self._press_joint)
+                self._drag = None
+        if hovered and io.mouse_wheel:
+            cam.zoom(0.9 ** io.mouse_wheel)
+
+    def _turn_dofs(self, tx: float, ty: float, shift: bool) -> None:
+        ed = self.ed
+        dofs = ed.joint_dofs(ed.selected)
+        if not dofs:
+            return
+        start = self._drag_start_pose
+        moves = {}
+        if shift and len(dofs) > 2:
+            moves[dofs[2][0]] = start[dofs[2][0]] + tx * DOF_PER_PIXEL
+        else:
+            moves[dofs[0][0]] = start[dofs[0][0]] + tx * DOF_PER_PIXEL
+            if len(dofs) > 1:
+                moves[dofs[1][0]] = start[dofs[1][0]] - ty * DOF_PER_PIXEL
+        for d, v in moves.items():
+            ed.set_dof(d, v)
+
+    def release(self) -> None:
+        self.picker.release()
+        self.renderer.release()
+        for o in (self._fbo, self._tex, self._depth):
+            if o is not None:
+                o.release()
