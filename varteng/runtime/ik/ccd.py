@@ -26,7 +26,7 @@ from typing import Any
 from .common import TAU, Body, Chain, dof_centre, rotate_about
 
 MAX_TURN = 3.2
-FACTORS = (1.0, 3.0, 7.0, 15.0, 31.0, 63.0, 127.0)
+FACTORS = tuple(2.0 ** k - 1.0 for k in range(1, 11))  # pattern-move steps: 1, 3, 7, ..., 1023
 
 
 def sweep(body: Body, gain: list[float]) -> None:

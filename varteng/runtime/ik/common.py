@@ -35,9 +35,15 @@ if TYPE_CHECKING:
 
 TAU = 2.0 * math.pi
 IDENT = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
-# a solve stops when a whole iteration improves the error by no more than this (metres): the
-# target is unreachable (or reached as well as the limits allow) and more iterations change nothing
+# a solve stops when an iteration lowers what it minimises (a sum of squared errors) by no more than
+# this fraction: the target is unreachable (or reached as well as the limits allow), and more
+# iterations would change nothing that matters
 STALL = 1e-12
+# ... or when the last WINDOW iterations together lowered it by less than PROGRESS (a fraction): a
+# local minimum against the limits, or a crawl that would not reach the tolerance in time (a
+# restart from elsewhere does better), or the closest pose to an unreachable target, found to well
+# under a millimetre
+WINDOW, PROGRESS = 4, 1e-3
 
 
 # -- backends --------------------------------------------------------------------------------------
@@ -634,64 +640,82 @@ def _take(x, m):
 def run(body: Body, step, score, tol: float, max_iter):
     """Iterate ``step(body)`` until every body's error is <= ``tol``, stalls, or ``max_iter``.
 
-    ``score(body)`` returns ``(err, errors, extra)`` for the current ``body.p``: ``err`` the
-    stopping error (float or (B,)), ``errors`` per effector (list), ``extra`` anything to report.
+    ``score(body)`` returns ``(err, errors, extra, obj)`` for the current ``body.p``: ``err`` the
+    stopping error (float or (B,); done when <= ``tol``), ``errors`` per effector (list),
+    ``extra`` anything else to report (or None) and ``obj`` what the solver minimises (the
+    weighted sum of squared errors): the best pose is the one of least ``obj``, and a body
+    stalls when an iteration lowers its best ``obj`` by no more than the fraction ``STALL``, or
+    ``WINDOW`` iterations by less than ``PROGRESS``.
     ``max_iter`` is an int, or for a batch one per body. Returns per body (floats, or (B,)
-    arrays in original order): the best positions seen (list of n), err, errors, extra and
-    iterations. A batch drops bodies that are done once
-    fewer than half of those it carries still run, so a few slow bodies do not make everyone pay.
+    arrays in original order): the best positions seen (list of n), err, errors, extra,
+    iterations and obj. A batch drops bodies that are done once fewer than half of those it
+    carries still run, so a few slow bodies do not make everyone pay.
     """
     bk = body.bk
+    rel = STALL
     if not bk.batched:
         best = None
+        hist: list[float] = []
         for it in range(max_iter + 1):
-            err, errs, extra = score(body)
-            if best is None or err < best[1]:
-                improve = math.inf if best is None else best[1] - err
-                best = (list(body.p), err, errs, extra, it)
+            err, errs, extra, obj = score(body)
+            stalled = False
+            if best is None or obj < best[5]:
+                stalled = best is not None and best[5] - obj <= rel * best[5]
+                best = (list(body.p), err, errs, extra, it, obj)
             else:
-                improve = 0.0
-            if err <= tol or it == max_iter or improve <= STALL:
+                stalled = True
+            hist.append(best[5])
+            if it >= WINDOW and best[5] > (1.0 - PROGRESS) * hist[it - WINDOW]:
+                stalled = True
+            if err <= tol or it == max_iter or stalled:
                 break
             step(body)
-        p, err, errs, extra, _ = best
-        return p, err, errs, extra, it
+        p, err, errs, extra, _, obj = best
+        return p, err, errs, extra, it, obj
 
-    B = len(body.p[0]) if body.chain.n else 0
+    B = len(body.p[0])
+    K = body.chain.K
     idx = np.arange(B)
     limit = np.broadcast_to(np.asarray(max_iter, dtype=np.int64), (B,)).copy()
     out_p = [np.array(v, dtype=np.float64) for v in body.p]
-    out_err = np.zeros(B)
-    out_errs = [np.zeros(B) for _ in range(body.chain.K)]
+    out_err, out_obj = np.zeros(B), np.zeros(B)
+    out_errs = [np.zeros(B) for _ in range(K)]
     out_extra = None
     out_it = np.zeros(B, dtype=np.int64)
     live = np.ones(B, dtype=bool)
     best_p = [np.array(v, dtype=np.float64) for v in body.p]
-    best_err = np.full(B, np.inf)
-    best_errs = [np.zeros(B) for _ in range(body.chain.K)]
+    best_obj = np.full(B, np.inf)
+    best_err = np.zeros(B)
+    best_errs = [np.zeros(B) for _ in range(K)]
     best_extra = None
+    hist = np.full((WINDOW, B), np.inf)  # best obj of the last WINDOW iterations, as a ring
     for it in range(int(limit.max(initial=0)) + 1):
-        err, errs, extra = score(body)
-        better = err < best_err
-        improve = np.where(better, best_err - err, 0.0)
-        improve[np.isinf(best_err)] = np.inf
+        err, errs, extra, obj = score(body)
+        first = np.isinf(best_obj)
+        better = obj < best_obj
+        stalled = ~better | (~first & (best_obj - obj <= rel * best_obj))
         for i in range(body.chain.n):
             best_p[i] = np.where(better, body.p[i], best_p[i])
-        for k in range(body.chain.K):
+        for k in range(K):
             best_errs[k] = np.where(better, errs[k], best_errs[k])
         if extra is not None:
             best_extra = extra if best_extra is None else np.where(better, extra, best_extra)
             if out_extra is None:
                 out_extra = np.zeros(B)
         best_err = np.where(better, err, best_err)
-        fin = live & ((err <= tol) | (improve <= STALL) | (it >= limit))
+        best_obj = np.where(better, obj, best_obj)
+        if it >= WINDOW:
+            stalled |= best_obj > (1.0 - PROGRESS) * hist[it % WINDOW]
+        hist[it % WINDOW] = best_obj
+        fin = live & ((err <= tol) | stalled | (it >= limit))
         if fin.any():
             dst = idx[fin]
             for i in range(body.chain.n):
                 out_p[i][dst] = best_p[i][fin]
-            for k in range(body.chain.K):
+            for k in range(K):
                 out_errs[k][dst] = best_errs[k][fin]
             out_err[dst] = best_err[fin]
+            out_obj[dst] = best_obj[fin]
             if best_extra is not None:
                 out_extra[dst] = best_extra[fin]
             out_it[dst] = it
@@ -704,13 +728,13 @@ def run(body: Body, step, score, tol: float, max_iter):
                 idx = idx[live]
                 best_p = [v[live] for v in best_p]
                 best_errs = [v[live] for v in best_errs]
-                best_err = best_err[live]
-                limit = limit[live]
+                best_err, best_obj, limit = best_err[live], best_obj[live], limit[live]
+                hist = hist[:, live]
                 if best_extra is not None:
                     best_extra = best_extra[live]
                 live = live[live]
         step(body)
-    return out_p, out_err, out_errs, out_extra, out_it
+    return out_p, out_err, out_errs, out_extra, out_it, out_obj
 
 
 def halton(i: int, n: int) -> list[float]:
@@ -740,17 +764,17 @@ def multistart(body: Body, make, tol: float, max_iter: int, restarts: int, cap: 
     cap = max_iter if cap is None else max(1, min(cap, max_iter))
     ch, bk = body.chain, body.bk
     step, score = make(body)
-    p, err, errs, extra, its = run(body, step, score, tol, cap)
+    p, err, errs, extra, its, obj = run(body, step, score, tol, cap)
     for r in range(1, restarts + 1):
         if not bk.batched:
             if err <= tol or its >= max_iter:
                 break
             b = _fresh(body, halton(r, ch.n))
             st, sc = make(b)
-            p2, err2, errs2, extra2, its2 = run(b, st, sc, tol, min(cap, max_iter - its))
+            p2, err2, errs2, extra2, its2, obj2 = run(b, st, sc, tol, min(cap, max_iter - its))
             its += its2
-            if err2 < err:
-                p, err, errs, extra = p2, err2, errs2, extra2
+            if obj2 < obj:
+                p, err, errs, extra, obj = p2, err2, errs2, extra2, obj2
             continue
         m = np.flatnonzero((err > tol) & (its < max_iter))
         if m.size == 0:
@@ -760,15 +784,15 @@ def multistart(body: Body, make, tol: float, max_iter: int, restarts: int, cap: 
         ch.reclamp(b.p, bk, b.pose_cols)
         b.fkc = None
         st, sc = make(b)
-        p2, err2, errs2, extra2, its2 = run(b, st, sc, tol, np.minimum(cap, max_iter - its[m]))
+        p2, err2, errs2, extra2, its2, obj2 = run(b, st, sc, tol, np.minimum(cap, max_iter - its[m]))
         its[m] += its2
-        better = err2 < err[m]
+        better = obj2 < obj[m]
         sel = m[better]
         for i in range(ch.n):
             p[i][sel] = p2[i][better]
         for k in range(ch.K):
             errs[k][sel] = errs2[k][better]
-        err[sel] = err2[better]
+        err[sel], obj[sel] = err2[better], obj2[better]
         if extra is not None:
             extra[sel] = extra2[better]
     return p, err, errs, extra, its

@@ -72,6 +72,7 @@ class DLS:
         self.row_w = np.concatenate(rows)
         self.m = len(self.row_w)
         body.lam = np.full(B, LAM0 * ch.reach)
+        self.static = np.array([i not in ch.coupled_slot for i in range(ch.n)])
 
     # -- evaluation ----------------------------------------------------------------------------------
     def measure(self, body: Body, fkc):
@@ -105,13 +106,17 @@ class DLS:
         err = errs[0]
         for e in errs[1:]:
             err = body.bk.maximum(err, e)
+        r, rot = self.measure(body, fkc)
+        r = r * self.row_w
+        obj = np.einsum("bm,bm->b", r, r)
+        if not body.bk.batched:
+            obj = float(obj[0])
         if self.orient is None:
-            return err, errs, None
-        _, rot = self.measure(body, fkc)
+            return err, errs, None, obj
         rmax = rot.max(axis=0)
         if not body.bk.batched:
             rmax = float(rmax[0])
-        return body.bk.maximum(err, rmax * self.ratio), errs, rmax
+        return body.bk.maximum(err, rmax * self.ratio), errs, rmax, obj
 
     # -- one iteration -------------------------------------------------------------------------------
     def jacobian(self, body: Body, fkc) -> np.ndarray:
@@ -175,8 +180,10 @@ class DLS:
         lo_s = np.asarray(ch.lo)
         th = lo_s + p * span
         lo, hi = self._limits(body, body.p)
-        at_lo = th <= lo + 1e-12
-        at_hi = th >= hi - 1e-12
+        # a DOF on a coupled limit stays in the step (that limit moves with its partner, and the
+        # step is projected back by the clamp); one on a fixed limit pushing outward drops out
+        at_lo = (th <= lo + 1e-12) & self.static
+        at_hi = (th >= hi - 1e-12) & self.static
         pending = np.ones(len(body.lam), dtype=bool)
         new_p = p.copy()
         keep_fk = None

@@ -12,7 +12,7 @@ import numpy as np
 
 from ...errors import VartengError
 from . import twobone
-from .ccd import CCD
+from .ccd import CCD, objective
 from .common import (
     ARRAY,
     SCALAR,
@@ -83,11 +83,12 @@ def _local(sk, j: int, point):
 
 
 def _score(body: Body):
-    errs = body.errors(body.fk()[2])
+    E = body.fk()[2]
+    errs = body.errors(E)
     err = errs[0]
     for e in errs[1:]:
         err = body.bk.maximum(err, e)
-    return err, errs, None
+    return err, errs, None, objective(body, E)
 
 
 def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=None, tol: float = 1e-4,
@@ -170,7 +171,7 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
 
         p, _, errs, rot, its = multistart(body, make, tol, max_iter, restarts, cap)
     else:
-        p, errs, its = twobone.solve(body, pole, tol, max_iter)
+        p, errs, its = twobone.solve(body, pole, tol, max_iter, restarts)
     out = P0.copy()
     if batched:
         out[:, ch.movable] = np.stack(p, axis=1)

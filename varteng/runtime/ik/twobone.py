@@ -20,7 +20,8 @@ V-ART's DOFs are fixed axes with limits, and a knee's evoluta moves its centre, 
 pose is not always exactly representable: a clamped angle, a bend whose centre slides, or an upper
 joint whose axes do not meet the conditions above. The solve therefore ends with damped least
 squares iterations (:mod:`.dls`) on the limb's DOFs from the analytic pose whenever the error is
-still above ``tol``; ``iterations`` counts the analytic step as 1 plus those iterations.
+still above ``tol`` (from elsewhere too if they stall, as :func:`~.common.multistart` does);
+``iterations`` counts the analytic step as 1 plus those iterations.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import VartengError
-from .common import TAU, Body, Chain, run
+from .common import TAU, Body, Chain, multistart
 from .dls import DLS
 
 SWIVELS = 24  # swivel angles tried (every 15°) when the smallest swing breaks the limits
@@ -237,8 +238,9 @@ def _decompose(M: np.ndarray, limb: Limb, th, lo, hi):
     return best[0], best[1]
 
 
-def solve(body: Body, pole, tol: float, max_iter: int):
-    """Two-bone IK on ``body``; returns (positions list, per-effector errors, iterations)."""
+def solve(body: Body, pole, tol: float, max_iter: int, restarts: int = 0):
+    """Two-bone IK on ``body``; returns (positions list, per-effector errors, iterations). The
+    finishing DLS may restart elsewhere (``restarts``, see :func:`multistart`)."""
     ch = body.chain
     limb = getattr(ch, "_limb", None)
     if limb is None:
@@ -251,6 +253,10 @@ def solve(body: Body, pole, tol: float, max_iter: int):
     body.p = [pa[:, i].copy() for i in range(ch.n)] if body.bk.batched else pa[0].tolist()
     ch.reclamp(body.p, body.bk, body.pose_cols)
     body.fkc = None
-    d = DLS(body, None, tol=tol)
-    p, _, errs, _, its = run(body, d.step, d.score, tol, max_iter)
+
+    def make(b):
+        d = DLS(b, None, tol=tol)
+        return d.step, d.score
+
+    p, _, errs, _, its = multistart(body, make, tol, max_iter, restarts)
     return p, errs, its + 1
