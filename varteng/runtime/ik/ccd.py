@@ -23,14 +23,18 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from .common import TAU, Body, Chain, dof_centre, rotate_about
 
 MAX_TURN = 3.2
 FACTORS = tuple(2.0 ** k - 1.0 for k in range(1, 11))  # pattern-move steps: 1, 3, 7, ..., 1023
 
 
-def sweep(body: Body, gain: list[float]) -> None:
-    """One CCD iteration on ``body`` (one body or a batch), in place."""
+def sweep(body: Body, gain: list[float]):
+    """One CCD iteration on ``body`` (one body or a batch), in place. Returns the effector
+    positions it tracked (exact up to rounding) or None when coupled limits were re-clamped
+    afterwards (then only a new FK knows them)."""
     ch: Chain = body.chain
     bk = body.bk
     cos, sin, atan2, where = bk.cos, bk.sin, bk.atan2, bk.where
@@ -87,8 +91,11 @@ def sweep(body: Body, gain: list[float]) -> None:
                 rx, ry, rz = rotate_about(*E[k], W[i], P[i], cd, sd)
                 E[k] = [rx + hx - px, ry + hy - py, rz + hz - pz]
         p[i] = pn
-    ch.reclamp(p, bk, body.pose_cols)
     body.fkc = None
+    if ch.coupled:
+        ch.reclamp(p, bk, body.pose_cols)
+        return None
+    return E
 
 
 def gains(ch: Chain, stiffness) -> list[float]:
@@ -119,32 +126,48 @@ class CCD:
     def step(self, body: Body) -> None:
         ch, bk = body.chain, body.bk
         p0 = list(body.p)
-        sweep(body, self.gain)
+        E1 = sweep(body, self.gain)
         if not self.accelerate:
             return
         p1 = body.p
-        fk1 = body.fk()
-        f_best = objective(body, fk1[2])
+        if E1 is None:
+            E1 = body.fk()[2]
+        f_best = objective(body, E1)
         d = [a - b for a, b in zip(p1, p0, strict=True)]
-        best_p, best_fk = p1, fk1
-        going = True
+        if bk.batched:
+            self._ladder_batch(body, p1, d, f_best)
+            return
         for factor in FACTORS:
             p_try = [bk.clip(a + factor * b, 0.0, 1.0) for a, b in zip(p1, d, strict=True)]
             ch.reclamp(p_try, bk, body.pose_cols)
             fk_try = ch.fk(body.steps, body.q, p_try, bk)
             f_try = objective(body, fk_try[2])
-            better = f_try < f_best
-            if bk.batched:
-                better &= going  # a body stops at its first failed try, as one body alone does
-                going = better
-                if not better.any():
-                    break
-                best_p = [bk.where(better, a, b) for a, b in zip(p_try, best_p, strict=True)]
-                best_fk = None
-                f_best = bk.where(better, f_try, f_best)
-            else:
-                if not better:
-                    break
-                best_p, best_fk, f_best = p_try, fk_try, f_try
+            if not f_try < f_best:
+                break
+            body.p, body.fkc, f_best = p_try, fk_try, f_try
+
+    def _ladder_batch(self, body: Body, p1, d, f_best) -> None:
+        """The pattern move for a batch: each body stops at its first failed try, as one body
+        alone does; the tries go on over the bodies still improving only."""
+        ch, bk = body.chain, body.bk
+        best_p = [v.copy() for v in p1]
+        ids = np.arange(len(f_best))
+        sub = body  # the bodies still trying (a compacted copy once few are left)
+        p1s, ds, fs = p1, d, f_best
+        for factor in FACTORS:
+            p_try = [bk.clip(a + factor * b, 0.0, 1.0) for a, b in zip(p1s, ds, strict=True)]
+            ch.reclamp(p_try, bk, sub.pose_cols)
+            f_try = objective(sub, ch.fk(sub.steps, sub.q, p_try, bk)[2])
+            better = f_try < fs
+            if not better.any():
+                break
+            for i in range(ch.n):
+                best_p[i][ids[better]] = p_try[i][better]
+            if better.all():
+                fs = f_try
+                continue
+            sub = sub.take(better)
+            ids, fs = ids[better], f_try[better]
+            p1s, ds = [v[better] for v in p1s], [v[better] for v in ds]
         body.p = best_p
-        body.fkc = best_fk
+        body.fkc = None
