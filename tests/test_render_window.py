@@ -45,27 +45,42 @@ def test_play_on_a_display_that_does_not_exist():
     assert p.returncode == 1 and "Traceback" not in p.stderr and "display" in p.stderr
 
 
-# Mesa/GLVND cannot make a GLX (window) context current in a process that has already created an
-# EGL context: Xlib's error handler then ends the whole process. The other test files create EGL
-# contexts in the pytest process, so the in-process window test runs in a child pytest of its own.
-IN_CHILD = os.environ.get("VARTENG_WINDOW_TEST_CHILD") == "1"
+def test_a_window_and_offscreen_contexts_in_one_process(display, monkeypatch):
+    """An EGL offscreen context made first, then a window, drawing with each in turn gives the
+    same picture. (Mesa refuses a GLX context once EGL has been used, and Xlib then ends the whole
+    process: the window's context is made through EGL too, so these tests run in the pytest
+    process after every other test file's EGL contexts.)"""
+    from varteng.render import Offscreen, Renderer, Window
+
+    monkeypatch.setenv("DISPLAY", display)
+    scene = varteng.humanoid()
+    world = scene.skeleton.forward(scene.skeleton.rest_pose())
+    with Offscreen((96, 72)) as off:
+        ro = Renderer(off.ctx, scene)
+        ro.draw(world, off.fbo)
+        alone = off.read()
+        with Window((96, 72), visible=False) as win:
+            rw = Renderer(win.ctx, scene)
+            fbo = win.begin()
+            rw.draw(world, fbo)
+            shown = np.frombuffer(fbo.read(components=3), np.uint8).reshape(72, 96, 3)[::-1]
+            off.use()
+            ro.draw(world, off.fbo)
+            again = off.read()
+            win.begin()
+            rw.release()
+        off.use()
+        ro.release()
+    np.testing.assert_array_equal(alone, again)
+    np.testing.assert_array_equal(alone, shown)
 
 
-def test_window_keys_and_mouse(display):
-    env = dict(os.environ, DISPLAY=display, VARTENG_WINDOW_TEST_CHILD="1")
-    r = subprocess.run([sys.executable, "-m", "pytest", "-o", "addopts=", "-q", "-p", "no:cacheprovider",
-                        f"{__file__}::test_window_keys_and_mouse_child"], capture_output=True, text=True,
-                       timeout=180, env=env, cwd=os.path.dirname(__file__))
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "1 passed" in r.stdout
-
-
-def _window_keys_and_mouse(monkeypatch):
-    display = os.environ["DISPLAY"]
+def test_window_keys_and_mouse(display, monkeypatch):
     from varteng.commands.play import Session
-    from varteng.render import Renderer, Window
+    from varteng.render import Offscreen, Renderer, Window
     from varteng.render.viewer import Controls
 
+    Offscreen((8, 8)).release()  # EGL used before the window, as in a full test run
     monkeypatch.setenv("DISPLAY", display)
     scene = varteng.humanoid()
     session = Session(scene, [varteng.walk_action(scene)], 1, False)
@@ -123,11 +138,6 @@ def _window_keys_and_mouse(monkeypatch):
         c.on_key(win.handle, g.KEY_ESCAPE, 0, g.PRESS, 0)
         assert win.should_close
         r.release()
-
-
-if IN_CHILD:
-    def test_window_keys_and_mouse_child(monkeypatch):
-        _window_keys_and_mouse(monkeypatch)
 
 
 def test_window_refuses_bad_sizes(display, monkeypatch):

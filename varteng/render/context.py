@@ -45,10 +45,18 @@ def parse_size(text: str) -> tuple[int, int]:
 
 
 class Surface:
-    """A moderngl context and the framebuffer frames go to. ``size`` is (width, height) pixels."""
+    """A moderngl context and the framebuffer frames go to. ``size`` is (width, height) pixels.
+
+    OpenGL calls go to the context current on the calling thread: a program that holds several
+    surfaces (a window and offscreen ones) calls :meth:`use` before drawing with each.
+    """
 
     ctx: moderngl.Context
     fbo: moderngl.Framebuffer
+
+    def use(self) -> None:
+        """Make this surface's context current on this thread (and leave it current)."""
+        self.ctx.__enter__()  # moderngl's context manager entry makes it current; no exit: stay
 
     @property
     def size(self) -> tuple[int, int]:
@@ -122,9 +130,34 @@ class Offscreen(Surface):
         self.release()
 
 
+class _GlfwLoader:
+    """Gives moderngl the OpenGL functions of the GLFW context current on this thread."""
+
+    def __init__(self, glfw, handle):
+        self.glfw, self.handle = glfw, handle
+
+    def load_opengl_function(self, name: str) -> int:
+        import ctypes
+
+        p = self.glfw.get_proc_address(name)
+        return (ctypes.cast(p, ctypes.c_void_p).value or 0) if p else 0
+
+    def __enter__(self) -> None:
+        self.glfw.make_context_current(self.handle)
+
+    def __exit__(self, *exc) -> None:
+        pass
+
+    def release(self) -> None:
+        pass
+
+
 class Window(Surface):
     """A GLFW window with an OpenGL 3.3 core context; ``fbo`` is its default framebuffer.
 
+    The context is made through EGL when the platform offers it, so a window and offscreen EGL
+    contexts live in one process (Mesa refuses a GLX context once EGL has been used: X's error
+    handler would end the process); without EGL it falls back to the native API (GLX).
     Input arrives through GLFW callbacks set on ``handle`` (see :mod:`varteng.render.viewer`).
     """
 
@@ -138,37 +171,57 @@ class Window(Surface):
         glfw.set_error_callback(None)
         if not glfw.init():
             raise RenderError(f"GLFW cannot open display {os.environ.get('DISPLAY', '')!r}; {DISPLAY_HELP}")
-        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
-        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
-        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
-        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
-        glfw.window_hint(glfw.VISIBLE, bool(visible))
-        try:
-            handle = glfw.create_window(w, h, title, None, None)
-        except Exception as e:  # glfw raises GLFWError for a display without GLX
-            glfw.terminate()
-            raise RenderError(f"cannot open an OpenGL 3.3 window ({e}); {DISPLAY_HELP}") from None
+        self.glfw = glfw
+        self.handle = None
+        handle, egl = None, True
+        for api in (glfw.EGL_CONTEXT_API, glfw.NATIVE_CONTEXT_API):
+            glfw.default_window_hints()
+            glfw.window_hint(glfw.CONTEXT_CREATION_API, api)
+            glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+            glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+            glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+            glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+            glfw.window_hint(glfw.VISIBLE, bool(visible))
+            try:
+                handle = glfw.create_window(w, h, title, None, None)
+            except Exception:  # GLFWError: this API is not available here
+                handle = None
+            if handle:
+                egl = api == glfw.EGL_CONTEXT_API
+                break
         if not handle:
             glfw.terminate()
-            raise RenderError(f"cannot open an OpenGL 3.3 window; {DISPLAY_HELP}")
-        self.glfw = glfw
+            raise RenderError(f"cannot open an OpenGL 3.3 window on display "
+                              f"{os.environ.get('DISPLAY', '')!r}; {DISPLAY_HELP}")
         self.handle = handle
         glfw.make_context_current(handle)
         glfw.swap_interval(1 if vsync else 0)
         try:
-            self.ctx = moderngl.create_context(require=330)
+            if egl:
+                moderngl.init_context(loader=_GlfwLoader(glfw, handle))  # also moderngl's default context
+                self.ctx = moderngl.get_context()
+            else:
+                self.ctx = moderngl.create_context(require=330)
         except Exception as e:
             glfw.destroy_window(handle)
             glfw.terminate()
+            self.handle = None
             raise RenderError(f"cannot use the window's OpenGL context ({e}); {DISPLAY_HELP}") from None
+        if self.ctx.version_code < 330:
+            raise RenderError(f"the window's OpenGL is {self.ctx.version_code}, 330 is needed; {DISPLAY_HELP}")
         self.fbo = self.ctx.detect_framebuffer()
 
     @property
     def size(self) -> tuple[int, int]:
         return tuple(self.glfw.get_framebuffer_size(self.handle))  # type: ignore[return-value]
 
+    def use(self) -> None:
+        self.glfw.make_context_current(self.handle)
+
     def begin(self) -> moderngl.Framebuffer:
-        """The framebuffer to draw into this frame, its viewport set to the window's current size."""
+        """Make the window's context current and return its framebuffer, the viewport set to the
+        window's current size: what to draw into this frame."""
+        self.use()
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)
         return self.fbo
