@@ -196,6 +196,8 @@ def build(scene: Scene) -> tuple[list[SceneNode], dict[str, Joint]]:
             k = node(c)
             if k is not None:
                 out.add_child(k)
+        if not isinstance(out, Joint) and not out.children:
+            return None  # a transform that only places geometry: no joint's matrix depends on it
         return out
 
     roots = [r for r in (node(n) for n in scene.roots) if r is not None]

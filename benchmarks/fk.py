@@ -16,7 +16,7 @@ def run(sec: Section) -> None:
 
     sk = varteng.humanoid().skeleton
     rng = np.random.default_rng(0)
-    runs = sec.runs(30, 10)
+    runs = sec.runs(60, 10)
     jit = "JIT" if fk.jit_enabled() else "numpy"
     threads = fk._threads()
     for n in (1, 100, 1_000, 10_000):

@@ -27,7 +27,7 @@ def run(sec: Section) -> None:
             sec.missing(f"render.{n}.fps", f"render {n:,} humanoids", "fps", f"no offscreen GL context ({e})",
                         target=f">= {TARGET_FPS[n]}")
         return
-    repeats = sec.runs(5, 3)
+    repeats = sec.runs(7, 3)
     frames = sec.runs(60, 20)
     try:
         for n, fps_target in TARGET_FPS.items():

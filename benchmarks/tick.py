@@ -44,7 +44,7 @@ def run(sec: Section) -> None:
             sec.missing(f"tick.{n}.total", f"tick, {n:,} humanoids", "ms", f"runtime not available ({e})")
         return
     scene = varteng.humanoid()
-    runs = sec.runs(100, 25)
+    runs = sec.runs(300, 25)
     totals = {}
     for n in (1, 100, 1_000, 10_000):
         got = _ticks(_player(varteng, scene, n, np.float32), 10, runs)
@@ -55,7 +55,8 @@ def run(sec: Section) -> None:
             if k == "total":
                 totals[n] = st
                 f.extra["bodies_per_s"] = n / st.median
-        sec.add(f"tick.{n}.bodies_per_s", f"tick, {n:,} humanoids: bodies per second", "bodies/s",
+        sec.add(f"tick.{n}.bodies_per_s", f"tick, {n:,} humanoid{'s' if n > 1 else ''}: bodies per second",
+                "bodies/s",
                 value=n / totals[n].median)
     got = _ticks(_player(varteng, scene, 10_000, np.float64), 5, sec.runs(30, 10))
     sec.add("tick.10000.total.float64", "tick, 10,000 humanoids: total (float64 pose)", "ms",
@@ -74,7 +75,7 @@ def run(sec: Section) -> None:
         clock["k"] = k + 1
         bodies[k % len(bodies)].update(k / 60.0)
 
-    base = measure(one_body_tick, sec.runs(30, 10), warmup=20, min_time=0.01)
+    base = measure(one_body_tick, sec.runs(60, 10), warmup=20, min_time=0.01)
     sec.add("baseline.per_body", "baseline (V-ART objects, one body at a time): per body per tick", "µs",
             base, 1e6)
     t = totals[10_000]
