@@ -63,6 +63,15 @@ def background_mask(img: np.ndarray, background=(0.80, 0.83, 0.87)) -> np.ndarra
     return np.abs(img.astype(np.int16) - bg).max(axis=2) > 3
 
 
+def _die_with_parent() -> None:
+    """In the child before exec: get SIGTERM when the test process ends, even if it crashes, so
+    no X server outlives a test run (Linux prctl PR_SET_PDEATHSIG)."""
+    import ctypes
+    import signal
+
+    ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM), 0, 0, 0)
+
+
 class Xvfb:
     """A virtual X server for the window tests: ``with Xvfb() as display:`` starts ``Xvfb`` on a
     display number it picks itself (``-displayfd``), yields ``":N"`` and kills it afterwards."""
@@ -80,7 +89,8 @@ class Xvfb:
             raise AssertionError("Xvfb is not installed (apt-get install xvfb; .ci/run installs it)")
         r, w = os.pipe()
         cmd = [exe, "-displayfd", str(w), "-screen", "0", self.size, "-nolisten", "tcp"]
-        self.proc = subprocess.Popen(cmd, pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self.proc = subprocess.Popen(cmd, pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                     preexec_fn=_die_with_parent)
         os.close(w)
         with os.fdopen(r) as f:
             num = f.readline().strip()
