@@ -62,11 +62,14 @@ class App:
         self._save_dialog = False
         self._path_text = ""
         self._save_format = 0
+        self.shown_popup: str | None = None  # the modal dialog drawn in the last frame
         self.view = View3D(self)
         self.joint_panel = JointPanel(self)
         self.timeline = Timeline(self)
         self.curves = CurvePanel(self)
         self.frames = 0
+        #: each panel's window rectangle (x, y, width, height) in pixels, as last drawn
+        self.panel_rects: dict[str, tuple[float, float, float, float]] = {}
 
     # -- frames -----------------------------------------------------------------------------------
     def frame(self, dt: float, fbo) -> None:
@@ -84,6 +87,8 @@ class App:
         self._shortcuts()
         for name, panel in zip(PANELS, (self.view, self.joint_panel, self.curves, self.timeline), strict=True):
             imgui.begin(name)
+            pos, size = imgui.get_window_pos(), imgui.get_window_size()
+            self.panel_rects[name] = (pos.x, pos.y, size.x, size.y)
             try:
                 panel.draw()
             except VartengError as e:  # a refused edit: say why, change nothing
@@ -253,7 +258,9 @@ class App:
         if ed.prompt is not None and not imgui.is_popup_open("Unsaved changes"):
             imgui.open_popup("Unsaved changes")
         flags = imgui.WindowFlags_.always_auto_resize
+        self.shown_popup = None
         if imgui.begin_popup_modal("Open action", None, flags)[0]:
+            self.shown_popup = "Open action"
             imgui.text("Action file (keyframe or joint-mover XML):")
             imgui.set_next_item_width(460)
             enter, self._path_text = imgui.input_text("##open", self._path_text,
@@ -269,6 +276,7 @@ class App:
                 imgui.close_current_popup()
             imgui.end_popup()
         if imgui.begin_popup_modal("Save action", None, flags)[0]:
+            self.shown_popup = "Save action"
             imgui.set_next_item_width(460)
             enter, self._path_text = imgui.input_text("##save", self._path_text,
                                                       imgui.InputTextFlags_.enter_returns_true)
@@ -281,6 +289,7 @@ class App:
                 imgui.close_current_popup()
             imgui.end_popup()
         if imgui.begin_popup_modal("Unsaved changes", None, flags)[0]:
+            self.shown_popup = "Unsaved changes"
             pr = ed.prompt
             imgui.text(pr.message if pr else "")
             choice = None
@@ -292,8 +301,10 @@ class App:
             imgui.same_line()
             if imgui.button("Cancel"):
                 choice = "cancel"
-            if choice is not None:
-                kind = pr.kind if pr else None
+            if pr is None:  # answered elsewhere (a script, a test)
+                imgui.close_current_popup()
+            elif choice is not None:
+                kind = pr.kind
                 went_on = ed.answer(choice)
                 if went_on and kind == "quit":
                     self.quit = True
