@@ -502,3 +502,21 @@ def test_progress_bar_counts_frames():
     quiet = io.StringIO()
     Progress(3, stream=quiet).update()  # not a terminal: silent
     assert quiet.getvalue() == ""
+
+
+BALL = """<?xml version="1.0"?>
+<scene description="a ball, no joints">
+  <node><sphere description="ball"><radius value="0.5"/><material r="200" g="50" b="50"/></sphere></node>
+</scene>
+"""
+
+
+def test_a_scene_without_joints_draws_its_fixed_geometry(surf):
+    scene = from_string(BALL)
+    r = Renderer(surf.ctx, scene, skeleton=True)
+    st = r.draw(np.zeros((0, 4, 4)), surf.fbo)
+    img = surf.read().astype(int)
+    r.release()
+    assert sum(st.lod) == 1
+    red = (img[..., 0] > 120) & (img[..., 1] < 80) & (img[..., 2] < 80)
+    assert red.mean() > 0.05

@@ -86,6 +86,10 @@ def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool
     offsets = 0.0
     if bodies > 1:  # a crowd walking in step looks mechanical: start each part-way in, up to 1 s
         offsets = -np.random.default_rng(seed).uniform(0.0, 1.0, bodies)
+    if watch and not any(isinstance(a, (str, Path)) for a in actions):
+        import warnings
+
+        warnings.warn("--watch: no action file to watch (the built-in walk is not a file)", stacklevel=2)
     for a in actions:
         if watch and isinstance(a, (str, Path)):
             p.play(a, offset=offsets, watch=True)

@@ -354,7 +354,10 @@ class Renderer:
         if world.shape[-2:] != (4, 4) or (world.shape[-3] if world.ndim >= 3 else -1) != J:
             raise VartengError(f"world matrices of shape {world.shape} do not fit this scene's {J} joints "
                                f"(expected (..., {J}, 4, 4))")
-        world = world.reshape(-1, J, 4, 4)
+        if J == 0:  # a scene without joints: only fixed geometry, one body per placement
+            world = np.zeros((self.n_bodies, 0, 4, 4))
+        else:
+            world = world.reshape(-1, J, 4, 4)
         if len(world) != self.n_bodies:
             self.set_placement(grid_placement(len(world)))
         ctx = self.ctx
