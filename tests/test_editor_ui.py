@@ -185,7 +185,7 @@ def test_dragging_a_key_mark_on_the_timeline_moves_the_keys(ui):
     row = rows.index(("chestJoint", None))   # a track in view without scrolling
     t0 = ed.key_times("chestJoint")[1]
     x = tl.x_of(t0)
-    y = tl._geom[2] + 20 + row * 17 + 17 / 2      # RULER + row * ROW + ROW / 2
+    y = tl.row_y(row)
     io = app.imgui.get_io()
     io.add_mouse_pos_event(x, y)
     frames(app, surf)
@@ -294,3 +294,97 @@ def test_keys_mark_and_key_refs_shown(ui):
     marks = [h for h in app.timeline._hits if h[2][0] == "mark" and h[2][1] == "L_handJoint"]
     assert [m[2][2] for m in marks] == [0.5]
     assert KeyRef("L_handJoint", "FLEX", 0.5) in set(ed.keys_at("L_handJoint", 0.5))
+
+
+def drag(app, surf, start, end, steps=4):
+    """Press at ``start``, move to ``end`` in ``steps`` frames, release (screen pixels)."""
+    io = app.imgui.get_io()
+    io.add_mouse_pos_event(*start)
+    frames(app, surf)
+    io.add_mouse_button_event(0, True)
+    frames(app, surf)
+    for k in range(1, steps + 1):
+        io.add_mouse_pos_event(start[0] + (end[0] - start[0]) * k / steps,
+                               start[1] + (end[1] - start[1]) * k / steps)
+        frames(app, surf)
+    io.add_mouse_button_event(0, False)
+    frames(app, surf, 2)
+
+
+def test_dragging_a_key_in_the_curve_editor_moves_it_in_time_and_value(ui):
+    app, surf, ed = ui
+    ed.select("L_armJoint")
+    frames(app, surf, 3)
+    times = [k.time for k in ed.action.keys("L_armJoint", "FLEX")]
+    k0 = ed.action.keys("L_armJoint", "FLEX")[3]
+    ref = KeyRef("L_armJoint", "FLEX", k0.time)
+    x, y = app.curves.key_pixels[ref]
+    drag(app, surf, (x, y), (x + 25, y - 30))
+    assert ed.history.undo_label.startswith("drag")
+    keys = ed.action.keys("L_armJoint", "FLEX")
+    moved = [k for k in keys if k.time not in times]
+    assert len(keys) == len(times) and len(moved) == 1
+    k1 = moved[0]
+    assert k1.time > k0.time and k1.value > k0.value + 0.01
+    assert k1.time * 60 == pytest.approx(round(k1.time * 60), abs=1e-4)     # snapped to a tick
+    assert KeyRef("L_armJoint", "FLEX", k1.time) in ed.selected_keys
+    ed.seek(k1.time)                                     # and the player plays it there
+    assert ed.pose[ed.skeleton.dof_index("L_armJoint", "FLEX")] == pytest.approx(k1.value, abs=1e-9)
+    ed.undo()
+    assert [k.time for k in ed.action.keys("L_armJoint", "FLEX")] == times
+
+
+def test_dragging_a_hermite_tangent_handle_sets_the_slope(ui):
+    app, surf, ed = ui
+    ed.select("L_armJoint")
+    ed.set_interpolation("hermite", "L_armJoint", "FLEX")
+    ref = KeyRef("L_armJoint", "FLEX", 0.275)
+    ed.select_key(ref)
+    frames(app, surf, 3)
+    assert (ref, "out_slope") in app.curves.handle_pixels and (ref, "in_slope") in app.curves.handle_pixels
+    x, y = app.curves.handle_pixels[(ref, "out_slope")]
+    ed.seek(0.3)
+    before = float(ed.pose[ed.skeleton.dof_index("L_armJoint", "FLEX")])
+    drag(app, surf, (x, y), (x, y - 60))                # steeper upwards
+    k = next(k for k in ed.action.keys("L_armJoint", "FLEX") if k.time == ref.time)
+    assert k.out_slope is not None and k.out_slope > 0.5 and k.in_slope is None
+    ed.seek(0.3)
+    value_mid = float(ed.pose[ed.skeleton.dof_index("L_armJoint", "FLEX")])
+    assert value_mid > before + 0.005                    # the curve leaves the key going up
+
+
+def test_dragging_a_dof_start_handle_on_the_timeline_sets_its_delay(ui):
+    app, surf, ed = ui
+    ed.select("chestJoint")
+    frames(app, surf, 2)
+    tl = app.timeline
+    rows = tl.rows()
+    row = rows.index(("chestJoint", "TWIST"))
+    y = tl.row_y(row)
+    x = tl.x_of(0.0)
+    drag(app, surf, (x, y), (x + 12 / 60 * tl._geom[1], y))
+    s = ed.action.channels[("chestJoint", "TWIST")].settings
+    assert s.delay == pytest.approx(0.2)
+    d = ed.skeleton.dof_index("chestJoint", "TWIST")
+    first = ed.action.keys("chestJoint", "TWIST")[0].value
+    ed.seek(0.15)
+    assert ed.pose[d] == pytest.approx(first)            # held until its delayed start
+
+
+def test_ik_mode_drag_pulls_the_joint_and_k_keys_the_result(ui):
+    app, surf, ed = ui
+    app.ik_mode = True
+    frames(app, surf, 2)
+    hand = "L_handJoint"
+    start = ed.effector(hand)
+    x, y = _joint_pixel(app, ed, hand)
+    drag(app, surf, (x, y), (x + 20, y - 40), steps=5)
+    assert ed.selected_name == hand
+    target = app.view.ik_target
+    assert np.linalg.norm(ed.effector(hand) - target) < 0.02          # CCD followed the mouse
+    assert np.linalg.norm(ed.effector(hand) - start) > 0.05
+    assert ed.pose_edit and not ed.history.can_undo                   # moved, not keyed yet
+    moved = np.array(ed.pose)
+    ed.key(whole_body=True)
+    ed.seek(0.0)
+    np.testing.assert_allclose(ed.pose, moved, atol=1e-9)

@@ -14,6 +14,8 @@ from .commands import KeyRef, key_time
 from .curves import DOF_COLORS, joint_curves
 
 INHERIT = "(inherited)"
+# ImPlot's drag tools report clicked / hovered / held only when given somewhere to write them
+_OUTS = (False, False, False)
 
 
 class CurvePanel:
@@ -24,6 +26,9 @@ class CurvePanel:
         self._live: dict[int, tuple[float, float]] = {}     # drag id → where the point is now
         self._held: dict[int, tuple] = {}                   # drag id → what it drags
         self._length = None
+        #: where each key and tangent handle was drawn in the last frame (screen pixels)
+        self.key_pixels: dict[KeyRef, tuple[float, float]] = {}
+        self.handle_pixels: dict[tuple[KeyRef, str], tuple[float, float]] = {}
 
     def frame_all(self) -> None:
         self._fit = True
@@ -63,6 +68,7 @@ class CurvePanel:
             implot.plot_text("not animated by this action: key it (K)", T / 2, 0.5)
         uid = 0
         released: list[tuple] = []
+        self.key_pixels, self.handle_pixels = {}, {}
         for c in curves:
             col = V4(*DOF_COLORS[("FLEX", "ADDUCT", "TWIST").index(c.dof)], 1.0)
             implot.plot_line(c.dof, c.times, c.values, implot.Spec(line_color=col, line_weight=2.0))
@@ -71,7 +77,7 @@ class CurvePanel:
                 uid += 1
                 what = ("span", joint, c.dof, kind)
                 x = self._live.get(uid, (x, 0.0))[0]
-                _, x, _, _, held = implot.drag_line_x(uid, x, V4(col.x, col.y, col.z, 0.6), 1.5)
+                _, x, _, _, held = implot.drag_line_x(uid, x, V4(col.x, col.y, col.z, 0.6), 1.5, 0, *_OUTS)
                 self._track(uid, held, (x, 0.0), what, released)
             for t, v in c.keys:
                 uid += 1
@@ -79,7 +85,9 @@ class CurvePanel:
                 chosen = ref in ed.selected_keys
                 x, y = self._live.get(uid, (float(t), float(v)))
                 mark = V4(1.0, 1.0, 1.0, 1.0) if chosen else col
-                _, x, y, clicked, _, held = implot.drag_point(uid, x, y, mark, 7.0 if chosen else 4.5)
+                _, x, y, clicked, _, held = implot.drag_point(uid, x, y, mark, 7.0 if chosen else 4.5, 0, *_OUTS)
+                px = implot.plot_to_pixels(x, y)
+                self.key_pixels[ref] = (px.x, px.y)
                 if clicked:
                     if not imgui.get_io().key_shift:
                         ed.selected_keys.clear()
@@ -88,7 +96,7 @@ class CurvePanel:
             uid = self._tangents(implot, V4, c, joint, uid, released)
         # the playhead: drag it to scrub
         uid += 1
-        _, x, _, _, held = implot.drag_line_x(uid, ed.time, V4(0.3, 0.75, 1.0, 1.0), 2.0)
+        _, x, _, _, held = implot.drag_line_x(uid, ed.time, V4(0.3, 0.75, 1.0, 1.0), 2.0, 0, *_OUTS)
         if held:
             ed.seek(self.snap(max(x, 0.0)))
         implot.end_plot()
@@ -139,7 +147,9 @@ class CurvePanel:
                 hx, hy = self._live.get(uid, (hx, hy))
                 implot.plot_line(f"##tan{uid}", np.array([k.time, hx]), np.array([k.value, hy]),
                                  implot.Spec(line_color=V4(1, 1, 1, 0.7), line_weight=1.0))
-                _, hx, hy, _, _, held = implot.drag_point(uid, hx, hy, V4(1.0, 1.0, 1.0, 1.0), 4.0)
+                _, hx, hy, _, _, held = implot.drag_point(uid, hx, hy, V4(1.0, 1.0, 1.0, 1.0), 4.0, 0, *_OUTS)
+                px = implot.plot_to_pixels(hx, hy)
+                self.handle_pixels[(ref, name)] = (px.x, px.y)
                 self._track(uid, held, (hx, hy), ("tangent", ref, name, k.value, h), released)
         return uid
 
@@ -175,8 +185,11 @@ class CurvePanel:
                 cur = names.index(k.interpolation) if k.interpolation else 0
             except Exception:  # noqa: BLE001 - a key that just went away shows as inherited
                 cur = 0
-        imgui.set_next_item_width(130)
-        ch, i = imgui.combo("keys##interp", cur, names)
+        imgui.align_text_to_frame_padding()
+        imgui.text("keys")
+        imgui.same_line()
+        imgui.set_next_item_width(120)
+        ch, i = imgui.combo("##key_interp", cur, names)
         if ch and sel:
             run(ed.set_interpolation, None if i == 0 else names[i], keys=sel)
         imgui.same_line()
@@ -187,10 +200,12 @@ class CurvePanel:
                      for _, d in ed.joint_dofs(j) if (j, d) in ed.action.channels}
             if len(kinds) == 1 and None not in kinds:
                 ccur = names.index(kinds.pop())
-        imgui.set_next_item_width(130)
-        ch, i = imgui.combo("joint##interp", ccur, names)
+        imgui.text("joint")
+        imgui.same_line()
+        imgui.set_next_item_width(120)
+        ch, i = imgui.combo("##joint_interp", ccur, names)
         if ch and ed.selected is not None:
             run(ed.set_channel_interpolation, ed.selected, None if i == 0 else names[i])
         imgui.same_line()
-        if imgui.button("Frame all (F)"):
+        if imgui.button("Frame all"):
             self.frame_all()

@@ -22,7 +22,9 @@ class Timeline:
         self._drag: tuple | None = None   # ("scrub",) | ("keys", t0) | ("delay"|"advance", joint, dof, t0)
         self._press_x = 0.0
         self._speed: float | None = None
+        self._scrolled_for: int | None = None  # the selection the track list last scrolled to
         self._geom = (0.0, 0.0, 1.0)      # x of time 0, pixels per second, top y
+        self._top = 0.0                   # screen y of the ruler (the visible top of the tracks)
 
     # -- geometry ---------------------------------------------------------------------------------
     def x_of(self, t: float) -> float:
@@ -32,6 +34,10 @@ class Timeline:
     def t_of(self, x: float) -> float:
         x0, pps, _ = self._geom
         return (x - x0) / pps
+
+    def row_y(self, i: int) -> float:
+        """Screen y of the middle of track row ``i`` (see :meth:`rows`) in the last frame."""
+        return self._geom[2] + RULER + i * ROW + ROW / 2
 
     def snap(self, t: float) -> float:
         """Times snap to the player's ticks."""
@@ -121,6 +127,15 @@ class Timeline:
         height = RULER + ROW * len(rows) + 4
         T = max(ed.length, 1e-6)
         self._geom = (origin.x + NAME_W, (width - NAME_W - 12) / T, origin.y)
+        if ed.selected != self._scrolled_for:
+            # bring a newly selected joint's track (and its DOF bars) into view
+            self._scrolled_for = ed.selected
+            if ed.selected is not None:
+                row = rows.index((ed.selected_name, None))
+                top, view_h = imgui.get_scroll_y(), imgui.get_window_height()
+                y0, y1 = RULER + row * ROW, RULER + (row + 4) * ROW
+                if y0 < top or y1 > top + view_h:
+                    imgui.set_scroll_y(max(y1 - view_h, 0.0) if y1 > top + view_h else y0 - RULER)
         imgui.invisible_button("##area", imgui.ImVec2(width, height))
         hovered = imgui.is_item_hovered()
         u32 = imgui.get_color_u32
@@ -130,15 +145,6 @@ class Timeline:
         c_mark, c_sel = u32(V4(0.95, 0.8, 0.3, 1)), u32(V4(1.0, 0.45, 0.15, 1))
         c_line, c_head = u32(V4(0.3, 0.3, 0.33, 1)), u32(V4(0.3, 0.75, 1.0, 1))
         x_end = self.x_of(T)
-        # ruler
-        dl.add_rect_filled(V2(origin.x, origin.y), V2(origin.x + width, origin.y + RULER), u32(V4(0.16, 0.16, 0.18, 1)))
-        step = _nice_step(T, (width - NAME_W) / 70)
-        k = 0
-        while k * step <= T + 1e-9:
-            x = self.x_of(k * step)
-            dl.add_line(V2(x, origin.y + RULER - 6), V2(x, origin.y + RULER), c_dim)
-            dl.add_text(V2(x + 2, origin.y + 2), c_dim, f"{k * step:g}")
-            k += 1
         # tracks
         drag_dt = self._drag_dt(imgui) if self._drag and self._drag[0] == "keys" else 0.0
         sel = ed.selected_keys
@@ -168,6 +174,16 @@ class Timeline:
                 for x, kind in ((xa, "delay"), (xb, "advance")):
                     dl.add_rect_filled(V2(x - 3, y - 6), V2(x + 3, y + 6), c_text)
                     self._hits.append((x, y, (kind, joint, dof)))
+        # the ruler (the scrubber): stuck to the top of the visible part of the track list
+        top = self._top = max(origin.y, imgui.get_window_pos().y)
+        dl.add_rect_filled(V2(origin.x, top), V2(origin.x + width, top + RULER), u32(V4(0.16, 0.16, 0.18, 1)))
+        step = _nice_step(T, (width - NAME_W) / 70)
+        k = 0
+        while k * step <= T + 1e-9:
+            x = self.x_of(k * step)
+            dl.add_line(V2(x, top + RULER - 6), V2(x, top + RULER), c_dim)
+            dl.add_text(V2(x + 2, top + 2), c_dim, f"{k * step:g}")
+            k += 1
         # playhead
         xh = self.x_of(ed.time)
         dl.add_line(V2(xh, origin.y), V2(xh, origin.y + height), c_head, 2.0)
@@ -191,7 +207,7 @@ class Timeline:
         if hovered and imgui.is_mouse_clicked(0):
             self._press_x = m.x
             hit = self._hit(m.x, m.y)
-            if m.y < origin.y + RULER:
+            if m.y < self._top + RULER:
                 self._drag = ("scrub",)
             elif hit is not None and hit[0] == "mark":
                 _, joint, t = hit
