@@ -9,7 +9,7 @@ import pytest
 
 import varteng
 from varteng import UnknownNameError, VartengError, ik
-from varteng.runtime.ik import common
+from varteng.runtime.ik import ccd, common
 
 METHODS = ("ccd", "dls", "two-bone")
 ARM = ["L_armJoint", "L_forearmJoint"]
@@ -235,8 +235,11 @@ def test_results_are_deterministic(sk, method):
         assert np.array_equal(a.pose, b.pose) and a.iterations == b.iterations and a.error == b.error
 
 
-@pytest.mark.parametrize("method", METHODS)
-def test_batch_equals_one_by_one(sk, method):
+@pytest.mark.parametrize("method", [*METHODS, "ccd-python"])
+def test_batch_equals_one_by_one(sk, method, monkeypatch):
+    if method == "ccd-python":  # the reference code, which the numba kernel otherwise stands in for
+        monkeypatch.setattr(ccd, "PYTHON_ONLY", True)
+        method = "ccd"
     starts, targets = random_targets(sk, ARM, "L_handJoint", 16, seed=31)
     starts = np.roll(starts, 1, axis=0)  # each body starts from another body's pose
     targets[3] += [3.0, 0.0, 0.0]       # one unreachable body in the batch
@@ -247,6 +250,28 @@ def test_batch_equals_one_by_one(sk, method):
         assert np.array_equal(r1.pose, rb.pose[b]), (method, b)
         assert r1.iterations == rb.iterations[b] and r1.error == rb.error[b] and r1.reached == rb.reached[b]
     assert not rb.reached[3] and rb.reached[np.arange(16) != 3].all()
+
+
+@pytest.mark.skipif(ccd.jit_kernel() is None, reason="numba not installed or VARTENG_NO_JIT set")
+def test_ccd_kernel_agrees_with_the_python_reference(sk, monkeypatch, write):
+    sko = varteng.load_scene(write("oblique.xml", OBLIQUE)).skeleton
+    cases = [(sk, ARM, "L_handJoint", *random_targets(sk, ARM, "L_handJoint", 12, seed=51)),
+             (sk, LEG, "R_footJoint", *random_targets(sk, LEG, "R_footJoint", 6, seed=52)),  # knee evoluta
+             (sko, None, "tip", *random_targets(sko, ["base", "mid"], "tip", 6, seed=53))]
+    for s, chain, joint, _, targets in cases:
+        targets = np.vstack([targets, targets[0] + [2.0, 0.0, 0.0]])  # and one out of reach
+        j = s.joint_index(joint)
+        effector = ((j, common.local_point(s, j, None)),)
+        assert ccd.jit_applies(common.get_chain(s, effector, tuple(common.chain_ids(s, chain, [j]))))
+        fast = [ik.solve(s, None, joint, t, method="ccd", chain=chain) for t in targets]
+        monkeypatch.setattr(ccd, "PYTHON_ONLY", True)
+        ref = [ik.solve(s, None, joint, t, method="ccd", chain=chain) for t in targets]
+        monkeypatch.setattr(ccd, "PYTHON_ONLY", False)
+        for a, b in zip(fast, ref, strict=True):
+            assert a.reached == b.reached
+            # libm's atan2 and numpy's differ in the last bit now and then; nothing more
+            np.testing.assert_allclose(a.pose, b.pose, atol=1e-6)
+            assert abs(a.error - b.error) < 1e-7
 
 
 def test_one_target_for_a_whole_batch(sk):

@@ -171,3 +171,113 @@ class CCD:
             p1s, ds = [v[better] for v in p1s], [v[better] for v in ds]
         body.p = best_p
         body.fkc = None
+
+
+# -- the compiled kernel -----------------------------------------------------------------------------
+_jit: dict[Any, Any] = {}
+_FACTORS = np.array(FACTORS)
+PARALLEL_MIN = 64  # a batch of at least this many bodies is solved on two threads (two cores or more)
+
+
+def _threads() -> int:
+    import os
+
+    return min(2, os.cpu_count() or 1)
+
+
+def _pool():
+    if "pool" not in _jit:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _jit["pool"] = ThreadPoolExecutor(1, thread_name_prefix="varteng-ik")
+    return _jit["pool"]
+PYTHON_ONLY = False  # True: always the Python reference code (tests compare the two)
+
+
+def jit_kernel():
+    """The numba CCD kernel (:mod:`._ccd_jit`), or None when numba does not import or
+    ``VARTENG_NO_JIT`` is set (the switch of :mod:`varteng.scene.fk`). Decided once."""
+    if "kernel" not in _jit:
+        import os
+
+        off = os.environ.get("VARTENG_NO_JIT", "").strip().lower() in ("1", "true", "yes", "on")
+        kernel = None
+        if not off:
+            try:
+                from . import _ccd_jit
+
+                kernel = _ccd_jit.solve
+            except ImportError:
+                kernel = None
+        _jit["kernel"] = kernel
+    return _jit["kernel"]
+
+
+def jit_applies(ch: Chain) -> bool:
+    """The kernel covers one effector without coupled limits on the chain."""
+    return not PYTHON_ONLY and ch.K == 1 and not ch.coupled and jit_kernel() is not None
+
+
+def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts: int, cap, accelerate: bool):
+    """CCD with restarts through the kernel; returns (positions list, per-effector errors, its)."""
+    from .common import PROGRESS, STALL, WINDOW, halton
+
+    ch, bk = body.chain, body.bk
+    n = ch.n
+    qsrc, pt, _ = body.q[0]
+    if bk.batched:
+        B = len(body.p[0])
+
+        def cols(v):
+            return np.stack([np.broadcast_to(np.asarray(c, dtype=np.float64), (B,)) for c in v], axis=1)
+
+        G = np.zeros((B, n, 12))
+        for i, (_, g) in enumerate(body.steps):
+            if g is not None:
+                G[:, i, :] = cols(g)
+        q, T, p0 = cols(pt), cols(body.T[0]), cols(body.p)
+    else:
+        B = 1
+        G = np.array([[(0.0,) * 12 if g is None else g for _, g in body.steps]], dtype=np.float64)
+        q = np.array([pt], dtype=np.float64)
+        T = np.array([body.T[0]], dtype=np.float64)
+        p0 = np.array([body.p], dtype=np.float64)
+    consts = _jit.get(id(ch))
+    if consts is None or consts[0] is not ch:
+        geo = ch.geoms
+        consts = (ch, np.array([s for s, _ in body.steps], dtype=np.int64),
+                  np.array([g is not None for _, g in body.steps], dtype=np.bool_),
+                  np.array([g.kind for g in geo], dtype=np.int64), np.array([g.sign for g in geo]),
+                  np.array([g.axis for g in geo]).reshape(n, 3), np.array([g.centre for g in geo]).reshape(n, 3),
+                  np.array([g.evo if g.evo is not None else ((0.0,) * 3,) * 4 for g in geo]).reshape(n, 4, 3),
+                  np.array([g.evo is not None for g in geo], dtype=np.bool_), np.array(ch.lo), np.array(ch.span),
+                  np.array(ch.hi), {})
+        _jit[id(ch)] = consts
+    _, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, seeds_by = consts
+    cap = max_iter if cap is None else max(1, min(int(cap), max_iter))
+    seeds = seeds_by.get(restarts)
+    if seeds is None:
+        seeds = seeds_by[restarts] = np.array([halton(r, n) for r in range(1, restarts + 1)]).reshape(
+            max(restarts, 0), n)
+    gain_a = np.array(gain, dtype=np.float64)
+    out_p = np.empty((B, n))
+    out_err = np.empty(B)
+    out_it = np.empty(B, dtype=np.int64)
+    kernel = jit_kernel()
+
+    def part(a: int, b: int) -> None:
+        kernel(G[a:b], q[a:b], T[a:b], p0[a:b], float(tol), int(max_iter), int(cap), bool(accelerate), _FACTORS,
+               seeds, STALL, WINDOW, PROGRESS, MAX_TURN, int(qsrc), src, has_g, kind, sign, axis, centre, evo,
+               has_evo, lo, span, hi, gain_a, out_p[a:b], out_err[a:b], out_it[a:b])
+
+    if B >= PARALLEL_MIN and _threads() > 1:
+        # the kernel releases the GIL: the second half of the bodies runs in another thread
+        half = B // 2
+        fut = _pool().submit(part, half, B)
+        part(0, half)
+        fut.result()
+    else:
+        part(0, B)
+    if bk.batched:
+        return [out_p[:, i].copy() for i in range(n)], [out_err], out_it
+    return out_p[0].tolist(), [float(out_err[0])], int(out_it[0])

@@ -12,7 +12,7 @@ import numpy as np
 
 from ...errors import VartengError
 from . import twobone
-from .ccd import CCD, objective
+from .ccd import CCD, jit_applies, objective, solve_jit
 from .common import (
     ARRAY,
     SCALAR,
@@ -163,7 +163,10 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
     rot = None
     if method == "ccd":
         c = CCD(body, stiffness, accelerate)
-        p, _, errs, _, its = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
+        if jit_applies(ch):
+            p, errs, its = solve_jit(body, c.gain, tol, max_iter, restarts, cap, accelerate)
+        else:
+            p, _, errs, _, its = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
     elif method == "dls":
         def make(b):
             d = DLS(b, orient, rot_weight, rot_tol, tol)
