@@ -520,3 +520,21 @@ def test_a_scene_without_joints_draws_its_fixed_geometry(surf):
     assert sum(st.lod) == 1
     red = (img[..., 0] > 120) & (img[..., 1] < 80) & (img[..., 2] < 80)
     assert red.mean() > 0.05
+
+
+def test_a_failing_reference_comparison_writes_the_actual_image(tmp_path, monkeypatch):
+    import render_helpers
+    from PIL import Image
+
+    monkeypatch.setattr(render_helpers, "REFERENCE", tmp_path)
+    ref = np.zeros((20, 30, 3), np.uint8)
+    Image.fromarray(ref).save(tmp_path / "thing.png")
+    near = ref.copy()
+    near[0, 0] = 200  # one pixel in 600: within the tolerance
+    render_helpers.compare_reference("thing", near)
+    assert not (tmp_path / "thing.actual.png").exists()
+    far = ref.copy()
+    far[:5] = 255
+    with pytest.raises(AssertionError, match="thing.actual.png"):
+        render_helpers.compare_reference("thing", far)
+    np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "thing.actual.png")), far)
