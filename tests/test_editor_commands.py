@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,6 +19,7 @@ from varteng.runtime import KeyframeAction, load_action
 from varteng.runtime.keyframe import Channel, Key
 
 J, D = "L_armJoint", "FLEX"
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module")
@@ -493,3 +495,26 @@ def _wait(e: Editor, cond, timeout: float = 10.0) -> None:
             return
         time.sleep(0.02)
     raise AssertionError("the editor did not see the change in time")
+
+
+def test_a_body_without_the_walk_starts_from_its_rest_pose():
+    robot = varteng.load_scene(ROOT / "examples" / "robot" / "robot.xml")
+    e = Editor(robot, recent=None)
+    assert e.action.name == "new"
+    assert len(e.action.channels) == robot.skeleton.n_dofs
+    np.testing.assert_allclose(e.pose, robot.skeleton.rest_pose())
+
+
+def test_a_joint_mover_file_edits_as_it_plays(scene):
+    path = ROOT / "examples" / "actions" / "arm_raise.xml"
+    e = Editor(scene, path, recent=None)
+    assert e.format == "joint-mover" and not e.dirty
+    assert any("noise" in m for m in e.messages)          # random noise cannot be keyed: said so
+    noisy = scene.skeleton.dof_index("headJoint", "TWIST")
+    keep = np.arange(scene.skeleton.n_dofs) != noisy
+    p = varteng.Player(scene, rate=60)
+    p.play(load_action(path, scene))
+    for tick in (6, 30, 55, 90, 119):
+        p.step(tick - p.tick)
+        e.seek(tick / 60)
+        np.testing.assert_allclose(e.pose[keep], p.pose[keep], atol=1e-9)

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import VartengError
+from ..errors import UnknownNameError, VartengError
 from ..runtime import KeyframeAction, Player, load_action, to_joint_mover, to_keyframe, walk_action
 from ..runtime.keyframe import KEY_PARAMS, Key, dof_id
 from ..scene.model import DOF_IDS, Scene
@@ -137,7 +137,10 @@ class Editor:
         self.player = Player(scene, rate=rate)
         self.player.constraints.append(self.pose_edit)
         if action is None:
-            act = walk_action(scene)
+            try:
+                act = walk_action(scene)
+            except UnknownNameError:  # not a humanoid: start from its rest pose
+                act = self._rest_action()
         elif isinstance(action, (str, os.PathLike)):
             act = self._load(Path(action))  # errors here are the caller's (the CLI prints them)
             self.path = Path(action)
@@ -648,17 +651,24 @@ class Editor:
         if self.dirty and not force:
             self.prompt = Prompt("new", None, f"'{self.action.name}' has unsaved changes. Discard them?")
             return False
-        act = KeyframeAction(name="new", duration=1.0, skeleton=self.skeleton)
-        rest = self.skeleton.rest_pose()
-        for d, name in enumerate(self.skeleton.dof_names):
-            j, did = name.rsplit(".", 1)
-            act.add_key(j, did, 0.0, float(rest[d]))
+        act = self._rest_action()
         self.format = "keyframe"
         self._replace(act)
         self.history.mark_changed()
         self.path = None
         self._watch()
         return True
+
+    def _rest_action(self) -> KeyframeAction:
+        """A 1 s action keying every DOF at its rest position at 0 s."""
+        act = KeyframeAction(name="new", duration=1.0, skeleton=self.skeleton)
+        rest = self.skeleton.rest_pose()
+        for d, name in enumerate(self.skeleton.dof_names):
+            j, did = name.rsplit(".", 1)
+            act.add_key(j, did, 0.0, float(rest[d]))
+        if not act.channels:
+            raise VartengError("the scene has no joints with DOFs: there is nothing to animate")
+        return act
 
     def save(self, path: str | os.PathLike[str] | None = None, format: str | None = None) -> bool:
         """Write the action to ``path`` (default: the open file) as ``format`` (``keyframe`` or
