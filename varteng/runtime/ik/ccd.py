@@ -17,6 +17,24 @@ Bookkeeping: one chain FK per iteration gives every DOF's world pivot and axis; 
 effector toward the base, turning DOF i moves only what hangs below it, and the pivots and axes of
 the DOFs still to visit (above it) do not change, so the effector is simply rotated about DOF i's
 axis (exactly, with the evoluta's moving centre included).
+
+Two additions make plain CCD fit for a 1e-4 m tolerance on limited human joints:
+
+- **Pattern move.** Coordinate descent zig-zags along narrow valleys (a nearly straight limb, two
+  DOFs that do almost the same thing), gaining a little per sweep. After each sweep the change it
+  made, ``Δ``, is extrapolated: ``p + Δ``, ``p + 3Δ``, ``p + 7Δ``, … (``FACTORS``, clamped to the
+  limits), kept while the error keeps falling. On the humanoid's arm from the rest pose, for 300
+  targets from random arm poses, plain CCD reaches 1e-4 m for 71% within 100 sweeps (mean 30,
+  median 13); with the pattern move 85% (mean 7, median 6), and with the restarts below 100%
+  (mean 9). ``accelerate=False`` gives the textbook algorithm.
+- **Restarts.** Limits make local minima (the elbow against its stop with the target on the
+  forearm's line, a shoulder driven to a limit in the first sweep). A solve that stalls or crawls
+  above the tolerance starts again from other poses of the chain (Halton points, the same every
+  call) within the same ``max_iter`` budget, keeping the best (:func:`.common.multistart`).
+
+One effector without coupled limits — a hand or a foot — runs in a numba kernel
+(:mod:`._ccd_jit`, the same steps); everything else, and every case when numba is missing or
+``VARTENG_NO_JIT`` is set, runs the Python code here (:data:`PYTHON_ONLY` forces it).
 """
 
 from __future__ import annotations

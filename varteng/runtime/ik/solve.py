@@ -105,7 +105,11 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
     ``"ccd"`` or ``"dls"`` (``"two-bone"`` takes one effector). ``stiffness`` {joint: s in [0, 1]}
     (CCD): turns of that joint are scaled by ``1 - s``. ``tol`` metres, ``max_iter`` iterations
     (CCD: sweeps from effector to base; DLS: Jacobian steps). ``rot_weight`` (metres per radian)
-    and ``rot_tol`` (radians) apply to orientation goals (DLS).
+    and ``rot_tol`` (radians) apply to orientation goals (DLS). ``restarts``: how many other start
+    poses a solve stuck above ``tol`` may try (CCD, DLS and two-bone's finishing DLS; 0 keeps the
+    answer near the start pose, as a per-tick constraint wants), ``cap``: iterations per attempt
+    (default: all of ``max_iter``, which bounds all attempts together). ``accelerate`` (CCD): the
+    pattern move (see :mod:`.ccd`).
 
     ``sk`` is a :class:`~varteng.Skeleton` (or a Scene); ``pose`` (n_dofs,) or (B, n_dofs)
     normalised positions (None: the rest pose). Returns an :class:`IKResult`; an unreachable
