@@ -367,6 +367,25 @@ def test_sizes_of_zero_or_over_8192_are_refused(size):
         Offscreen(size)
 
 
+def test_multisampling_is_resolved_and_bad_sample_counts_are_refused(human):
+    with Offscreen((64, 48), samples=4) as s:
+        r = Renderer(s.ctx, human)
+        r.draw(rest_world(human), s.fbo)
+        img = s.read()
+        r.release()
+    assert img.shape == (48, 64, 3) and background_mask(img).mean() > 0.1
+    # edges are blended: more distinct colours than the aliased picture
+    with Offscreen((64, 48)) as s:
+        r = Renderer(s.ctx, human)
+        r.draw(rest_world(human), s.fbo)
+        plain = s.read()
+        r.release()
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > len(np.unique(plain.reshape(-1, 3), axis=0))
+    for bad in (3, -1, 64):
+        with pytest.raises(RenderError, match="multisampling"):
+            Offscreen((8, 8), samples=bad)
+
+
 def test_size_text():
     assert parse_size("320x240") == (320, 240)
     for bad in ("0x5", "9000x10", "big", "10x"):

@@ -96,18 +96,28 @@ class Offscreen(Surface):
     def __init__(self, size: tuple[int, int] = (640, 480), samples: int = 0,
                  ctx: moderngl.Context | None = None):
         w, h = check_size(size)
+        if samples not in (0, 2, 4, 8, 16):
+            raise RenderError(f"multisampling {samples!r} refused: use 0 (off), 2, 4, 8 or 16 samples")
         self._own_ctx = ctx is None
         self.ctx = create_egl_context() if ctx is None else ctx
         self._objs: list = []
         self.samples = int(samples)
-        self.resolved = self._framebuffer((w, h), 0)
-        self.fbo = self._framebuffer((w, h), self.samples) if self.samples else self.resolved
+        try:
+            self.resolved = self._framebuffer((w, h), 0)
+            self.fbo = self._framebuffer((w, h), self.samples) if self.samples else self.resolved
+        except RenderError:
+            self.release()
+            raise
 
     def _framebuffer(self, size, samples) -> moderngl.Framebuffer:
-        color = self.ctx.renderbuffer(size, 4, samples=samples)
+        try:
+            color = self.ctx.renderbuffer(size, 4, samples=samples)
+        except moderngl.Error as e:
+            raise RenderError(f"cannot make a {size[0]}x{size[1]} framebuffer with {samples} samples ({e})") from None
+        self._objs.append(color)
         depth = self.ctx.depth_renderbuffer(size, samples=samples)
         fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
-        self._objs += [fbo, color, depth]
+        self._objs += [fbo, depth]
         return fbo
 
     def read(self) -> np.ndarray:
