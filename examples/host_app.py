@@ -37,6 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     window = glfw.create_window(w, h, "host application with varteng inside", None, None)
     glfw.make_context_current(window)
     ctx = moderngl.create_context()
+    w, h = glfw.get_framebuffer_size(window)  # pixels (larger than the window's size on HiDPI screens)
     color = ctx.texture((w, h), 4)
     depth = ctx.depth_renderbuffer((w, h))
     frame = ctx.framebuffer([color], depth)
