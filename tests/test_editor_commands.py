@@ -440,11 +440,16 @@ def test_ik_drag_then_key_the_result(ed):
     assert err < np.linalg.norm(target - start) / 2
     assert np.linalg.norm(ed.effector(hand) - target) == pytest.approx(err, abs=1e-6)
     moved = np.array(ed.pose)
-    ed.key(["L_armJoint", "L_forearmJoint"], time=0.5)
-    ed.seek(0.5)
-    for jn in ("L_armJoint", "L_forearmJoint"):
-        for d, _ in ed.joint_dofs(jn):
-            assert ed.pose[d] == pytest.approx(moved[d], abs=1e-9)
+    changed = {ed.skeleton.joint_names[ed.skeleton.dof_joint[d]] for d in ed.pose_edit.values}
+    assert changed and hand not in changed          # the chain above the hand moved
+    ed.select(hand)
+    refs = ed.key()                                 # K: the selected joint and the IK chain
+    assert {r.joint for r in refs} == changed | {hand}
+    assert ed.history.undo_label.startswith("key")
+    ed.seek(0.25)
+    ed.seek(0.0)
+    np.testing.assert_allclose(ed.pose, moved, atol=1e-9)
+    assert np.linalg.norm(ed.effector(hand) - target) == pytest.approx(err, abs=1e-6)
 
 
 def test_bad_edits_are_errors_that_change_nothing(ed):

@@ -388,3 +388,46 @@ def test_ik_mode_drag_pulls_the_joint_and_k_keys_the_result(ui):
     ed.key(whole_body=True)
     ed.seek(0.0)
     np.testing.assert_allclose(ed.pose, moved, atol=1e-9)
+
+
+def test_dragging_a_bezier_handle_sets_it(ui):
+    app, surf, ed = ui
+    ed.select("R_legJoint")
+    ed.set_interpolation("bezier", "R_legJoint", "FLEX")
+    k = ed.action.keys("R_legJoint", "FLEX")[2]
+    ref = KeyRef("R_legJoint", "FLEX", k.time)
+    ed.select_key(ref)
+    frames(app, surf, 3)
+    assert {(ref, "out"), (ref, "in")} <= set(app.curves.handle_pixels)
+    x, y = app.curves.handle_pixels[(ref, "out")]
+    drag(app, surf, (x, y), (x + 10, y - 35))
+    k2 = ed._key(ref)
+    assert k2.out_dt is not None and k2.out_dt > 0 and k2.out_dv > 0.02
+    assert k2.in_dt is None
+    ed.undo()
+    assert ed._key(ref).out_dv is None
+
+
+def test_orbit_pan_and_zoom_in_the_3d_view(ui):
+    app, surf, ed = ui
+    frames(app, surf, 2)
+    cam = app.view.renderer.camera
+    ox, oy = app.view.origin
+    w, h = app.view.size
+    az, dist, target = cam.azimuth, cam.distance, np.array(cam.target)
+    drag(app, surf, (ox + 20, oy + h - 20), (ox + 80, oy + h - 20))   # from the floor: orbit
+    assert cam.azimuth == pytest.approx((az - 60 * 0.4) % 360)
+    assert ed.selected is None                                        # a drag is not a click
+    io = app.imgui.get_io()
+    io.add_mouse_pos_event(ox + w / 2, oy + h / 2)
+    frames(app, surf)
+    io.add_mouse_wheel_event(0.0, 2.0)
+    frames(app, surf)
+    assert cam.distance == pytest.approx(dist * 0.81)
+    io.add_mouse_button_event(1, True)
+    frames(app, surf)
+    io.add_mouse_pos_event(ox + w / 2 + 30, oy + h / 2)
+    frames(app, surf)
+    io.add_mouse_button_event(1, False)
+    frames(app, surf)
+    assert np.linalg.norm(np.array(cam.target) - target) > 0.01

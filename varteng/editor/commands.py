@@ -400,15 +400,18 @@ class Editor:
     # -- keys -------------------------------------------------------------------------------------
     def key(self, joints: str | int | Iterable[str | int] | None = None, time: float | None = None,
             whole_body: bool = False) -> list[KeyRef]:
-        """Key the pose shown for ``joints`` (default: the selected joint; ``whole_body``: every
-        joint) at ``time`` (default: now): a DOF with a key there gets the new value, others a
-        new key. One undo step. Returns the keys written."""
+        """Key the pose shown for ``joints`` (default: the selected joint and every joint moved by
+        hand, such as an IK chain; ``whole_body``: every joint) at ``time`` (default: now): a DOF
+        with a key there gets the new value, others a new key. One undo step. Returns the keys
+        written."""
         if whole_body:
             names = list(self.skeleton.joint_names)
         elif joints is None:
-            if self.selected is None:
+            moved = {int(self.skeleton.dof_joint[d]) for d in self.pose_edit.values}
+            if self.selected is None and not moved:
                 raise VartengError("no joint selected to key (select one, or key the whole body)")
-            names = [self.selected_name]
+            chosen = moved | ({self.selected} if self.selected is not None else set())
+            names = [self.skeleton.joint_names[j] for j in sorted(chosen)]
         elif isinstance(joints, (str, int, np.integer)):
             names = [self._name(joints)]
         else:
