@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
         path = Path(tmp) / "walk.xml"
         varteng.walk_action(scene).save(path)
         player = varteng.Player(scene, rate=60)
-        player.play(path, watch=True)
+        handle = player.play(path, watch=True)
         r = Renderer(surf.ctx, scene)
         player.step(30)
         r.draw(player.world, surf.fbo)
@@ -59,13 +59,13 @@ def main(argv: list[str] | None = None) -> int:
         text = path.read_text()
         path.write_text(re.sub(r'speed="[^"]*"', 'speed="2"', text, count=1))
         ev = wait_for(player, "reload")
-        print(f"reloaded at tick {player.tick}: {ev.name or path.name}")
+        print(f"reloaded at tick {player.tick}: {ev.name or path.name}, speed now {handle.action.speed:g}")
         pose_after_reload = np.array(player.pose)
 
         # then saves a broken file: the walk that was playing goes on
         path.write_text(text[: len(text) // 2])
         ev = wait_for(player, "reload_failed")
-        print(f"broken save refused, still playing: {ev.detail}")
+        print(f"broken save refused, still playing at speed {handle.action.speed:g}: {ev.detail}")
         player.step(1)
         assert np.isfinite(player.pose).all() and pose_after_reload.shape == player.pose.shape
         r.draw(player.world, surf.fbo)

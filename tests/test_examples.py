@@ -58,7 +58,7 @@ def test_hot_reload_example(tmp_path):
     if p.returncode != 0 and "hot reload not available" in p.stderr:
         pytest.skip("the runtime of this build has no hot reload yet (Player.play(watch=True) refuses)")
     assert p.returncode == 0, p.stderr
-    assert "reloaded at tick" in p.stdout and "broken save refused" in p.stdout
+    assert "speed now 2" in p.stdout and "still playing at speed 2" in p.stdout
     before = np.asarray(Image.open(tmp_path / "before.png"))
     after = np.asarray(Image.open(tmp_path / "after.png"))
     assert before.shape == after.shape == (240, 320, 3)
