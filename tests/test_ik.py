@@ -140,6 +140,14 @@ def stack3(v, shape):
     return np.stack([np.broadcast_to(np.asarray(c, dtype=np.float64), shape) for c in v], -1)
 
 
+def test_scalar_interp_is_numpys_bit_for_bit(sk):
+    # one body clamps coupled limits with a float copy of np.interp, a batch with np.interp itself
+    (xs, ylo, yhi) = common._skeleton_cache(sk)["modifier_tables"][0]
+    x = np.concatenate([np.random.default_rng(0).uniform(size=2000), np.linspace(0, 1, 1025), [0.0, 1.0]])
+    got = np.array([common.SCALAR.interp(float(v), xs, ylo) for v in x])
+    assert np.array_equal(got, np.interp(x, np.array(xs), np.array(ylo)))
+
+
 def test_effector_point_is_the_first_dof_pivot(sk):
     np.testing.assert_allclose(ik.effector_point(sk, "L_handJoint"), sk.centre[sk.dof_index("L_handJoint", 0)],
                                atol=1e-15)

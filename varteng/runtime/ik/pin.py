@@ -48,6 +48,7 @@ class Pin:
         self.tol = float(tol)
         self.max_iter = int(max_iter)
         self.last = None
+        self._ids = None  # (skeleton, effector index, chain indices)
         self._start: float | None = None     # player time of the first tick
         self._release: float | None = None   # player time release() took effect
         self._release_fade = 0.0
@@ -119,12 +120,14 @@ class Pin:
             return
         sk = player.scene.skeleton
         start = np.asarray(pose, dtype=np.float64)
-        up_to = self.chain
-        if up_to is None:
-            from .common import default_chain, joint_id
+        if self._ids is None or self._ids[0] is not sk:  # names resolved once per skeleton
+            from .common import chain_ids, default_chain, joint_id
 
-            up_to = default_chain(sk, joint_id(sk, self.effector), 2)
-        r = solve(sk, start, self.effector, self._target, self.method, up_to, self.tol, self.max_iter,
+            j = joint_id(sk, self.effector)
+            chain = default_chain(sk, j, 2) if self.chain is None else chain_ids(sk, self.chain, [j])
+            self._ids = (sk, j, chain)
+        _, j, chain = self._ids
+        r = solve(sk, start, j, self._target, self.method, chain, self.tol, self.max_iter,
                   point=self.point, pole=self.pole, restarts=0)
         self.last = r
         if w >= 1.0:
