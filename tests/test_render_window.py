@@ -33,6 +33,18 @@ def test_play_runs_frames_in_a_window(display):
     assert "played 6 frames" in p.stdout
 
 
+def test_play_watches_action_files(display, tmp_path):
+    import shutil
+    from pathlib import Path
+
+    action = tmp_path / "wave.xml"
+    shutil.copy(Path(__file__).resolve().parent.parent / "examples" / "actions" / "wave.xml", action)
+    env = dict(os.environ, DISPLAY=display)
+    p = varteng_cli("play", str(action), "--watch", "--frames", "4", "--size", "160x120", env=env)
+    assert p.returncode == 0, p.stderr
+    assert "played 4 frames" in p.stdout
+
+
 def test_play_without_a_display_says_how_to_get_one():
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     p = varteng_cli("play", "--frames", "1", env=env)
