@@ -25,7 +25,7 @@ def run(args) -> int:
     out = Path(args.out)
     scene = humanoid()
     player = make_player(scene, [walk(scene)])
-    ticks = video_ticks(args.seconds, fps, float(getattr(player, "rate", 60.0)))
+    ticks = video_ticks(args.seconds, fps, float(player.rate))
     pick = set(np.linspace(0, len(ticks) - 1, 8).round().astype(int).tolist())
     kept = []
     with Offscreen(size, samples=4) as surf:

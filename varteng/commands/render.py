@@ -132,7 +132,7 @@ def video_ticks(seconds: float, fps: float, rate: float) -> list[int]:
 
 
 def run(args) -> int:
-    from ..render import Offscreen, Renderer, parse_size, save_image, write_video
+    from ..render import Offscreen, Renderer, grid_placement, parse_size, save_image, write_video
 
     out = Path(args.output)
     ext = out.suffix.lower()
@@ -144,10 +144,10 @@ def run(args) -> int:
         raise VartengError(f"--at must be a time >= 0 in seconds (got {args.at})")
     scene, actions = load_inputs(args.scene, args.actions)
     player = make_player(scene, actions, args.bodies)
-    rate = float(player.rate) if hasattr(player, "rate") else 60.0
+    rate = float(player.rate)
     with Offscreen(size, samples=args.samples) as surf:
         r = Renderer(surf.ctx, scene, skeleton=args.skeleton)
-        r.set_placement(_placement(args.bodies))
+        r.set_placement(grid_placement(args.bodies))
         apply_camera(r, args.camera, size[0] / size[1])
         if ext == ".png":
             (img,) = frames(player, r, surf, [int(round(args.at * rate))])
@@ -161,9 +161,3 @@ def run(args) -> int:
         r.release()
     sys.stdout.flush()
     return 0
-
-
-def _placement(n: int):
-    from ..render import grid_placement
-
-    return grid_placement(n)
