@@ -528,7 +528,7 @@ def chain_ids(sk: Skeleton, chain, effector_joints: list[int], up_to: int | None
 
 # -- poses and targets -----------------------------------------------------------------------------
 def as_pose(sk: Skeleton, pose) -> np.ndarray:
-    """``pose`` as float64 (n_dofs,) or (B, n_dofs), clamped as FK clamps it."""
+    """``pose`` as a new float64 (n_dofs,) or (B, n_dofs) array, clamped as FK clamps it."""
     if pose is None:
         pose = sk.rest_pose()
     p = np.asarray(pose, dtype=np.float64)
@@ -537,7 +537,38 @@ def as_pose(sk: Skeleton, pose) -> np.ndarray:
                            f"not {p.shape}")
     if not np.isfinite(p).all():
         raise VartengError("the IK start pose has NaN or infinite positions")
-    return sk.clamp(p)
+    return clamp_pose(sk, p)
+
+
+def clamp_pose(sk: Skeleton, pose: np.ndarray) -> np.ndarray:
+    """A copy of ``pose`` in [0, 1] and within the coupled limits (what :meth:`Skeleton.clamp`
+    allows, without touching a DOF that is already inside: its value stays bit for bit)."""
+    p = np.minimum(np.maximum(pose, 0.0), 1.0)
+    if not sk.modifiers:
+        return p
+    tables = _skeleton_cache(sk)["modifier_tables"]
+    lo_s, hi_s = sk.lo, sk.hi
+    if p.ndim == 1:
+        x = p.tolist()  # limits from the clipped pose, before any DOF moves (as Skeleton.clamp)
+        for (d, o, _), (xs, ylo, yhi) in zip(sk.modifiers, tables, strict=True):
+            lo, span = float(lo_s[d]), float(hi_s[d] - lo_s[d])
+            clo = max(lo, SCALAR.interp(x[o], xs, ylo))
+            chi = max(min(float(hi_s[d]), SCALAR.interp(x[o], xs, yhi)), clo)
+            ang = lo + x[d] * span
+            if (ang < clo or ang > chi) and span > 0:
+                p[d] = SCALAR.clip((SCALAR.clip(ang, clo, chi) - lo) / span, 0.0, 1.0)
+        return p
+    x = p.copy()
+    for (d, o, _), (xs, ylo, yhi) in zip(sk.modifiers, tables, strict=True):
+        lo, span = float(lo_s[d]), float(hi_s[d] - lo_s[d])
+        clo = np.maximum(lo, np.interp(x[:, o], xs, ylo))
+        chi = np.maximum(np.minimum(float(hi_s[d]), np.interp(x[:, o], xs, yhi)), clo)
+        ang = lo + x[:, d] * span
+        bad = (ang < clo) | (ang > chi)
+        if bad.any() and span > 0:
+            fixed = ARRAY.clip((ARRAY.clip(ang, clo, chi) - lo) / span, 0.0, 1.0)
+            p[:, d] = np.where(bad, fixed, x[:, d])
+    return p
 
 
 def as_points(x, batch: int | None, what: str) -> np.ndarray:
