@@ -523,3 +523,20 @@ def test_a_joint_mover_file_edits_as_it_plays(scene):
         p.step(tick - p.tick)
         e.seek(tick / 60)
         np.testing.assert_allclose(e.pose[keep], p.pose[keep], atol=1e-9)
+
+
+def test_saving_the_watched_file_keeps_the_history(scene, tmp_path):
+    p = tmp_path / "jm.xml"
+    simple_action(scene.skeleton).save(p)
+    e = Editor(scene, p, watch=True, recent=None)
+    try:
+        e.set_interpolation("ease-in_ease-out", J, D)
+        assert e.save(p, format="joint-mover")              # read back, it converts differently
+        act = e.action
+        time.sleep(0.5)
+        for _ in range(10):
+            e.update(0.0)
+            time.sleep(0.02)
+        assert e.action is act and e.history.can_undo and not e.dirty
+    finally:
+        e.close()

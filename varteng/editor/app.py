@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import VartengError
+from ..errors import RenderError, VartengError
 from .commands import Editor
 
 PANELS = ("3D view", "Joint", "Curves", "Timeline")
@@ -53,7 +53,11 @@ class App:
         io.config_flags |= imgui.ConfigFlags_.docking_enable
         io.display_size = imgui.ImVec2(*self.size)
         imgui.style_colors_dark()
-        imgui.backends.opengl3_init("#version 330")
+        if not imgui.backends.opengl3_init("#version 330"):
+            implot.destroy_context(self._implot_ctx)
+            imgui.destroy_context(self._imgui_ctx)
+            raise RenderError("Dear ImGui cannot load the OpenGL functions of this context (is an OpenGL "
+                              "3.3 context current?)")
         self._layout_built = False
         self.show_skeleton = False
         self.ik_mode = False

@@ -134,6 +134,7 @@ class Editor:
         self.ik_method = "ccd"
         self.watch = bool(watch)
         self._watcher = None
+        self._written: bytes | None = None  # digest of the file this editor last saved
         self.player = Player(scene, rate=rate)
         self.player.constraints.append(self.pose_edit)
         if action is None:
@@ -698,6 +699,7 @@ class Editor:
         for x in w:
             self.note(str(x.message))
         self.path, self.format = p, fmt_
+        self._written = _digest(p)
         self.history.mark_saved()
         self.error = None
         self.recent.add(p)
@@ -750,7 +752,7 @@ class Editor:
             except VartengError as e:
                 self.error = f"reload failed, keeping the action: {e}"
                 continue
-            if act == self.action:
+            if act == self.action or (self._written is not None and _digest(r.path) == self._written):
                 continue  # our own save coming back
             if self.dirty:
                 self.note(f"{r.path.name} changed on disk; your unsaved changes are kept (open it to reload)")
@@ -765,6 +767,15 @@ class Editor:
         if self._watcher is not None:
             self._watcher.close()
             self._watcher = None
+
+
+def _digest(path: Path) -> bytes | None:
+    import hashlib
+
+    try:
+        return hashlib.blake2b(Path(path).read_bytes(), digest_size=16).digest()
+    except OSError:
+        return None
 
 
 __all__ = ["Editor", "KeyRef", "PoseEdit", "Prompt", "key_time"]
