@@ -52,12 +52,12 @@ def test_baked_frames_are_the_pose_at_each_frame_time(scene):
     # the keys of wave.xml: R_armJoint.ADDUCT 0.85 at t=0 and 0.35 at t=0.6
     assert b.frames[0, d] == pytest.approx(0.85)
     assert b.frames[18, d] == pytest.approx(0.35)
-    # the same as a player stepping at 30 Hz with the action started one tick ahead
+    # the same as a player stepping at 30 Hz: frame i is tick i
     p = varteng.Player(scene, rate=30)
-    p.play(act, offset=1 / 30)
+    p.play(act)
     for i in range(len(b.times)):
-        p.step(1)
         np.testing.assert_array_equal(p.pose, b.frames[i])
+        p.step(1)
 
 
 def test_bake_of_a_cycle_covers_one_cycle(scene):
@@ -66,8 +66,8 @@ def test_bake_of_a_cycle_covers_one_cycle(scene):
     assert len(b.frames) == round(walk.length / walk.speed * 60)
     # the frame after the last is the first again
     p = varteng.Player(scene, rate=60)
-    p.play(walk, offset=1 / 60)
-    p.step(len(b.frames) + 1)
+    p.play(walk)
+    p.step(len(b.frames))
     np.testing.assert_allclose(p.pose, b.frames[0], atol=1e-12)
 
 

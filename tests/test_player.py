@@ -1,6 +1,8 @@
 """The player: ticks and time, pose as state, the walk, priorities, weights, fades, layers, masks,
 events, crowds, constraints and replays."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -383,3 +385,24 @@ def test_ping_pong_markers_and_loops(scene):
     got = [(e.kind, e.name, e.tick) for e in p.poll_events()]
     assert got == [("marker", "q", 1), ("marker", "end", 4), ("loop", "ramp", 4), ("marker", "q", 7),
                    ("loop", "ramp", 8), ("marker", "q", 9), ("marker", "end", 12), ("loop", "ramp", 12)]
+
+
+def test_pose_right_after_play_is_the_actions_pose_at_its_start():
+    """An action started at tick k shows its time-0 pose at tick k (before any step), and a seek
+    shows the sought pose at once, without a tick or an event."""
+    scene = varteng.humanoid()
+    sk = scene.skeleton
+    act = varteng.load_action(os.path.join(os.path.dirname(__file__), "..", "examples", "actions", "wave.xml"), scene)
+    p = varteng.Player(scene, rate=60)
+    p.step(5)
+    h = p.play(act)
+    d = sk.dof_index("R_armJoint", "ADDUCT")
+    assert p.tick == 5
+    assert p.pose[d] == pytest.approx(0.85)  # its key at t = 0
+    w = p.world  # the world matrices follow the same pose
+    np.testing.assert_allclose(w, sk.forward(np.array(p.pose)))
+    h.seek(0.6)
+    assert p.pose[d] == pytest.approx(0.35)  # its key at t = 0.6
+    assert p.tick == 5 and p.poll_events() == []
+    p.step(1)
+    assert p.tick == 6 and h.time == pytest.approx(0.6 + 1 / 60)

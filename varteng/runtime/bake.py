@@ -60,10 +60,11 @@ def bake(scene, action, fps: float = 30.0, seconds: float | None = None, seed: i
         if not math.isfinite(seconds) or seconds < 0:
             raise VartengError(f"seconds must be >= 0, not {seconds!r}")
         n = max(1, round(float(seconds) * fps) + 1)
-    # the action starts one tick from now, so that tick k + 1 shows action time k / fps
-    player.play(act, offset=1.0 / fps)
+    # started at tick 0, the action shows its time-0 pose at once; tick i is action time i / fps
+    player.play(act)
     frames = np.empty((n, player.skeleton.n_dofs))
-    for i in range(n):
+    frames[0] = player.pose
+    for i in range(1, n):
         player.step(1)
         frames[i] = player.pose
     times = np.arange(n) / fps

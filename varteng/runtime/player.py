@@ -178,6 +178,7 @@ class Handle:
         if self.clip.stateful:
             rng = np.random.default_rng([self.player.seed, self._seq])
             self.state = self.clip.start(self.player.bodies, rng, at=s)
+        self.player._stale = True
 
     def stop(self, fade: float = 0.0) -> None:
         """Stop: at once (the DOFs stay where they are), or fading out over ``fade`` seconds."""
@@ -289,6 +290,7 @@ class Player:
         self._lock = threading.Lock()
         self.timings: dict[str, float] = {}
         self._watchers: list = []
+        self._stale = False  # an action was started or sought since the last tick: see _refresh
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -309,6 +311,8 @@ class Player:
     def pose(self) -> np.ndarray:
         """The pose at :attr:`time`: (n_dofs,) for one body, (bodies, n_dofs) for a crowd
         (normalised positions; a read-only view, copy it to keep it)."""
+        if self._stale:
+            self._refresh()
         v = self._pose[0] if self.bodies == 1 else self._pose
         v = v.view()
         v.flags.writeable = False
@@ -318,6 +322,8 @@ class Player:
     def world(self) -> np.ndarray:
         """World matrices of :attr:`pose`: (n_joints, 4, 4) for one body, (bodies, n_joints, 4, 4)
         for a crowd, column vectors (``scene.skeleton.forward``)."""
+        if self._stale:
+            self._refresh()
         if self._world is None:
             self._world = self.skeleton.forward(self._pose)
         w = self._world[0] if self.bodies == 1 else self._world
@@ -397,6 +403,7 @@ class Player:
         h = Handle(self, action, clip, weight, speed, priority, fade, offset, layer, mask, ttl, self._seq)
         h.path = Path(path) if path is not None else None
         self._handles.append(h)
+        self._stale = True
         if watch:
             from .watch import watch_handle
 
@@ -467,6 +474,7 @@ class Player:
         t0 = pc()
         self._boundary()
         self.clock.step(1)
+        self._stale = False
         tick = self.clock.tick
         self._events = []
         t1 = pc()
@@ -519,13 +527,16 @@ class Player:
             if h._ttl_tick is not None and tick >= h._ttl_tick and h._stop_tick is None:
                 h.stop(h._fade_in)
 
-    def _sample(self, tick: int) -> list:
+    def _sample(self, tick: int, events: bool = True) -> list:
         out = []
         base = self._anim
         keep = []
         for h in self._handles:
             env = h._envelope(tick)
             if h._stop_tick is not None and env <= 0.0:
+                if not events:
+                    keep.append(h)
+                    continue
                 h.stopped = True
                 if not h.ghost:
                     self._events.append(Event("stopped", h, tick, self.time, h.action.name))
@@ -546,9 +557,29 @@ class Player:
                 if started.all():
                     started = None
             out.append((h, env * h.weight, vals, written, started, wide))
-            self._handle_events(h, tick, L0, L)
+            if events:
+                self._handle_events(h, tick, L0, L)
         self._handles = [h for h in keep if not h.finished]
         return out
+
+    def _refresh(self) -> None:
+        """Evaluate the current tick again (sample, blend, constraints, FK; no clock step, no
+        events), so that :attr:`pose` is the pose at :attr:`time` right after :meth:`play` or
+        :meth:`Handle.seek` — an action started at tick k shows its time-0 pose at tick k.
+        Keyframe clips are functions of time, and the blend leaves the state unchanged where it
+        was already written this tick, so evaluating a tick twice gives what evaluating it once
+        would have given with the new action in it."""
+        self._stale = False
+        samples = self._sample(self.clock.tick, events=False)
+        self._blend(samples)
+        pose = self._pose
+        pose[:] = self._anim
+        for c in self.constraints:
+            c.apply(self, pose)
+        if self._world is None:
+            self._world = self.skeleton.forward(pose)
+        else:
+            self.skeleton.forward(pose, out=self._world)
 
     def _handle_events(self, h: Handle, tick: int, L0: float, L: np.ndarray) -> None:
         clip = h.clip
