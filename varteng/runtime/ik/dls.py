@@ -184,15 +184,19 @@ class DLS:
         # step is projected back by the clamp); one on a fixed limit pushing outward drops out
         at_lo = (th <= lo + 1e-12) & self.static
         at_hi = (th >= hi - 1e-12) & self.static
-        pending = np.ones(len(body.lam), dtype=bool)
+        B = len(body.lam)
         new_p = p.copy()
+        lam = body.lam.copy()
         keep_fk = None
-        lam = body.lam
         eye = np.eye(self.m)
+        ids = np.arange(B)  # the bodies still trying; a batch retries only those
+        sub = body
+        moved = np.zeros(B, dtype=bool)
         for attempt in range(TRIES):
+            lam_s = lam[ids]
             Jm = J
             for _ in range(2):  # drop DOFs pushing against a limit, recompute
-                A = Jm @ np.swapaxes(Jm, 1, 2) + (lam * lam)[:, None, None] * eye
+                A = Jm @ np.swapaxes(Jm, 1, 2) + (lam_s * lam_s)[:, None, None] * eye
                 y = np.linalg.solve(A, r[:, :, None])[:, :, 0]
                 d = np.einsum("bmn,bm->bn", Jm, y)
                 blocked = (at_lo & (d < 0)) | (at_hi & (d > 0))
@@ -201,24 +205,32 @@ class DLS:
                 Jm = Jm * ~blocked[:, None, :]
             th_new = np.minimum(np.maximum(th + d, lo), hi)
             p_try = np.clip((th_new - lo_s) / span, 0.0, 1.0)
-            p_list = self._p_list(body, p_try)
-            ch.reclamp(p_list, bk, body.pose_cols)
-            fk_try = ch.fk(body.steps, body.q, p_list, bk)
-            r_try, _ = self.measure(body, fk_try)
+            p_list = self._p_list(sub, p_try)
+            ch.reclamp(p_list, bk, sub.pose_cols)
+            fk_try = ch.fk(sub.steps, sub.q, p_list, bk)
+            r_try, _ = self.measure(sub, fk_try)
             r_try = r_try * self.row_w
-            f1 = np.einsum("bm,bm->b", r_try, r_try)
-            ok = pending & (f1 < f0)
+            ok = np.einsum("bm,bm->b", r_try, r_try) < f0
             if ok.any():
-                new_p[ok] = self._p_array_from(p_list)[ok]
+                new_p[ids[ok]] = self._p_array_from(p_list)[ok]
+                moved[ids[ok]] = True
                 if attempt == 0 and ok.all():
                     keep_fk = fk_try  # everyone took the first step: its FK is the new state's
-            lam = np.where(ok, np.maximum(lam / 3.0, LAM_MIN * ch.reach),
-                           np.where(pending, np.minimum(lam * 4.0, LAM_MAX * ch.reach), lam))
-            pending &= ~ok
-            if not pending.any():
+            lam[ids] = np.where(ok, np.maximum(lam_s / 3.0, LAM_MIN * ch.reach),
+                                np.minimum(lam_s * 4.0, LAM_MAX * ch.reach))
+            if ok.all():
                 break
+            if ok.any():  # go on with the bodies whose step was refused
+                keep = ~ok
+                ids = ids[keep]
+                saved, sub.fkc = sub.fkc, None
+                nxt = sub.take(keep)
+                sub.fkc = saved
+                sub = nxt
+                J, r, f0, th, lo, hi = J[keep], r[keep], f0[keep], th[keep], lo[keep], hi[keep]
+                at_lo, at_hi = at_lo[keep], at_hi[keep]
         body.lam = lam
-        if pending.all():
+        if not moved.any():
             return  # nothing improved: the run loop sees the stall
         body.p = self._p_list(body, new_p)
         body.fkc = keep_fk
