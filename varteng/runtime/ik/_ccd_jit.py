@@ -166,9 +166,10 @@ def _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span
         g = th + a * gain[i]
         l, h = lo[i], hi[i]
         g1 = g - TAU if g > h else (g + TAU if g < l else g)
-        inside = (g1 >= l) and (g1 <= h)
-        nearest = l if math.cos(l - g) > math.cos(h - g) else h
-        x = ((g1 if inside else nearest) - lo_s) / sp
+        if (g1 >= l) and (g1 <= h):
+            x = (g1 - lo_s) / sp
+        else:  # the limit nearest in angle
+            x = ((l if math.cos(l - g) > math.cos(h - g) else h) - lo_s) / sp
         pn = 0.0 if x < 0.0 else (1.0 if x > 1.0 else x)
         d = (lo_s + pn * sp) - th
         cd, sd = math.cos(d), math.sin(d)
