@@ -27,7 +27,7 @@ import numpy as np
 TAU = 2.0 * math.pi
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _compose(A, B, out):
     out[0] = A[0] * B[0] + A[1] * B[3] + A[2] * B[6]
     out[1] = A[0] * B[1] + A[1] * B[4] + A[2] * B[7]
@@ -43,7 +43,7 @@ def _compose(A, B, out):
     out[11] = A[6] * B[9] + A[7] * B[10] + A[8] * B[11] + A[11]
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _centre(i, p, centre, evo, has_evo, c):
     c[0], c[1], c[2] = centre[i, 0], centre[i, 1], centre[i, 2]
     if has_evo[i]:
@@ -53,7 +53,7 @@ def _centre(i, p, centre, evo, has_evo, c):
             c[k] = c[k] + b0 * evo[i, 0, k] + b1 * evo[i, 1, k] + b2 * evo[i, 2, k] + b3 * evo[i, 3, k]
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _apply_dof(F, i, p, kind, sign, axis, centre, evo, has_evo, lo, span, out, w, P, c):
     """out ← F @ A_i(p); w, P ← the DOF's world axis and pivot (as common.apply_dof)."""
     _centre(i, p, centre, evo, has_evo, c)
@@ -105,7 +105,7 @@ def _apply_dof(F, i, p, kind, sign, axis, centre, evo, has_evo, lo, span, out, w
     out[11] = P[2] - (n6 * cx + n7 * cy + n8 * cz)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _fk(p, Gb, qb, qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, W, P, Fin, Fout, E, c):
     n = p.shape[0]
     for i in range(n):
@@ -128,7 +128,7 @@ def _fk(p, Gb, qb, qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo,
     E[2] = F[6] * x + F[7] * y + F[8] * z + F[11]
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _rotate(E, w, P, cd, sd, out):
     ux, uy, uz = E[0] - P[0], E[1] - P[1], E[2] - P[2]
     wx, wy, wz = w[0], w[1], w[2]
@@ -138,7 +138,7 @@ def _rotate(E, w, P, cd, sd, out):
     out[2] = P[2] + uz * cd + (wx * uy - wy * ux) * sd + wz * k
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, max_turn, c, c2, tmp):
     """One CCD iteration (as ccd.sweep); E is the effector at the start, tracked to the end."""
     tx, ty, tz = Tb[0], Tb[1], Tb[2]
@@ -193,13 +193,13 @@ def _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span
         p[i] = pn
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _obj(E, Tb):
     dx, dy, dz = E[0] - Tb[0], E[1] - Tb[1], E[2] - Tb[2]
     return 0.0 + 1.0 * (dx * dx + dy * dy + dz * dz)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _run(p, Gb, qb, Tb, limit, tol, accelerate, factors, stall, window, progress, max_turn,
          qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, best_p,
          S3, Sn3, Sn12, Sn, hist):
@@ -258,7 +258,7 @@ def _run(p, Gb, qb, Tb, limit, tol, accelerate, factors, stall, window, progress
     return best_err, it, best_obj
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def solve(G, q, T, p0, tol, max_iter, cap, accelerate, factors, seeds, stall, window, progress, max_turn,
           qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, out_p, out_err, out_it):
     """CCD with restarts (as common.multistart) for each body b: out_p[b], out_err[b], out_it[b]."""
