@@ -6,6 +6,16 @@
 - :class:`Pin`: a player constraint holding an effector on a world point while actions play.
 - :func:`key_ik_pose`: solved DOF values as keys of a keyframe action; :func:`pose_action`.
 - :mod:`.bench`: the functions the benchmarks time.
+
+    >>> import varteng
+    >>> sk = varteng.humanoid().skeleton
+    >>> r = varteng.ik.solve(sk, None, "L_handJoint", [0.3, 1.2, 0.35], method="ccd",
+    ...                      chain=["L_armJoint", "L_forearmJoint"])
+    >>> bool(r.reached), r.error <= 1e-4
+    (True, True)
+
+Points are metres in world coordinates (Y up, the body facing +Z); poses are normalised DOF
+positions, (n_dofs,) for one body or (B, n_dofs) for a batch.
 """
 
 from .common import IKResult, effector_point
