@@ -270,6 +270,9 @@ def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts
                   np.array([g.evo if g.evo is not None else ((0.0,) * 3,) * 4 for g in geo]).reshape(n, 4, 3),
                   np.array([g.evo is not None for g in geo], dtype=np.bool_), np.array(ch.lo), np.array(ch.span),
                   np.array(ch.hi), {})
+        if len(_jit) > 256:  # a bounded cache, like the chains' own
+            for k in [k for k in _jit if isinstance(k, int)]:
+                del _jit[k]
         _jit[id(ch)] = consts
     _, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, seeds_by = consts
     cap = max_iter if cap is None else max(1, min(int(cap), max_iter))
