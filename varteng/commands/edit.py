@@ -52,7 +52,11 @@ def run(args) -> int:
     scene, action = inputs(args.scene, args.action)
     if action is not None and not Path(action).is_file():
         raise VartengError("action file not found", action)
-    editor = Editor(scene, action, watch=args.watch and not args.screenshot)
+    from ..editor.recent import default_path
+
+    # the window keeps the recent-files list in the user's config folder; a screenshot touches nothing
+    recent = None if args.screenshot else default_path()
+    editor = Editor(scene, action, watch=args.watch and not args.screenshot, recent=recent)
     try:
         if args.select:
             editor.select(args.select)
