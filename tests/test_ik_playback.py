@@ -22,7 +22,8 @@ def point_of(player, joint: str, body: int | None = None) -> np.ndarray:
     return (W[j] @ local)[:3]
 
 
-def test_planted_foot_stays_on_its_target_through_a_walk_cycle():
+@pytest.mark.parametrize("method", ["ccd", "dls", "two-bone"])
+def test_planted_foot_stays_on_its_target_through_a_walk_cycle(method):
     scene = varteng.humanoid()
     p = varteng.Player(scene, rate=60)
     walk = varteng.walk_action(scene)
@@ -30,7 +31,7 @@ def test_planted_foot_stays_on_its_target_through_a_walk_cycle():
     p.step(1)
     target = point_of(p, "L_footJoint")  # where the left foot is now, on the ground at heel strike
     free = []
-    pin = ik.Pin("L_footJoint", target)
+    pin = ik.Pin("L_footJoint", target, method=method)
     p.constraints.append(pin)
     ticks = int(np.ceil(walk.length * 60)) + 1
     for _ in range(ticks):
@@ -70,7 +71,7 @@ def test_weight_fade_and_release():
         return twin.pose
 
     target = [0.2, 1.2, 0.35]
-    half = ik.Pin("L_handJoint", target, weight=0.5)
+    half = ik.Pin("L_handJoint", target, weight=0.5, method="dls")
     p.constraints.append(half)
     anim = step()
     full = ik.solve(scene.skeleton, anim, "L_handJoint", target, "dls",

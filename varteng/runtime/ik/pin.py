@@ -29,11 +29,13 @@ class Pin:
     :func:`~varteng.runtime.ik.solve`, except that the default chain is the limb — the two joints
     above the effector (thigh and leg for a foot) — so that a pinned foot does not tilt the body.
     Each tick starts from the animated pose and does not restart elsewhere, so the solution moves
-    smoothly with the animation. :attr:`last` is the last tick's :class:`IKResult`.
+    smoothly with the animation. CCD is the default: one pinned foot costs ~0.1–0.4 ms a tick
+    (DLS and two-bone ~1–2 ms for one body; for a crowd all three cost about the same).
+    :attr:`last` is the last tick's :class:`IKResult`.
     """
 
     def __init__(self, effector: str | int, target, weight: float = 1.0, fade: float = 0.0,
-                 method: str = "dls",
+                 method: str = "ccd",
                  chain=None, *, point=None, pole=None, tol: float = 1e-4, max_iter: int = 20):
         if method not in METHODS:
             raise VartengError(f"unknown IK method '{method}' (use one of {', '.join(METHODS)})")
