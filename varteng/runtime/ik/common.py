@@ -770,10 +770,14 @@ def run(body: Body, step, score, tol: float, max_iter):
 
 def halton(i: int, n: int) -> list[float]:
     """The ``i``-th point (i >= 1) of the Halton sequence in [0, 1]ⁿ (bases: the first n primes)."""
-    primes = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71]
+    primes: list[int] = []
+    k = 2
+    while len(primes) < n:
+        if all(k % q for q in primes if q * q <= k):
+            primes.append(k)
+        k += 1
     out = []
-    for k in range(n):
-        b = primes[k % len(primes)] if k < len(primes) else primes[k % len(primes)] + 2 * k + 1
+    for b in primes:
         f, r, j = 1.0, 0.0, i
         while j > 0:
             f /= b
