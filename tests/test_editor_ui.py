@@ -18,9 +18,9 @@ from varteng.cli import main
 from varteng.editor import Editor, KeyRef
 from varteng.editor.app import PANELS, App
 from varteng.editor.curves import DOF_COLORS
-from varteng.editor.picking import project
 from varteng.render import Offscreen
 from varteng.render.meshes import world_points
+from varteng.render.picking import project
 
 SIZE = (960, 600)
 

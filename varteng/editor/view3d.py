@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .picking import Picker, project, unproject
+from ..render.picking import Picker, project, unproject
 
 CLICK_PIXELS = 3.0       # a press and release closer than this is a click, not a drag
 DOF_PER_PIXEL = 1 / 300  # normalised DOF change per pixel dragged

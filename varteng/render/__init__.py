@@ -4,9 +4,10 @@ renderer, an orbit camera and frame capture. Draws world matrices; knows nothing
 from .camera import OrbitCamera
 from .capture import contact_sheet, save_image, write_video
 from .context import Offscreen, Surface, Window, check_size, parse_size
+from .picking import Picker, project, unproject
 from .renderer import FrameStats, Renderer, grid_placement
 
 __all__ = [
-    "FrameStats", "Offscreen", "OrbitCamera", "Renderer", "Surface", "Window", "check_size", "contact_sheet",
-    "grid_placement", "parse_size", "save_image", "write_video",
+    "FrameStats", "Offscreen", "OrbitCamera", "Picker", "Renderer", "Surface", "Window", "check_size", "contact_sheet",
+    "grid_placement", "parse_size", "project", "save_image", "unproject", "write_video",
 ]

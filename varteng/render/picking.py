@@ -4,21 +4,18 @@ After the renderer has drawn a frame, :meth:`Picker.pick` draws the body mesh on
 one-channel float framebuffer, each fragment writing its joint slot + 1, with the same matrices
 (the renderer's matrix texture) and the same camera (``renderer.view_proj``), and reads the pixel.
 
-It reads the renderer's mesh buffers and matrix texture (``_vbos``, ``_tex``, ``slots``): the
-renderer has no ID pass of its own yet; if it gains one, this module becomes a call to it.
+It belongs to the renderer (it reads its full-detail mesh buffers and matrix texture) and is
+reached through :meth:`Renderer.pick` or a :class:`Picker` of one's own; the shaders are
+``shaders/pick.*.glsl``.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import moderngl
 import numpy as np
 
-from ..render.glmath import to_gl
-from ..render.programs import load_program
-
-SHADERS = Path(__file__).parent / "shaders"
+from .glmath import to_gl
+from .programs import load_program
 
 
 class Picker:
@@ -28,7 +25,7 @@ class Picker:
         self.r = renderer
         ctx = renderer.ctx
         self.ctx = ctx
-        self.prog = load_program(ctx, "pick", SHADERS)
+        self.prog = load_program(ctx, "pick")
         vbo, ibo = renderer._vbos[0]
         # the body's vertex layout: 3f position, 3f normal, 3f colour, 1i joint (40 bytes)
         self.vao = ctx.vertex_array(self.prog, [(vbo, "3f 24x 1i", "in_pos", "in_joint")], index_buffer=ibo,

@@ -218,10 +218,24 @@ class Renderer:
 
     def release(self) -> None:
         """Free every GL object the renderer made (the context stays the caller's)."""
+        picker = self.__dict__.pop("_picker", None)
+        if picker is not None:
+            picker.release()
         for o in self._objs:
             o.release()
         self._objs = []
         self._inst = []
+
+    def pick(self, x: float, y: float, size: tuple[int, int]) -> int | None:
+        """The joint of body 0 under pixel (``x``, ``y``) (from the top-left corner) of the last
+        frame drawn at ``size`` (width, height), by an ID pass with the same matrices and camera;
+        None for the background or the body's fixed parts."""
+        from .picking import Picker
+
+        picker = self.__dict__.get("_picker")
+        if picker is None:
+            picker = self.__dict__["_picker"] = Picker(self)
+        return picker.pick(x, y, size)
 
     # -- camera ---------------------------------------------------------------------------------
     @property
