@@ -382,7 +382,8 @@ class Editor:
         j = self._joint(joint)
         self.pause()
         res = ik.solve(self.skeleton, np.array(self.pose), j, np.asarray(target, dtype=np.float64),
-                       method=method or self.ik_method, max_iter=30)
+                       method=method or self.ik_method, max_iter=30, restarts=0)
+        # restarts=0: a drag follows the pose shown rather than jumping to another solution
         changed = np.flatnonzero(np.abs(res.pose - self.pose) > 0)
         self.pose_edit.set({int(d): float(res.pose[d]) for d in changed})
         self._refresh()
