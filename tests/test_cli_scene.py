@@ -69,3 +69,14 @@ def test_bad_file_prints_message_not_traceback(tmp_path):
 def test_demo_runs():
     r = run("demo")
     assert r.returncode == 0, r.stderr
+
+
+def test_validate_finds_an_actions_scene_by_its_model_attribute(tmp_path):
+    root = Path(__file__).resolve().parent.parent / "examples"
+    r = run("validate", str(root / "robot" / "reach.xml"), str(root / "actions" / "wave.xml"))
+    assert r.returncode == 0, r.stdout + r.stderr  # reach.xml is for robot.xml beside it
+    # the same action without the scene beside it is checked against the humanoid, and fails
+    lone = tmp_path / "reach.xml"
+    lone.write_bytes((root / "robot" / "reach.xml").read_bytes())
+    r = run("validate", str(lone))
+    assert r.returncode == 1 and f"{lone}:5: unknown joint 'baseJoint'" in r.stdout

@@ -212,3 +212,12 @@ def test_axis_is_normalised_and_range_without_rest_means_zero_rotation():
     d = sk.dof_index("arm1Joint", "FLEX")
     assert sk.rest[d] == pytest.approx(0.5)  # min -3.1416, max 3.1416, no rest: zero angle
     assert sk.angles(sk.rest)[d] == pytest.approx(0.0)
+
+
+def test_missing_obj_normals_are_repaired_with_a_warning(tmp_path):
+    from varteng.scene import read_obj
+
+    (tmp_path / "t.obj").write_text("o tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.warns(UserWarning, match="'tri' has 1 triangle\\(s\\) without normals"):
+        mesh = read_obj(tmp_path / "t.obj")["tri"]
+    np.testing.assert_allclose(mesh.normals, [[0, 0, 1]] * 3)

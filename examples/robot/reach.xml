@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- A joint-mover action (V-ART's format) for robot.xml: the arm turns, reaches down and back,
      the wrist spins. Times are fractions of each joint movement's duration (seconds). -->
-<action action_name="reach" speed="1" cycle="true">
+<action action_name="reach" speed="1" cycle="true" model="robot.xml">
   <joint_movement joint_name="baseJoint" duration="4">
     <interpolation type="ease-in_ease-out"/>
     <dof_movement dofID="FLEX" initialTime="0" finalTime="0.5" finalPosition="0.62"/>

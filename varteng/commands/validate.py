@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 
 def register(sub) -> None:
     p = sub.add_parser("validate", help="check scene and action files (schema and meaning)")
     p.add_argument("files", nargs="+", help="V-ART scene or action files")
-    p.add_argument("--scene", help="scene the action files refer to (default: the built-in humanoid)")
+    p.add_argument("--scene", help="scene the action files refer to (default: the file their model attribute "
+                                  "names, if it is beside them, else the built-in humanoid)")
     p.set_defaults(func=run)
 
 
@@ -24,10 +26,14 @@ def check_file(path: str, scene_path: str | None = None) -> list:
     except VartengError as e:
         return [e]
     if root.tag == "action":
-        try:
-            from ..runtime import check_action
-        except ImportError:
-            return [VartengError("action files cannot be checked: varteng.runtime is not installed", path)]
+        from ..runtime import check_action
+
+        if scene_path is None:
+            # V-ART's optional model attribute names the body the action is for: a scene file
+            # beside the action is used when there is one (else the built-in humanoid)
+            model = (root.get("model") or "").strip()
+            if model and (Path(path).parent / model).is_file():
+                scene_path = str(Path(path).parent / model)
         return check_action(path, scene_path)
     return check_scene(path)
 

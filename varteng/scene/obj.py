@@ -165,8 +165,9 @@ def _build(name, faces, P, N, color, path) -> Mesh:
         base = len(N)
         N = np.concatenate([N, acc])
         corners[missing, 1] = corners[missing, 0] + base
-        if missing.all():
-            pass  # a file without normals is ordinary; they are computed silently
+        n_bad = int(missing.reshape(-1, 3).any(axis=1).sum())
+        warnings.warn(f"{path}: object '{name}' has {n_bad} triangle(s) without normals; "
+                      "computed smooth normals for them", stacklevel=4)
     uniq, inv = np.unique(corners, axis=0, return_inverse=True)
     pos = P[uniq[:, 0]].astype(np.float32)
     nor = N[uniq[:, 1]]
