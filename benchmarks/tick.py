@@ -4,6 +4,8 @@ timed apart by the Player, and the total), bodies per second, and in the same ru
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from .harness import Section, measure, summarise
@@ -46,8 +48,10 @@ def run(sec: Section) -> None:
     scene = varteng.humanoid()
     runs = sec.runs(300, 25)
     totals = {}
+    players = {}
     for n in (1, 100, 1_000, 10_000):
-        got = _ticks(_player(varteng, scene, n, np.float32), 10, runs)
+        players[n] = _player(varteng, scene, n, np.float32)
+        got = _ticks(players[n], 10, runs)
         for k in STAGES:
             st = summarise(got[k])
             f = sec.add(f"tick.{n}.{k}", f"tick, {n:,} humanoid{'s' if n > 1 else ''}: {k}", "ms", st, 1e3,
@@ -79,9 +83,24 @@ def run(sec: Section) -> None:
     sec.add("baseline.per_body", "baseline (V-ART objects, one body at a time): per body per tick", "µs",
             base, 1e6)
     t = totals[10_000]
-    per_body = t.median / 10_000
-    sec.add("speedup.per_body", "per-body speed-up of the 10,000-body tick over the baseline", "×",
-            value=base.median / per_body, target=">= 800",
-            note=f"range {base.min / (t.max / 10_000):.0f}–{base.max / (t.min / 10_000):.0f}×")
-    f = sec.figures[-1]
+    f = sec.add("speedup.per_body", "per-body speed-up of the 10,000-body tick over the baseline", "×",
+                value=base.median / (t.median / 10_000), target=">= 800",
+                note="medians of the steady tick and of the baseline")
     f.min, f.max = base.min / (t.max / 10_000), base.max / (t.min / 10_000)
+    # the same from paired runs: 3 real ticks of 10,000 bodies, then baseline body-ticks taking
+    # about as long, so both halves of a pair see the same machine; the baseline's Python work
+    # between the ticks evicts their data from the caches, as a renderer between ticks would
+    p = players[10_000]
+    n_base = max(4, int(round(3 * t.median / base.median)))
+    ratios = []
+    for _ in range(sec.runs(40, 10)):
+        t0 = time.perf_counter()
+        for _ in range(3):
+            p.tick_once()
+        t1 = time.perf_counter()
+        for _ in range(n_base):
+            one_body_tick()
+        t2 = time.perf_counter()
+        ratios.append(((t2 - t1) / n_base) / ((t1 - t0) / (3 * 10_000)))
+    sec.add("speedup.paired", "the same, tick and baseline interleaved (caches cold for the tick)", "×",
+            summarise(ratios), note=f"median of {len(ratios)} pairs: 3 ticks vs {n_base} baseline body-ticks")

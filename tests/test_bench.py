@@ -104,7 +104,7 @@ def test_markdown_marks_met_missed_and_missing():
 
 def test_cli_bench_quick_writes_json_and_markdown(tmp_path):
     js, md = tmp_path / "r.json", tmp_path / "RESULTS.md"
-    r = subprocess.run([sys.executable, "-m", "varteng", "bench", "--quick", "--only", "load",
+    r = subprocess.run([sys.executable, "-m", "varteng", "bench", "--quick", "--only", "load", "tick",
                         "--json", str(js), "--md", str(md)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     res = json.loads(js.read_text())
@@ -114,6 +114,11 @@ def test_cli_bench_quick_writes_json_and_markdown(tmp_path):
     assert load["status"] == "ok" and load["runs"] >= 5 and load["min"] <= load["median"] <= load["max"]
     assert load["target"] == "<= 20" and load["met"] in (True, False)
     assert "load humanoid scene" in r.stdout and "load humanoid scene" in md.read_text()
+    # the tick section found the runtime and timed every stage, the baseline and the speed-up
+    for key in ("tick.10000.sample", "tick.10000.blend", "tick.10000.fk", "tick.10000.total",
+                "baseline.per_body", "speedup.per_body", "speedup.paired"):
+        assert figs[key]["status"] == "ok" and figs[key]["median"] > 0, key
+    assert figs["tick.10000.total"]["target"] == "<= 8" and figs["speedup.per_body"]["target"] == ">= 800"
 
 
 def test_cli_bench_unknown_section():

@@ -26,6 +26,7 @@ kernel runs without the GIL, so the parts run on both cores. Float32 poses are t
 
 from __future__ import annotations
 
+import itertools
 import os
 from typing import TYPE_CHECKING
 
@@ -38,6 +39,8 @@ if TYPE_CHECKING:
 BLOCK = 512
 #: a JIT call with at least this many bodies is split across threads (see :func:`_threads`)
 PARALLEL_MIN = 2048
+#: a threaded call is cut into this many chunks per thread, shared out as threads become free
+CHUNKS_PER_THREAD = 4
 
 
 class FKPlan:
@@ -201,13 +204,23 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
         return out
     kernel = kernel or _jit_state["kernel"]
     p = np.ascontiguousarray(p, dtype=dtype)
-    parts = _threads() if B >= PARALLEL_MIN else 1
-    if parts > 1:
-        # the kernel and numpy's big ufuncs release the GIL: split the bodies across threads
-        cuts = [B * k // parts for k in range(parts + 1)]
-        futs = [_pool().submit(_run_jit, plan, A, p[a:b], W[a:b], dtype, kernel)
-                for a, b in zip(cuts[1:-1], cuts[2:], strict=True)]
-        _run_jit(plan, A, p[:cuts[1]], W[:cuts[1]], dtype, kernel)
+    threads = _threads() if B >= PARALLEL_MIN else 1
+    if threads > 1:
+        # the kernel runs without the GIL: the main thread and the pool's workers take chunks of
+        # bodies from one counter until none is left, so a thread the OS delays (another
+        # process on the core) holds the call up by one chunk at most
+        n_chunks = min(CHUNKS_PER_THREAD * threads, max(threads, B // 512))
+        cuts = [B * k // n_chunks for k in range(n_chunks + 1)]
+        counter = itertools.count()
+
+        def work() -> None:
+            for k in iter(counter.__next__, None):  # next() of a count is atomic under the GIL
+                if k >= n_chunks:
+                    return
+                _run_jit(plan, A, p[cuts[k]:cuts[k + 1]], W[cuts[k]:cuts[k + 1]], dtype, kernel)
+
+        futs = [_pool().submit(work) for _ in range(threads - 1)]
+        work()
         for f in futs:
             f.result()
     else:
