@@ -69,6 +69,7 @@ class Surface:
 
 def read_pixels(ctx: moderngl.Context, fbo: moderngl.Framebuffer) -> np.ndarray:
     """(H, W, 3) uint8 of ``fbo``'s first colour attachment, top row first (GL's rows run bottom-up)."""
+    ctx.__enter__()  # read from this context, whichever was current (see Renderer.draw)
     w, h = fbo.size
     if fbo.samples:
         raise RenderError("read a resolved framebuffer, not a multisampled one")
@@ -100,6 +101,7 @@ class Offscreen(Surface):
             raise RenderError(f"multisampling {samples!r} refused: use 0 (off), 2, 4, 8 or 16 samples")
         self._own_ctx = ctx is None
         self.ctx = create_egl_context() if ctx is None else ctx
+        self.ctx.__enter__()  # the framebuffers belong to this context
         self._objs: list = []
         self.samples = int(samples)
         try:
@@ -122,11 +124,14 @@ class Offscreen(Surface):
 
     def read(self) -> np.ndarray:
         if self.fbo is not self.resolved:
+            self.ctx.__enter__()
             self.ctx.copy_framebuffer(self.resolved, self.fbo)
         return read_pixels(self.ctx, self.resolved)
 
     def release(self) -> None:
         """Free the framebuffers (and the context when this object created it)."""
+        if self._objs:
+            self.ctx.__enter__()
         for o in self._objs:
             o.release()
         self._objs = []

@@ -25,6 +25,7 @@ class Picker:
         self.r = renderer
         ctx = renderer.ctx
         self.ctx = ctx
+        ctx.__enter__()
         self.prog = load_program(ctx, "pick")
         vbo, ibo = renderer._vbos[0]
         # the body's vertex layout: 3f position, 3f normal, 3f colour, 1i joint (40 bytes)
@@ -52,6 +53,7 @@ class Picker:
         return np.rint(data[::-1]).astype(np.int64)
 
     def _draw(self, size):
+        self.ctx.__enter__()  # our context, whichever was current (see Renderer.draw)
         fbo = self._target(tuple(int(s) for s in size))
         prev = self.ctx.fbo
         fbo.use()
@@ -82,6 +84,7 @@ class Picker:
         return j if 0 <= j < self.r.n_joints else None
 
     def release(self) -> None:
+        self.ctx.__enter__()
         for o in self._objs + [self.vao, self.prog]:
             o.release()
         self._objs = []

@@ -90,6 +90,7 @@ class Renderer:
     def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True,
                  lod_pixels: tuple[float, float] = (200.0, 70.0), skeleton: bool = False):
         self.ctx = ctx
+        ctx.__enter__()  # create every GL object in this context, whichever was current
         self.scene = scene
         sk = scene.skeleton
         self.sk = sk
@@ -218,6 +219,7 @@ class Renderer:
 
     def release(self) -> None:
         """Free every GL object the renderer made (the context stays the caller's)."""
+        self.ctx.__enter__()
         picker = self.__dict__.pop("_picker", None)
         if picker is not None:
             picker.release()
@@ -375,6 +377,10 @@ class Renderer:
         if len(world) != self.n_bodies:
             self.set_placement(grid_placement(len(world)))
         ctx = self.ctx
+        # GL calls go to whatever context is current on this thread: make ours current first, so
+        # a program with several contexts (or a GC'd surface that left another current) cannot
+        # draw into the wrong one. moderngl's context entry does it; it stays current after.
+        ctx.__enter__()
         fbo = framebuffer if framebuffer is not None else ctx.fbo
         fbo.use()
         w, h = (viewport[2], viewport[3]) if viewport else fbo.size
