@@ -104,7 +104,7 @@ def markdown(res: dict) -> str:
             if m == "MISSED":
                 misses.append(f)
             ex = _extra(f)
-            verdict = ("**missed**" if m == "MISSED" else m) + ("; " + ex if ex else "")
+            verdict = "; ".join(x for x in ("**missed**" if m == "MISSED" else m, ex) if x)
             rng = f"{num(f['min'])} – {num(f['max'])}"
             med = f"{num(f['median'])} {f['unit']}"
             out.append(f"| {f['label']} | {med} | {rng} | {_target(f)} | {verdict} |")
