@@ -144,6 +144,24 @@ def test_positions_clip_to_unit_range(write, forward):
     np.testing.assert_allclose(forward(sk, np.array([-3.0]))[0], np.eye(4), atol=1e-15)
 
 
+def test_nan_and_inf_positions(forward):
+    # NaN stays NaN (no crash in the coupled-limit tables), infinities clip like any position
+    sk = varteng.humanoid().skeleton
+    rest = sk.rest_pose()
+    hand = sk.dof_by_name("L_handJoint.FLEX")       # the DOF the wrist's coupled limits read
+    p = np.tile(rest, (3, 1))
+    p[0, hand] = np.nan
+    p[1, :] = np.nan
+    p[2, 0], p[2, 1] = np.inf, -np.inf
+    W = forward(sk, p)
+    j = sk.joint_index("L_handJoint")
+    assert np.isnan(W[0, j]).any() and not np.isnan(W[0, :j]).any()
+    assert np.isnan(W[1]).any()
+    q = rest.copy()
+    q[0], q[1] = 1.0, 0.0
+    np.testing.assert_allclose(W[2], forward(sk, q), atol=1e-12)
+
+
 @pytest.mark.parametrize("batch", [(), (3,), (2, 5), (0,)])
 def test_batch_shapes(batch, forward):
     sk = varteng.humanoid().skeleton

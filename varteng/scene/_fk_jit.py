@@ -140,6 +140,8 @@ def _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n):
         tl, th = mod_lo[m], mod_hi[m]
         for i in range(n):
             f = Q[o * NB + i] * last
+            if not f >= 0.0:  # NaN: never index with it (the clamped angle stays NaN)
+                f = 0.0
             k = min(int(f), last - 1)
             f -= k
             ylo = tl[k] + f * (tl[k + 1] - tl[k])

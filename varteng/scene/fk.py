@@ -301,6 +301,7 @@ def _table(x: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
     tables: the sample index is computed, not searched for (x in [0, 1])."""
     n = xs.size - 1
     f = x * n
+    f[~(f >= 0.0)] = 0.0  # NaN (a NaN position): any sample will do, the angle stays NaN
     i = np.minimum(f.astype(np.int64), n - 1)
     f -= i
     y0 = ys[i]
