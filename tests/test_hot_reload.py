@@ -52,8 +52,9 @@ def test_in_place_write_swaps_at_a_tick_boundary(tmp_path, scene):
         path.write_text(ACTION.format(v=0.7))
         ev, _ = tick_until(p, "reload")
         assert ev.name == "hold"
-        p.step(1)
+        # the tick that delivers the event is the first one with the new action in it
         assert arm(p, scene) == pytest.approx(0.7)
+        assert ev.tick == p.tick
 
 
 def test_crossfade_blends_old_into_new(tmp_path, scene):

@@ -192,14 +192,23 @@ class Handle:
     def playing(self) -> bool:
         return not (self.finished or self.stopped)
 
-    def replace(self, action, crossfade: float = 0.1) -> None:
+    def replace(self, action, crossfade: float = 0.1,
+                on_swap: Callable[[Player], None] | None = None) -> None:
         """Swap in ``action`` (an action object or a path) at the next tick boundary, crossfading
         from the old one over ``crossfade`` seconds (0: at once). The action time carries on, so a
-        reloaded cycle stays in phase. Safe to call from another thread (a file watcher)."""
+        reloaded cycle stays in phase. ``on_swap(player)``, if given, runs right after the swap, at
+        that boundary (a watcher posts its ``reload`` event there, so the event and the new
+        action arrive in the same tick). Safe to call from another thread (a file watcher)."""
         act = self.player._as_action(action)  # load errors are raised here, nothing changes
         # compiled here, in the caller's thread (a watcher's): the tick only swaps it in
         clip = act.compile(self.player.skeleton)
-        self.player.call_soon(lambda p: self._swap(act, clip, float(crossfade)))
+
+        def swap(p: Player) -> None:
+            self._swap(act, clip, float(crossfade))
+            if on_swap is not None:
+                on_swap(p)
+
+        self.player.call_soon(swap)
 
     def _swap(self, action, new_clip, crossfade: float) -> None:
         p = self.player

@@ -178,18 +178,21 @@ def watch_handle(player, handle, path: str | os.PathLike[str], crossfade: float 
     from .action import load_action
 
     log = logging.getLogger("varteng.reload")
-    skeleton = player.skeleton
-
     def load(p: Path):
-        action = load_action(p, player.scene)
-        action.compile(skeleton)  # meaning errors surface here, in the watcher's thread
-        return action
+        return load_action(p, player.scene)
 
     def on_reload(r: Reload) -> None:
         if r.ok:
-            handle.replace(r.value, crossfade=crossfade)
-            player.post_event("reload", handle, getattr(r.value, "name", None), r)
-        else:
+            # compiled by replace() here, in the watcher's thread; the event is posted by the
+            # swap itself, at the tick boundary: whoever sees it sees the new action in effect
+            name = getattr(r.value, "name", None)
+            try:
+                handle.replace(r.value, crossfade=crossfade,
+                               on_swap=lambda p: p.post_event("reload", handle, name, r))
+                return
+            except VartengError as e:
+                r.error, r.value = e, None
+        if not r.ok:
             log.warning("hot reload failed, keeping the playing action: %s", r.error)
             player.post_event("reload_failed", handle, None, r.error)
 
