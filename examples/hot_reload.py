@@ -71,8 +71,7 @@ def main(argv: list[str] | None = None) -> int:
         r.draw(player.world, surf.fbo)
         save_image(out / "after.png", surf.read())
         r.release()
-        if hasattr(player, "close"):
-            player.close()
+        player.close()
     print(f"wrote {out / 'before.png'} and {out / 'after.png'}")
     return 0
 
@@ -80,6 +79,6 @@ def main(argv: list[str] | None = None) -> int:
 if __name__ == "__main__":
     try:
         raise SystemExit(main())
-    except varteng.VartengError as e:  # bad input, or a build without hot reload: say so plainly
+    except varteng.VartengError as e:  # bad input: say so plainly
         print(f"hot_reload.py: {e}", file=sys.stderr)
         raise SystemExit(1) from None

@@ -9,7 +9,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pytest
 from PIL import Image
 from render_helpers import Xvfb, background_mask
 
@@ -55,8 +54,6 @@ def test_host_app_draws_into_its_own_context_and_framebuffer(tmp_path):
 
 def test_hot_reload_example(tmp_path):
     p = run("hot_reload.py", "--out", str(tmp_path))
-    if p.returncode != 0 and "hot reload not available" in p.stderr:
-        pytest.skip("the runtime of this build has no hot reload yet (Player.play(watch=True) refuses)")
     assert p.returncode == 0, p.stderr
     assert "speed now 2" in p.stdout and "still playing at speed 2" in p.stdout
     before = np.asarray(Image.open(tmp_path / "before.png"))
