@@ -300,6 +300,8 @@ class Player:
         self.timings: dict[str, float] = {}
         self._watchers: list = []
         self._stale = False  # an action was started or sought since the last tick: see _refresh
+        self._pose_fresh = False  # _blend's JIT fast path wrote the pose as well
+        self.jit_ticks = 0  # evaluations the JIT fast path served (varteng.runtime._tick_jit)
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -492,7 +494,9 @@ class Player:
         self._blend(samples)
         t3 = pc()
         pose = self._pose
-        if pose.dtype == np.float64:
+        if self._pose_fresh:  # the JIT fast path wrote it
+            self._pose_fresh = False
+        elif pose.dtype == np.float64:
             np.copyto(pose, self._anim)
         else:
             pose[:] = self._anim
@@ -540,6 +544,9 @@ class Player:
         out = []
         base = self._anim
         keep = []
+        # the JIT fast path (varteng.runtime._tick_jit) serves a lone override action at full
+        # weight without a mask: it samples in _blend, straight into the state
+        fast = _tick_jit() if len(self._handles) == 1 else None
         for h in self._handles:
             env = h._envelope(tick)
             if h._stop_tick is not None and env <= 0.0:
@@ -552,6 +559,16 @@ class Player:
                 continue
             keep.append(h)
             L0 = h.local_time(tick)
+            if fast is not None and h.layer == "override" and env * h.weight >= 1.0 and h._mask_dofs is None:
+                pk = fast.pack(h.clip)
+                if pk is not None:
+                    out.append((h, env * h.weight, pk, None, L0, "jit"))
+                    if events:
+                        # of the per-body times the events need only the earliest, for "once"
+                        L = np.array([(L0 + h._offsets[0]) - h._offsets.max()
+                                      if h._has_offsets and h.clip.loop == "once" else L0])
+                        self._handle_events(h, tick, L0, L)
+                    continue
             L = (L0 + h._offsets[0]) - h._offsets if h._has_offsets else np.full(self.bodies, L0)
             wide = h.clip.stateless_full
             if wide:
@@ -582,7 +599,10 @@ class Player:
         samples = self._sample(self.clock.tick, events=False)
         self._blend(samples)
         pose = self._pose
-        pose[:] = self._anim
+        if self._pose_fresh:  # the JIT fast path wrote it
+            self._pose_fresh = False
+        else:
+            pose[:] = self._anim
         for c in self.constraints:
             c.apply(self, pose)
         if self._world is None:
@@ -626,6 +646,20 @@ class Player:
         None, wide) per playing action; ``wide`` values are (bodies, n_dofs) in pose order (only
         the clip's columns meaningful), others (bodies, C) in the order of ``clip.dofs``."""
         acc, rem, state = self._acc, self._rem, self._state
+        if len(samples) == 1 and samples[0][5] == "jit":
+            # the JIT fast path (see _sample): sample, blend, clamp, and copy to the pose at once
+            h, _, pk, _, L0, _ = samples[0]
+            base = L0 + h._offsets[0] if h._has_offsets else L0
+            offsets = h._offsets if h._has_offsets else None
+            clip = h.clip
+            mode = _TICK_JIT["mod"].LOOP_CODES[clip.loop]
+            kern = _TICK_JIT["mod"].sample_blend
+            anim, pose = self._anim, self._pose
+            _TICK_JIT["chunked"](self.bodies, lambda b0, b1: kern(pk, base, offsets, mode, clip.length,
+                                                                    state, anim, pose, b0, b1))
+            self._pose_fresh = True
+            self.jit_ticks += 1
+            return
         D = state.shape[1]
         over = sorted((s for s in samples if s[0].layer == "override"),
                       key=lambda s: (-s[0].priority, s[0]._seq))
@@ -726,6 +760,26 @@ class Player:
     def __repr__(self) -> str:
         return (f"<Player {self.bodies} bodies, {len(self.handles)} actions, tick {self.tick} "
                 f"({self.time:.3f} s @ {self.rate:g} Hz)>")
+
+
+_TICK_JIT: dict[str, Any] = {}
+
+
+def _tick_jit():
+    """The JIT tick module (varteng.runtime._tick_jit) when the JIT is on (the FK switch:
+    numba imports, ``VARTENG_NO_JIT`` unset), else None. Imported at the first tick."""
+    if "mod" not in _TICK_JIT:
+        from ..scene import fk
+
+        mod = None
+        if fk.jit_enabled():
+            try:
+                from . import _tick_jit as mod
+            except ImportError:
+                mod = None
+        _TICK_JIT["mod"] = mod
+        _TICK_JIT["chunked"] = fk.run_chunked
+    return _TICK_JIT["mod"]
 
 
 def _occurrences(m: float, T: float, loop: str, lo: float, hi: float) -> list[tuple[int, float]]:

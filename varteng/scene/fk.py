@@ -204,28 +204,35 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
         return out
     kernel = kernel or _jit_state["kernel"]
     p = np.ascontiguousarray(p, dtype=dtype)
-    threads = _threads() if B >= PARALLEL_MIN else 1
-    if threads > 1:
-        # the kernel runs without the GIL: the main thread and the pool's workers take chunks of
-        # bodies from one counter until none is left, so a thread the OS delays (another
-        # process on the core) holds the call up by one chunk at most
-        n_chunks = min(CHUNKS_PER_THREAD * threads, max(threads, B // 512))
-        cuts = [B * k // n_chunks for k in range(n_chunks + 1)]
-        counter = itertools.count()
-
-        def work() -> None:
-            for k in iter(counter.__next__, None):  # next() of a count is atomic under the GIL
-                if k >= n_chunks:
-                    return
-                _run_jit(plan, A, p[cuts[k]:cuts[k + 1]], W[cuts[k]:cuts[k + 1]], dtype, kernel)
-
-        futs = [_pool().submit(work) for _ in range(threads - 1)]
-        work()
-        for f in futs:
-            f.result()
-    else:
-        _run_jit(plan, A, p, W, dtype, kernel)
+    run_chunked(B, lambda b0, b1: _run_jit(plan, A, p[b0:b1], W[b0:b1], dtype, kernel))
     return out
+
+
+def run_chunked(B: int, fn) -> None:
+    """Run ``fn(b0, b1)`` over bodies ``0:B``: at once below :data:`PARALLEL_MIN` bodies, else in
+    chunks on :func:`_threads` threads (``fn`` must release the GIL: a nogil numba kernel). The
+    runtime's tick kernel (:mod:`varteng.runtime._tick_jit`) shares these threads."""
+    threads = _threads() if B >= PARALLEL_MIN else 1
+    if threads <= 1:
+        fn(0, B)
+        return
+    # the kernel runs without the GIL: the main thread and the pool's workers take chunks of
+    # bodies from one counter until none is left, so a thread the OS delays (another
+    # process on the core) holds the call up by one chunk at most
+    n_chunks = min(CHUNKS_PER_THREAD * threads, max(threads, B // 512))
+    cuts = [B * k // n_chunks for k in range(n_chunks + 1)]
+    counter = itertools.count()
+
+    def work() -> None:
+        for k in iter(counter.__next__, None):  # next() of a count is atomic under the GIL
+            if k >= n_chunks:
+                return
+            fn(cuts[k], cuts[k + 1])
+
+    futs = [_pool().submit(work) for _ in range(threads - 1)]
+    work()
+    for f in futs:
+        f.result()
 
 
 def _run_jit(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, W: np.ndarray, dtype: type,

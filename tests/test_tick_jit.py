@@ -1,0 +1,273 @@
+"""The JIT fast path of the tick (varteng.runtime._tick_jit) gives what the numpy path gives.
+
+Every test plays the same actions on two players in lockstep: one with the fast path on, one
+with it switched off (the switch the player reads once, ``VARTENG_NO_JIT``'s, flipped for its
+ticks), and compares state, animated pose, pose, world matrices and events after every tick. The
+tests also check which ticks the fast path served, so that a fallback (fades, masks, weights,
+several actions, Bézier segments) is seen to happen and to give the same result.
+"""
+
+import os
+
+import numpy as np
+import pytest
+
+import varteng
+from varteng.runtime import KeyframeAction, Settings
+from varteng.runtime import player as player_mod
+from varteng.runtime.walk import CYCLE
+
+pytestmark = pytest.mark.skipif(
+    os.environ.get("VARTENG_NO_JIT", "").strip().lower() in ("1", "true", "yes", "on"),
+    reason="the JIT is switched off: there is no fast path to compare")
+numba = pytest.importorskip("numba")
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return varteng.humanoid()
+
+
+class NumpyPath:
+    """Within the block, the player's JIT switch reads off (its numpy path serves)."""
+
+    def __enter__(self):
+        player_mod._tick_jit()  # decided once per process; keep the decision to restore it
+        self.saved = player_mod._TICK_JIT["mod"]
+        player_mod._TICK_JIT["mod"] = None
+
+    def __exit__(self, *exc):
+        player_mod._TICK_JIT["mod"] = self.saved
+
+
+class Pair:
+    """Two players of the same scene and arguments: ``fast`` (JIT path) and ``ref`` (numpy)."""
+
+    def __init__(self, scene, **kw):
+        self.fast = varteng.Player(scene, **kw)
+        self.ref = varteng.Player(scene, **kw)
+        self.events = ([], [])
+        self.fast.callbacks.append(self.events[0].append)
+        self.ref.callbacks.append(self.events[1].append)
+
+    def play(self, *a, **kw):
+        """Play on both; returns the two handles."""
+        h = self.fast.play(*a, **kw)
+        with NumpyPath():
+            g = self.ref.play(*a, **kw)
+        return h, g
+
+    def each(self, fn):
+        fn(self.fast)
+        with NumpyPath():
+            fn(self.ref)
+
+    def step(self, n=1, check=True):
+        for _ in range(n):
+            self.fast.tick_once()
+            with NumpyPath():
+                self.ref.tick_once()
+            if check:
+                self.check()
+
+    def check(self):
+        f, r = self.fast, self.ref
+        fpose, fworld = f.pose, f.world  # (after a seek these evaluate the tick again)
+        with NumpyPath():
+            rpose, rworld = r.pose, r.world
+        assert r.jit_ticks == 0
+        np.testing.assert_allclose(f._state, r._state, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(f._anim, r._anim, rtol=0, atol=1e-12)
+        tol = 1e-6 if f.dtype == np.float32 else 1e-12
+        np.testing.assert_allclose(fpose, rpose, rtol=0, atol=tol)
+        np.testing.assert_allclose(fworld, rworld, rtol=0, atol=10 * tol)
+        ef = [(e.kind, e.name, e.tick, e.detail) for e in self.events[0]]
+        er = [(e.kind, e.name, e.tick, e.detail) for e in self.events[1]]
+        assert ef == er
+
+
+def phases(n, seed=0):
+    return np.random.default_rng(seed).uniform(0.0, CYCLE, n)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_walk_crowd_random_phases(scene, dtype):
+    # 3000 bodies: above fk.PARALLEL_MIN, so the kernel runs in chunks on both threads
+    pr = Pair(scene, rate=60, bodies=3000, dtype=dtype)
+    pr.play(varteng.walk_action(scene), offset=-phases(3000))
+    pr.step(40)
+    assert pr.fast.jit_ticks == 40
+    # the walk moves: the state is not the rest pose and differs between bodies
+    sk = scene.skeleton
+    assert np.ptp(pr.fast._state[:, sk.dof_index("R_thighJoint", "FLEX")]) > 0.1
+
+
+def test_single_body_and_events(scene):
+    pr = Pair(scene, rate=60)
+    w = varteng.walk_action(scene)
+    pr.play(w)
+    pr.step(140)  # past two loops: loop and heel-strike marker events on both
+    assert pr.fast.jit_ticks == 140
+    kinds = {e.kind for e in pr.events[0]}
+    assert {"loop", "marker"} <= kinds
+
+
+def test_positive_offsets_wait_then_start(scene):
+    sk = scene.skeleton
+    pr = Pair(scene, rate=30, bodies=7)
+    offs = np.array([0.0, 0.1, 0.5, -0.2, 1.0, 0.0, 0.3])
+    pr.play(varteng.walk_action(scene), offset=offs)
+    d = sk.dof_index("R_thighJoint", "FLEX")
+    pr.step(2)
+    # a body not started yet holds its rest pose
+    assert pr.fast.pose[4, d] == pytest.approx(sk.rest[d])
+    pr.step(40)
+    assert pr.fast.jit_ticks == 42
+
+
+def test_fade_falls_back_until_full_weight(scene):
+    pr = Pair(scene, rate=20, bodies=5)
+    pr.each(lambda p: p.set_pose(np.full(scene.skeleton.n_dofs, 0.3)))
+    pr.play(varteng.walk_action(scene), fade=0.5, offset=-phases(5))
+    pr.step(10)  # ticks 1-9 fade in (numpy path), from tick 10 on the weight is 1
+    assert pr.fast.jit_ticks == 1
+    pr.step(5)
+    assert pr.fast.jit_ticks == 6
+
+
+def test_weight_mask_and_several_actions_fall_back(scene):
+    sk = scene.skeleton
+    w = varteng.walk_action(scene)
+    pr = Pair(scene, rate=30, bodies=4)
+    h, g = pr.play(w, weight=0.6, offset=-phases(4))
+    pr.step(5)
+    assert pr.fast.jit_ticks == 0
+    h.weight = g.weight = 1.0
+    pr.step(3)
+    assert pr.fast.jit_ticks == 3
+    # a second action: the general blend (priorities, what is left of each DOF)
+    arm = KeyframeAction(name="arm", loop="repeat", settings=Settings(interpolation="ease-in_ease-out"),
+                         skeleton=sk)
+    arm.add_key("R_armJoint", "FLEX", 0.0, 0.1)
+    arm.add_key("R_armJoint", "FLEX", 0.4, 0.9)
+    arm.add_key("R_armJoint", "FLEX", 0.8, 0.1)
+    a, b = pr.play(arm, priority=2)
+    pr.step(6)
+    assert pr.fast.jit_ticks == 3
+    a.stop()
+    b.stop()
+    pr.step(4)  # alone again: the fast path
+    assert pr.fast.jit_ticks == 6
+    pr2 = Pair(scene, rate=30, bodies=4)
+    pr2.play(w, mask=["R_armJoint", "L_thighJoint"], offset=-phases(4))
+    pr2.step(6)
+    assert pr2.fast.jit_ticks == 0
+    pr3 = Pair(scene, rate=30, bodies=4)
+    pr3.play(w, offset=-phases(4))
+    pr3.play(arm, layer="additive", weight=0.5)
+    pr3.step(6)
+    assert pr3.fast.jit_ticks == 0
+
+
+def every_kind_action(sk, loop):
+    """Channels of every interpolation but Bézier, in several groups (different key times, a
+    delayed and advanced channel), values reaching past [0, 1] so the clamp matters."""
+    kinds = ["step", "linear", "ease-in_ease-out", "range_sine", "hermite", "catmull-rom", "tcb"]
+    a = KeyframeAction(name="all", loop=loop, skeleton=sk)
+    rng = np.random.default_rng(5)
+    names = list(sk.dof_names)[:len(kinds) * 2]
+    for i, name in enumerate(names):
+        j, d = name.rsplit(".", 1)
+        ts = np.sort(rng.uniform(0.05, 1.9, 4)) if i % 3 == 0 else np.linspace(0, 2, 6)
+        for t in ts:
+            a.add_key(j, d, float(t), float(rng.uniform(0.0, 1.0)), **({"out_slope": 3.0} if i == 4 else {}))
+        a.set_interpolation(kinds[i % len(kinds)], j, d)
+    a.set_delay(*names[5].rsplit(".", 1), delay=0.3, advance=0.4)
+    return a
+
+
+@pytest.mark.parametrize("loop", ["once", "repeat", "ping-pong"])
+def test_every_interpolation_loop_mode_and_time_control(scene, loop):
+    sk = scene.skeleton
+    a = every_kind_action(sk, loop)
+    assert len(a.compile(sk).groups) > 2
+    pr = Pair(scene, rate=25, bodies=9)
+    pr.play(a, offset=-np.linspace(0.0, 3.0, 9), speed=1.3)
+    pr.step(130)  # several passes (and, for "once", past the end: finished)
+    if loop == "once":
+        # every tick until the last body finished ran the fast path; then no action plays
+        fin = [e.tick for e in pr.events[0] if e.kind == "finished"]
+        assert len(fin) == 1 and pr.fast.jit_ticks == fin[0] > 30
+    else:
+        assert pr.fast.jit_ticks == 130
+
+
+def test_bezier_falls_back(scene):
+    sk = scene.skeleton
+    a = KeyframeAction(name="bz", loop="repeat", skeleton=sk)
+    a.add_key("L_armJoint", "FLEX", 0.0, 0.1, interpolation="bezier", out_dt=0.2, out_dv=0.3)
+    a.add_key("L_armJoint", "FLEX", 1.0, 0.8, in_dt=-0.4, in_dv=0.1)
+    pr = Pair(scene, rate=30, bodies=3)
+    pr.play(a, offset=[0.0, -0.3, -0.6])
+    pr.step(8)
+    assert pr.fast.jit_ticks == 0
+
+
+def test_live_edit_seek_pause_and_set_pose(scene):
+    sk = scene.skeleton
+    w1, w2 = varteng.walk_action(scene), varteng.walk_action(scene)
+    pr = Pair(scene, rate=60, bodies=6)
+    h = pr.fast.play(w1, offset=-phases(6))
+    with NumpyPath():
+        g = pr.ref.play(w2, offset=-phases(6))
+    pr.step(5)
+    for act in (w1, w2):  # the same edit on both: the kernel must see the recompiled clip
+        k = act.keys("R_armJoint", "FLEX")[2]
+        act.set_key("R_armJoint", "FLEX", k.time, 0.95)
+        act.set_duration(1.3)
+    pr.step(30)
+    h.seek(0.4)
+    with NumpyPath():
+        g.seek(0.4)
+    pr.check()  # the pose right after a seek (evaluated again, no tick)
+    h.pause()
+    g.pause()
+    pr.step(3)
+    h.resume()
+    g.resume()
+    pr.each(lambda p: p.set_pose(sk.rest_pose()))
+    pr.step(5)
+    assert pr.fast.jit_ticks >= 43
+
+
+class Lift:
+    """A constraint: raises one DOF of every body after the blend (as an IK pin would)."""
+
+    def __init__(self, d):
+        self.d = d
+
+    def apply(self, player, pose):
+        pose[:, self.d] = np.minimum(pose[:, self.d] + 0.25, 1.0)
+
+
+def test_constraints_see_the_fast_paths_pose(scene):
+    sk = scene.skeleton
+    d = sk.dof_index("headJoint", "TWIST")
+    pr = Pair(scene, rate=60, bodies=4, dtype=np.float32)
+    pr.each(lambda p: p.constraints.append(Lift(d)))
+    pr.play(varteng.walk_action(scene), offset=-phases(4))
+    pr.step(10)
+    assert pr.fast.jit_ticks == 10
+    # the constraint changes the pose, not the animation state
+    assert np.all(pr.fast.pose[:, d] > pr.fast._anim[:, d])
+
+
+def test_kernel_fmod_is_numpys():
+    from varteng.runtime._tick_jit import _fmod
+
+    rng = np.random.default_rng(2)
+    for T in (1.1, 1.0 / 3.0, 0.7, 2.5, 1e-3, 12.345):
+        ts = np.concatenate([rng.uniform(0, 1e4, 2000), np.arange(600) / 60.0, np.arange(200) * T,
+                             np.arange(200) * 2 * T])
+        got = np.array([_fmod(t, T) for t in ts])
+        np.testing.assert_array_equal(got, np.fmod(ts, T))
