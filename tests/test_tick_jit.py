@@ -271,3 +271,40 @@ def test_kernel_fmod_is_numpys():
                              np.arange(200) * 2 * T])
         got = np.array([_fmod(t, T) for t in ts])
         np.testing.assert_array_equal(got, np.fmod(ts, T))
+
+
+def test_fk_rows_set_and_chunks(scene):
+    from varteng.scene import fk
+
+    sk = scene.skeleton
+    pose = np.random.default_rng(3).random((300, sk.n_dofs)).astype(np.float32)
+    want = fk.forward_numpy(sk, pose)
+    out = fk.forward(sk, pose)
+    np.testing.assert_allclose(out, want, rtol=0, atol=1e-5)
+    # rows_set: the 12 changing rows are written, the last rows left as they are
+    out[:, :, :3] = np.nan
+    out[:, :, 3] = 7.0
+    fk.forward(sk, pose, out, rows_set=True)
+    np.testing.assert_allclose(out[:, :, :3], want[:, :, :3], rtol=0, atol=1e-5)
+    assert np.all(out[:, :, 3] == 7.0)
+    fk.forward(sk, pose, out)  # without the promise every row is written
+    np.testing.assert_array_equal(out[:, :, 3], want[:, :, 3])
+    # a chunk runner fills exactly its bodies
+    out[:] = np.nan
+    run = fk.jit_chunk(sk, pose, out)
+    run(10, 120)
+    np.testing.assert_allclose(out[10:120], want[10:120], rtol=0, atol=1e-5)
+    assert np.isnan(out[:10]).all() and np.isnan(out[120:]).all()
+    assert fk.jit_chunk(sk, pose[:, :5], out) is None  # arrays that do not fit
+
+
+def test_fused_pass_times_its_stages(scene):
+    p = varteng.Player(scene, rate=60, bodies=2500, dtype=np.float32)
+    p.play(varteng.walk_action(scene), offset=-phases(2500))
+    prof = {}
+    p.step(3)
+    p.tick_once(prof)
+    assert p.jit_ticks == 4
+    assert prof["blend"] > 0 and prof["fk"] > 0
+    assert prof["blend"] + prof["fk"] <= prof["total"]
+    np.testing.assert_allclose(p.world, scene.skeleton.forward(p.pose), rtol=0, atol=1e-6)

@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import VartengError
+from ..scene import fk as _fk
 from ..scene.model import Scene
 from .clock import Clock
 
@@ -491,7 +492,9 @@ class Player:
         t1 = pc()
         samples = self._sample(tick)
         t2 = pc()
-        self._blend(samples)
+        # with no constraints the JIT fast path runs FK as well, chunk by chunk (then it returns
+        # the share of its threads' time that sampling and blending took)
+        share = self._blend(samples, fk=not self.constraints)
         t3 = pc()
         pose = self._pose
         if self._pose_fresh:  # the JIT fast path wrote it
@@ -503,18 +506,27 @@ class Player:
         for c in self.constraints:
             c.apply(self, pose)
         t4 = pc()
-        if self._world is None:
-            self._world = self.skeleton.forward(pose)
-        else:
-            self.skeleton.forward(pose, out=self._world)
+        if share is None:
+            self._forward(pose)
         t5 = pc()
         self._deliver()
         t6 = pc()
-        tm = {"boundary": t1 - t0, "sample": t2 - t1, "blend": t3 - t2, "constraints": t4 - t3,
-              "fk": t5 - t4, "events": t6 - t5, "total": t6 - t0}
+        if share is None:
+            blend, fk = t3 - t2, t5 - t4
+        else:  # the fused pass's time, shared out between its two stages
+            blend, fk = (t3 - t2) * share, (t3 - t2) * (1.0 - share)
+        tm = {"boundary": t1 - t0, "sample": t2 - t1, "blend": blend, "constraints": t4 - t3,
+              "fk": fk, "events": t6 - t5, "total": t6 - t0}
         self.timings = tm
         if profile is not None:
             profile.update(tm)
+
+    def _forward(self, pose: np.ndarray) -> None:
+        """World matrices of ``pose`` into :attr:`_world` (reused: its constant rows stay)."""
+        if self._world is None:
+            self._world = self.skeleton.forward(pose)
+        else:
+            _fk.forward(self.skeleton, pose, self._world, rows_set=True)
 
     def _boundary(self) -> None:
         with self._lock:
@@ -605,10 +617,7 @@ class Player:
             pose[:] = self._anim
         for c in self.constraints:
             c.apply(self, pose)
-        if self._world is None:
-            self._world = self.skeleton.forward(pose)
-        else:
-            self.skeleton.forward(pose, out=self._world)
+        self._forward(pose)
 
     def _handle_events(self, h: Handle, tick: int, L0: float, L: np.ndarray) -> None:
         clip = h.clip
@@ -639,12 +648,16 @@ class Player:
             h.finished = True
             self._events.append(Event("finished", h, tick, time, h.action.name))
 
-    def _blend(self, samples: list) -> None:
+    def _blend(self, samples: list, fk: bool = False) -> float | None:
         """Override actions by priority into the state, then additive ones (see the module doc).
 
         ``samples``: (handle, weight × envelope, values, written mask or None, started mask or
         None, wide) per playing action; ``wide`` values are (bodies, n_dofs) in pose order (only
-        the clip's columns meaningful), others (bodies, C) in the order of ``clip.dofs``."""
+        the clip's columns meaningful), others (bodies, C) in the order of ``clip.dofs``.
+
+        ``fk=True`` lets the JIT fast path run FK into :attr:`_world` as well (no constraints to
+        run in between); it then returns the share of its time spent sampling and blending,
+        otherwise None."""
         acc, rem, state = self._acc, self._rem, self._state
         if len(samples) == 1 and samples[0][5] == "jit":
             # the JIT fast path (see _sample): sample, blend, clamp, and copy to the pose at once
@@ -655,11 +668,29 @@ class Player:
             mode = _TICK_JIT["mod"].LOOP_CODES[clip.loop]
             kern = _TICK_JIT["mod"].sample_blend
             anim, pose = self._anim, self._pose
-            _TICK_JIT["chunked"](self.bodies, lambda b0, b1: kern(pk, base, offsets, mode, clip.length,
-                                                                    state, anim, pose, b0, b1))
+            n, T = self.bodies, clip.length
+            fkc = None
+            if fk and self._world is not None:
+                fkc = _fk.jit_chunk(self.skeleton, pose, self._world, rows_set=True)
             self._pose_fresh = True
             self.jit_ticks += 1
-            return
+            if fkc is None:
+                _fk.run_chunked(n, lambda b0, b1: kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1))
+                return None
+            # each chunk is sampled, then its FK runs while its poses are in cache
+            spent = [0.0, 0.0]
+            pc = _time.perf_counter
+
+            def chunk(b0: int, b1: int) -> None:
+                t0 = pc()
+                kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1)
+                t1 = pc()
+                fkc(b0, b1)
+                spent[0] += t1 - t0  # += of floats in a list: one bytecode under the GIL each
+                spent[1] += pc() - t1
+
+            _fk.run_chunked(n, chunk)
+            return spent[0] / max(spent[0] + spent[1], 1e-12)
         D = state.shape[1]
         over = sorted((s for s in samples if s[0].layer == "override"),
                       key=lambda s: (-s[0].priority, s[0]._seq))
@@ -743,6 +774,7 @@ class Player:
             additive = True
         if additive:
             np.clip(anim, 0.0, 1.0, out=anim)
+        return None
 
     def _deliver(self) -> None:
         with self._lock:
@@ -778,7 +810,6 @@ def _tick_jit():
             except ImportError:
                 mod = None
         _TICK_JIT["mod"] = mod
-        _TICK_JIT["chunked"] = fk.run_chunked
     return _TICK_JIT["mod"]
 
 

@@ -38,7 +38,7 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
             centre: np.ndarray, axis: np.ndarray, RA: np.ndarray, RC: np.ndarray, RS: np.ndarray,
             U: np.ndarray, V: np.ndarray, akind: np.ndarray, asign: np.ndarray, pivot: np.ndarray,
             jdofs: np.ndarray, ndof: np.ndarray, offset: np.ndarray, off_rot: np.ndarray,
-            parent: np.ndarray, out: np.ndarray, one: float) -> None:
+            parent: np.ndarray, out: np.ndarray, one: float, rows_set: bool = False) -> None:
     """Fill ``out`` (B, J · 16), the rows of (B, J, 4, 4), with the world matrices of ``pose``
     (B, D) normalised positions.
 
@@ -52,6 +52,9 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
     ``jdofs`` (J, 3) DOF indices, ``ndof`` (J,) used; ``offset`` (J, 12) the fixed affine
     transform above the joint, ``off_rot`` (J,) whether its rotation is not the identity;
     ``parent`` (J,), ``parent[j] < j``, -1 for a root. ``one`` is 1 in the working dtype.
+    ``rows_set``: the constant last rows ``0 0 0 1`` of ``out`` are already there (a reused
+    output the kernel wrote before), so only the 12 rows that change are written. A float32
+    result takes its cosines and sines from shorter polynomials (error below 2e-9).
     """
     B, D = pose.shape
     J = jdofs.shape[0]
@@ -63,13 +66,17 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
     W = np.empty(J * 12 * NB, dt)
     M = np.empty(12 * NB, dt)
     P = np.empty((6, NB), dt)
+    short = out.itemsize == 4
     for b0 in range(0, B, NB):
         n = min(NB, B - b0)
         _load(Q, pose, b0, n)
         if mod_d.shape[0]:
             _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n)
         for d in range(D):
-            _sincos(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
+            if short:
+                _sincos32(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
+            else:
+                _sincos(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
         for j in range(J):
             _identity(M, n, one)
             for kk in range(ndof[j]):
@@ -111,6 +118,8 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
                 row = out[b0 + i]
                 for k in range(12):
                     row[o + k] = W[base + k * NB + i]
+                if rows_set:
+                    continue
                 row[o + 12] = zero
                 row[o + 13] = zero
                 row[o + 14] = zero
@@ -178,6 +187,24 @@ def _sincos(q, lo, span, c, s, n):
         z = r * r
         sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * (_S6 + z * _S7))))))
         cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * (_C6 + z * (_C7 + z * _C8)))))))
+        quad = int(k) & 3
+        sv = cr if quad & 1 else sr
+        cv = sr if quad & 1 else cr
+        s[i] = -sv if quad & 2 else sv
+        c[i] = -cv if (quad + 1) & 2 else cv
+
+
+@_jit
+def _sincos32(q, lo, span, c, s, n):
+    """:func:`_sincos` for a float32 result: Taylor to r^9 and r^10 (truncation below 2e-9 on
+    [-π/4, π/4], far below float32's rounding), the same reduction and quadrants."""
+    for i in range(n):
+        x = lo + q[i] * span
+        k = math.floor(x * _TWO_OVER_PI + 0.5)
+        r = (x - k * _PIO2_HI) - k * _PIO2_LO
+        z = r * r
+        sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * _S4)))
+        cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * _C5))))
         quad = int(k) & 3
         sv = cr if quad & 1 else sr
         cv = sr if quad & 1 else cr

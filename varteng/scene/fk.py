@@ -160,11 +160,13 @@ def jit_enabled() -> bool:
 
 # -- entry points ------------------------------------------------------------------------------
 
-def forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None, rows_set: bool = False) -> np.ndarray:
     """See :meth:`Skeleton.forward`: world matrices (..., J, 4, 4) of ``pose`` (..., D);
     float32 for a float32 pose, float64 otherwise. ``out``, if given, must be a C-contiguous
-    array of that shape and dtype; it is filled and returned."""
-    return _forward(sk, pose, out, jit_enabled())
+    array of that shape and dtype; it is filled and returned. ``rows_set=True`` promises that
+    ``out``'s last rows already hold ``0 0 0 1`` (an output reused from an earlier call): the JIT
+    kernel then leaves them alone."""
+    return _forward(sk, pose, out, jit_enabled(), rows_set=rows_set)
 
 
 def forward_numpy(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -180,7 +182,8 @@ def forward_jit(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None = None) -
     return _forward(sk, pose, out, True, _fk_jit.forward)
 
 
-def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, kernel=None) -> np.ndarray:
+def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, kernel=None,
+             rows_set: bool = False) -> np.ndarray:
     plan: FKPlan = sk.plan
     pose = np.asarray(pose)
     D, J = plan.n_dofs, plan.n_joints
@@ -190,6 +193,7 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
     batch = pose.shape[:-1]
     if out is None:
         out = np.empty(batch + (J, 4, 4), dtype)
+        rows_set = False
     elif out.shape != batch + (J, 4, 4) or out.dtype != dtype or not out.flags.c_contiguous:
         raise ValueError(f"out must be a C-contiguous {np.dtype(dtype).name} array of shape "
                          f"{batch + (J, 4, 4)}, got {out.dtype.name} {out.shape}")
@@ -204,8 +208,27 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
         return out
     kernel = kernel or _jit_state["kernel"]
     p = np.ascontiguousarray(p, dtype=dtype)
-    run_chunked(B, lambda b0, b1: _run_jit(plan, A, p[b0:b1], W[b0:b1], dtype, kernel))
+    run_chunked(B, lambda b0, b1: _run_jit(plan, A, p[b0:b1], W[b0:b1], dtype, kernel, rows_set))
     return out
+
+
+def jit_chunk(sk: Skeleton, pose: np.ndarray, out: np.ndarray, rows_set: bool = False):
+    """For a caller that schedules bodies itself (the tick's fused pass, which samples a chunk
+    and then runs its FK while the chunk's poses are in cache): a function ``fn(b0, b1)`` that
+    fills ``out[b0:b1]`` (B, J, 4, 4), C-contiguous, the pose's dtype) with the world matrices of
+    ``pose[b0:b1]`` (B, D) through the JIT kernel, in the calling thread; None when the JIT is off
+    or the arrays do not fit."""
+    if not jit_enabled():
+        return None
+    plan: FKPlan = sk.plan
+    D, J = plan.n_dofs, plan.n_joints
+    dtype = np.float32 if pose.dtype == np.float32 else np.float64
+    if (pose.ndim != 2 or pose.shape[1] != D or not pose.flags.c_contiguous or out.dtype != dtype
+            or out.shape != (pose.shape[0], J, 4, 4) or not out.flags.c_contiguous or J == 0):
+        return None
+    A = plan.arrays(dtype)
+    kernel = _jit_state["kernel"]
+    return lambda b0, b1: _run_jit(plan, A, pose[b0:b1], out[b0:b1], dtype, kernel, rows_set)
 
 
 def run_chunked(B: int, fn) -> None:
@@ -236,11 +259,11 @@ def run_chunked(B: int, fn) -> None:
 
 
 def _run_jit(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, W: np.ndarray, dtype: type,
-             kernel) -> None:
+             kernel, rows_set: bool = False) -> None:
     kernel(p, plan.lo, plan.span, plan.mod_d, plan.mod_rel, plan.mod_lo, plan.mod_hi, plan.evo_row,
            plan.evo_ctrl, plan.centre, plan.axis, A["RA"], A["RC"], A["RS"], A["U"], A["V"], plan.akind,
            A["asign"], A["centre"], plan.jdofs, plan.ndof, A["offset12"], plan.off_rot, plan.parent,
-           W.reshape(W.shape[0], -1), dtype(1.0))
+           W.reshape(W.shape[0], -1), dtype(1.0), rows_set)
 
 
 def _threads() -> int:
