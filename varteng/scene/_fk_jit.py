@@ -11,7 +11,8 @@ topological order) and each of its DOFs one loop over the block's bodies multipl
 affine matrix ``[R | t]`` in. The scratch rows are ``NB`` apart with ``NB`` a compile-time
 constant, so LLVM can prove them disjoint and vectorises these loops (a helper called inside a
 loop would not be inlined, so the loop bodies are written out). A block's world matrices stay
-in a (J · 12 · NB) scratch that fits in L2; the last loop writes them out as (B, J, 4, 4).
+in a (J · 12 · NB) scratch that fits in L2, each joint's composed in place in its own rows
+(the parent's rows are another slice of it); the last loop writes them out as (B, J, 4, 4).
 ``fastmath={"contract"}`` only lets LLVM fuse multiply-adds.
 
 With ``R = aaᵀ + c (I - aaᵀ) + s K`` (K the cross-product matrix of the unit axis a), the
@@ -64,7 +65,6 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
     S = np.empty(D * NB, dt)
     X = np.empty((max(mod_d.shape[0], 1), NB))
     W = np.empty(J * 12 * NB, dt)
-    M = np.empty(12 * NB, dt)
     P = np.empty((6, NB), dt)
     short = out.itemsize == 4
     for b0 in range(0, B, NB):
@@ -78,20 +78,36 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
             else:
                 _sincos(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
         for j in range(J):
-            _identity(M, n, one)
+            # the joint's matrices are composed in place in its rows of W (no copy afterwards)
+            M = W[j * 12 * NB:(j + 1) * 12 * NB]
+            # a joint's first DOF (fixed pivot) writes its matrix; no identity to multiply into
+            if ndof[j] == 0 or evo_row[jdofs[j, 0]] >= 0:
+                _identity(M, n, one)
             for kk in range(ndof[j]):
                 d = jdofs[j, kk]
                 e = evo_row[d]
                 c = C[d * NB:d * NB + n]
                 s = S[d * NB:d * NB + n]
                 kind = akind[d]
+                first = kk == 0
                 if e < 0 and kind == 0:
-                    _dof_x(M, c, s, asign[d], pivot[d, 1], pivot[d, 2], n, one)
+                    if first:
+                        _set_x(M, c, s, asign[d], pivot[d, 1], pivot[d, 2], n, one)
+                    else:
+                        _dof_x(M, c, s, asign[d], pivot[d, 1], pivot[d, 2], n, one)
                 elif e < 0 and kind == 1:
-                    _dof_y(M, c, s, asign[d], pivot[d, 2], pivot[d, 0], n, one)
+                    if first:
+                        _set_y(M, c, s, asign[d], pivot[d, 2], pivot[d, 0], n, one)
+                    else:
+                        _dof_y(M, c, s, asign[d], pivot[d, 2], pivot[d, 0], n, one)
                 elif e < 0 and kind == 2:
-                    _dof_z(M, c, s, asign[d], pivot[d, 0], pivot[d, 1], n, one)
+                    if first:
+                        _set_z(M, c, s, asign[d], pivot[d, 0], pivot[d, 1], n, one)
+                    else:
+                        _dof_z(M, c, s, asign[d], pivot[d, 0], pivot[d, 1], n, one)
                 elif e < 0:
+                    if first:
+                        _identity(M, n, one)
                     _dof_fixed(M, c, s, RA[d], RC[d], RS[d], U[d], V[d], n, one)
                 else:
                     _pivots(P, Q[d * NB:d * NB + n], evo_ctrl[e], centre[d], axis[d], n)
@@ -107,7 +123,6 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
             p = parent[j]
             if p >= 0:
                 _world(W[p * 12 * NB:(p + 1) * 12 * NB], M, n)
-            W[j * 12 * NB:(j + 1) * 12 * NB] = M
         # write the block out: out (B, J · 16) holds the rows of the (B, J, 4, 4) result. Joint by
         # joint, each body's 16 values are one cache line and the joint's rows stay in L1.
         zero = one - one
@@ -443,3 +458,73 @@ def _dof_z(M, c, s, sg, p1, p2, n, one):
         M[8 * NB + i] = cc * a1 + ss * a2
         M[9 * NB + i] = cc * a2 - ss * a1
         M[11 * NB + i] += a1 * t1 + a2 * t2
+
+
+# The same three applied to the identity (a joint's first DOF): the rotation and translation
+# written straight into M, its 12 rows stored once instead of an identity read back and rewritten.
+
+
+@_jit
+def _set_x(M, c, s, sg, p1, p2, n, one):
+    """``M = [R | t]`` for a DOF about ±x with a fixed pivot (what :func:`_dof_x` makes of I)."""
+    zero = one - one
+    for i in range(n):
+        cc = c[i]
+        ss = sg * s[i]
+        t = one - cc
+        M[i] = one
+        M[NB + i] = zero
+        M[2 * NB + i] = zero
+        M[3 * NB + i] = zero
+        M[4 * NB + i] = zero
+        M[5 * NB + i] = cc
+        M[6 * NB + i] = -ss
+        M[7 * NB + i] = t * p1 + ss * p2
+        M[8 * NB + i] = zero
+        M[9 * NB + i] = ss
+        M[10 * NB + i] = cc
+        M[11 * NB + i] = t * p2 - ss * p1
+
+
+@_jit
+def _set_y(M, c, s, sg, p1, p2, n, one):
+    """``M = [R | t]`` for a DOF about ±y with a fixed pivot (what :func:`_dof_y` makes of I)."""
+    zero = one - one
+    for i in range(n):
+        cc = c[i]
+        ss = sg * s[i]
+        t = one - cc
+        M[i] = cc
+        M[NB + i] = zero
+        M[2 * NB + i] = ss
+        M[3 * NB + i] = t * p2 - ss * p1
+        M[4 * NB + i] = zero
+        M[5 * NB + i] = one
+        M[6 * NB + i] = zero
+        M[7 * NB + i] = zero
+        M[8 * NB + i] = -ss
+        M[9 * NB + i] = zero
+        M[10 * NB + i] = cc
+        M[11 * NB + i] = t * p1 + ss * p2
+
+
+@_jit
+def _set_z(M, c, s, sg, p1, p2, n, one):
+    """``M = [R | t]`` for a DOF about ±z with a fixed pivot (what :func:`_dof_z` makes of I)."""
+    zero = one - one
+    for i in range(n):
+        cc = c[i]
+        ss = sg * s[i]
+        t = one - cc
+        M[i] = cc
+        M[NB + i] = -ss
+        M[2 * NB + i] = zero
+        M[3 * NB + i] = t * p1 + ss * p2
+        M[4 * NB + i] = ss
+        M[5 * NB + i] = cc
+        M[6 * NB + i] = zero
+        M[7 * NB + i] = t * p2 - ss * p1
+        M[8 * NB + i] = zero
+        M[9 * NB + i] = zero
+        M[10 * NB + i] = one
+        M[11 * NB + i] = zero
