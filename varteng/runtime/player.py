@@ -21,6 +21,14 @@ action ends its DOFs stay where it left them. One tick (:meth:`Player.tick_once`
    animated pose back);
 5. **FK**: :attr:`Player.world` ← ``scene.skeleton.forward(pose)``.
 
+The common case of a crowd — one override action at full weight, no fade under way, no mask,
+a keyframe clip without Bézier segments — takes a numba fast path when the JIT is on
+(:mod:`varteng.runtime._tick_jit`): sampling, blending and the clamp in one pass over the
+bodies, and with no constraints FK of each chunk of bodies right after it, on the FK threads.
+It gives what the numpy path gives (``tests/test_tick_jit.py``); ``VARTENG_NO_JIT=1`` turns
+it off with the FK kernel. In that fused pass :attr:`Player.timings` shares the pass's time
+out between ``blend`` and ``fk`` in the proportion of the threads' time in each.
+
 Events (``loop``, ``finished``, ``marker``, ``stopped``, and ``reload``/``reload_failed`` posted by
 a file watcher) are collected during the tick and delivered after it: to every callable in
 :attr:`Player.callbacks` and to the queue read by :meth:`Player.poll_events`. Loop and marker
@@ -678,7 +686,8 @@ class Player:
                 _fk.run_chunked(n, lambda b0, b1: kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1))
                 return None
             # each chunk is sampled, then its FK runs while its poses are in cache
-            spent = [0.0, 0.0]
+            ks: list[float] = []
+            fs: list[float] = []
             pc = _time.perf_counter
 
             def chunk(b0: int, b1: int) -> None:
@@ -686,11 +695,12 @@ class Player:
                 kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1)
                 t1 = pc()
                 fkc(b0, b1)
-                spent[0] += t1 - t0  # += of floats in a list: one bytecode under the GIL each
-                spent[1] += pc() - t1
+                ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
+                fs.append(pc() - t1)
 
             _fk.run_chunked(n, chunk)
-            return spent[0] / max(spent[0] + spent[1], 1e-12)
+            k, f = sum(ks), sum(fs)
+            return k / (k + f) if k + f > 0 else 0.5
         D = state.shape[1]
         over = sorted((s for s in samples if s[0].layer == "override"),
                       key=lambda s: (-s[0].priority, s[0]._seq))
