@@ -113,6 +113,7 @@ _C5, _C6, _C7, _C8 = -1.0 / 3628800.0, 1.0 / 479001600.0, -1.0 / 87178291200.0, 
 _PIO2_HI = 1.5707963267948966
 _PIO2_LO = 6.123233995736766e-17
 
+
 @_jit
 def _fmod(t, T):
     """``np.fmod(t, T)`` for t >= 0, T > 0, exactly as it (a remainder is representable), without
@@ -176,8 +177,10 @@ def _sample_blend(soff, start, t0, inv_dt, toff, table, coff, cols, delay, facto
             tm = timed[g]
             for i in range(n):
                 tg = tau[i]
-                if tm:
-                    tg = min(max((tg - dl) * fc, 0.0), T)
+                if tm:  # np.clip((tau - delay) * factor, 0, T)
+                    tg = (tg - dl) * fc
+                    tg = 0.0 if tg < 0.0 else tg
+                    tg = T if tg > T else tg
                 # searchsorted(start, tg, side="right") - 1 without branches on the data (random
                 # phases would mispredict them); a NaN time gives the last segment, as numpy's
                 lo = s0
@@ -189,7 +192,8 @@ def _sample_blend(soff, start, t0, inv_dt, toff, table, coff, cols, delay, facto
                 lo = lo - 1 if tg < start[lo] else lo
                 seg[i] = lo - s0
                 u = (tg - t0[lo]) * inv_dt[lo]
-                uu[i] = min(max(u, 0.0), 1.0)
+                u = 0.0 if u < 0.0 else u  # clipped as np.clip does (NaN stays NaN)
+                uu[i] = 1.0 if u > 1.0 else u
             # E(u) = (1 - cos πu) / 2 for the block
             for i in range(n):
                 x = np.pi * uu[i]
