@@ -15,22 +15,9 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def load_scene_arg(name: str | None):
-    """A scene from a CLI argument: a path, or None / 'humanoid' for the built-in humanoid."""
-    from ..scene import humanoid, load_scene
-
-    return humanoid() if name in (None, "humanoid") else load_scene(name)
-
-
-def load_action_arg(name: str | None, scene):
-    """An action from a CLI argument: a path, or None / 'walk' for the built-in walk."""
-    from ..runtime import load_action, walk_action
-
-    return walk_action(scene) if name in (None, "walk") else load_action(name, scene)
-
-
 def run(args) -> int:
     from ..runtime.bake import bake
+    from .inputs import load_action_arg, load_scene_arg
 
     scene = load_scene_arg(args.scene)
     action = load_action_arg(args.action, scene)

@@ -16,7 +16,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from ..runtime import JointMoverAction, KeyframeAction, load_action, to_joint_mover, to_keyframe
-    from .bake import load_scene_arg
+    from .inputs import load_scene_arg
 
     scene = load_scene_arg(args.scene)
     action = load_action(args.input, scene)

@@ -19,7 +19,8 @@ def run(args) -> int:
 
     from ..render import Offscreen, Renderer, contact_sheet, save_image, write_video
     from ..scene import humanoid
-    from .render import frames, make_player, video_ticks, walk
+    from .inputs import walk
+    from .render import frames, make_player, video_ticks
 
     fps, size = 30.0, (640, 480)
     out = Path(args.out)

@@ -11,7 +11,7 @@ import time
 
 
 def register(sub) -> None:
-    from .render import add_scene_args
+    from .inputs import add_scene_args
 
     p = sub.add_parser("play", help="play a scene's actions in a window (space, arrows, R, K, mouse)")
     add_scene_args(p)
@@ -61,7 +61,8 @@ class Session:
 def run(args) -> int:
     from ..render import Renderer, Window, parse_size
     from ..render.viewer import Controls
-    from .render import apply_camera, load_inputs
+    from .inputs import load_inputs
+    from .render import apply_camera
 
     size = parse_size(args.size)
     scene, actions = load_inputs(args.scene, args.actions)

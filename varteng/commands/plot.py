@@ -11,7 +11,7 @@ from ..errors import VartengError
 
 
 def register(sub) -> None:
-    from .render import add_scene_args
+    from .inputs import add_scene_args
 
     p = sub.add_parser("plot", help="plot an action's DOF curves to a PNG (one panel per joint)")
     add_scene_args(p)
@@ -83,7 +83,7 @@ def plot_action(action, skeleton, out: Path, joint: str | None = None, samples: 
 
 def run(args) -> int:
     from ..runtime import to_keyframe
-    from .render import load_inputs
+    from .inputs import load_inputs
 
     out = Path(args.output)
     if out.suffix.lower() != ".png":

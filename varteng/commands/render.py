@@ -1,6 +1,6 @@
 """``varteng render``: a scene playing its actions, drawn headless to a PNG (one frame), an MP4 or
-a GIF. Also the helpers ``play`` and ``demo`` share: reading the SCENE / ACTION arguments and
-driving a player tick by tick."""
+a GIF. Also the helpers ``play`` and ``demo`` share for driving a player tick by tick; reading the
+SCENE / ACTION arguments is :mod:`varteng.commands.inputs`."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from ..errors import VartengError
+from .inputs import add_scene_args, load_inputs
 
 
 def register(sub) -> None:
@@ -30,56 +31,12 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def add_scene_args(p) -> None:
-    p.add_argument("scene", nargs="?", metavar="SCENE",
-                   help="V-ART scene file (default: the built-in humanoid); an action file here means "
-                        "the humanoid playing it")
-    p.add_argument("actions", nargs="*", metavar="ACTION",
-                   help="action files to play at once (default: the built-in walk on the humanoid)")
-
-
-def load_inputs(scene_arg: str | None, action_args: list[str]):
-    """(scene, actions) from the command line: ``actions`` are paths, or the built-in walk when
-    none is given and the scene has the humanoid's joints."""
-    from ..scene import humanoid, load_scene
-    from ..xmlio import parse_file
-
-    actions: list = list(action_args)
-    if scene_arg is None:
-        scene = humanoid()
-    else:
-        root = parse_file(scene_arg)
-        if root.tag == "action":
-            scene, actions = humanoid(), [scene_arg, *actions]
-        else:
-            scene = load_scene(scene_arg)
-    for a in actions:
-        if not Path(a).is_file():
-            raise VartengError("action file not found", a)
-    if not actions and scene.skeleton.has_joint("L_thighJoint") and scene.skeleton.has_joint("R_legJoint"):
-        actions = [walk(scene)]
-    return scene, actions
-
-
-def runtime():
-    """The runtime's Player and walk (imported late: the renderer does not depend on them)."""
-    try:
-        import varteng
-
-        return varteng.Player, varteng.walk_action
-    except AttributeError:
-        raise VartengError("varteng's runtime (Player, walk_action) is not installed in this build") from None
-
-
-def walk(scene):
-    return runtime()[1](scene)
-
-
 def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool = False, seed: int = 0):
     """A player with every action playing from time 0; a crowd starts each body at its own phase."""
     import numpy as np
 
-    Player, _ = runtime()
+    from ..runtime import Player
+
     if bodies < 1:
         raise VartengError(f"--bodies must be at least 1 (got {bodies})")
     p = Player(scene, rate=rate, bodies=bodies, seed=seed)

@@ -1,0 +1,60 @@
+"""Reading the SCENE and ACTION arguments of the commands: paths, or the built-ins (the humanoid
+and its walk) when they are left out or named ``humanoid`` / ``walk``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import VartengError
+
+
+def add_scene_args(p) -> None:
+    p.add_argument("scene", nargs="?", metavar="SCENE",
+                   help="V-ART scene file (default: the built-in humanoid); an action file here means "
+                        "the humanoid playing it")
+    p.add_argument("actions", nargs="*", metavar="ACTION",
+                   help="action files to play at once (default: the built-in walk on the humanoid)")
+
+
+def load_inputs(scene_arg: str | None, action_args: list[str]):
+    """(scene, actions) from the command line: ``actions`` are paths, or the built-in walk when
+    none is given and the scene has the humanoid's joints."""
+    from ..scene import humanoid, load_scene
+    from ..xmlio import parse_file
+
+    actions: list = list(action_args)
+    if scene_arg is None:
+        scene = humanoid()
+    else:
+        root = parse_file(scene_arg)
+        if root.tag == "action":
+            scene, actions = humanoid(), [scene_arg, *actions]
+        else:
+            scene = load_scene(scene_arg)
+    for a in actions:
+        if not Path(a).is_file():
+            raise VartengError("action file not found", a)
+    if not actions and scene.skeleton.has_joint("L_thighJoint") and scene.skeleton.has_joint("R_legJoint"):
+        actions = [walk(scene)]
+    return scene, actions
+
+
+def walk(scene):
+    """The built-in walk for ``scene`` (the humanoid's joint names)."""
+    from ..runtime import walk_action
+
+    return walk_action(scene)
+
+
+def load_scene_arg(name: str | None):
+    """A scene from a CLI argument: a path, or None / ``humanoid`` for the built-in humanoid."""
+    from ..scene import humanoid, load_scene
+
+    return humanoid() if name in (None, "humanoid") else load_scene(name)
+
+
+def load_action_arg(name: str | None, scene):
+    """An action from a CLI argument: a path, or None / ``walk`` for the built-in walk."""
+    from ..runtime import load_action
+
+    return walk(scene) if name in (None, "walk") else load_action(name, scene)
