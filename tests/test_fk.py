@@ -16,8 +16,6 @@ import pytest
 import varteng
 from varteng.scene import fk
 
-numba = pytest.importorskip("numba", reason="the JIT back end needs numba")
-
 BACKENDS = {"numpy": fk.forward_numpy, "jit": fk.forward_jit}
 PI = math.pi
 

@@ -20,7 +20,6 @@ from varteng.runtime.walk import CYCLE
 pytestmark = pytest.mark.skipif(
     os.environ.get("VARTENG_NO_JIT", "").strip().lower() in ("1", "true", "yes", "on"),
     reason="the JIT is switched off: there is no fast path to compare")
-numba = pytest.importorskip("numba")
 
 
 @pytest.fixture(scope="module")
