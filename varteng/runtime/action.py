@@ -62,11 +62,22 @@ def read_action(root, file: str, scene=None, require: str | None = None) -> Acti
     return read_joint_mover(root, file, sk)
 
 
-def load_action(path: str | os.PathLike[str], scene=None, require: str | None = None) -> Action:
+def load_action(path: str | os.PathLike[str], scene=None, require: str | None = None, **options) -> Action:
     """Load an action file of either format (detected by content) and check its joint and DOF
     names against ``scene`` (a Scene, a Skeleton or a scene file; None: names are not checked
     until the action is played). ``require``: insist on ``keyframe`` or ``joint-mover``.
+    A file of another format (glTF, BVH) goes to the reader registered for its suffix
+    (:mod:`varteng.formats`) with ``scene`` and ``options``; it gives a keyframe action.
     Raises :class:`~varteng.errors.VartengError` naming file and line."""
+    from ..formats import action_reader, no_options
+
+    reader = action_reader(path)
+    if reader is not None:
+        if require not in (None, "keyframe"):
+            raise FileFormatError(f"a {os.path.splitext(os.fspath(path))[1]} file gives a keyframe action; "
+                                  f"a {require} action is required here", os.fspath(path))
+        return reader(path, scene, **options)
+    no_options(path, options)
     return read_action(parse_file(path), os.fspath(path), scene, require)
 
 

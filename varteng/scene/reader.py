@@ -288,9 +288,17 @@ def _read(path: str | os.PathLike[str], collect: bool) -> tuple[Scene | None, li
     return sc, r.problems
 
 
-def load_scene(path: str | os.PathLike[str]) -> Scene:
-    """Load a V-ART scene file. Raises :class:`~varteng.errors.VartengError` (file:line: what)
-    on malformed XML, schema violations or meaning errors; nothing is returned half-loaded."""
+def load_scene(path: str | os.PathLike[str], **options) -> Scene:
+    """Load a scene file: V-ART scene XML, or another format whose reader is registered for the
+    file's suffix (:mod:`varteng.formats`; ``options`` go to that reader). Raises
+    :class:`~varteng.errors.VartengError` (file:line: what) on malformed files, schema violations
+    or meaning errors; nothing is returned half-loaded."""
+    from ..formats import no_options, scene_reader
+
+    reader = scene_reader(path)
+    if reader is not None:
+        return reader(path, **options)
+    no_options(path, options)
     sc, _ = _read(path, collect=False)
     assert sc is not None
     sc.skeleton  # compile now: a skeleton that cannot be built is a load error  # noqa: B018
