@@ -144,4 +144,4 @@ def test_oversized_file_is_refused(write, monkeypatch):
     import varteng.xmlio as xmlio
 
     monkeypatch.setattr(xmlio, "MAX_BYTES", 100)
-    fails(write, scene(joint()), "more than the 100 allowed", None)
+    fails(write, scene(joint()), "more than the 100 bytes allowed for XML files", None)

@@ -13,8 +13,10 @@ from pathlib import Path
 from lxml import etree
 
 from .errors import FileFormatError
+from .files import read_bytes_bounded
+from .limits import MAX_XML_BYTES, MAX_XML_TAGS, range_text
 
-MAX_BYTES = 64 * 1024 * 1024  # no body or action file is anywhere near this
+MAX_BYTES = MAX_XML_BYTES  # no body or action file is anywhere near this (varteng.limits)
 
 
 def _parser() -> etree.XMLParser:
@@ -33,15 +35,21 @@ def _parser() -> etree.XMLParser:
 def parse_bytes(data: bytes, file: str | os.PathLike[str]) -> etree._Element:
     """Parse ``data`` (the contents of ``file``) and return the root element.
 
-    Raises :class:`FileFormatError` naming the file and line for malformed XML, an empty file,
-    a file over :data:`MAX_BYTES`, or any entity declaration (entity expansion is refused, not
-    just left unexpanded, so that a billion-laughs file is an error rather than a silent mess).
+    Raises :class:`FileFormatError` naming the file and line for malformed XML, an empty file, a
+    file over :data:`MAX_BYTES` or with more than ``MAX_XML_TAGS`` ``<`` characters (counted before
+    the parser runs, so no tree of millions of elements is ever built), or any entity declaration
+    (entity expansion is refused, not just left unexpanded, so that a billion-laughs file is an
+    error rather than a silent mess).
     """
     file = os.fspath(file)
     if len(data) > MAX_BYTES:
         raise FileFormatError(f"file is {len(data)} bytes, more than the {MAX_BYTES} allowed", file)
     if not data.strip():
         raise FileFormatError("file is empty", file)
+    tags = data.count(b"<")
+    if tags > MAX_XML_TAGS:
+        raise FileFormatError(f"file has {tags} tags, more than the {MAX_XML_TAGS} allowed "
+                              "(varteng.limits.MAX_XML_TAGS)", file)
     try:
         tree = etree.fromstring(data, _parser(), base_url=None).getroottree()
     except etree.XMLSyntaxError as e:
@@ -57,26 +65,17 @@ def parse_bytes(data: bytes, file: str | os.PathLike[str]) -> etree._Element:
                 f"entity declaration '{decl.name}' refused (varteng never expands entities)", file,
                 getattr(decl, "sourceline", None) or 1)
     root = tree.getroot()
-    for el in root.iter():
+    for el in root.iter(etree.Entity):  # filtered in C: no Python object per element
         if isinstance(el, etree._Entity):
             raise FileFormatError(f"entity reference '&{el.name};' refused", file, el.sourceline)
     return root
 
 
 def parse_file(path: str | os.PathLike[str]) -> etree._Element:
-    """Read and parse the file at ``path``; a missing or unreadable file is a :class:`FileFormatError`."""
-    path = Path(path)
-    try:
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise FileFormatError(f"file is {size} bytes, more than the {MAX_BYTES} allowed", path)
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise FileFormatError("no such file", path) from None
-    except IsADirectoryError:
-        raise FileFormatError("is a directory, not a file", path) from None
-    except OSError as e:
-        raise FileFormatError(f"cannot read: {e.strerror}", path) from None
+    """Read (:func:`varteng.files.read_bytes_bounded`: a regular file, at most :data:`MAX_BYTES`)
+    and parse the file at ``path``; a missing, unreadable or oversized file, a device or a FIFO
+    is a :class:`FileFormatError` naming it."""
+    data = read_bytes_bounded(path, MAX_BYTES, what="XML file")
     return parse_bytes(data, path)
 
 
@@ -116,7 +115,10 @@ class Attrs:
             return default
         return v.strip()
 
-    def float(self, name: str, default: float | None = None, finite: bool = True) -> float:
+    def float(self, name: str, default: float | None = None, finite: bool = True,
+              lo: float | None = None, hi: float | None = None) -> float:
+        """The attribute ``name`` as a number: finite (unless ``finite=False``) and within
+        ``[lo, hi]`` when given (:mod:`varteng.limits`); any failure names file and line."""
         v = self._raw(name)
         if v is None:
             if default is None:
@@ -128,6 +130,8 @@ class Attrs:
             raise self.error(f"<{self.el.tag}> {name}='{v}' is not a number") from None
         if finite and not math.isfinite(f):
             raise self.error(f"<{self.el.tag}> {name}='{v}' is not a finite number")
+        if (lo is not None and f < lo) or (hi is not None and f > hi):
+            raise self.error(f"<{self.el.tag}> {name}='{v.strip()}' must be {range_text(lo, hi)}")
         return f
 
     def bool(self, name: str, default: bool | None = None) -> bool:
@@ -143,8 +147,12 @@ class Attrs:
             return False
         raise self.error(f"<{self.el.tag}> {name}='{v}' is not true or false")
 
-    def xyz(self, names: tuple[str, str, str] = ("x", "y", "z")) -> tuple[float, float, float]:
-        return (self.float(names[0]), self.float(names[1]), self.float(names[2]))
+    def xyz(self, names: tuple[str, str, str] = ("x", "y", "z"),
+            bound: float | None = None) -> tuple[float, float, float]:
+        """Three numbers; ``bound``: each within ``[-bound, bound]``."""
+        lo = -bound if bound is not None else None
+        return (self.float(names[0], lo=lo, hi=bound), self.float(names[1], lo=lo, hi=bound),
+                self.float(names[2], lo=lo, hi=bound))
 
 
 def fmt(x: float) -> str:

@@ -5,6 +5,7 @@ pair, missing normals are computed (area-weighted), and colours come from the ``
 
 from __future__ import annotations
 
+import math
 import os
 import warnings
 from dataclasses import dataclass
@@ -13,6 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FileFormatError
+from ..files import confine, read_text_bounded
+from ..limits import MAX_COORD, MAX_MESH_VERTICES, MAX_MTL_BYTES, MAX_OBJ_BYTES
 
 
 @dataclass(eq=False)
@@ -31,14 +34,17 @@ class Mesh:
         return int(self.indices.shape[0])
 
 
-def read_mtl(path: Path) -> dict[str, tuple[float, float, float]]:
-    """Material name → diffuse colour (0–1) from an ``.mtl`` file; a missing file gives {}."""
+def read_mtl(path: Path, within: Path | None = None, shown: str | None = None) -> dict[str, tuple[float, float, float]]:
+    """Material name → diffuse colour (0–1) from an ``.mtl`` file; a missing file gives {} (with a
+    warning). ``within``: the folder the file must lie in (:func:`varteng.files.confine`); a file
+    outside it, a device, a FIFO or a file over ``MAX_MTL_BYTES`` is a :class:`FileFormatError`."""
     out: dict[str, tuple[float, float, float]] = {}
-    try:
-        text = path.read_text(errors="replace")
-    except OSError:
+    if within is not None:
+        confine(path, within, "material file", shown, "allow_outside=True / --allow-outside")
+    if not path.exists():
         warnings.warn(f"{path}: material library not found; using default colours", stacklevel=3)
         return out
+    text = read_text_bounded(path, MAX_MTL_BYTES, what="material file")
     name = None
     for ln, raw in enumerate(text.splitlines(), 1):
         parts = raw.split()
@@ -48,7 +54,10 @@ def read_mtl(path: Path) -> dict[str, tuple[float, float, float]]:
             name = " ".join(parts[1:])
         elif parts[0] == "Kd" and name is not None:
             try:
-                out[name] = tuple(float(x) for x in parts[1:4])  # type: ignore[assignment]
+                rgb = tuple(float(x) for x in parts[1:4])
+                if len(rgb) != 3 or not all(math.isfinite(c) and abs(c) <= MAX_COORD for c in rgb):
+                    raise ValueError
+                out[name] = rgb  # type: ignore[assignment]
             except ValueError:
                 raise FileFormatError(f"bad Kd colour '{raw.strip()}'", path, ln) from None
     return out
@@ -63,24 +72,25 @@ def _face_index(tok: str, n: int, path: Path, ln: int) -> int:
 _cache: dict[tuple[str, float], dict[str, Mesh]] = {}
 
 
-def read_obj(path: str | os.PathLike[str]) -> dict[str, Mesh]:
+def read_obj(path: str | os.PathLike[str], within: str | os.PathLike[str] | None = None) -> dict[str, Mesh]:
     """All objects of the OBJ file at ``path``, by their ``o`` name (faces before any ``o`` line
     belong to an object named after the file). Cached by path and modification time.
 
-    Faces that index missing vertices are refused (:class:`FileFormatError` with the line).
+    The file is read with :func:`varteng.files.read_text_bounded` (a regular file of at most
+    ``MAX_OBJ_BYTES``); ``within``: the folder it and its ``mtllib`` files must lie in. Faces that
+    index missing vertices, and coordinates that are not finite or beyond ``MAX_COORD``, are
+    refused (:class:`FileFormatError` with the line).
     """
     path = Path(path)
     try:
         st = path.stat()
-    except FileNotFoundError:
-        raise FileFormatError("OBJ file not found", path) from None
-    key = (str(path.resolve()), st.st_mtime)
-    if key in _cache:
+    except OSError:
+        st = None  # read_text_bounded says what is wrong
+    key = (os.path.realpath(path), st.st_mtime if st else 0.0, None if within is None else os.fspath(within))
+    if st is not None and key in _cache:
         return _cache[key]
-    try:
-        text = path.read_text(errors="replace")
-    except OSError as e:
-        raise FileFormatError(f"cannot read OBJ file: {e.strerror}", path) from None
+    text = read_text_bounded(path, MAX_OBJ_BYTES, what="OBJ file")
+    folder = Path(within) if within is not None else None
 
     v: list[list[float]] = []
     vn: list[list[float]] = []
@@ -110,7 +120,11 @@ def read_obj(path: str | os.PathLike[str]) -> dict[str, Mesh]:
                 if tag == "o" or cur is None:
                     cur = start(" ".join(parts[1:]))
             elif tag == "mtllib" and len(parts) > 1:
-                materials.update(read_mtl(path.parent / " ".join(parts[1:])))
+                lib = " ".join(parts[1:])
+                try:
+                    materials.update(read_mtl(path.parent / lib, folder, lib))
+                except FileFormatError as e:
+                    raise FileFormatError(f"mtllib: {e}", path, ln) from None
             elif tag == "usemtl" and len(parts) > 1:
                 cur_mtl = " ".join(parts[1:])
             elif tag == "f":
@@ -139,11 +153,30 @@ def read_obj(path: str | os.PathLike[str]) -> dict[str, Mesh]:
 
     P = np.asarray(v, dtype=np.float64).reshape(-1, 3)
     N = np.asarray(vn, dtype=np.float64).reshape(-1, 3)
+    _check_coords(P, "v", text, path)
+    _check_coords(N, "vn", text, path)
     out: dict[str, Mesh] = {}
     for name, ob in objects.items():
         out[name] = _build(name, ob["faces"], P, N, materials.get(ob["mtl"]) if ob["mtl"] else None, path)
     _cache[key] = out
     return out
+
+
+def _check_coords(A: np.ndarray, tag: str, text: str, path: Path) -> None:
+    """Refuse a non-finite coordinate or one beyond ``MAX_COORD``, naming its line."""
+    if len(A) > MAX_MESH_VERTICES:
+        raise FileFormatError(f"{len(A)} '{tag}' lines, more than the {MAX_MESH_VERTICES} allowed", path)
+    bad = np.flatnonzero(~(np.abs(A) <= MAX_COORD).all(axis=1))
+    if not bad.size:
+        return
+    k = int(bad[0])
+    for ln, raw in enumerate(text.splitlines(), 1):
+        parts = raw.split("#", 1)[0].split()
+        if parts and parts[0] == tag:
+            if k == 0:
+                raise FileFormatError(f"'{raw.strip()[:80]}': coordinates must be finite and within "
+                                      f"{MAX_COORD:g} (varteng.limits.MAX_COORD)", path, ln)
+            k -= 1
 
 
 def _build(name, faces, P, N, color, path) -> Mesh:

@@ -14,6 +14,8 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import FileFormatError, VartengError
+from ..files import confine
+from ..limits import MAX_ANGLE, MAX_COORD, MAX_JOINTS, MAX_NODES, MAX_SCALE
 from ..schema import schema_errors
 from ..xmlio import Attrs, elements, parse_file
 from .model import (
@@ -39,12 +41,14 @@ CONTENT_KINDS = ("transform", "joint", "sphere", "cylinder", "meshobject", "bezi
 
 
 class _Reader:
-    def __init__(self, path: Path, collect: bool):
+    def __init__(self, path: Path, collect: bool, allow_outside: bool = False):
         self.path = path
         self.file = str(path)
         self.collect = collect
+        self.allow_outside = allow_outside
         self.problems: list[VartengError] = []
         self.joint_names: dict[str, int] = {}
+        self.n_nodes = 0
 
     def at(self, el) -> Attrs:
         return Attrs(el, self.file)
@@ -66,18 +70,18 @@ class _Reader:
             raise self.err(el, f"<{el.tag}> needs a <{tag}> child")
         return None
 
-    def xyz(self, el, tag: str, names=("x", "y", "z")):
-        return self.at(self.child(el, tag)).xyz(names)
+    def xyz(self, el, tag: str, names=("x", "y", "z"), bound: float = MAX_COORD):
+        return self.at(self.child(el, tag)).xyz(names, bound)
 
-    def value(self, el, tag: str) -> float:
-        return self.at(self.child(el, tag)).float("value")
+    def value(self, el, tag: str, bound: float = MAX_COORD) -> float:
+        return self.at(self.child(el, tag)).float("value", lo=-bound, hi=bound)
 
     def material(self, el, required: bool = True) -> Material | None:
         m = self.child(el, "material", required)
         if m is None:
             return None
         a = self.at(m)
-        return Material(a.float("r"), a.float("g"), a.float("b"))
+        return Material(*a.xyz(("r", "g", "b"), MAX_COORD))
 
     # -- scene ----------------------------------------------------------------------------------
     def scene(self, root) -> Scene:
@@ -109,6 +113,9 @@ class _Reader:
             raise self.err(el, "<node> has no content (its first element must be one of "
                                + ", ".join(CONTENT_KINDS) + ")")
         content, rest = kids[0], kids[1:]
+        self.n_nodes += 1
+        if self.n_nodes > MAX_NODES:
+            raise self.err(el, f"more than {MAX_NODES} nodes (varteng.limits.MAX_NODES)")
         if content.tag == "node":
             raise self.err(content, "<node> starts with another <node>: its first element must be its content")
         fn = getattr(self, "n_" + content.tag, None)
@@ -136,15 +143,18 @@ class _Reader:
         a = self.at(op)
         desc = el.get("description", "")
         if op.tag == "matrix":
-            vals = tuple(a.float(f"m{i}{j}") for i in range(4) for j in range(4))
+            vals = tuple(a.float(f"m{i}{j}", lo=-MAX_SCALE, hi=MAX_SCALE) for i in range(4) for j in range(4))
+            if any(abs(vals[4 * i + 3] - (i == 3)) > 1e-9 for i in range(4)):
+                raise a.error("a matrix's last row (m03 m13 m23 m33) must be 0 0 0 1: "
+                              "scene transforms are affine")
             return Transform(desc, op="matrix", values=vals)
         if op.tag in ("translation", "scale"):
-            return Transform(desc, op=op.tag, values=a.xyz())
+            return Transform(desc, op=op.tag, values=a.xyz(bound=MAX_COORD if op.tag == "translation" else MAX_SCALE))
         if op.tag == "rotation":
             ax = a.str("axis").lower()
             if ax not in ("x", "y", "z"):
                 raise a.error(f"rotation axis '{ax}' is not x, y or z")
-            return Transform(desc, op="rotation", values=(a.float("radians"),), axis=ax)
+            return Transform(desc, op="rotation", values=(a.float("radians", lo=-MAX_ANGLE, hi=MAX_ANGLE),), axis=ax)
         raise self.err(op, f"unknown transform <{op.tag}> (expected matrix, translation, scale or rotation)")
 
     def n_joint(self, el) -> Joint:
@@ -157,6 +167,8 @@ class _Reader:
         if name in self.joint_names:
             raise a.error(f"duplicate joint name '{name}' (first at line {self.joint_names[name]})")
         self.joint_names[name] = el.sourceline
+        if len(self.joint_names) > MAX_JOINTS:
+            raise a.error(f"more than {MAX_JOINTS} joints (varteng.limits.MAX_JOINTS)")
         dofs = [self.dof(d, name) for d in elements(el) if d.tag == "dof"]
         for c in elements(el):
             if c.tag != "dof":
@@ -184,7 +196,7 @@ class _Reader:
             raise self.err(self.child(el, "axis"), f"dof '{desc}' of joint '{joint}' has a zero axis")
         r = self.child(el, "range")
         ra = self.at(r)
-        lo, hi = ra.float("min"), ra.float("max")
+        lo, hi = ra.float("min", lo=-MAX_ANGLE, hi=MAX_ANGLE), ra.float("max", lo=-MAX_ANGLE, hi=MAX_ANGLE)
         if lo > hi:
             raise ra.error(f"dof '{desc}' of joint '{joint}' has min {lo:g} > max {hi:g}")
         rest = ra.float("rest") if ra.has("rest") else None
@@ -195,7 +207,7 @@ class _Reader:
         c = self.child(el, "comfort_range", False)
         if c is not None:
             ca = self.at(c)
-            clo, chi = ca.float("min"), ca.float("max")
+            clo, chi = ca.float("min", lo=-MAX_ANGLE, hi=MAX_ANGLE), ca.float("max", lo=-MAX_ANGLE, hi=MAX_ANGLE)
             crest = ca.float("rest") if ca.has("rest") else None
             if not lo <= clo <= chi <= hi:
                 raise ca.error(f"dof '{desc}' of joint '{joint}': comfort range [{clo:g}, {chi:g}] is not "
@@ -209,7 +221,8 @@ class _Reader:
         m = self.child(el, "modifier", False)
         if m is not None:
             rel = self.at(self.child(m, "relation")).str("dof")
-            pts = [(self.at(p).float("x"), self.at(p).float("y")) for p in elements(m) if p.tag == "point"]
+            pts = [(self.at(p).float("x", lo=-MAX_COORD, hi=MAX_COORD),
+                    self.at(p).float("y", lo=-MAX_ANGLE, hi=MAX_ANGLE)) for p in elements(m) if p.tag == "point"]
             if len(pts) != 8:
                 raise self.err(m, f"modifier of dof '{desc}' needs 8 <point x y> (two cubic Béziers), has {len(pts)}")
             for half in (pts[:4], pts[4:]):
@@ -240,10 +253,16 @@ class _Reader:
         if typ.lower() != "obj":
             raise a.error(f"meshobject type '{typ}' is not supported (only obj)")
         full = (self.path.parent / fname) if not os.path.isabs(fname) else Path(fname)
-        if not full.is_file():
-            raise a.error(f"OBJ file '{fname}' not found (looked for {full})")
+        within = None if self.allow_outside else self.path.parent
         try:
-            objs = read_obj(full)
+            if within is not None:
+                confine(full, within, "OBJ file", fname, "allow_outside=True / --allow-outside")
+        except FileFormatError as e:
+            raise a.error(e.message) from None
+        if not os.path.lexists(full):
+            raise a.error(f"OBJ file '{fname}' not found")
+        try:
+            objs = read_obj(full, within=within)
         except FileFormatError as e:
             raise a.error(f"in OBJ file '{fname}': {e}") from None
         if desc not in objs:
@@ -259,7 +278,8 @@ class _Reader:
         en = self.at(self.child(el, "enabled"))
         L = Light(el.get("description", ""), light_type=el.tag,
                   intensity=self.value(el, "intensity"), ambient_intensity=self.value(el, "ambientIntensity"),
-                  color=(col.float("red"), col.float("green"), col.float("blue"), col.float("alpha")),
+                  color=(*col.xyz(("red", "green", "blue"), MAX_COORD),
+                         col.float("alpha", lo=-MAX_COORD, hi=MAX_COORD)),
                   enabled=en.bool("value"), position=self.xyz(el, "position"))
         if el.tag in ("pointlight", "spotlight"):
             L.attenuation = self.xyz(el, "attenuation")
@@ -271,13 +291,14 @@ class _Reader:
     n_directionallight = n_pointlight = n_spotlight = _light
 
 
-def _read(path: str | os.PathLike[str], collect: bool) -> tuple[Scene | None, list[VartengError]]:
+def _read(path: str | os.PathLike[str], collect: bool,
+          allow_outside: bool = False) -> tuple[Scene | None, list[VartengError]]:
     # The reader's own checks run first: their messages say what is wrong in V-ART's terms
     # ("dof 'x' has min 3 > max 1"); the schema then catches what the reader tolerates
     # (misplaced or extra elements and attributes of the wrong type).
     path = Path(path)
     root = parse_file(path)
-    r = _Reader(path, collect)
+    r = _Reader(path, collect, allow_outside)
     sc = r.scene(root)
     errs = schema_errors(root, "vart-scene.xsd", str(path))
     if collect:
@@ -288,27 +309,32 @@ def _read(path: str | os.PathLike[str], collect: bool) -> tuple[Scene | None, li
     return sc, r.problems
 
 
-def load_scene(path: str | os.PathLike[str], **options) -> Scene:
+def load_scene(path: str | os.PathLike[str], allow_outside: bool = False, **options) -> Scene:
     """Load a scene file: V-ART scene XML, or another format whose reader is registered for the
     file's suffix (:mod:`varteng.formats`; ``options`` go to that reader). Raises
     :class:`~varteng.errors.VartengError` (file:line: what) on malformed files, schema violations
-    or meaning errors; nothing is returned half-loaded."""
+    or meaning errors; nothing is returned half-loaded.
+
+    The files a scene names (OBJ meshes, their MTL materials; a glTF file's buffers) must lie in
+    the scene's folder, symlinks resolved, unless ``allow_outside=True`` (for trusted scenes)."""
     from ..formats import no_options, scene_reader
 
     reader = scene_reader(path)
     if reader is not None:
+        if allow_outside:
+            options["allow_outside"] = True
         return reader(path, **options)
     no_options(path, options)
-    sc, _ = _read(path, collect=False)
+    sc, _ = _read(path, collect=False, allow_outside=allow_outside)
     assert sc is not None
     sc.skeleton  # compile now: a skeleton that cannot be built is a load error  # noqa: B018
     return sc
 
 
-def check_scene(path: str | os.PathLike[str]) -> list[VartengError]:
+def check_scene(path: str | os.PathLike[str], allow_outside: bool = False) -> list[VartengError]:
     """Every problem found in the scene file at ``path`` (empty when it is valid)."""
     try:
-        sc, problems = _read(path, collect=True)
+        sc, problems = _read(path, collect=True, allow_outside=allow_outside)
     except VartengError as e:
         return [e]
     if not problems and sc is not None:
@@ -319,13 +345,14 @@ def check_scene(path: str | os.PathLike[str]) -> list[VartengError]:
     return problems
 
 
-def from_string(text: str | bytes, path: str = "<string>") -> Scene:
-    """Load a scene from XML text (``path`` names it in messages and anchors relative OBJ files)."""
+def from_string(text: str | bytes, path: str = "<string>", allow_outside: bool = False) -> Scene:
+    """Load a scene from XML text (``path`` names it in messages and anchors relative OBJ files,
+    which must lie in its folder unless ``allow_outside``)."""
     from ..xmlio import parse_bytes
 
     data = text.encode() if isinstance(text, str) else text
     root = parse_bytes(data, path)
-    sc = _Reader(Path(path), False).scene(root)
+    sc = _Reader(Path(path), False, allow_outside).scene(root)
     errs = schema_errors(root, "vart-scene.xsd", path)
     if errs:
         raise errs[0]

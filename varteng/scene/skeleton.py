@@ -148,6 +148,9 @@ class Skeleton:
         self.dof_names = [f"{names[self.dof_joint[d]]}.{DOF_IDS[self.dof_slot[d]]}" for d in range(D)]
         self._dof_index = {n: i for i, n in enumerate(self.dof_names)}
         self.joints = joints
+        from .reach import check_reach
+
+        check_reach(self, scene.path)
         from .fk import FKPlan
 
         self.plan = FKPlan(self)
