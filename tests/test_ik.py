@@ -142,7 +142,7 @@ def stack3(v, shape):
 
 def test_scalar_interp_is_numpys_bit_for_bit(sk):
     # one body clamps coupled limits with a float copy of np.interp, a batch with np.interp itself
-    (xs, ylo, yhi) = common._skeleton_cache(sk)["modifier_tables"][0]
+    (xs, ylo, yhi) = common.skeleton_cache(sk)["modifier_tables"][0]
     x = np.concatenate([np.random.default_rng(0).uniform(size=2000), np.linspace(0, 1, 1025), [0.0, 1.0]])
     got = np.array([common.SCALAR.interp(float(v), xs, ylo) for v in x])
     assert np.array_equal(got, np.interp(x, np.array(xs), np.array(ylo)))

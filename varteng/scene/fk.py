@@ -78,7 +78,7 @@ class FKPlan:
         # (resampled onto an even grid over [0, 1] if the skeleton's is not one)
         grid = np.linspace(0.0, 1.0, 1025)
         self.mods = []
-        for (d, o, _), (xs, ylo, yhi) in zip(sk.modifiers, sk._modifier_tables, strict=True):
+        for (d, o, _), (xs, ylo, yhi) in zip(sk.modifiers, sk.modifier_tables, strict=True):
             if xs.shape != grid.shape or not np.array_equal(xs, grid):
                 ylo, yhi = np.interp(grid, xs, ylo), np.interp(grid, xs, yhi)
             self.mods.append((d, o, grid, ylo, yhi))

@@ -144,7 +144,7 @@ class Skeleton:
         # the curves tabulated once (1025 samples; linear between them is within 1e-6 rad of the
         # Bézier for any sensible control polygon), so clamping is one np.interp per curve
         grid = np.linspace(0.0, 1.0, 1025)
-        self._modifier_tables = [(grid, _bezier_fn(c[:4], grid), _bezier_fn(c[4:], grid)) for _, _, c in self.modifiers]
+        self.modifier_tables = [(grid, _bezier_fn(c[:4], grid), _bezier_fn(c[4:], grid)) for _, _, c in self.modifiers]
         self.dof_names = [f"{names[self.dof_joint[d]]}.{DOF_IDS[self.dof_slot[d]]}" for d in range(D)]
         self._dof_index = {n: i for i, n in enumerate(self.dof_names)}
         self.joints = joints
@@ -211,21 +211,35 @@ class Skeleton:
         pose = np.asarray(pose, dtype=np.float64)
         lo = np.broadcast_to(self.lo, pose.shape).copy()
         hi = np.broadcast_to(self.hi, pose.shape).copy()
-        for (d, o, _), (xs, ylo, yhi) in zip(self.modifiers, self._modifier_tables, strict=True):
+        for (d, o, _), (xs, ylo, yhi) in zip(self.modifiers, self.modifier_tables, strict=True):
             x = np.clip(pose[..., o], 0.0, 1.0)
             lo[..., d] = np.maximum(lo[..., d], np.interp(x, xs, ylo))
             hi[..., d] = np.minimum(hi[..., d], np.interp(x, xs, yhi))
         return lo, hi
 
     def clamp(self, pose: np.ndarray) -> np.ndarray:
-        """``pose`` clamped to [0, 1] and to the coupled limits (V-ART clamps every move)."""
-        p = np.clip(np.asarray(pose, dtype=np.float64), 0.0, 1.0)
+        """A new float64 copy of ``pose`` (..., n_dofs) clamped to [0, 1] and to the coupled limits
+        (V-ART clamps every move). Every coupled limit reads the positions as clipped to [0, 1],
+        before any DOF is clamped; a DOF already inside its limits keeps its value bit for bit.
+        The one definition of the clamp: the IK start pose uses it, and the FK stage (numpy and
+        kernel) computes the same rule on its bodies-last layout."""
+        p = np.minimum(np.maximum(np.asarray(pose, dtype=np.float64), 0.0), 1.0)
         if not self.modifiers:
             return p
-        lo, hi = self.limits(p)
-        hi = np.maximum(hi, lo)  # an empty coupled range collapses to its lower bound
-        ang = np.clip(self.angles(p), lo, hi)
-        return self.positions(ang)
+        x = p.copy()
+        for (d, o, _), (xs, ylo, yhi) in zip(self.modifiers, self.modifier_tables, strict=True):
+            lo, hi = float(self.lo[d]), float(self.hi[d])
+            span = hi - lo
+            if not span > 0:
+                continue
+            clo = np.maximum(lo, np.interp(x[..., o], xs, ylo))
+            chi = np.maximum(np.minimum(hi, np.interp(x[..., o], xs, yhi)), clo)
+            ang = lo + x[..., d] * span
+            bad = (ang < clo) | (ang > chi)
+            if np.any(bad):
+                fixed = np.minimum(np.maximum((np.minimum(np.maximum(ang, clo), chi) - lo) / span, 0.0), 1.0)
+                p[..., d] = np.where(bad, fixed, x[..., d])
+        return p
 
     def forward(self, pose: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """World matrices (..., n_joints, 4, 4) of ``pose`` (..., n_dofs), for column vectors.

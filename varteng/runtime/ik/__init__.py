@@ -18,8 +18,9 @@ Points are metres in world coordinates (Y up, the body facing +Z); poses are nor
 positions, (n_dofs,) for one body or (B, n_dofs) for a batch.
 """
 
-from .common import IKResult, effector_point
+from .chain import effector_point
 from .keys import key_ik_pose, pose_action
+from .loop import IKResult
 from .pin import Pin
 from .solve import METHODS, Goal, solve, solve_many
 

@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .common import effector_point
+from .chain import effector_point
 from .solve import METHODS, solve
 
 ARM = ("L_armJoint", "L_forearmJoint")

@@ -43,7 +43,9 @@ from typing import Any
 
 import numpy as np
 
-from .common import TAU, Body, Chain, dof_centre, rotate_about
+from .backends import TAU, dof_centre, rotate_about
+from .chain import Chain
+from .loop import Body
 
 MAX_TURN = 3.2
 FACTORS = tuple(2.0 ** k - 1.0 for k in range(1, 11))  # pattern-move steps: 1, 3, 7, ..., 1023
@@ -238,7 +240,7 @@ def jit_applies(ch: Chain) -> bool:
 
 def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts: int, cap, accelerate: bool):
     """CCD with restarts through the kernel; returns (positions list, per-effector errors, its)."""
-    from .common import PROGRESS, STALL, WINDOW, halton
+    from .loop import PROGRESS, STALL, WINDOW, halton
 
     ch, bk = body.chain, body.bk
     n = ch.n

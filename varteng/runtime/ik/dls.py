@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import Body, Chain, dof_centre_rate
+from .backends import dof_centre_rate
+from .chain import Chain
+from .loop import Body
 
 LAM0, LAM_MIN, LAM_MAX, TRIES = 0.05, 1e-6, 1e3, 8
 

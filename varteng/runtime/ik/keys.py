@@ -9,7 +9,8 @@ import numpy as np
 
 from ...errors import VartengError
 from ..keyframe import KeyframeAction
-from .common import IKResult, joint_id
+from .chain import joint_id
+from .loop import IKResult
 
 
 def key_ik_pose(action: KeyframeAction, time: float, pose, joints: Iterable[str | int] | str | None = None,

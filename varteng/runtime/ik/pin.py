@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ...errors import VartengError
-from .common import as_points
+from .chain import as_points
 from .solve import METHODS, solve
 
 
@@ -123,7 +123,7 @@ class Pin:
         sk = player.scene.skeleton
         start = np.asarray(pose, dtype=np.float64)
         if self._ids is None or self._ids[0] is not sk:  # names resolved once per skeleton
-            from .common import chain_ids, default_chain, joint_id
+            from .chain import chain_ids, default_chain, joint_id
 
             j = joint_id(sk, self.effector)
             chain = default_chain(sk, j, 2) if self.chain is None else chain_ids(sk, self.chain, [j])

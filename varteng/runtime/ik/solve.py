@@ -12,22 +12,11 @@ import numpy as np
 
 from ...errors import VartengError
 from . import twobone
+from .backends import ARRAY, SCALAR
 from .ccd import CCD, jit_applies, objective, solve_jit
-from .common import (
-    ARRAY,
-    SCALAR,
-    Body,
-    IKResult,
-    _skeleton_cache,
-    as_points,
-    as_pose,
-    chain_ids,
-    get_chain,
-    joint_id,
-    local_point,
-    multistart,
-)
+from .chain import as_points, as_pose, chain_ids, get_chain, joint_id, local_point, skeleton_cache
 from .dls import DLS
+from .loop import Body, IKResult, multistart
 
 METHODS = ("ccd", "dls", "two-bone")
 
@@ -76,7 +65,7 @@ def _goals(goals) -> list[Goal]:
 def _local(sk, j: int, point):
     if point is not None:
         return local_point(sk, j, point)
-    pts = _skeleton_cache(sk).setdefault("points", {})
+    pts = skeleton_cache(sk).setdefault("points", {})
     if j not in pts:
         pts[j] = local_point(sk, j, None)
     return pts[j]
@@ -170,13 +159,15 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
         if jit_applies(ch):
             p, errs, its = solve_jit(body, c.gain, tol, max_iter, restarts, cap, accelerate)
         else:
-            p, _, errs, _, its = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
+            a = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
+            p, errs, its = a.p, a.errors, a.iterations
     elif method == "dls":
         def make(b):
             d = DLS(b, orient, rot_weight, rot_tol, tol)
             return d.step, d.score
 
-        p, _, errs, rot, its = multistart(body, make, tol, max_iter, restarts, cap)
+        a = multistart(body, make, tol, max_iter, restarts, cap)
+        p, errs, rot, its = a.p, a.errors, a.extra, a.iterations
     else:
         p, errs, its = twobone.solve(body, pole, tol, max_iter, restarts)
     out = P0.copy()

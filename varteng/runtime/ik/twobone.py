@@ -29,8 +29,10 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import VartengError
-from .common import TAU, Body, Chain, multistart
+from .backends import TAU
+from .chain import Chain
 from .dls import DLS
+from .loop import Body, multistart
 
 SWIVELS = 24  # swivel angles tried (every 15°) when the smallest swing breaks the limits
 
@@ -258,5 +260,5 @@ def solve(body: Body, pole, tol: float, max_iter: int, restarts: int = 0):
         d = DLS(b, None, tol=tol)
         return d.step, d.score
 
-    p, _, errs, _, its = multistart(body, make, tol, max_iter, restarts)
-    return p, errs, its + 1
+    a = multistart(body, make, tol, max_iter, restarts)
+    return a.p, a.errors, a.iterations + 1

@@ -1,67 +1,24 @@
-"""Keyframe actions: the thesis' format (VART-FORMATS §3) as an editable model.
-
-A :class:`KeyframeAction` holds what the author wrote: per DOF channel a sorted list of
-:class:`Key` (time in seconds from the action's start, normalised position), interpolation
-settings at action, joint, DOF and key level, the thesis' time control (action ``speed`` and
-``duration``, per-DOF start ``delay`` and end ``advance``), a loop mode and named markers. Every
-edit method validates first and changes nothing when it raises; it bumps the version of the
-channels it touched, so a :class:`~varteng.runtime.clip.Clip` compiled from the action recompiles
-only those at the next tick (:meth:`Clip.refresh`).
-
-XML (``schemas/varteng-keyframe.xsd``; the thesis' DTD plus varteng's extensions, all optional)::
-
-    <action action_name="wave" speed="1" cycle="true" numframes="3"
-            [model=".."] [loop="once|repeat|ping-pong"] [duration="seconds"]>
-      <interpolation type="catmull-rom" [min max tension continuity bias]/>   action default
-      <track joint_name="L_armJoint" [dofID="FLEX"] [interpolation=".."]
-             [tension continuity bias min max] [delay="s"] [advance="s"]/>    joint / DOF settings
-      <marker name="contact" time="0.5"/>
-      <frame time="0">
-        <joint joint_name="L_armJoint">
-          [<interpolation type=".."/>]                   this joint's keys in this frame
-          <dof dofID="FLEX" position="0.3" [interpolation=".."]
-               [in_slope out_slope] [tension continuity bias]
-               [in_dt in_dv out_dt out_dv]/>             one key (and its tangents)
-        </joint>
-      </frame> ...
-    </action>
-
-A key's ``interpolation`` is the type of the segment that leaves it. Resolution of every setting:
-key → DOF track → joint track → action → default (``linear``; the sine ease is the default of
-joint-mover files only, as V-ART's). Tangent parameters: ``hermite`` takes slopes per second
-(``in_slope``, ``out_slope``; a missing one is the key's other slope, and with neither the
-Catmull-Rom slope at that key, so hermite without slopes is a smooth spline); ``tcb`` takes
-``tension``, ``continuity``, ``bias`` (default 0);
-``bezier`` takes handles relative to the key in seconds and value (``out_dt``/``out_dv`` for the
-segment after the key, ``in_dt``/``in_dv`` for the one before; defaults ±1/3 of the segment and
-0: flat handles); ``range_sine`` takes ``min``/``max``, the sub-range of the ease (default 0, 1).
-``numframes`` is written for the thesis' readers and checked on load (a mismatch is a warning:
-the frames themselves are the truth).
-
-Positions outside [0, 1] are an error, not clamped: V-ART clamps every DOF move to [0, 1], so such a
-file cannot mean what it says (it is most often radians written where a normalised position
-belongs); naming the line is more useful than a silently flattened curve.
-"""
+"""The editable keyframe action: keys, settings, channels, markers and their edit API (the
+file format is described in :mod:`varteng.runtime.keyframe`)."""
 
 from __future__ import annotations
 
 import math
 import os
-import warnings
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from lxml import etree
 
-from ..errors import FileFormatError, UnknownNameError, VartengError
-from ..scene.model import DOF_IDS
-from ..scene.skeleton import DOF_ALIASES
-from ..xmlio import Attrs, elements, fmt, write_tree
-from . import interp
+from ...errors import FileFormatError, UnknownNameError, VartengError
+from ...scene.model import DOF_IDS
+from ...scene.skeleton import DOF_ALIASES
+from ...xmlio import write_tree
+from .. import interp
 
 if TYPE_CHECKING:
-    from ..scene.skeleton import Skeleton
+    from ...scene.skeleton import Skeleton
     from .clip import Clip
 
 LOOP_MODES = ("once", "repeat", "ping-pong")
@@ -499,6 +456,8 @@ class KeyframeAction:
 
     # -- files ------------------------------------------------------------------------------------
     def to_tree(self) -> etree._Element:
+        from .writer import write_keyframe_tree
+
         return write_keyframe_tree(self)
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -517,190 +476,3 @@ def parse_loop(loop: str | bool) -> str:
             return "once"
         raise VartengError(f"unknown loop mode '{loop}' (expected {', '.join(LOOP_MODES)})")
     return m
-
-
-# -- reading ------------------------------------------------------------------------------------
-
-def _opt(a: Attrs, name: str) -> float | None:
-    return a.float(name) if a.has(name) else None
-
-
-def _settings(a: Attrs, el) -> Settings:
-    s = Settings(line=el.sourceline)
-    if a.has("interpolation") or a.has("type"):
-        name = a.str("interpolation") if a.has("interpolation") else a.str("type")
-        c = interp.canonical(name)
-        if c is None:
-            raise a.error(f"unknown interpolation '{name}' (known: {', '.join(interp.TYPES)})")
-        s.interpolation = c
-    for n in SETTING_PARAMS:
-        setattr(s, n, _opt(a, n))
-    return s
-
-
-def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) -> KeyframeAction:
-    """Build a :class:`KeyframeAction` from a parsed ``<action>`` with ``<frame>`` children.
-    Names are checked against ``skeleton`` (when given); every error names file and line."""
-    from ..schema import schema_errors
-
-    errs = schema_errors(root, "varteng-keyframe.xsd", file)
-    if errs:
-        raise errs[0]
-    a = Attrs(root, file)
-    loop = "repeat" if a.bool("cycle") else "once"
-    if a.has("loop"):
-        try:
-            loop = parse_loop(a.str("loop"))
-        except VartengError as e:
-            raise a.error(e.message) from None
-    act = KeyframeAction(name=a.str("action_name"), speed=a.float("speed"), loop=loop,
-                         model=a.str("model") if a.has("model") else None,
-                         duration=_opt(a, "duration"), path=Path(file), skeleton=skeleton)
-    if act.speed <= 0:
-        raise a.error(f"speed {act.speed} must be > 0")
-
-    def check_joint(name: str, el) -> None:
-        if skeleton is not None and not skeleton.has_joint(name):
-            raise FileFormatError(f"unknown joint '{name}'", file, el.sourceline)
-
-    def check_dof(joint: str, dof: str, el) -> str:
-        try:
-            d = dof_id(dof)
-            if skeleton is not None:
-                skeleton.dof_index(joint, d)
-        except UnknownNameError as e:
-            raise FileFormatError(e.message, file, el.sourceline) from None
-        return d
-
-    frames = []
-    for el in elements(root):
-        ea = Attrs(el, file)
-        if el.tag == "interpolation":
-            act.settings = _settings(ea, el)
-        elif el.tag == "track":
-            j = ea.str("joint_name")
-            check_joint(j, el)
-            s = _settings(ea, el)
-            if ea.has("dofID"):
-                d = check_dof(j, ea.str("dofID"), el)
-                ch = act.channels.setdefault((j, d), Channel())
-                ch.settings = s
-            else:
-                act.joint_settings[j] = s
-        elif el.tag == "marker":
-            act.markers.append(Marker(ea.str("name"), ea.float("time"), el.sourceline))
-        elif el.tag == "frame":
-            frames.append(el)
-    last_t = -math.inf
-    for fr in frames:
-        fa = Attrs(fr, file)
-        t = fa.float("time")
-        if t < 0:
-            raise fa.error(f"frame time {t} s is negative")
-        if t == last_t:
-            raise fa.error(f"duplicated frame at time {t} s")
-        if t < last_t:
-            raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
-                           "(frames must be in time order)")
-        last_t = t
-        for jel in elements(fr):
-            ja = Attrs(jel, file)
-            jn = ja.str("joint_name")
-            check_joint(jn, jel)
-            joint_interp = None
-            for del_ in elements(jel):
-                if del_.tag == "interpolation":
-                    joint_interp = _settings(Attrs(del_, file), del_).interpolation
-            seen = set()
-            for del_ in elements(jel):
-                if del_.tag != "dof":
-                    continue
-                da = Attrs(del_, file)
-                d = check_dof(jn, da.str("dofID"), del_)
-                if d in seen:
-                    raise da.error(f"DOF {jn}.{d} appears twice in the frame at {t} s")
-                seen.add(d)
-                pos = da.float("position")
-                if not 0.0 <= pos <= 1.0:
-                    raise da.error(f"position {pos} of {jn}.{d} is outside [0, 1] (normalised DOF positions)")
-                k = Key(t, pos, line=del_.sourceline)
-                ki = joint_interp
-                for c in elements(del_):
-                    if c.tag == "interpolation":
-                        ki = _settings(Attrs(c, file), c).interpolation
-                if da.has("interpolation"):
-                    ki = _settings(da, del_).interpolation
-                k.interpolation = ki
-                for n in KEY_PARAMS:
-                    setattr(k, n, _opt(da, n))
-                act.channels.setdefault((jn, d), Channel()).keys.append(k)
-    if a.has("numframes"):
-        n = a.float("numframes")
-        if n != len(frames):
-            warnings.warn(f"{file}:{root.sourceline}: numframes=\"{a.str('numframes')}\" but the file has "
-                          f"{len(frames)} frames (the frames are used)", stacklevel=3)
-    for (j, d), ch in act.channels.items():
-        if not ch.keys:
-            raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
-    act.validate()
-    return act
-
-
-# -- writing ------------------------------------------------------------------------------------
-
-def _put(el, name: str, v) -> None:
-    if v is not None:
-        el.set(name, v if isinstance(v, str) else fmt(v))
-
-
-def _put_settings(el, s: Settings) -> None:
-    _put(el, "interpolation", s.interpolation)
-    for n in SETTING_PARAMS:
-        _put(el, n, getattr(s, n))
-
-
-def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
-    """The keyframe XML tree of ``act`` (numbers in their shortest exact form)."""
-    root = etree.Element("action", action_name=act.name, speed=fmt(act.speed),
-                         cycle="true" if act.cycle else "false", numframes=str(act.numframes))
-    if act.model is not None:
-        root.set("model", act.model)
-    if act.loop == "ping-pong":
-        root.set("loop", act.loop)
-    _put(root, "duration", act.duration)
-    s = act.settings
-    if not s.empty():
-        el = etree.SubElement(root, "interpolation", type=s.interpolation or "linear")
-        for n in SETTING_PARAMS:
-            _put(el, n, getattr(s, n))
-    for j, js in act.joint_settings.items():
-        if not js.empty():
-            el = etree.SubElement(root, "track", joint_name=j)
-            _put_settings(el, js)
-    for (j, d), ch in act.channels.items():
-        if not ch.settings.empty():
-            el = etree.SubElement(root, "track", joint_name=j, dofID=d)
-            _put_settings(el, ch.settings)
-    for m in act.markers:
-        etree.SubElement(root, "marker", name=m.name, time=fmt(m.time))
-    # frames: every distinct key time, joints in their first appearance order, DOFs in slot order
-    joint_order: dict[str, None] = {}
-    for j, _ in act.channels:
-        joint_order.setdefault(j, None)
-    by_time: dict[float, dict[str, list[tuple[str, Key]]]] = {}
-    for (j, d), ch in act.channels.items():
-        for k in ch.keys:
-            by_time.setdefault(k.time, {}).setdefault(j, []).append((d, k))
-    for t in sorted(by_time):
-        fr = etree.SubElement(root, "frame", time=fmt(t))
-        joints = by_time[t]
-        for j in joint_order:
-            if j not in joints:
-                continue
-            jel = etree.SubElement(fr, "joint", joint_name=j)
-            for d, k in sorted(joints[j], key=lambda x: DOF_IDS.index(x[0])):
-                kel = etree.SubElement(jel, "dof", dofID=d, position=fmt(k.value))
-                _put(kel, "interpolation", k.interpolation)
-                for n in KEY_PARAMS:
-                    _put(kel, n, getattr(k, n))
-    return root

@@ -1,0 +1,143 @@
+"""Keyframe XML → :class:`KeyframeAction` (every error names file and line)."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from lxml import etree
+
+from ...errors import FileFormatError, UnknownNameError, VartengError
+from ...xmlio import Attrs, elements
+from .. import interp
+from .model import KEY_PARAMS, SETTING_PARAMS, Channel, Key, KeyframeAction, Marker, Settings, dof_id, parse_loop
+
+if TYPE_CHECKING:
+    from ...scene.skeleton import Skeleton
+
+
+def _opt(a: Attrs, name: str) -> float | None:
+    return a.float(name) if a.has(name) else None
+
+
+def _settings(a: Attrs, el) -> Settings:
+    s = Settings(line=el.sourceline)
+    if a.has("interpolation") or a.has("type"):
+        name = a.str("interpolation") if a.has("interpolation") else a.str("type")
+        c = interp.canonical(name)
+        if c is None:
+            raise a.error(f"unknown interpolation '{name}' (known: {', '.join(interp.TYPES)})")
+        s.interpolation = c
+    for n in SETTING_PARAMS:
+        setattr(s, n, _opt(a, n))
+    return s
+
+
+def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) -> KeyframeAction:
+    """Build a :class:`KeyframeAction` from a parsed ``<action>`` with ``<frame>`` children.
+    Names are checked against ``skeleton`` (when given); every error names file and line."""
+    from ...schema import schema_errors
+
+    errs = schema_errors(root, "varteng-keyframe.xsd", file)
+    if errs:
+        raise errs[0]
+    a = Attrs(root, file)
+    loop = "repeat" if a.bool("cycle") else "once"
+    if a.has("loop"):
+        try:
+            loop = parse_loop(a.str("loop"))
+        except VartengError as e:
+            raise a.error(e.message) from None
+    act = KeyframeAction(name=a.str("action_name"), speed=a.float("speed"), loop=loop,
+                         model=a.str("model") if a.has("model") else None,
+                         duration=_opt(a, "duration"), path=Path(file), skeleton=skeleton)
+    if act.speed <= 0:
+        raise a.error(f"speed {act.speed} must be > 0")
+
+    def check_joint(name: str, el) -> None:
+        if skeleton is not None and not skeleton.has_joint(name):
+            raise FileFormatError(f"unknown joint '{name}'", file, el.sourceline)
+
+    def check_dof(joint: str, dof: str, el) -> str:
+        try:
+            d = dof_id(dof)
+            if skeleton is not None:
+                skeleton.dof_index(joint, d)
+        except UnknownNameError as e:
+            raise FileFormatError(e.message, file, el.sourceline) from None
+        return d
+
+    frames = []
+    for el in elements(root):
+        ea = Attrs(el, file)
+        if el.tag == "interpolation":
+            act.settings = _settings(ea, el)
+        elif el.tag == "track":
+            j = ea.str("joint_name")
+            check_joint(j, el)
+            s = _settings(ea, el)
+            if ea.has("dofID"):
+                d = check_dof(j, ea.str("dofID"), el)
+                ch = act.channels.setdefault((j, d), Channel())
+                ch.settings = s
+            else:
+                act.joint_settings[j] = s
+        elif el.tag == "marker":
+            act.markers.append(Marker(ea.str("name"), ea.float("time"), el.sourceline))
+        elif el.tag == "frame":
+            frames.append(el)
+    last_t = -math.inf
+    for fr in frames:
+        fa = Attrs(fr, file)
+        t = fa.float("time")
+        if t < 0:
+            raise fa.error(f"frame time {t} s is negative")
+        if t == last_t:
+            raise fa.error(f"duplicated frame at time {t} s")
+        if t < last_t:
+            raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
+                           "(frames must be in time order)")
+        last_t = t
+        for jel in elements(fr):
+            ja = Attrs(jel, file)
+            jn = ja.str("joint_name")
+            check_joint(jn, jel)
+            joint_interp = None
+            for del_ in elements(jel):
+                if del_.tag == "interpolation":
+                    joint_interp = _settings(Attrs(del_, file), del_).interpolation
+            seen = set()
+            for del_ in elements(jel):
+                if del_.tag != "dof":
+                    continue
+                da = Attrs(del_, file)
+                d = check_dof(jn, da.str("dofID"), del_)
+                if d in seen:
+                    raise da.error(f"DOF {jn}.{d} appears twice in the frame at {t} s")
+                seen.add(d)
+                pos = da.float("position")
+                if not 0.0 <= pos <= 1.0:
+                    raise da.error(f"position {pos} of {jn}.{d} is outside [0, 1] (normalised DOF positions)")
+                k = Key(t, pos, line=del_.sourceline)
+                ki = joint_interp
+                for c in elements(del_):
+                    if c.tag == "interpolation":
+                        ki = _settings(Attrs(c, file), c).interpolation
+                if da.has("interpolation"):
+                    ki = _settings(da, del_).interpolation
+                k.interpolation = ki
+                for n in KEY_PARAMS:
+                    setattr(k, n, _opt(da, n))
+                act.channels.setdefault((jn, d), Channel()).keys.append(k)
+    if a.has("numframes"):
+        n = a.float("numframes")
+        if n != len(frames):
+            warnings.warn(f"{file}:{root.sourceline}: numframes=\"{a.str('numframes')}\" but the file has "
+                          f"{len(frames)} frames (the frames are used)", stacklevel=3)
+    for (j, d), ch in act.channels.items():
+        if not ch.keys:
+            raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
+    act.validate()
+    return act
