@@ -26,11 +26,12 @@ from .jointmover import (
 )
 from .keyframe import Channel, Key, KeyframeAction, Marker, Settings
 from .player import Event, Handle, Player
+from .root import RootKey
 from .walk import walk_action
 
 __all__ = [
     "Channel", "Clip", "Clock", "DofMovement", "Event", "Handle", "JointMovement", "JointMoverAction",
-    "JointMoverClip", "Key", "KeyframeAction", "Marker", "MoveError", "Noise", "Player", "Settings",
+    "JointMoverClip", "Key", "KeyframeAction", "Marker", "MoveError", "Noise", "Player", "RootKey", "Settings",
     "action_from_string", "check_action", "detect_format", "load_action", "loop_time", "to_joint_mover",
     "to_keyframe", "walk_action",
 ]

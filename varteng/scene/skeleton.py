@@ -9,6 +9,11 @@ A DOF's angle is ``lo + p * (hi - lo)`` for its normalised position ``p``; its m
 that angle about the line through ``centre`` (plus the evoluta offset ``B(p)``) along ``axis``;
 a joint's local matrix is ``R(dof1) @ R(dof2) @ R(dof3)``; its world matrix is
 ``world[parent] @ offset @ local``.
+
+A joint's *pivot* (:attr:`Skeleton.pivot`) is the centre of its first DOF, a point of the rest
+model in the joint's own coordinates: ``world[j] @ [pivot[j], 1]`` is where the joint is. The
+translation column ``world[j][:3, 3]`` is not (a V-ART joint matrix rotates about its pivot, so
+that column is zero at rest); :meth:`Skeleton.joint_positions` does the product for every joint.
 """
 
 from __future__ import annotations
@@ -145,6 +150,10 @@ class Skeleton:
         # Bézier for any sensible control polygon), so clamping is one np.interp per curve
         grid = np.linspace(0.0, 1.0, 1025)
         self._modifier_tables = [(grid, _bezier_fn(c[:4], grid), _bezier_fn(c[4:], grid)) for _, _, c in self.modifiers]
+        # each joint's pivot: its first DOF's centre (a joint without DOFs: its frame's origin)
+        self.pivot = np.zeros((J, 3))
+        has = self.joint_dofs[:, 0] >= 0
+        self.pivot[has] = self.centre[self.joint_dofs[has, 0]]
         self.dof_names = [f"{names[self.dof_joint[d]]}.{DOF_IDS[self.dof_slot[d]]}" for d in range(D)]
         self._dof_index = {n: i for i, n in enumerate(self.dof_names)}
         self.joints = joints
@@ -235,6 +244,19 @@ class Skeleton:
         from .fk import forward
 
         return forward(self, pose, out)
+
+    def joint_positions(self, world: np.ndarray) -> np.ndarray:
+        """World positions (..., n_joints, 3) of each joint's pivot, from world matrices
+        ``world`` (..., n_joints, 4, 4) of this skeleton (any leading batch shape, column
+        vectors): ``world[..., j, :3, :3] @ pivot[j] + world[..., j, :3, 3]``. Metres; the dtype
+        of ``world`` (float32 stays float32)."""
+        w = np.asarray(world)
+        if w.shape[-3:] != (self.n_joints, 4, 4):
+            raise VartengError(f"world must have shape (..., {self.n_joints}, 4, 4), not {w.shape}")
+        piv = self.pivot.astype(w.dtype) if w.dtype == np.float32 else self.pivot
+        out = np.einsum("...jik,jk->...ji", w[..., :3, :3], piv)
+        out += w[..., :3, 3]
+        return out
 
     def rest_world(self) -> np.ndarray:
         return self.forward(self.rest_pose())
