@@ -609,8 +609,11 @@ def test_round_trip_is_exact_for_random_actions(sk, tmp_path):
     finite = st.floats(-10, 10, allow_nan=False)
     names = sk.dof_names
 
+    # key times on a 1 ms grid: a file's frames are at least varteng.limits.MIN_INTERVAL apart
+    times = st.integers(0, 50_000).map(lambda i: i / 1000)
+
     @settings(max_examples=40, deadline=None)
-    @given(st.lists(st.tuples(st.sampled_from(names), st.floats(0, 50, allow_nan=False), st.floats(0, 1),
+    @given(st.lists(st.tuples(st.sampled_from(names), times, st.floats(0, 1),
                               st.sampled_from(kinds + [None]), st.one_of(st.none(), finite)),
                     min_size=1, max_size=30),
            st.sampled_from(["once", "repeat", "ping-pong"]), st.floats(0.01, 100))

@@ -46,10 +46,10 @@ def test_validate_ok_and_bad(tmp_path):
                    '<range min="3" max="1"/></dof>\n</joint>\n</node>\n<node>\n</node>\n</scene>\n')
     r = run("validate", str(DATA / "allkinds.xml"), str(bad))
     assert r.returncode == 1
-    out = r.stdout.splitlines()
-    assert f"{DATA / 'allkinds.xml'}: ok" in out
-    assert any(ln.startswith(f"{bad}:5: ") and "zero axis" in ln for ln in out), out
-    assert any(ln.startswith(f"{bad}:9: ") and "no content" in ln for ln in out), out
+    assert f"{DATA / 'allkinds.xml'}: ok" in r.stdout.splitlines()
+    err = r.stderr.splitlines()
+    assert any(ln.startswith(f"varteng: error: {bad}:5: ") and "zero axis" in ln for ln in err), err
+    assert any(ln.startswith(f"varteng: error: {bad}:9: ") and "no content" in ln for ln in err), err
     assert "Traceback" not in r.stderr
     ok = run("validate", str(DATA / "allkinds.xml"))
     assert ok.returncode == 0
@@ -79,4 +79,4 @@ def test_validate_finds_an_actions_scene_by_its_model_attribute(tmp_path):
     lone = tmp_path / "reach.xml"
     lone.write_bytes((root / "robot" / "reach.xml").read_bytes())
     r = run("validate", str(lone))
-    assert r.returncode == 1 and f"{lone}:5: unknown joint 'baseJoint'" in r.stdout
+    assert r.returncode == 1 and f"varteng: error: {lone}:5: unknown joint 'baseJoint'" in r.stderr

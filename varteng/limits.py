@@ -56,7 +56,8 @@ def _limit(name: str, value: Any, unit: str, what: str) -> Any:
 MIN_RATE = _limit("MIN_RATE", 0.01, "Hz", "lowest player tick rate (`Player(rate=)`, `Clock`)")
 MAX_RATE = _limit("MAX_RATE", 100_000.0, "Hz", "highest player tick rate")
 MAX_SPEED = _limit("MAX_SPEED", 1000.0, "×", "largest playback speed factor, argument (`play(speed=)`, "
-                   "`set_speed`) or file (`speed=`), in absolute value")
+                   "`set_speed`) or file (`speed=`), in absolute value; a file's speed is at least "
+                   "1 / MAX_SPEED")
 MAX_TIME = _limit("MAX_TIME", 1e6, "s", "largest time anywhere: key, marker and movement times in "
                   "files, `seek`, `offset`, `ttl`, `fade`, durations (about 11.6 days)")
 MIN_INTERVAL = _limit("MIN_INTERVAL", 1e-6, "s", "shortest non-zero interval between two times "
@@ -77,11 +78,16 @@ MAX_SEED = _limit("MAX_SEED", 2**63 - 1, "", "largest random seed (seeds are >= 
 MAX_BODIES = _limit("MAX_BODIES", 100_000, "bodies", "bodies of one `Player` (and `render --bodies`)")
 MAX_BODY_DOFS = _limit("MAX_BODY_DOFS", 20_000_000, "DOFs",
                        "bodies × DOFs of one player (bounds its pose arrays, 160 MB in float64)")
-MIN_NOISE_LENGTH = _limit("MIN_NOISE_LENGTH", 1e-3, "s", "shortest `<noise length>` of a joint-mover action")
-MAX_NOISE_LENGTH = _limit("MAX_NOISE_LENGTH", 1e4, "s", "longest `<noise length>`")
+MIN_NOISE_LENGTH = _limit("MIN_NOISE_LENGTH", 1e-3, "", "shortest `<noise length>` of a joint-mover action "
+                          "(normalised time: a fraction of the movement, so at most 1000 sub-goals)")
+MAX_NOISE_LENGTH = _limit("MAX_NOISE_LENGTH", 1e4, "", "longest `<noise length>` (past 1 it is one sub-goal)")
 MAX_NOISE_AMPLITUDE = _limit("MAX_NOISE_AMPLITUDE", 1.0, "", "largest `<noise amplitude>` (positions are in [0, 1])")
 MAX_NOISE_SAMPLES = _limit("MAX_NOISE_SAMPLES", 10_000_000, "samples",
                            "noise samples one compiled action may hold (bodies × movements × duration / length)")
+
+MAX_SLOPE = _limit("MAX_SLOPE", 1e6, "1/s", "largest key slope or handle value (`in_slope`, `out_slope`, "
+                   "`in_dv`, `out_dv`, range_sine `min`/`max`, joint-mover `overshoot`/`offset`) in absolute value")
+MAX_SHAPE = _limit("MAX_SHAPE", 1000.0, "", "largest `tension`, `continuity` or `bias` in absolute value")
 
 # -- geometry -------------------------------------------------------------------------------------
 MAX_COORD = _limit("MAX_COORD", 1e6, "m", "largest coordinate in a scene: positions, pivots, "

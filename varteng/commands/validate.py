@@ -1,4 +1,6 @@
-"""``varteng validate FILE...``: schema and meaning checks, ``file:line: message`` per problem."""
+"""``varteng validate FILE...``: schema and meaning checks; each problem is a user error like every
+other (``varteng: error: file:line: message`` on stderr), each good file ``FILE: ok`` on stdout;
+exit 1 when any file has a problem."""
 
 from __future__ import annotations
 
@@ -43,11 +45,11 @@ def run(args) -> int:
     for f in args.files:
         problems = check_file(f, args.scene)
         for p in problems:
-            print(p)
+            print(f"varteng: error: {p}", file=sys.stderr)
         if problems:
             bad += 1
         else:
             print(f"{f}: ok")
     if bad:
-        print(f"{bad} of {len(args.files)} file(s) have problems", file=sys.stderr)
+        print(f"varteng: {bad} of {len(args.files)} file(s) have problems", file=sys.stderr)
     return 1 if bad else 0

@@ -8,6 +8,15 @@ from typing import TYPE_CHECKING
 from lxml import etree
 
 from ...errors import UnknownNameError
+from ...limits import (
+    MAX_NOISE_AMPLITUDE,
+    MAX_NOISE_LENGTH,
+    MAX_SLOPE,
+    MAX_SPEED,
+    MAX_TIME,
+    MIN_INTERVAL,
+    MIN_NOISE_LENGTH,
+)
 from ...xmlio import Attrs, elements
 from .. import interp
 from ..keyframe.model import dof_id
@@ -33,14 +42,15 @@ def read_joint_mover(root: etree._Element, file: str, skeleton: Skeleton | None)
     if errs:
         raise errs[0]
     a = Attrs(root, file)
-    act = JointMoverAction(name=a.str("action_name"), speed=a.float("speed"), cycle=a.bool("cycle"),
+    act = JointMoverAction(name=a.str("action_name"), speed=a.float("speed", lo=1.0 / MAX_SPEED, hi=MAX_SPEED),
+                           cycle=a.bool("cycle"),
                            model=a.str("model") if a.has("model") else None, path=Path(file),
                            skeleton=skeleton)
     for el in elements(root):
         if el.tag != "joint_movement":
             continue
         ja = Attrs(el, file)
-        jm = JointMovement(ja.str("joint_name"), ja.float("duration"), line=el.sourceline)
+        jm = JointMovement(ja.str("joint_name"), ja.float("duration", lo=MIN_INTERVAL, hi=MAX_TIME), line=el.sourceline)
         if ja.has("interpolation"):
             jm.interpolation = _jm_interp(ja.str("interpolation"), ja)
             jm.attribute_style = True
@@ -49,11 +59,11 @@ def read_joint_mover(root: etree._Element, file: str, skeleton: Skeleton | None)
             if c.tag == "interpolation":
                 jm.interpolation = _jm_interp(ca.str("type"), ca)
                 jm.attribute_style = False
-                jm.lo = ca.float("min") if ca.has("min") else None
-                jm.hi = ca.float("max") if ca.has("max") else None
+                jm.lo = ca.float("min", lo=-MAX_SLOPE, hi=MAX_SLOPE) if ca.has("min") else None
+                jm.hi = ca.float("max", lo=-MAX_SLOPE, hi=MAX_SLOPE) if ca.has("max") else None
                 for cc in elements(c):
                     if cc.tag in ("overshoot", "offset"):
-                        setattr(jm, cc.tag, Attrs(cc, file).float("value"))
+                        setattr(jm, cc.tag, Attrs(cc, file).float("value", lo=-MAX_SLOPE, hi=MAX_SLOPE))
             elif c.tag == "dof_movement":
                 try:
                     d = dof_id(ca.str("dofID"))
@@ -61,13 +71,20 @@ def read_joint_mover(root: etree._Element, file: str, skeleton: Skeleton | None)
                     raise ca.error(e.message) from None
                 dm = DofMovement(d, ca.float("initialTime"), ca.float("finalTime"), ca.float("finalPosition"),
                                  ca.str("keyframe") if ca.has("keyframe") else None, line=c.sourceline)
+                span = (dm.final - dm.initial) * jm.duration
+                if 0.0 < span < MIN_INTERVAL:
+                    raise ca.error(f"initialTime {dm.initial!r} and finalTime {dm.final!r} are {span:.3g} s apart: "
+                                   f"a movement is instant (equal times) or at least {MIN_INTERVAL:g} s long "
+                                   "(varteng.limits.MIN_INTERVAL)")
                 for cc in elements(c):
                     qa = Attrs(cc, file)
                     if cc.tag == "noise":
-                        dm.noise = Noise(qa.float("amplitude"), qa.float("length"))
+                        dm.noise = Noise(qa.float("amplitude", lo=0.0, hi=MAX_NOISE_AMPLITUDE),
+                                         qa.float("length", lo=MIN_NOISE_LENGTH, hi=MAX_NOISE_LENGTH))
                     elif cc.tag == "error":
-                        dm.error = MoveError(qa.float("overshoot", 0.0), qa.float("offset", 0.0),
-                                             qa.float("peak_time", 0.9))
+                        dm.error = MoveError(qa.float("overshoot", 0.0, lo=-MAX_SLOPE, hi=MAX_SLOPE),
+                                             qa.float("offset", 0.0, lo=-MAX_SLOPE, hi=MAX_SLOPE),
+                                             qa.float("peak_time", 0.9, lo=MIN_INTERVAL, hi=1.0 - MIN_INTERVAL))
                 jm.dofs.append(dm)
         act.movements.append(jm)
     act.validate()

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 from lxml import etree
 
 from ...errors import FileFormatError, UnknownNameError, VartengError
+from ...limits import MAX_MARKERS, MAX_SHAPE, MAX_SLOPE, MAX_SPEED, MAX_TIME, MIN_INTERVAL
 from ...xmlio import Attrs, elements
 from .. import interp
 from .model import KEY_PARAMS, SETTING_PARAMS, Channel, Key, KeyframeAction, Marker, Settings, dof_id, parse_loop
@@ -18,8 +19,21 @@ if TYPE_CHECKING:
     from ...scene.skeleton import Skeleton
 
 
+# the bound of each optional number (varteng.limits): (lo, hi)
+_BOUNDS = {
+    "tension": (-MAX_SHAPE, MAX_SHAPE), "continuity": (-MAX_SHAPE, MAX_SHAPE), "bias": (-MAX_SHAPE, MAX_SHAPE),
+    "min": (-MAX_SLOPE, MAX_SLOPE), "max": (-MAX_SLOPE, MAX_SLOPE),
+    "delay": (-MAX_TIME, MAX_TIME), "advance": (-MAX_TIME, MAX_TIME),
+    "in_slope": (-MAX_SLOPE, MAX_SLOPE), "out_slope": (-MAX_SLOPE, MAX_SLOPE),
+    "in_dv": (-MAX_SLOPE, MAX_SLOPE), "out_dv": (-MAX_SLOPE, MAX_SLOPE),
+    "in_dt": (-MAX_TIME, MAX_TIME), "out_dt": (-MAX_TIME, MAX_TIME),
+    "duration": (MIN_INTERVAL, MAX_TIME),
+}
+
+
 def _opt(a: Attrs, name: str) -> float | None:
-    return a.float(name) if a.has(name) else None
+    lo, hi = _BOUNDS.get(name, (None, None))
+    return a.float(name, lo=lo, hi=hi) if a.has(name) else None
 
 
 def _settings(a: Attrs, el) -> Settings:
@@ -50,7 +64,7 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
             loop = parse_loop(a.str("loop"))
         except VartengError as e:
             raise a.error(e.message) from None
-    act = KeyframeAction(name=a.str("action_name"), speed=a.float("speed"), loop=loop,
+    act = KeyframeAction(name=a.str("action_name"), speed=a.float("speed", lo=1.0 / MAX_SPEED, hi=MAX_SPEED), loop=loop,
                          model=a.str("model") if a.has("model") else None,
                          duration=_opt(a, "duration"), path=Path(file), skeleton=skeleton)
     if act.speed <= 0:
@@ -85,17 +99,20 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
             else:
                 act.joint_settings[j] = s
         elif el.tag == "marker":
-            act.markers.append(Marker(ea.str("name"), ea.float("time"), el.sourceline))
+            if len(act.markers) >= MAX_MARKERS:
+                raise ea.error(f"more than {MAX_MARKERS} markers (varteng.limits.MAX_MARKERS)")
+            act.markers.append(Marker(ea.str("name"), ea.float("time", lo=0.0, hi=MAX_TIME), el.sourceline))
         elif el.tag == "frame":
             frames.append(el)
     last_t = -math.inf
     for fr in frames:
         fa = Attrs(fr, file)
-        t = fa.float("time")
+        t = fa.float("time", hi=MAX_TIME)
         if t < 0:
             raise fa.error(f"frame time {t} s is negative")
         if t == last_t:
             raise fa.error(f"duplicated frame at time {t} s")
+
         if t < last_t:
             raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
                            "(frames must be in time order)")
@@ -139,5 +156,10 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
     for (j, d), ch in act.channels.items():
         if not ch.keys:
             raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
+        for k0, k1 in zip(ch.keys, ch.keys[1:], strict=False):
+            if k1.time - k0.time < MIN_INTERVAL:  # an interpolant divides by this gap
+                raise FileFormatError(f"the key of {j}.{d} at {k1.time!r} s is only {k1.time - k0.time:.3g} s "
+                                      f"after its key at {k0.time!r} s (a DOF's keys are at least "
+                                      f"{MIN_INTERVAL:g} s apart: varteng.limits.MIN_INTERVAL)", file, k1.line)
     act.validate()
     return act
