@@ -1,10 +1,18 @@
-# The two commands of the README. Each one does all of its set-up on a fresh machine that has python3.
+# The two commands of the README. Each one does all of its set-up on a fresh machine that has python3:
+# tools/setup.sh installs the Debian packages it needs (as root; otherwise it prints the command),
+# then .venv gets varteng with its [dev] extra.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: test demo lint venv bench clean
+.PHONY: test demo lint venv bench clean fuzz soak setup-test setup-demo
+
+setup-test:
+	@PY=$(PY) sh tools/setup.sh test
+
+setup-demo:
+	@PY=$(PY) sh tools/setup.sh demo
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -17,11 +25,19 @@ venv: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check varteng tests benchmarks examples
 
-test: $(STAMP) lint
+test: setup-test $(STAMP) lint
 	$(BIN)/python -m pytest
 
-demo: $(STAMP)
+demo: setup-demo $(STAMP)
 	$(BIN)/varteng demo
+
+# 5,000 mutated real files, each in a worker with a 5 s timeout and its memory measured (README)
+fuzz: $(STAMP)
+	$(BIN)/python tools/fuzz.py --cases 5000 --workers 2 --json out/fuzz.json
+
+# one hour of simulated use: hot reloads, edits, crowds, seeks (tools/soak.py)
+soak: $(STAMP)
+	$(BIN)/python tools/soak.py --seconds 3600
 
 bench: $(STAMP)
 	$(BIN)/varteng bench

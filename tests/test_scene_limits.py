@@ -179,3 +179,19 @@ def test_dev_zero_and_a_fifo_as_scene_or_action(tmp_path):
     os.mkfifo(tmp_path / "a.xml")
     with pytest.raises(VartengError, match="is not a regular file"):
         varteng.load_action(tmp_path / "a.xml", sc)
+
+
+def test_the_cli_refuses_outside_files_unless_allow_outside(layout, capsys):
+    from varteng.cli import main
+    from varteng.files import set_allow_outside
+
+    p = write_scene(layout / "scene", mesh("../outside.obj").replace('"a"', '"secret"'))
+    try:
+        assert main(["info", str(p)]) == 1
+        err = capsys.readouterr().err
+        assert err.startswith(f"varteng: error: {p}:4: OBJ file '../outside.obj' is outside the folder"), err
+        assert "--allow-outside" in err
+        assert main(["info", str(p), "--allow-outside"]) == 0
+        assert main(["validate", "--allow-outside", str(p)]) == 0
+    finally:
+        set_allow_outside(False)

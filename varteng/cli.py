@@ -27,18 +27,33 @@ def build_parser() -> argparse.ArgumentParser:
         if importlib.util.find_spec(mod_name) is None:
             continue
         importlib.import_module(mod_name).register(sub)
+    for p in sub.choices.values():  # every command reads files a scene names: the same opt-out
+        p.add_argument("--allow-outside", action="store_true",
+                       help="read mesh and material files outside the scene's folder (trusted scenes only)")
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = build_parser()
     args = ap.parse_args(argv)
+    if getattr(args, "allow_outside", False):
+        from .files import set_allow_outside
+
+        set_allow_outside(True)
     warnings.simplefilter("default")
     warnings.formatwarning = lambda msg, cat, *a, **k: f"varteng: warning: {msg}\n"
     try:
         rc = args.func(args)
     except VartengError as e:
         print(f"varteng: error: {e}", file=sys.stderr)
+        return 1
+    except ModuleNotFoundError as e:  # an optional extra that is not installed (varteng.extras)
+        from .extras import extra_for
+
+        text = extra_for(e)
+        if text is None:
+            raise
+        print(f"varteng: error: {text}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         return 130

@@ -26,6 +26,18 @@ import stat
 from .errors import FileFormatError
 
 _CHUNK = 1 << 20
+_outside = {"allowed": False}
+
+
+def set_allow_outside(allowed: bool) -> None:
+    """The default of ``allow_outside`` for this process (the CLI's ``--allow-outside`` sets it)."""
+    _outside["allowed"] = bool(allowed)
+
+
+def allow_outside_default(allow_outside: bool | None = None) -> bool:
+    """``allow_outside`` when given, else the process default (False unless the CLI's
+    ``--allow-outside`` was given)."""
+    return _outside["allowed"] if allow_outside is None else bool(allow_outside)
 _FLAGS = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOCTTY", 0)
 
 

@@ -43,6 +43,9 @@ def inputs(scene_arg: str | None, action_arg: str | None):
 
 
 def run(args) -> int:
+    from ..extras import require
+
+    require("editor", "imgui_bundle")
     from ..editor import Editor
     from ..render import parse_size
 

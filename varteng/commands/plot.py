@@ -82,6 +82,9 @@ def plot_action(action, skeleton, out: Path, joint: str | None = None, samples: 
 
 
 def run(args) -> int:
+    from ..extras import require
+
+    require("editor", "matplotlib")
     from ..runtime import to_keyframe
     from .inputs import load_inputs
 

@@ -26,6 +26,10 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from ..jitnote import install as _note_compiles
+
+_note_compiles()  # the first compile in a fresh install says so on stderr
+
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 # the kernel lets LLVM fuse multiply-adds (as the FK kernel does); _fmod must not be fused
 _jit_fma = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})

@@ -27,6 +27,10 @@ import math
 import numba
 import numpy as np
 
+from ..jitnote import install as _note_compiles
+
+_note_compiles()  # the first compile in a fresh install says so on stderr
+
 #: bodies per block (a compile-time constant of the kernel)
 NB = 128
 

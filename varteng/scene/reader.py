@@ -14,7 +14,7 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import FileFormatError, VartengError
-from ..files import confine
+from ..files import allow_outside_default, confine
 from ..limits import MAX_ANGLE, MAX_COORD, MAX_JOINTS, MAX_NODES, MAX_SCALE
 from ..schema import schema_errors
 from ..xmlio import Attrs, elements, parse_file
@@ -309,16 +309,18 @@ def _read(path: str | os.PathLike[str], collect: bool,
     return sc, r.problems
 
 
-def load_scene(path: str | os.PathLike[str], allow_outside: bool = False, **options) -> Scene:
+def load_scene(path: str | os.PathLike[str], allow_outside: bool | None = None, **options) -> Scene:
     """Load a scene file: V-ART scene XML, or another format whose reader is registered for the
     file's suffix (:mod:`varteng.formats`; ``options`` go to that reader). Raises
     :class:`~varteng.errors.VartengError` (file:line: what) on malformed files, schema violations
     or meaning errors; nothing is returned half-loaded.
 
     The files a scene names (OBJ meshes, their MTL materials; a glTF file's buffers) must lie in
-    the scene's folder, symlinks resolved, unless ``allow_outside=True`` (for trusted scenes)."""
+    the scene's folder, symlinks resolved, unless ``allow_outside=True`` (for trusted scenes; the
+    default is False, or True after the CLI's ``--allow-outside``)."""
     from ..formats import no_options, scene_reader
 
+    allow_outside = allow_outside_default(allow_outside)
     reader = scene_reader(path)
     if reader is not None:
         if allow_outside:
@@ -331,8 +333,9 @@ def load_scene(path: str | os.PathLike[str], allow_outside: bool = False, **opti
     return sc
 
 
-def check_scene(path: str | os.PathLike[str], allow_outside: bool = False) -> list[VartengError]:
+def check_scene(path: str | os.PathLike[str], allow_outside: bool | None = None) -> list[VartengError]:
     """Every problem found in the scene file at ``path`` (empty when it is valid)."""
+    allow_outside = allow_outside_default(allow_outside)
     try:
         sc, problems = _read(path, collect=True, allow_outside=allow_outside)
     except VartengError as e:
@@ -345,14 +348,14 @@ def check_scene(path: str | os.PathLike[str], allow_outside: bool = False) -> li
     return problems
 
 
-def from_string(text: str | bytes, path: str = "<string>", allow_outside: bool = False) -> Scene:
+def from_string(text: str | bytes, path: str = "<string>", allow_outside: bool | None = None) -> Scene:
     """Load a scene from XML text (``path`` names it in messages and anchors relative OBJ files,
     which must lie in its folder unless ``allow_outside``)."""
     from ..xmlio import parse_bytes
 
     data = text.encode() if isinstance(text, str) else text
     root = parse_bytes(data, path)
-    sc = _Reader(Path(path), False, allow_outside).scene(root)
+    sc = _Reader(Path(path), False, allow_outside_default(allow_outside)).scene(root)
     errs = schema_errors(root, "vart-scene.xsd", path)
     if errs:
         raise errs[0]

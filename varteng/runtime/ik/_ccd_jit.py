@@ -24,6 +24,10 @@ import math
 import numba
 import numpy as np
 
+from ...jitnote import install as _note_compiles
+
+_note_compiles()  # the first compile in a fresh install says so on stderr
+
 TAU = 2.0 * math.pi
 
 
