@@ -23,7 +23,7 @@ $(STAMP): pyproject.toml
 venv: $(STAMP)
 
 lint: $(STAMP)
-	$(BIN)/ruff check varteng tests benchmarks examples
+	$(BIN)/ruff check varteng tests benchmarks examples tools
 
 test: setup-test $(STAMP) lint
 	$(BIN)/python -m pytest

@@ -773,9 +773,12 @@ class Editor:
 def _digest(path: Path) -> bytes | None:
     import hashlib
 
-    try:
-        return hashlib.blake2b(Path(path).read_bytes(), digest_size=16).digest()
-    except OSError:
+    from ..files import read_bytes_bounded
+    from ..limits import MAX_XML_BYTES
+
+    try:  # bounded, regular files only (varteng.files)
+        return hashlib.blake2b(read_bytes_bounded(path, MAX_XML_BYTES), digest_size=16).digest()
+    except (OSError, VartengError):
         return None
 
 

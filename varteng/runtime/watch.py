@@ -85,9 +85,12 @@ class FileWatcher:
         self._thread.start()
 
     def _hash(self) -> bytes | None:
-        try:
-            return hashlib.blake2b(self.path.read_bytes(), digest_size=16).digest()
-        except OSError:
+        from ..files import read_bytes_bounded
+        from ..limits import MAX_XML_BYTES
+
+        try:  # bounded and regular files only: a FIFO or /dev/zero put in its place never blocks
+            return hashlib.blake2b(read_bytes_bounded(self.path, MAX_XML_BYTES), digest_size=16).digest()
+        except (OSError, VartengError):
             return None
 
     def _touch(self, kind: str) -> None:
