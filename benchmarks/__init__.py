@@ -3,7 +3,7 @@
 Each section is a module with ``NAME``, ``TITLE`` and ``run(section)``; a section whose part of
 varteng is missing reports its rows as "not available" and the suite goes on. Results are a dict
 (written as JSON by ``--json``) that :mod:`.format` turns into the printed table and
-``benchmarks/RESULTS.md``.
+``benchmarks/RESULTS.md``; a section may add its own digest under its name (``"render"``).
 """
 
 from __future__ import annotations
@@ -38,5 +38,7 @@ def run_all(quick: bool = False, only: list[str] | None = None,
             sec.figures[-1].extra["traceback"] = traceback.format_exc(limit=6)
         out["sections"].append({"name": name, "title": mod.TITLE, "elapsed_s": time.perf_counter() - s0,
                                 "figures": [f.as_dict() for f in sec.figures]})
+        if sec.summary:
+            out[name] = sec.summary
     out["elapsed_s"] = time.perf_counter() - t0
     return out

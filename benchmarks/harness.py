@@ -99,6 +99,8 @@ class Section:
         self.name = name
         self.quick = quick
         self.figures: list[Figure] = []
+        #: a section's own machine-readable digest, written as ``results[name]`` (e.g. "render")
+        self.summary: dict = {}
 
     def runs(self, full: int, quick: int) -> int:
         return quick if self.quick else full

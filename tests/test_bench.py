@@ -131,3 +131,24 @@ def test_suite_lists_its_sections():
     here = Path(suite.__file__).parent
     for name in suite.SECTIONS:
         assert (here / f"{name}.py").is_file()
+
+
+def test_cli_bench_render_writes_the_render_digest(tmp_path):
+    """``varteng bench --only render --json OUT``: the renderer beside its floor for 1, 100 and
+    1,000 bodies, with draw calls, as ``results["render"]`` (and as rows of the table)."""
+    js = tmp_path / "r.json"
+    r = subprocess.run([sys.executable, "-m", "varteng", "bench", "--quick", "--only", "render", "--json", str(js)],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    res = json.loads(js.read_text())
+    d = res["render"]
+    assert d["bodies"] == [1, 100, 1000]
+    for key in ("fps", "floor_fps", "ratio", "draw_calls"):
+        assert len(d[key]) == 3, key
+    assert all(f > 0 for f in d["fps"] + d["floor_fps"]) and all(1 <= c <= 10 for c in d["draw_calls"])
+    for fps, floor, ratio in zip(d["fps"], d["floor_fps"], d["ratio"], strict=True):
+        assert 0.2 * fps / floor < ratio < 5 * fps / floor  # the median of pair ratios, near fps / floor
+    figs = {f["key"]: f for s in res["sections"] for f in s["figures"]}
+    assert figs["render.1000.ratio"]["target"] == ">= 0.9" and figs["render.1000.ratio"]["status"] == "ok"
+    assert figs["render.capture.fps"]["status"] == "ok" and d["capture_fps"] > 0
+    assert "renderer ÷ floor" in r.stdout

@@ -73,6 +73,20 @@ def test_look_at_puts_the_eye_at_the_origin_looking_down_minus_z():
     assert np.isfinite(straight_down).all()
 
 
+def test_the_per_frame_look_at_equals_the_pyrr_one():
+    rng = np.random.default_rng(3)
+    out = np.empty((4, 4))
+    cases = [(rng.normal(size=3) * 5, rng.normal(size=3)) for _ in range(50)]
+    cases += [((0.0, 5.0, 0.0), (0.0, 0.0, 0.0)), ((0.0, -3.0, 0.0), (0.0, 1.0, 0.0))]  # along +-Y
+    for eye, target in cases:
+        np.testing.assert_allclose(glmath.look_at_into(out, np.asarray(eye), np.asarray(target)),
+                                   glmath.look_at(eye, target), atol=1e-12)
+    with pytest.raises(ValueError):
+        glmath.look_at_into(out, np.zeros(3), np.zeros(3))
+    m = glmath.perspective(50, 1.3, 0.1, 30) @ glmath.look_at((1, 2, 3), (0, 1, 0))
+    np.testing.assert_array_equal(glmath.from_gl(np.frombuffer(glmath.to_gl(m), np.float32)), m.astype(np.float32))
+
+
 def test_gl_layout_is_column_major_and_rotation_is_right_handed():
     t = glmath.translation((1.0, 2.0, 3.0))
     floats = np.frombuffer(glmath.to_gl(t), np.float32)
@@ -266,11 +280,11 @@ def test_skeleton_overlay_toggles(surf, human):
     world = rest_world(human)
     r.draw(world, surf.fbo)
     off = surf.read()
-    calls_off = r.stats.draw_calls
+    calls_off = r.stats.draw_calls - (not r.stats.floor_cached)  # the floor is a call unless cached
     r.skeleton = True
     r.draw(world, surf.fbo)
     on = surf.read()
-    assert r.stats.draw_calls == calls_off + 2
+    assert r.stats.draw_calls - (not r.stats.floor_cached) == calls_off + 2
     # the pivots are drawn in yellow on top of the body
     yellow = (on[..., 0] > 200) & (on[..., 1] > 200) & (on[..., 2] < 90)
     assert yellow.sum() > 20 and not ((off[..., 0] > 200) & (off[..., 1] > 200) & (off[..., 2] < 90)).any()
@@ -284,7 +298,8 @@ def test_any_number_of_bodies_takes_at_most_ten_draw_calls(surf, human, n):
     st = r.draw(rest_world(human, n), surf.fbo)
     assert st.draw_calls <= 10
     assert sum(st.lod) + st.culled == n
-    want = 2 + 2 * n + sum(k * m.n_triangles for k, m in zip(st.lod, r.meshes, strict=True))
+    floor = 0 if st.floor_cached else r.floor_triangles
+    want = floor + 2 * n + sum(k * m.n_triangles for k, m in zip(st.lod, r.meshes, strict=True))
     assert st.triangles == want
     r.release()
 

@@ -108,12 +108,34 @@ def test_moving_the_elbow_moves_only_what_hangs_below_it(surf, robot):
     r.release()
 
 
-def test_the_scene_camera_is_used(surf, robot):
+def test_the_scene_camera_is_used_and_moved_back_until_the_robot_fits(surf, robot):
     r = Renderer(surf.ctx, robot)
     cam = robot.cameras[0]
-    np.testing.assert_allclose(r.camera.eye, cam.position, atol=1e-9)
+    # the file's line of sight and target are kept ...
     np.testing.assert_allclose(r.camera.target, cam.target, atol=1e-9)
+    look = np.subtract(cam.position, cam.target)
+    along = (r.camera.eye - r.camera.target) / r.camera.distance
+    np.testing.assert_allclose(along, look / np.linalg.norm(look), atol=1e-9)
+    # ... but the file's distance cuts the top of the arm off: the default camera stands further back
+    assert r.camera.distance > np.linalg.norm(look) + 0.05
+    sk = robot.skeleton
+    rest = sk.forward(sk.rest_pose())
+    for size in (SIZE, (120, 200)):  # landscape and portrait views (the editor's panel)
+        with Offscreen(size) as s:
+            rr = Renderer(s.ctx, robot)
+            rr.draw(rest, s.fbo)
+            pts = np.concatenate([world_vertices(rr.meshes[0], rest)])
+            h = np.c_[pts, np.ones(len(pts))] @ rr.view_proj.T
+            ndc = h[:, :3] / h[:, 3:]
+            assert np.abs(ndc[:, :2]).max() <= 1.0, size  # every vertex of the robot is in the picture
+            rr.release()
     r.release()
+
+
+def world_vertices(body, world):
+    slots = np.concatenate([world, np.eye(4)[None]])
+    M = slots[body.joints]
+    return np.einsum("vij,vj->vi", M[:, :3, :3], body.positions.astype(np.float64)) + M[:, :3, 3]
 
 
 def test_the_robot_plays_its_joint_mover_action(surf, robot):

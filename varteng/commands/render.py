@@ -70,8 +70,16 @@ def apply_camera(renderer, text: str | None, aspect: float) -> None:
         renderer.set_view(az, el, dist, aspect)
 
 
-def frames(player, renderer, surface, ticks):
-    """Rendered frames (H, W, 3) uint8 at each tick of ``ticks`` (ascending)."""
+def frames(player, renderer, surface, ticks, pipelined: bool = True):
+    """Rendered frames (H, W, 3) uint8 at each tick of ``ticks`` (ascending); ``pipelined`` reads
+    each back while the next is drawn (:meth:`Offscreen.stream`; the frames are read-only)."""
+    if pipelined and hasattr(surface, "stream"):
+        def draw(t, fbo):
+            advance_to(player, t)
+            renderer.draw(player.world, fbo)
+
+        yield from surface.stream(draw, ticks)
+        return
     for t in ticks:
         advance_to(player, t)
         renderer.draw(player.world, surface.fbo)

@@ -6,7 +6,9 @@ A frame is a numpy array (H, W, 3) uint8, top row first (:meth:`Surface.read`).
 from __future__ import annotations
 
 import os
+import queue
 import sys
+import threading
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -15,6 +17,7 @@ import numpy as np
 from ..errors import VartengError
 
 VIDEO = (".mp4", ".gif")
+X264_PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow")
 IMAGE = (".png",)
 
 
@@ -59,10 +62,17 @@ class Progress:
 
 
 def write_video(path: str | os.PathLike[str], frames: Iterable[np.ndarray], fps: float,
-                total: int | None = None, progress: bool | None = None) -> int:
+                total: int | None = None, progress: bool | None = None, threaded: bool = True,
+                preset: str = "veryfast") -> int:
     """Write ``frames`` to an MP4 (H.264, yuv420p) or GIF at ``fps`` frames per second; returns the
     number of frames written. Frames of odd width or height are padded by one edge pixel (H.264
-    needs even sizes). ``progress`` shows a bar on stderr (default: when stderr is a terminal)."""
+    needs even sizes). ``progress`` shows a bar on stderr (default: when stderr is a terminal).
+
+    ``threaded`` (default) encodes on a thread of its own, a few frames behind, so drawing the
+    next frame overlaps handing this one to the encoder; a failure there is raised here.
+    ``preset`` is x264's speed preset for MP4s: ``veryfast`` (default) spends about 35 % less
+    CPU than x264's own default ``medium`` for a file a few per cent larger at the same quality
+    setting (encoding is most of a capture's time on a CPU renderer)."""
     import imageio.v2 as iio
 
     path = Path(path)
@@ -75,23 +85,77 @@ def write_video(path: str | os.PathLike[str], frames: Iterable[np.ndarray], fps:
     bar = Progress(total or 0, f"writing {path.name}", force=bool(progress)) if (progress is not False
                                                                                    and total) else None
     if ext == ".mp4":
+        if preset not in X264_PRESETS:
+            raise VartengError(f"unknown x264 preset '{preset}' (expected one of {', '.join(X264_PRESETS)})")
         writer = iio.get_writer(path, format="FFMPEG", mode="I", fps=fps, codec="libx264", quality=7,
-                                pixelformat="yuv420p", macro_block_size=1, ffmpeg_log_level="error")
+                                pixelformat="yuv420p", macro_block_size=1, ffmpeg_log_level="error",
+                                output_params=["-preset", preset])
     else:
         writer = iio.get_writer(path, format="GIF", mode="I", duration=1000.0 / fps, loop=0)
+
+    def append(f: np.ndarray) -> None:
+        if ext == ".mp4" and (f.shape[0] % 2 or f.shape[1] % 2):
+            f = np.pad(f, ((0, f.shape[0] % 2), (0, f.shape[1] % 2), (0, 0)), mode="edge")
+        writer.append_data(np.ascontiguousarray(f))
+
     n = 0
+    enc = _Encoder(append) if threaded else None
     try:
         for f in frames:
             f = _check(f)
-            if ext == ".mp4" and (f.shape[0] % 2 or f.shape[1] % 2):
-                f = np.pad(f, ((0, f.shape[0] % 2), (0, f.shape[1] % 2), (0, 0)), mode="edge")
-            writer.append_data(f)
+            if enc is not None:
+                enc.put(f)
+            else:
+                append(f)
             n += 1
             if bar:
                 bar.update()
+        if enc is not None:
+            enc.finish()
     finally:
+        if enc is not None:
+            enc.stop()
         writer.close()
     return n
+
+
+class _Encoder:
+    """Calls ``append(frame)`` on a thread of its own, in order, at most ``depth`` frames behind."""
+
+    def __init__(self, append, depth: int = 4):
+        self.append = append
+        self.q: queue.Queue = queue.Queue(maxsize=depth)
+        self.error: BaseException | None = None
+        self.thread = threading.Thread(target=self._run, name="varteng-video-writer", daemon=True)
+        self.thread.start()
+
+    def _run(self) -> None:
+        while True:
+            f = self.q.get()
+            if f is None:
+                return
+            if self.error is None:
+                try:
+                    self.append(f)
+                except BaseException as e:  # noqa: BLE001 - handed to the caller's thread
+                    self.error = e
+
+    def put(self, f: np.ndarray) -> None:
+        if self.error is not None:
+            raise self.error
+        self.q.put(f)
+
+    def finish(self) -> None:
+        """Wait until every frame is written; raise what the thread met."""
+        self.q.put(None)
+        self.thread.join()
+        if self.error is not None:
+            raise self.error
+
+    def stop(self) -> None:
+        if self.thread.is_alive():
+            self.q.put(None)
+            self.thread.join()
 
 
 def contact_sheet(frames: list[np.ndarray], columns: int = 4, gap: int = 4,

@@ -10,6 +10,8 @@ Failures to get OpenGL are :class:`RenderError` that say what is missing and how
 from __future__ import annotations
 
 import os
+from collections.abc import Callable, Iterable, Iterator
+from typing import TypeVar
 
 import moderngl
 import numpy as np
@@ -67,6 +69,9 @@ class Surface:
         return read_pixels(self.ctx, self.fbo)
 
 
+T = TypeVar("T")
+
+
 def read_pixels(ctx: moderngl.Context, fbo: moderngl.Framebuffer) -> np.ndarray:
     """(H, W, 3) uint8 of ``fbo``'s first colour attachment, top row first (GL's rows run bottom-up)."""
     ctx.__enter__()  # read from this context, whichever was current (see Renderer.draw)
@@ -103,6 +108,8 @@ class Offscreen(Surface):
         self.ctx = create_egl_context() if ctx is None else ctx
         self.ctx.__enter__()  # the framebuffers belong to this context
         self._objs: list = []
+        self._second: moderngl.Framebuffer | None = None  # the other framebuffer of stream()
+        self._pbos: list[moderngl.Buffer] = []
         self.samples = int(samples)
         try:
             self.resolved = self._framebuffer((w, h), 0)
@@ -128,6 +135,56 @@ class Offscreen(Surface):
             self.ctx.copy_framebuffer(self.resolved, self.fbo)
         return read_pixels(self.ctx, self.resolved)
 
+    def stream(self, draw: Callable[[T, moderngl.Framebuffer], object], items: Iterable[T]) -> Iterator[np.ndarray]:
+        """The frames (H, W, 3) uint8, top row first, of ``draw(item, fbo)`` for each of ``items``,
+        in order, with the read-back off the critical path: frames are drawn alternately into two
+        framebuffers and read through two pixel-buffer objects, frame k's read started only after
+        frame k + 1 has been drawn and its pixels taken one frame later still. On a GPU the copy
+        into a pixel buffer runs while the next frame draws; on llvmpipe, binding the other
+        framebuffer hands frame k to the rasteriser threads while this thread ticks and draws frame
+        k + 1. The frames yielded are read-only views (copy one to change it).
+
+        A multisampled surface draws and reads each frame in turn (resolving needs its own pass).
+        """
+        if self.samples:
+            for item in items:
+                draw(item, self.fbo)
+                yield self.read()
+            return
+        ctx = self.ctx
+        ctx.__enter__()
+        w, h = self.size
+        if self._second is None:
+            self._second = self._framebuffer((w, h), 0)
+            self._pbos = [ctx.buffer(reserve=w * h * 3) for _ in range(2)]
+            self._objs += self._pbos
+        fbos, pbos = (self.resolved, self._second), self._pbos
+        pending: list[int] = []  # frames drawn whose pixels are not yet yielded (at most two)
+        k = 0
+        try:
+            for item in items:
+                draw(item, fbos[k % 2])
+                ctx.__enter__()
+                if k >= 1:  # frame k - 1 into its pixel buffer, now that frame k is drawn
+                    fbos[(k - 1) % 2].read_into(pbos[(k - 1) % 2], components=3, alignment=1)
+                    pending.append(k - 1)
+                if len(pending) == 2:
+                    yield self._take(pbos[pending.pop(0) % 2])
+                k += 1
+            if k >= 1:
+                ctx.__enter__()
+                fbos[(k - 1) % 2].read_into(pbos[(k - 1) % 2], components=3, alignment=1)
+                pending.append(k - 1)
+            while pending:
+                yield self._take(pbos[pending.pop(0) % 2])
+        finally:
+            pending.clear()
+
+    def _take(self, pbo: moderngl.Buffer) -> np.ndarray:
+        self.ctx.__enter__()
+        w, h = self.size
+        return np.frombuffer(pbo.read(), dtype=np.uint8).reshape(h, w, 3)[::-1]
+
     def release(self) -> None:
         """Free the framebuffers (and the context when this object created it)."""
         if self._objs:
@@ -135,6 +192,7 @@ class Offscreen(Surface):
         for o in self._objs:
             o.release()
         self._objs = []
+        self._second, self._pbos = None, []
         if self._own_ctx:
             self.ctx.release()
 

@@ -39,6 +39,31 @@ def look_at(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
     return np.asarray(m, dtype=np.float64).T.copy()
 
 
+def look_at_into(out: np.ndarray, eye: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """:func:`look_at` with ``up`` = +Y, written into ``out`` (4, 4) float64 without temporaries
+    beyond a few scalars: the per-frame camera matrix. ``eye`` and ``target`` (3,) metres; looking
+    straight up or down picks -Z (or +Y) as up exactly as :func:`look_at` does."""
+    fx, fy, fz = float(target[0] - eye[0]), float(target[1] - eye[1]), float(target[2] - eye[2])
+    fl = math.sqrt(fx * fx + fy * fy + fz * fz)
+    if fl < 1e-12:
+        raise ValueError("look_at: eye and target coincide")
+    fx, fy, fz = fx / fl, fy / fl, fz / fl
+    ux, uy, uz = 0.0, 1.0, 0.0
+    if math.hypot(fx, fz) < 1e-9:  # looking along +-Y: the same fallback as look_at
+        ux, uy, uz = (0.0, 0.0, -1.0) if abs(fy) > abs(fz) else (0.0, 1.0, 0.0)
+    # s = f x up, normalised; u = s x f
+    sx, sy, sz = fy * uz - fz * uy, fz * ux - fx * uz, fx * uy - fy * ux
+    sl = math.sqrt(sx * sx + sy * sy + sz * sz)
+    sx, sy, sz = sx / sl, sy / sl, sz / sl
+    vx, vy, vz = sy * fz - sz * fy, sz * fx - sx * fz, sx * fy - sy * fx
+    ex, ey, ez = float(eye[0]), float(eye[1]), float(eye[2])
+    out[0, 0], out[0, 1], out[0, 2], out[0, 3] = sx, sy, sz, -(sx * ex + sy * ey + sz * ez)
+    out[1, 0], out[1, 1], out[1, 2], out[1, 3] = vx, vy, vz, -(vx * ex + vy * ey + vz * ez)
+    out[2, 0], out[2, 1], out[2, 2], out[2, 3] = -fx, -fy, -fz, fx * ex + fy * ey + fz * ez
+    out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
+    return out
+
+
 def translation(v) -> np.ndarray:
     """(4, 4) translation by ``v`` (metres)."""
     m = np.eye(4)
@@ -74,6 +99,16 @@ def to_gl(m: np.ndarray) -> bytes:
     """Column-major float32 bytes of a column-vector (..., 4, 4) matrix: what ``uniform mat4`` and a
     texel-per-column matrix texture expect (OpenGL's layout; the one conversion point)."""
     return np.ascontiguousarray(np.swapaxes(np.asarray(m, dtype=np.float32), -1, -2)).tobytes()
+
+
+def from_gl(values) -> np.ndarray:
+    """A (4, 4) column-vector float64 matrix from 16 numbers in OpenGL's column-major order (what
+    ``glUniformMatrix4fv`` takes, glm's ``value_ptr``, a three.js ``Matrix4.elements``): the inverse
+    of :func:`to_gl`."""
+    a = np.asarray(values, dtype=np.float64).reshape(-1)
+    if a.size != 16:
+        raise ValueError(f"a column-major matrix has 16 numbers, not {a.size}")
+    return a.reshape(4, 4).T.copy()
 
 
 def columns_into(out: np.ndarray, m: np.ndarray) -> None:

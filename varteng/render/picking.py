@@ -27,7 +27,7 @@ class Picker:
         self.ctx = ctx
         ctx.__enter__()
         self.prog = load_program(ctx, "pick")
-        vbo, ibo = renderer._vbos[0]
+        vbo, ibo = renderer.mesh_buffers[0]
         # the body's vertex layout: 3f position, 3f normal, 3f colour, 1i joint (40 bytes)
         self.vao = ctx.vertex_array(self.prog, [(vbo, "3f 24x 1i", "in_pos", "in_joint")], index_buffer=ibo,
                                     index_element_size=4)
@@ -61,7 +61,7 @@ class Picker:
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
-        self.r._tex.use(0)
+        self.r.matrices.use(0)
         self.prog["u_mats"].value = 0
         self.prog["u_slots"].value = self.r.slots
         self.prog["u_body"].value = 0

@@ -1,20 +1,32 @@
 """The renderer: draws the bodies of a scene from their joints' world matrices.
 
 It knows nothing of actions: each frame takes ``world`` (..., n_joints, 4, 4) matrices (what
-``Skeleton.forward`` or a player gives) and draws every body with a handful of draw calls:
+``Skeleton.forward`` or a player gives) and draws every body with a handful of draw calls, in
+this order (:meth:`Renderer.draw`):
 
-1. the floor grid, 2. bodies at full detail, 3. distant bodies at low detail (both instanced:
-one instance per body), 4. soft blob shadows (instanced), 5–6. the skeleton overlay (bones and
-pivots) when it is on. All joint matrices of all bodies go up as one RGBA32F texture per frame.
+1. **floor**: the background and a world-space grid on a disc that fades into the background,
+   drawn as a polygon under what the camera sees; while the camera and the view size stay the same
+   the finished floor is kept in a layer of its own and copied in (one memory copy instead of a
+   shaded pass);
+2. **shadows**: a soft blob under every body (instanced), blended over the floor;
+3. **bodies**: one instanced draw per level of detail, nearest bodies first; all joint matrices
+   of all bodies go up as one RGBA32F texture per frame;
+4. **extra passes** added with :meth:`Renderer.add_pass` (skinned meshes, label passes), each a
+   callable given the :class:`FrameInfo` of the frame;
+5. the **skeleton overlay** (bones and pivots) when it is on.
 
 Bodies are placed by ``placement`` (n_bodies, 4, 4) matrices (a crowd on a square grid by default);
 bodies outside the view are skipped and bodies that cover few pixels use the cheap mesh set.
-Draw into the renderer's own surface or a host's moderngl context and framebuffer alike.
+Camera matrices, culling, the order of bodies and the light uniforms are recomputed only when the
+camera (:meth:`OrbitCamera.key`) or the view size changes. Draw into the renderer's own surface
+or a host's moderngl context and framebuffer alike; a host passes its own view and projection
+(``draw(..., camera=(view, projection))``) and may turn the floor and the shadows off.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import moderngl
@@ -23,7 +35,7 @@ import numpy as np
 from ..errors import RenderError, VartengError
 from ..scene.model import Light, Scene, Transform
 from . import glmath
-from .camera import OrbitCamera
+from .camera import MatrixCamera, OrbitCamera
 from .meshes import LODS, BodyMesh, build_body, world_points
 from .programs import load_program
 
@@ -32,17 +44,47 @@ BACKGROUND = (0.80, 0.83, 0.87)
 FLOOR = (0.66, 0.68, 0.70)
 FLOOR_LINE = (0.52, 0.54, 0.57)
 SELECT = (1.0, 0.55, 0.1)
+FLOOR_SEGMENTS = 48  # sides of the floor disc (its rim is the background colour: the polygon is invisible)
 
 
 @dataclass
 class FrameStats:
     """What the last frame cost: ``draw_calls``, ``triangles`` drawn, bodies at each ``lod`` level
-    (full detail first) and ``culled`` outside the view."""
+    (full detail first), ``culled`` outside the view, and whether the floor came from its cached
+    layer (``floor_cached``)."""
 
     draw_calls: int = 0
     triangles: int = 0
     lod: tuple[int, ...] = ()
     culled: int = 0
+    floor_cached: bool = False
+
+
+@dataclass
+class FrameInfo:
+    """What a pass added with :meth:`Renderer.add_pass` sees of the frame being drawn.
+
+    ``fbo`` the framebuffer (bound, viewport set), ``viewport`` (x, y, w, h) pixels, ``view``,
+    ``projection`` and ``view_proj`` (4, 4) column-vector matrices and ``view_proj_gl`` the latter
+    as the bytes of a ``uniform mat4``, ``eye`` (3,) metres, ``world`` (n_bodies, n_joints, 4, 4)
+    as given to draw, ``levels`` the body ids (int32) drawn at each level of detail. The joint
+    matrices of body b, placed, are in :attr:`Renderer.matrices` at slots ``b * slots + joint``.
+    """
+
+    fbo: moderngl.Framebuffer
+    viewport: tuple[int, int, int, int]
+    view: np.ndarray
+    projection: np.ndarray
+    view_proj: np.ndarray
+    view_proj_gl: bytes
+    eye: np.ndarray
+    world: np.ndarray
+    levels: list[np.ndarray]
+
+
+#: what :meth:`Renderer.add_pass` takes: called with the frame, returns (draw calls, triangles)
+Pass = Callable[[FrameInfo], "tuple[int, int]"]
+CameraLike = OrbitCamera | MatrixCamera
 
 
 def grid_placement(n: int, spacing: float = 1.0) -> np.ndarray:
@@ -76,6 +118,17 @@ def scene_lights(scene: Scene) -> list[tuple[Light, np.ndarray]]:
     return out
 
 
+def as_camera(camera) -> CameraLike:
+    """An :class:`OrbitCamera` or :class:`MatrixCamera` as given, or a ``(view, projection)`` pair
+    turned into a :class:`MatrixCamera`; anything else is a VartengError naming the argument."""
+    if isinstance(camera, (OrbitCamera, MatrixCamera)):
+        return camera
+    if isinstance(camera, (tuple, list)) and len(camera) == 2:
+        return MatrixCamera(*camera)
+    raise VartengError(f"camera: expected an OrbitCamera, a MatrixCamera or a (view, projection) pair, "
+                       f"not {type(camera).__name__}")
+
+
 class Renderer:
     """Draws a scene's bodies into any framebuffer of ``ctx``.
 
@@ -83,12 +136,19 @@ class Renderer:
     matrices belong to. ``lod`` enables the cheaper mesh sets for bodies whose bounding sphere is
     under ``lod_pixels`` (full → middle, middle → low detail) pixels across. Attributes a program
     may set between frames: ``camera`` (an :class:`OrbitCamera`; by default the scene file's camera
-    or one framing the bodies), ``skeleton`` (overlay on/off), ``selected`` (a joint index or name
-    to highlight, or None) and ``selected_body`` (-1: all).
+    or one framing the bodies), ``skeleton`` (overlay on/off), ``floor`` and ``shadows`` (on/off),
+    ``selected`` (a joint index or name to highlight, or None) and ``selected_body`` (-1: all).
+
+    Public GPU resources, for passes of other modules (:meth:`add_pass`): ``meshes`` (a
+    :class:`BodyMesh` per level of detail), ``mesh_buffers`` ((vertex buffer, index buffer) per
+    level: per vertex 3f position, 3f normal, 3f colour, 1i matrix slot; uint32 indices),
+    ``matrices`` (the RGBA32F texture of every body's placed joint matrices, 4 texels a matrix,
+    1024 texels a row) and ``slots`` (matrices per body: joints + the fixed root frame).
     """
 
     def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True,
-                 lod_pixels: tuple[float, float] = (200.0, 70.0), skeleton: bool = False):
+                 lod_pixels: tuple[float, float] = (200.0, 70.0), skeleton: bool = False,
+                 floor: bool = True, shadows: bool = True):
         self.ctx = ctx
         ctx.__enter__()  # create every GL object in this context, whichever was current
         self.scene = scene
@@ -98,30 +158,39 @@ class Renderer:
         self.slots = sk.n_joints + 1
         self.lod_pixels = tuple(float(p) for p in lod_pixels)
         self.skeleton = bool(skeleton)
+        self.floor = bool(floor)
+        self.shadows = bool(shadows)
+        #: keep the finished floor in a layer of its own while the camera stays still (off: draw it
+        #: every frame)
+        self.cache_floor = True
         self._selected = -1
         self.selected_body = -1
-        self.refresh_lights()
         self.background = BACKGROUND
         self.stats = FrameStats()
+        self.passes: list[Pass] = []
         self._objs: list = []
         self._camera: OrbitCamera | None = None
         self._auto_camera = True
         self._scene_camera = scene.cameras[0] if scene.cameras else None
+        self.refresh_lights()
 
         self.meshes: list[BodyMesh] = [build_body(sk, d) for d in (LODS if lod else LODS[:1])]
         if lod and self.meshes[-1].n_triangles >= self.meshes[0].n_triangles:
             self.meshes = self.meshes[:1]  # nothing to gain (e.g. an OBJ-only scene)
         self._progs = {name: self._keep(load_program(ctx, name))
                        for name in ("body", "floor", "shadow", "overlay")}
-        self._vbos = []
+        self.mesh_buffers: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
         for m in self.meshes:
             vbo = self._keep(ctx.buffer(m.interleaved().tobytes() or b"\0" * 40))
             ibo = self._keep(ctx.buffer(m.indices.astype(np.uint32).tobytes() or b"\0" * 12))
-            self._vbos.append((vbo, ibo))
+            self.mesh_buffers.append((vbo, ibo))
         quad = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype=np.float32)
         self._quad = self._keep(ctx.buffer(quad.tobytes()))
-        self._floor_vao = self._keep(ctx.vertex_array(self._progs["floor"],
-                                                      [(self._quad, "2f", "in_corner")]))
+        th = 2 * np.pi * np.arange(FLOOR_SEGMENTS + 1) / FLOOR_SEGMENTS
+        disc = np.concatenate([[[0.0, 0.0]], np.stack([np.cos(th), -np.sin(th)], 1)]).astype(np.float32)
+        self._disc = self._keep(ctx.buffer(disc.tobytes()))
+        self._floor_vao = self._keep(ctx.vertex_array(self._progs["floor"], [(self._disc, "2f", "in_corner")]))
+        self.floor_triangles = FLOOR_SEGMENTS
 
         # the rest pose (placement identity) gives the body's extent, used for framing, culling, LOD
         rest = sk.forward(sk.rest_pose()) if sk.n_joints else np.zeros((0, 4, 4))
@@ -131,9 +200,13 @@ class Renderer:
         self.body_lo, self.body_hi = pts.min(0), pts.max(0)
         self.body_centre = (self.body_lo + self.body_hi) / 2
         self.body_radius = max(float(np.linalg.norm(pts - self.body_centre, axis=1).max()), 1e-3)
+        # the centre in the root joint's frame: culling follows a body its root moves (root motion)
+        self._centre_in_root = (np.linalg.solve(rest[0], np.append(self.body_centre, 1.0))[:3]
+                                if sk.n_joints else self.body_centre.copy())
         self.floor_y = float(self.body_lo[1])
         ext = self.body_hi - self.body_lo
         self.shadow_radius = max(float(max(ext[0], ext[2])) * 0.55, 0.25 * float(ext[1]), 1e-3)
+        self._cell = _nice_cell(float(ext[1]))
         self._root_pivot = np.zeros(3)
         if sk.n_joints and sk.joint_dofs[0, 0] >= 0:
             self._root_pivot = sk.centre[sk.joint_dofs[0, 0]].copy()
@@ -143,6 +216,14 @@ class Renderer:
         self._bone_parent = sk.parent[self._bone_child]
         self.n_bodies = 0
         self.view_proj = np.eye(4)  # the last frame's projection @ view (4, 4)
+        self.levels: list[np.ndarray] = []  # the last frame's body ids at each level of detail
+        self._view_key: tuple | None = None
+        self._light_key: object = None
+        self._floor_layer: moderngl.Framebuffer | None = None
+        self._floor_layer_rb: moderngl.Renderbuffer | None = None
+        self._floor_key: tuple | None = None
+        self._floor_seen: tuple | None = None
+        self._floor_centre: np.ndarray | None = None
         self.set_placement(grid_placement(1))
 
     # -- resources ------------------------------------------------------------------------------
@@ -156,6 +237,11 @@ class Renderer:
                 o.release()
                 self._objs.remove(o)
 
+    @property
+    def matrices(self) -> moderngl.Texture:
+        """The RGBA32F texture of the placed joint matrices of the last frame (see the class doc)."""
+        return self._tex
+
     def set_placement(self, placement: np.ndarray) -> None:
         """Place ``len(placement)`` bodies by (n, 4, 4) matrices (rigid or uniformly scaled);
         (re)allocates the per-body buffers when the number of bodies changes."""
@@ -167,17 +253,24 @@ class Renderer:
             raise VartengError("body placement contains NaN or infinity")
         self.placement = P
         self._place_identity = n == 1 and np.allclose(P[0], np.eye(4))
+        # translations only (a grid): placed matrices are the world ones with a translation added
+        self._place_translate = bool(np.allclose(P[:, :3, :3], np.eye(3)))
         scale = np.cbrt(np.abs(np.linalg.det(P[:, :3, :3])))
-        self._centres = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
+        centres = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
         self._radii = self.body_radius * scale
         if n != self.n_bodies:
             self._allocate(n)
-        lo = self._centres - self._radii[:, None]
-        hi = self._centres + self._radii[:, None]
+        lo = centres - self._radii[:, None]
+        hi = centres + self._radii[:, None]
         self.bounds = (np.minimum(lo.min(0), [np.inf, self.floor_y, np.inf]), hi.max(0))
         blo = np.einsum("nij,j->ni", P[:, :3, :3], self.body_lo) + P[:, :3, 3]
         bhi = np.einsum("nij,j->ni", P[:, :3, :3], self.body_hi) + P[:, :3, 3]
         self.tight_bounds = (np.minimum(blo, bhi).min(0), np.maximum(blo, bhi).max(0))
+        self._radius = float(np.linalg.norm(self.bounds[1] - self.bounds[0])) / 2
+        self._floor_half = max(self.bounds[1][0] - self.bounds[0][0],
+                               self.bounds[1][2] - self.bounds[0][2]) / 2 + 2.5 * self.body_radius
+        self._floor_centre = None
+        self._view_key = None
         if self._auto_camera:
             self._camera = None
 
@@ -197,14 +290,17 @@ class Renderer:
         self._tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self._tex.repeat_x = self._tex.repeat_y = False
         self._placed = np.zeros((n, self.n_joints, 4, 4), dtype=np.float64)
+        self._shadow_centres = np.zeros((n, 3), dtype=np.float32)
+        self._root_centres = np.zeros((n, 3))
         body = self._progs["body"]
         self._inst = []
-        for vbo, ibo in self._vbos:
+        for vbo, ibo in self.mesh_buffers:
             inst = self._keep(ctx.buffer(reserve=4 * n))
             content = [(vbo, "3f 3f 3f 1i", "in_pos", "in_norm", "in_color", "in_joint"),
                        (inst, "1i/i", "in_body")]
             vao = self._keep(ctx.vertex_array(body, content, index_buffer=ibo, index_element_size=4))
             self._inst.append((inst, vao))
+        self._inst_ids: list[bytes | None] = [None] * len(self._inst)
         self._shadow_buf = self._keep(ctx.buffer(reserve=12 * n))
         content = [(self._quad, "2f", "in_corner"), (self._shadow_buf, "3f/i", "in_centre")]
         self._shadow_vao = self._keep(ctx.vertex_array(self._progs["shadow"], content))
@@ -215,7 +311,6 @@ class Renderer:
         self._pt_buf = self._keep(ctx.buffer(reserve=n * max(self.n_joints, 1) * 24))
         self._pt_vao = self._keep(ctx.vertex_array(self._progs["overlay"],
                                                    [(self._pt_buf, "3f 3f", "in_pos", "in_color")]))
-        self._all_ids = np.arange(n, dtype=np.int32)
 
     def release(self) -> None:
         """Free every GL object the renderer made (the context stays the caller's)."""
@@ -227,6 +322,7 @@ class Renderer:
             o.release()
         self._objs = []
         self._inst = []
+        self._floor_layer = self._floor_layer_rb = None
 
     def pick(self, x: float, y: float, size: tuple[int, int]) -> int | None:
         """The joint of body 0 under pixel (``x``, ``y``) (from the top-left corner) of the last
@@ -238,6 +334,16 @@ class Renderer:
         if picker is None:
             picker = self.__dict__["_picker"] = Picker(self)
         return picker.pick(x, y, size)
+
+    def add_pass(self, fn: Pass) -> None:
+        """Draw ``fn(frame: FrameInfo) -> (draw_calls, triangles)`` every frame after the bodies and
+        their shadows, before the skeleton overlay (depth test on, back faces culled, the matrix
+        texture bound to unit 0). Passes run in the order added."""
+        self.passes.append(fn)
+
+    def remove_pass(self, fn: Pass) -> None:
+        """Stop drawing a pass added with :meth:`add_pass`."""
+        self.passes.remove(fn)
 
     # -- camera ---------------------------------------------------------------------------------
     @property
@@ -252,10 +358,13 @@ class Renderer:
         self._camera = cam
 
     def default_camera(self, aspect: float = 4 / 3) -> OrbitCamera:
-        """The scene file's first camera when it has one, else one framing all bodies."""
+        """A camera that sees every body at rest: the scene file's first camera, moved back along its
+        line of sight until the bodies fit when they do not, else one framing all bodies."""
         if self._scene_camera is not None:
             c = self._scene_camera
-            return OrbitCamera.from_look(c.position, c.target)
+            cam = OrbitCamera.from_look(c.position, c.target)
+            cam.distance = max(cam.distance, cam.fit_distance(*self.tight_bounds, aspect=aspect))
+            return cam
         cam = OrbitCamera()
         cam.frame(*self.tight_bounds, aspect=aspect)
         return cam
@@ -270,41 +379,52 @@ class Renderer:
         self.camera = cam
         return cam
 
-    # -- drawing --------------------------------------------------------------------------------
-    def _upload(self, world: np.ndarray) -> np.ndarray:
-        """Joint matrices into the texture; returns the placed world matrices (n, J, 4, 4)."""
-        J = self.n_joints
-        if self._place_identity:
-            placed = world
-        else:
-            placed = np.matmul(self.placement[:, None], world, out=self._placed)
-        glmath.columns_into(self._staging[:, :J], placed)
-        glmath.columns_into(self._staging[:, J], self.placement)
-        self._tex.write(self._staging_flat)
-        return placed
-
-    def _visible(self, vp: np.ndarray, eye: np.ndarray, height_px: float, fovy: float):
-        """Body ids (int32) per level of detail, and the number culled (bounding spheres vs frustum)."""
-        c = self._centres
+    # -- per-frame state, recomputed only when the camera or the view changes --------------------
+    def _view_state(self, cam: CameraLike, w: int, h: int) -> None:
+        key = (cam.key(), w, h, self.lod_pixels)
+        if key == self._view_key:
+            return
+        aspect = w / max(h, 1)
+        view = cam.view()
+        proj = cam.projection(aspect, self._radius)
+        vp = proj @ view
+        self._view, self._proj, self.view_proj = view, proj, vp
+        self._vp_gl = glmath.to_gl(vp)
+        self._eye = np.linalg.inv(view)[:3, 3] if isinstance(cam, MatrixCamera) else cam.eye
+        self._azimuth = float(cam.azimuth)
         rows = np.array([vp[3] + vp[k // 2] * (1 - 2 * (k % 2)) for k in range(6)])  # Gribb–Hartmann planes
         rows /= np.linalg.norm(rows[:, :3], axis=1, keepdims=True)
-        dist = c @ rows[:, :3].T + rows[:, 3]
+        self._planes = rows
+        self._focal_px = abs(proj[1, 1]) * h / 2  # pixels per unit of size over clip w
+        self._view_key = key
+        for prog in ("body", "floor", "shadow", "overlay"):
+            self._progs[prog]["u_viewproj"].write(self._vp_gl)
+
+    def _visible(self, centres: np.ndarray) -> tuple[list[np.ndarray], int]:
+        """Body ids (int32) per level of detail, nearest first, and the number culled (bounding
+        spheres against the frustum; the level from the sphere's projected size in pixels)."""
+        dist = centres @ self._planes[:, :3].T + self._planes[:, 3]
         # poses move limbs beyond the rest extent: cull with a margin
         visible = (dist > -1.5 * self._radii[:, None]).all(axis=1)
-        culled = int(len(c) - visible.sum())
+        vp = self.view_proj
+        depth = centres @ vp[3, :3] + vp[3, 3]  # clip w: the distance along the view (perspective)
+        ids = np.flatnonzero(visible)
+        culled = len(centres) - len(ids)
+        if len(ids) > 1:
+            ids = ids[np.argsort(depth[ids], kind="stable")]  # front to back: nearer bodies hide farther
+        ids = ids.astype(np.int32)
         if len(self.meshes) == 1:
-            return [np.flatnonzero(visible).astype(np.int32)], culled
-        d = np.linalg.norm(c - eye, axis=1)
-        px = 2 * self._radii / np.maximum(d, 1e-6) / (2 * math.tan(math.radians(fovy) / 2)) * height_px
+            return [ids], culled
+        px = 2 * self._radii[ids] * self._focal_px / np.maximum(depth[ids], 1e-6)
         level = np.searchsorted(-np.asarray(self.lod_pixels[: len(self.meshes) - 1]), -px, side="right")
-        return [np.flatnonzero(visible & (level == k)).astype(np.int32)
-                for k in range(len(self.meshes))], culled
+        return [ids[level == k] for k in range(len(self.meshes))], culled
 
     def refresh_lights(self) -> None:
         """Read the scene graph's lights again (after an edit); drawing uses what this found."""
         self._scene_lights = scene_lights(self.scene)[:4]
+        self._light_key = None
 
-    def _lights(self, prog, cam: OrbitCamera) -> None:
+    def _light_values(self, azimuth: float) -> tuple:
         lights = self._scene_lights
         pos = np.zeros((4, 4), np.float32)
         col = np.zeros((4, 3), np.float32)
@@ -323,7 +443,7 @@ class Renderer:
             sky, ground = amb + 0.08, amb * 0.6 + 0.04
         else:
             # a key light above the camera's left, a fill from its right, turning with the camera
-            rot = glmath.rotation_y(math.radians(cam.azimuth))[:3, :3]
+            rot = glmath.rotation_y(math.radians(azimuth))[:3, :3]
             key = rot @ np.array([-0.45, 0.8, 0.75])
             fill = rot @ np.array([0.8, 0.25, 0.45])
             pos[0] = (*(key / np.linalg.norm(key)), 0.0)
@@ -331,11 +451,19 @@ class Renderer:
             col[0], col[1] = (0.78, 0.76, 0.72), (0.30, 0.33, 0.38)
             n = 2
             sky, ground = np.array([0.30, 0.32, 0.36]), np.array([0.14, 0.13, 0.12])
-        prog["u_light_pos"].write(pos.tobytes())
-        prog["u_light_col"].write(col.tobytes())
+        return pos.tobytes(), col.tobytes(), n, tuple(map(float, sky)), tuple(map(float, ground))
+
+    def set_light_uniforms(self, prog: moderngl.Program, azimuth: float | None = None) -> None:
+        """Write the lights of the last frame (or of a camera at ``azimuth`` degrees) into ``prog``'s
+        uniforms ``u_light_pos[4]`` (vec4), ``u_light_col[4]`` (vec3), ``u_n_lights``, ``u_sky`` and
+        ``u_ground``: what ``shaders/body.vert.glsl`` lights with, for a pass of another module."""
+        az = getattr(self, "_azimuth", 0.0) if azimuth is None else float(azimuth)
+        pos, col, n, sky, ground = self._light_values(az)
+        prog["u_light_pos"].write(pos)
+        prog["u_light_col"].write(col)
         prog["u_n_lights"].value = n
-        prog["u_sky"].value = tuple(map(float, sky))
-        prog["u_ground"].value = tuple(map(float, ground))
+        prog["u_sky"].value = sky
+        prog["u_ground"].value = ground
 
     @property
     def selected(self) -> int | None:
@@ -356,15 +484,105 @@ class Renderer:
     def selected_slot(self) -> int:
         return self._selected
 
+    # -- drawing --------------------------------------------------------------------------------
+    def _upload(self, world: np.ndarray) -> None:
+        """Placed joint matrices into the texture, and each body's root centre and shadow centre."""
+        J, st = self.n_joints, self._staging
+        P = self.placement
+        if self._place_identity:
+            glmath.columns_into(st[:, :J], world)
+        elif self._place_translate:
+            glmath.columns_into(st[:, :J], world)
+            st[:, :J, 3, :3] += P[:, None, :3, 3]  # column 3 is the translation
+        else:
+            glmath.columns_into(st[:, :J], np.matmul(P[:, None], world, out=self._placed))
+        glmath.columns_into(st[:, J], P)
+        self._tex.write(self._staging_flat)
+        if J:
+            root = st[:, 0]  # GL layout: root[c] is column c of the placed root matrix
+            R, t = np.swapaxes(root[:, :3, :3], 1, 2), root[:, 3, :3]
+            np.add(R @ self._centre_in_root, t, out=self._root_centres)
+            np.add(R @ self._root_pivot, t, out=self._shadow_centres, casting="same_kind")
+        else:
+            self._root_centres[:] = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
+            self._shadow_centres[:] = P[:, :3, 3]
+
+    def placed(self, world: np.ndarray) -> np.ndarray:
+        """The world matrices (n, J, 4, 4) moved by the bodies' placement, as drawn."""
+        w = np.asarray(world, dtype=np.float64).reshape(-1, self.n_joints, 4, 4)
+        return w if self._place_identity else np.matmul(self.placement[:, None], w)
+
     def draw(self, world: np.ndarray, framebuffer: moderngl.Framebuffer | None = None,
-             viewport: tuple[int, int, int, int] | None = None, clear: bool = True) -> FrameStats:
+             viewport: tuple[int, int, int, int] | None = None, clear: bool = True, *,
+             camera: CameraLike | tuple | None = None, floor: bool | None = None,
+             shadows: bool | None = None) -> FrameStats:
         """Draw one frame of every body.
 
         ``world`` (n_joints, 4, 4) for one body or (n_bodies, n_joints, 4, 4), column-vector world
         matrices from forward kinematics (metres). ``framebuffer`` defaults to the context's
         current one; ``viewport`` (x, y, w, h) pixels to the framebuffer's size. A different
         number of bodies than before lays them out again on a grid one metre apart.
+
+        ``camera`` for this frame only: an :class:`OrbitCamera`, a :class:`MatrixCamera` or a host's
+        ``(view, projection)`` pair of (4, 4) column-vector matrices (or 16 column-major numbers
+        each), instead of :attr:`camera`. ``floor`` and ``shadows`` override the attributes of the
+        same names for this frame (a host drawing its own ground passes ``floor=False``).
         """
+        world = self._check_world(world)
+        ctx = self.ctx
+        # GL calls go to whatever context is current on this thread: make ours current first, so
+        # a program with several contexts (or a GC'd surface that left another current) cannot
+        # draw into the wrong one. moderngl's context entry does it; it stays current after.
+        ctx.__enter__()
+        fbo = framebuffer if framebuffer is not None else ctx.fbo
+        fbo.use()
+        w, h = (viewport[2], viewport[3]) if viewport else fbo.size
+        vp_rect = tuple(viewport) if viewport else (0, 0, w, h)
+        fbo.viewport = vp_rect
+        if camera is not None:
+            cam = as_camera(camera)
+        else:
+            if self._camera is None:
+                self._camera = self.default_camera(w / max(h, 1))
+            cam = self._camera
+        self._view_state(cam, w, h)
+        self._upload(world)
+        levels, culled = self._visible(self._root_centres)
+        self.levels = levels
+
+        ctx.disable(moderngl.BLEND)
+        ctx.depth_func = "<"
+        ctx.front_face = "ccw"
+        ctx.cull_face = "back"
+        calls = tris = 0
+        cached = False
+        draw_floor = self.floor if floor is None else bool(floor)
+        if draw_floor:
+            cached = self._floor(fbo, vp_rect, clear)
+            calls, tris = (0, 0) if cached else (1, self.floor_triangles)
+        elif clear:  # only the viewport: a host may draw the rest of its framebuffer itself
+            fbo.clear(*self.background, 1.0, depth=1.0, viewport=viewport)
+        self._tex.use(0)
+        if (self.shadows if shadows is None else shadows):
+            calls, tris = calls + 1, tris + self._draw_shadows(draw_floor or clear)
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        c, t = self._draw_bodies(levels)
+        calls, tris = calls + c, tris + t
+        if self.passes:
+            info = FrameInfo(fbo, vp_rect, self._view, self._proj, self.view_proj, self._vp_gl,
+                             self._eye, world, levels)
+            for fn in self.passes:
+                self._tex.use(0)
+                ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+                c, t = fn(info)
+                calls, tris = calls + int(c), tris + int(t)
+        if self.skeleton and self.n_joints:
+            calls += self._draw_overlay(self.placed(world), h)
+        ctx.enable(moderngl.CULL_FACE)
+        self.stats = FrameStats(calls, tris, tuple(len(ids) for ids in levels), culled, cached)
+        return self.stats
+
+    def _check_world(self, world) -> np.ndarray:
         world = np.asarray(world)
         J = self.n_joints
         if world.shape[-2:] != (4, 4) or (world.shape[-3] if world.ndim >= 3 else -1) != J:
@@ -376,73 +594,83 @@ class Renderer:
             world = world.reshape(-1, J, 4, 4)
         if len(world) != self.n_bodies:
             self.set_placement(grid_placement(len(world)))
+        return world
+
+    # -- passes -----------------------------------------------------------------------------------
+    def _floor_uniforms(self) -> tuple:
+        """The floor's centre follows the bodies (root motion included) a cell at a time, so that a
+        body walking away keeps a floor under it and a body walking in place keeps the floor still."""
+        lo, hi = self._root_centres.min(0), self._root_centres.max(0)
+        centre = np.array([(lo[0] + hi[0]) / 2, (lo[2] + hi[2]) / 2])
+        if self._floor_centre is None or np.abs(centre - self._floor_centre).max() > self._cell:
+            self._floor_centre = centre
+        c = self._floor_centre
+        return (float(c[0]), float(self._floor_half), float(c[1]), self.floor_y)
+
+    def _floor(self, fbo, vp_rect, clear: bool) -> bool:
+        """Clear and draw the floor; True when it came from the cached layer (the same camera, view
+        and floor as the frame before: drawn once into the layer, then copied)."""
+        u = self._floor_uniforms()
+        key = (self._view_key, u, tuple(self.background), clear)
+        w, h = vp_rect[2], vp_rect[3]
+        atts = fbo.color_attachments or ()
+        cacheable = (clear and self.cache_floor and vp_rect[:2] == (0, 0) and tuple(fbo.size) == (w, h)
+                     and not fbo.samples and len(atts) == 1 and getattr(atts[0], "components", 0) == 4
+                     and getattr(atts[0], "dtype", "") == "f1")
+        if not cacheable:
+            self._floor_seen = None
+            self._draw_floor(fbo, vp_rect, u, clear)
+            return False
+        if key != self._floor_key:
+            if key != self._floor_seen:  # a new view: draw it directly, cache it if it stays
+                self._floor_seen = key
+                self._draw_floor(fbo, vp_rect, u, clear)
+                return False
+            layer = self._layer((w, h))
+            layer.use()
+            layer.viewport = (0, 0, w, h)
+            self._draw_floor(layer, (0, 0, w, h), u, True)
+            self._floor_key = key
+            fbo.use()
+            fbo.viewport = vp_rect
+        self.ctx.copy_framebuffer(fbo, self._floor_layer)
+        fbo.color_mask = (False, False, False, False)
+        fbo.clear(depth=1.0)
+        fbo.color_mask = (True, True, True, True)
+        fbo.use()  # moderngl applies the colour mask when the framebuffer is bound
+        return True
+
+    def _layer(self, size) -> moderngl.Framebuffer:
+        if self._floor_layer is None or tuple(self._floor_layer.size) != tuple(size):
+            self._drop(self._floor_layer, self._floor_layer_rb)
+            self._floor_layer_rb = self._keep(self.ctx.renderbuffer(size, 4))
+            self._floor_layer = self._keep(self.ctx.framebuffer([self._floor_layer_rb]))
+        return self._floor_layer
+
+    def _draw_floor(self, fbo, vp_rect, u, clear: bool) -> None:
         ctx = self.ctx
-        # GL calls go to whatever context is current on this thread: make ours current first, so
-        # a program with several contexts (or a GC'd surface that left another current) cannot
-        # draw into the wrong one. moderngl's context entry does it; it stays current after.
-        ctx.__enter__()
-        fbo = framebuffer if framebuffer is not None else ctx.fbo
-        fbo.use()
-        w, h = (viewport[2], viewport[3]) if viewport else fbo.size
-        fbo.viewport = viewport or (0, 0, w, h)
-        aspect = w / max(h, 1)
-        if self._camera is None:
-            self._camera = self.default_camera(aspect)
-        cam = self._camera
-        placed = self._upload(world)
-        vp = cam.projection(aspect, float(np.linalg.norm(self.bounds[1] - self.bounds[0])) / 2) @ cam.view()
-        self.view_proj = vp
-        vp_gl = glmath.to_gl(vp)
-        calls = tris = 0
-
         if clear:  # only the viewport: a host may draw the rest of its framebuffer itself
-            fbo.clear(*self.background, 1.0, depth=1.0, viewport=viewport)
-        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        ctx.disable(moderngl.BLEND)
-        ctx.depth_func = "<"
-        ctx.front_face = "ccw"
-        ctx.cull_face = "back"
-        self._tex.use(0)
-
-        # floor
-        lo, hi = self.bounds
-        half = max(hi[0] - lo[0], hi[2] - lo[2]) / 2 + 2.5 * self.body_radius
+            full = vp_rect[:2] == (0, 0) and tuple(fbo.size) == tuple(vp_rect[2:])
+            fbo.clear(*self.background, 1.0, depth=1.0, viewport=None if full else vp_rect)
+            ctx.disable(moderngl.DEPTH_TEST)  # nothing drawn yet: nothing to test against
+        else:
+            ctx.enable(moderngl.DEPTH_TEST)
         fl = self._progs["floor"]
-        fl["u_viewproj"].write(vp_gl)
-        fl["u_floor"].value = ((lo[0] + hi[0]) / 2, half, (lo[2] + hi[2]) / 2, self.floor_y)
-        fl["u_cell"].value = _nice_cell(self.body_hi[1] - self.body_lo[1])
+        fl["u_floor"].value = u
+        fl["u_cell"].value = self._cell
         fl["u_floor_color"].value, fl["u_line_color"].value = FLOOR, FLOOR_LINE
         fl["u_background"].value = self.background
         ctx.disable(moderngl.CULL_FACE)
-        self._floor_vao.render(moderngl.TRIANGLES)
-        ctx.enable(moderngl.CULL_FACE)
-        calls, tris = calls + 1, tris + 2
+        ctx.depth_mask = not clear  # the floor hides nothing drawn after it
+        self._floor_vao.render(moderngl.TRIANGLE_FAN)
+        ctx.depth_mask = True
 
-        # bodies
-        levels, culled = self._visible(vp, cam.eye, h, cam.fovy)
-        prog = self._progs["body"]
-        prog["u_mats"].value = 0
-        prog["u_slots"].value = self.slots
-        prog["u_viewproj"].write(vp_gl)
-        self._lights(prog, cam)
-        prog["u_sel_joint"].value = self.selected_slot()
-        prog["u_sel_body"].value = int(self.selected_body)
-        prog["u_sel_color"].value = SELECT
-        for (inst, vao), mesh, ids in zip(self._inst, self.meshes, levels, strict=True):
-            if len(ids) == 0 or mesh.n_triangles == 0:
-                continue
-            inst.write(ids.tobytes())
-            vao.render(moderngl.TRIANGLES, instances=len(ids))
-            calls, tris = calls + 1, tris + mesh.n_triangles * len(ids)
-
-        # shadows under every body's root pivot
-        if J:
-            centre = np.einsum("nij,j->ni", placed[:, 0, :3, :3], self._root_pivot) + placed[:, 0, :3, 3]
-        else:
-            centre = self.placement[:, :3, 3]
-        self._shadow_buf.write(centre.astype(np.float32).tobytes())
+    def _draw_shadows(self, over_floor: bool) -> int:
+        """Soft shadows under every body's root pivot, blended over the floor before the bodies
+        are drawn (bodies then cover them: no depth test needed). Returns the triangles drawn."""
+        ctx = self.ctx
+        self._shadow_buf.write(self._shadow_centres)
         sh = self._progs["shadow"]
-        sh["u_viewproj"].write(vp_gl)
         sh["u_radius"].value = self.shadow_radius
         sh["u_y"].value = self.floor_y + 1e-3 * self.body_radius
         sh["u_strength"].value = 0.45
@@ -450,28 +678,48 @@ class Renderer:
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         ctx.depth_mask = False
         ctx.disable(moderngl.CULL_FACE)
+        if over_floor:
+            ctx.disable(moderngl.DEPTH_TEST)
+        else:
+            ctx.enable(moderngl.DEPTH_TEST)
         self._shadow_vao.render(moderngl.TRIANGLES, instances=self.n_bodies)
-        calls, tris = calls + 1, tris + 2 * self.n_bodies
         ctx.depth_mask = True
         ctx.disable(moderngl.BLEND)
+        return 2 * self.n_bodies
 
-        if self.skeleton and J:
-            calls += self._draw_overlay(placed, vp_gl, h)
-        ctx.enable(moderngl.CULL_FACE)
-        self.stats = FrameStats(calls, tris, tuple(len(ids) for ids in levels), culled)
-        return self.stats
+    def _draw_bodies(self, levels) -> tuple[int, int]:
+        prog = self._progs["body"]
+        prog["u_mats"].value = 0
+        prog["u_slots"].value = self.slots
+        lkey = (self._azimuth, id(self._scene_lights)) if not self._scene_lights else id(self._scene_lights)
+        if lkey != self._light_key:
+            self.set_light_uniforms(prog, self._azimuth)
+            self._light_key = lkey
+        prog["u_sel_joint"].value = self._selected
+        prog["u_sel_body"].value = int(self.selected_body)
+        prog["u_sel_color"].value = SELECT
+        calls = tris = 0
+        for k, ((inst, vao), mesh, ids) in enumerate(zip(self._inst, self.meshes, levels, strict=True)):
+            if len(ids) == 0 or mesh.n_triangles == 0:
+                continue
+            b = ids.tobytes()
+            if b != self._inst_ids[k]:
+                inst.write(b)
+                self._inst_ids[k] = b
+            vao.render(moderngl.TRIANGLES, instances=len(ids))
+            calls, tris = calls + 1, tris + mesh.n_triangles * len(ids)
+        return calls, tris
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
         """World positions (n, J, 3) of every joint's pivot (its first DOF's centre) in ``placed``."""
         return np.einsum("njab,jb->nja", placed[..., :3, :3], self._pivots) + placed[..., :3, 3]
 
-    def _draw_overlay(self, placed, vp_gl, height) -> int:
+    def _draw_overlay(self, placed, height) -> int:
         ctx = self.ctx
         piv = self.joint_pivots(placed).astype(np.float32)
         n, J = piv.shape[:2]
         calls = 0
         ov = self._progs["overlay"]
-        ov["u_viewproj"].write(vp_gl)
         # pivots shrink in a crowd so they do not bury the bodies
         ov["u_point_size"].value = max(2.0, height / 90 * min(1.0, 3.0 / math.sqrt(n)))
         ctx.disable(moderngl.DEPTH_TEST)
