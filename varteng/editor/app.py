@@ -53,6 +53,12 @@ class App:
         io.config_flags |= imgui.ConfigFlags_.docking_enable
         io.display_size = imgui.ImVec2(*self.size)
         imgui.style_colors_dark()
+        # windows fill the whole interface: clearing with their colour and leaving their backgrounds
+        # transparent (ImGui then skips them) saves a full-window textured fill each frame
+        style = imgui.get_style()
+        bg = style.color_(imgui.Col_.window_bg)
+        self._clear = (bg.x, bg.y, bg.z)
+        style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(bg.x, bg.y, bg.z, 0.0))
         if not imgui.backends.opengl3_init("#version 330"):
             implot.destroy_context(self._implot_ctx)
             imgui.destroy_context(self._imgui_ctx)
@@ -102,7 +108,7 @@ class App:
         imgui.render()
         fbo.use()
         fbo.viewport = (0, 0, *self.size)
-        fbo.clear(0.1, 0.1, 0.11, 1.0)
+        fbo.clear(*self._clear, 1.0)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
         self.frames += 1
 

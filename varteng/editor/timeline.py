@@ -25,6 +25,8 @@ class Timeline:
         self._scrolled_for: int | None = None  # the selection the track list last scrolled to
         self._geom = (0.0, 0.0, 1.0)      # x of time 0, pixels per second, top y
         self._top = 0.0                   # screen y of the ruler (the visible top of the tracks)
+        self._marks: dict[str, list] = {}  # joint -> [(time, keys there)], for the action version below
+        self._marks_for: tuple | None = None
 
     # -- geometry ---------------------------------------------------------------------------------
     def x_of(self, t: float) -> float:
@@ -155,8 +157,7 @@ class Timeline:
                 col = c_sel if joint == ed.selected_name else c_text
                 dl.add_text(V2(origin.x + 4, y - 7), col, joint)
                 dl.add_line(V2(self.x_of(0), y), V2(x_end, y), c_line)
-                for t in ed.key_times(joint):
-                    refs = ed.keys_at(joint, t)
+                for t, refs in self._joint_marks(joint):
                     chosen = any(r in sel for r in refs)
                     x = self.x_of(t + (drag_dt if chosen else 0.0))
                     _diamond(dl, V2, x, y, MARK + (1 if chosen else 0), c_sel if chosen else c_mark)
@@ -188,6 +189,19 @@ class Timeline:
         xh = self.x_of(ed.time)
         dl.add_line(V2(xh, origin.y), V2(xh, origin.y + height), c_head, 2.0)
         self._mouse(imgui, hovered, origin)
+
+    def _joint_marks(self, joint: str) -> list:
+        """(time, keys there) of ``joint``'s track: looked up once per version of the action, not
+        every frame (the look-up was most of the editor's Python time a frame)."""
+        act = self.ed.action
+        version = getattr(act, "version", None)
+        key = (id(act), version)
+        if version is None or key != self._marks_for:
+            self._marks, self._marks_for = {}, key
+        got = self._marks.get(joint)
+        if got is None:
+            got = self._marks[joint] = [(t, self.ed.keys_at(joint, t)) for t in self.ed.key_times(joint)]
+        return got
 
     # -- mouse ------------------------------------------------------------------------------------
     def _drag_dt(self, imgui) -> float:

@@ -1,6 +1,11 @@
 """The editor's 3D view: the renderer's image of the pose shown, in an ImGui image, with the
 selected joint highlighted; click to pick a joint (ID buffer), drag to orbit / pan / zoom, drag the
-selected joint to turn its DOFs, or in IK mode to pull it to a target."""
+selected joint to turn its DOFs, or in IK mode to pull it to a target.
+
+The view is drawn again only when what it shows changed (the pose, the camera, the size, the
+selection, the overlay): a paused editor costs no 3D drawing. It alternates between two target
+textures, so drawing frame k + 1 never waits for the interface of frame k to finish reading the
+image of frame k (on llvmpipe that wait was most of the editor's frame)."""
 
 from __future__ import annotations
 
@@ -22,7 +27,11 @@ class View3D:
         self.renderer = Renderer(self.ctx, self.ed.scene)
         self.picker = Picker(self.renderer)
         self.size = (0, 0)
-        self._fbo = self._tex = self._depth = None
+        self._targets: list[tuple] = []  # (framebuffer, texture, depth) x 2, drawn alternately
+        self._front = 0  # the target holding the image shown
+        self._shown: tuple | None = None  # what the image shown was drawn from
+        self._shown_world: np.ndarray | None = None
+        self.redraws = 0  # 3D frames drawn (a paused editor draws none)
         self._drag: str | None = None
         self._press = (0.0, 0.0)
         self._press_joint: int | None = None
@@ -32,22 +41,46 @@ class View3D:
         self.origin = (0.0, 0.0)
 
     def _target(self, w: int, h: int) -> None:
-        if (w, h) == self.size and self._fbo is not None:
+        if (w, h) == self.size and self._targets:
             return
-        for o in (self._fbo, self._tex, self._depth):
-            if o is not None:
-                o.release()
-        self._tex = self.ctx.texture((w, h), 4)
-        self._depth = self.ctx.depth_renderbuffer((w, h))
-        self._fbo = self.ctx.framebuffer([self._tex], self._depth)
+        self._free_targets()
+        for _ in range(2):
+            tex = self.ctx.texture((w, h), 4)
+            depth = self.ctx.depth_renderbuffer((w, h))
+            self._targets.append((self.ctx.framebuffer([tex], depth), tex, depth))
         self.size = (w, h)
+        self._shown = None
 
-    def render(self) -> None:
-        """Draw the pose shown into the view's texture."""
-        r, ed = self.renderer, self.ed
+    def _free_targets(self) -> None:
+        for trio in self._targets:
+            for o in trio:
+                o.release()
+        self._targets = []
+
+    @property
+    def texture(self):
+        """The texture holding the image shown (moderngl.Texture, RGBA8 of :attr:`size`)."""
+        return self._targets[self._front][1]
+
+    def render(self, force: bool = False) -> bool:
+        """Draw the pose shown into the view's next texture, unless nothing it shows changed since
+        the last drawing (``force``: draw anyway). Returns whether it drew."""
+        r, ed, app = self.renderer, self.ed, self.app
+        world = ed.world
+        state = (r.camera.key(), self.size, ed.selected, bool(app.show_skeleton or app.ik_mode),
+                 tuple(r.background))
+        if (not force and state == self._shown and self._shown_world is not None
+                and np.array_equal(world, self._shown_world)):
+            return False
         r.selected = ed.selected
-        r.skeleton = self.app.show_skeleton or self.app.ik_mode
-        r.draw(ed.world, self._fbo, viewport=(0, 0, *self.size))
+        r.skeleton = state[3]
+        back = 1 - self._front
+        r.draw(world, self._targets[back][0], viewport=(0, 0, *self.size))
+        self._front = back
+        self._shown = state
+        self._shown_world = np.array(world, copy=True)
+        self.redraws += 1
+        return True
 
     def draw(self) -> None:
         imgui = self.app.imgui
@@ -57,7 +90,8 @@ class View3D:
         self.render()
         pos = imgui.get_cursor_screen_pos()
         self.origin = (pos.x, pos.y)
-        imgui.image(imgui.ImTextureRef(self._tex.glo), imgui.ImVec2(w, h), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        imgui.image(imgui.ImTextureRef(self.texture.glo), imgui.ImVec2(w, h), imgui.ImVec2(0, 1),
+                    imgui.ImVec2(1, 0))
         hovered = imgui.is_item_hovered()
         self._overlay(imgui)
         self._mouse(imgui, hovered)
@@ -144,6 +178,4 @@ class View3D:
     def release(self) -> None:
         self.picker.release()
         self.renderer.release()
-        for o in (self._fbo, self._tex, self._depth):
-            if o is not None:
-                o.release()
+        self._free_targets()
