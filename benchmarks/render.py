@@ -69,8 +69,9 @@ def run(sec: Section) -> None:
 
 
 def _extra_triangles(p: dict, n: int) -> int:
-    """The renderer's triangles beyond the bodies' (floor disc when drawn, two a shadow)."""
-    return 2 * n + (0 if p["floor_cached"] else 48)
+    """The renderer's triangles beyond the bodies' (the floor disc and two a shadow, unless they
+    came from the cached floor layer)."""
+    return 0 if p["floor_cached"] else 48 + 2 * n
 
 
 def _capture(sec: Section, bench) -> None:

@@ -280,11 +280,12 @@ def test_skeleton_overlay_toggles(surf, human):
     world = rest_world(human)
     r.draw(world, surf.fbo)
     off = surf.read()
-    calls_off = r.stats.draw_calls - (not r.stats.floor_cached)  # the floor is a call unless cached
+    # the floor and the shadows are a call each, unless they came from the cached floor layer
+    calls_off = r.stats.draw_calls - (0 if r.stats.floor_cached else 2)
     r.skeleton = True
     r.draw(world, surf.fbo)
     on = surf.read()
-    assert r.stats.draw_calls - (not r.stats.floor_cached) == calls_off + 2
+    assert r.stats.draw_calls - (0 if r.stats.floor_cached else 2) == calls_off + 2
     # the pivots are drawn in yellow on top of the body
     yellow = (on[..., 0] > 200) & (on[..., 1] > 200) & (on[..., 2] < 90)
     assert yellow.sum() > 20 and not ((off[..., 0] > 200) & (off[..., 1] > 200) & (off[..., 2] < 90)).any()
@@ -298,8 +299,8 @@ def test_any_number_of_bodies_takes_at_most_ten_draw_calls(surf, human, n):
     st = r.draw(rest_world(human, n), surf.fbo)
     assert st.draw_calls <= 10
     assert sum(st.lod) + st.culled == n
-    floor = 0 if st.floor_cached else r.floor_triangles
-    want = floor + 2 * n + sum(k * m.n_triangles for k, m in zip(st.lod, r.meshes, strict=True))
+    floor = 0 if st.floor_cached else r.floor_triangles + 2 * n  # the disc and a quad a shadow
+    want = floor + sum(k * m.n_triangles for k, m in zip(st.lod, r.meshes, strict=True))
     assert st.triangles == want
     r.release()
 

@@ -503,6 +503,8 @@ class Renderer:
             R, t = np.swapaxes(root[:, :3, :3], 1, 2), root[:, 3, :3]
             np.add(R @ self._centre_in_root, t, out=self._root_centres)
             np.add(R @ self._root_pivot, t, out=self._shadow_centres, casting="same_kind")
+            # to 0.1 mm: float noise in a still root's matrix must not count as a moved shadow
+            np.round(self._shadow_centres, 4, out=self._shadow_centres)
         else:
             self._root_centres[:] = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
             self._shadow_centres[:] = P[:, :3, 3]
@@ -557,13 +559,15 @@ class Renderer:
         calls = tris = 0
         cached = False
         draw_floor = self.floor if floor is None else bool(floor)
+        draw_shadows = self.shadows if shadows is None else bool(shadows)
         if draw_floor:
-            cached = self._floor(fbo, vp_rect, clear)
-            calls, tris = (0, 0) if cached else (1, self.floor_triangles)
+            cached = self._floor(fbo, vp_rect, clear, draw_shadows)
+            if not cached:
+                calls, tris = 1, self.floor_triangles
         elif clear:  # only the viewport: a host may draw the rest of its framebuffer itself
             fbo.clear(*self.background, 1.0, depth=1.0, viewport=viewport)
         self._tex.use(0)
-        if (self.shadows if shadows is None else shadows):
+        if draw_shadows and not cached:
             calls, tris = calls + 1, tris + self._draw_shadows(draw_floor or clear)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         c, t = self._draw_bodies(levels)
@@ -607,11 +611,14 @@ class Renderer:
         c = self._floor_centre
         return (float(c[0]), float(self._floor_half), float(c[1]), self.floor_y)
 
-    def _floor(self, fbo, vp_rect, clear: bool) -> bool:
-        """Clear and draw the floor; True when it came from the cached layer (the same camera, view
-        and floor as the frame before: drawn once into the layer, then copied)."""
+    def _floor(self, fbo, vp_rect, clear: bool, shadows: bool) -> bool:
+        """Clear and draw the floor; True when it came from the cached layer, shadows included (the
+        same camera, view, floor and shadow spots as the frame before: drawn once into the layer,
+        then copied). A body animated in place keeps its shadow spot: a V-ART root joint turns
+        about its own pivot, so only root motion moves it."""
         u = self._floor_uniforms()
-        key = (self._view_key, u, tuple(self.background), clear)
+        spots = self._shadow_centres.tobytes() if shadows else b""
+        key = (self._view_key, u, tuple(self.background), clear, spots)
         w, h = vp_rect[2], vp_rect[3]
         atts = fbo.color_attachments or ()
         cacheable = (clear and self.cache_floor and vp_rect[:2] == (0, 0) and tuple(fbo.size) == (w, h)
@@ -630,6 +637,8 @@ class Renderer:
             layer.use()
             layer.viewport = (0, 0, w, h)
             self._draw_floor(layer, (0, 0, w, h), u, True)
+            if shadows:
+                self._draw_shadows(True)
             self._floor_key = key
             fbo.use()
             fbo.viewport = vp_rect
