@@ -56,6 +56,7 @@ from ..errors import VartengError
 from ..scene import fk as _fk
 from ..scene.model import Scene
 from .clock import Clock
+from .root import ROOT_MODES, RootStage
 
 LAYERS = ("override", "additive")
 
@@ -125,6 +126,8 @@ class Handle:
         self.ghost = False
         self._buf: np.ndarray | None = None  # (bodies, n_dofs) sampling buffer, reused every tick
         self.watcher = None  # a FileWatcher when played with watch=True
+        self.root_motion = "in_place"  # apply | in_place | extract (set by Player.play)
+        self.epoch = 0  # bumped by a seek or a swap: the root stage carries on from the new time
 
     # -- time -------------------------------------------------------------------------------------
     def _rate(self) -> float:
@@ -146,6 +149,22 @@ class Handle:
     @property
     def speed(self) -> float:
         return self._speed
+
+    @property
+    def sequence(self) -> int:
+        """The order in which actions were started (the blend's tie-break at equal priority)."""
+        return self._seq
+
+    def body_times(self, tick: int | None = None) -> np.ndarray:
+        """Action time (s, before the loop mode) of every body at ``tick``, (bodies,)."""
+        L0 = self.local_time(tick)
+        if self._has_offsets:
+            return (L0 + self._offsets[0]) - self._offsets
+        return np.full(self.player.bodies, L0)
+
+    def blend_weight(self, tick: int | None = None) -> float:
+        """``weight`` × the fade envelope at ``tick``: the share of what is left it takes."""
+        return self._envelope(self.player.clock.tick if tick is None else tick) * self.weight
 
     def _reanchor(self) -> None:
         tick = self.player.clock.tick
@@ -184,6 +203,7 @@ class Handle:
         self._anchor_local = s + self._offsets[0]
         # the next tick reports markers passed after this point (from 0: including one at 0)
         self._prev_local = s if s > 0 else None
+        self.epoch += 1
         if self.clip.stateful:
             rng = np.random.default_rng([self.player.seed, self._seq])
             self.state = self.clip.start(self.player.bodies, rng, at=s)
@@ -230,6 +250,7 @@ class Handle:
             g.stop(crossfade)
             p._handles.append(g)
         self._reanchor()
+        self.epoch += 1
         self.action = action
         self.clip = new_clip
         self._clip_speed = new_clip.speed
@@ -311,6 +332,10 @@ class Player:
         self._stale = False  # an action was started or sought since the last tick: see _refresh
         self._pose_fresh = False  # _blend's JIT fast path wrote the pose as well
         self.jit_ticks = 0  # evaluations the JIT fast path served (varteng.runtime._tick_jit)
+        self._root = RootStage(bodies)  # per-body root transforms (varteng.runtime.root)
+        self._placed: tuple | None = None  # (key, world with the roots applied)
+        self._world_version = 0  # bumped by every evaluation (the key of _placed)
+        self._contacts = None  # a contacts.FootContacts once contacts are tracked
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -340,16 +365,89 @@ class Player:
 
     @property
     def world(self) -> np.ndarray:
-        """World matrices of :attr:`pose`: (n_joints, 4, 4) for one body, (bodies, n_joints, 4, 4)
-        for a crowd, column vectors (``scene.skeleton.forward``)."""
+        """World matrices of :attr:`pose` in world space: (n_joints, 4, 4) for one body,
+        (bodies, n_joints, 4, 4) for a crowd, column vectors: ``root @ local_world`` with
+        :attr:`root` each body's root transform. Computed when first read after a tick (a
+        renderer can take :attr:`root` as its placement and :attr:`local_world` instead)."""
+        local = self._local_world()
+        if not self._root.moving:
+            w = local
+        else:
+            key = (self._root.version, self._world_version, id(local))
+            if self._placed is None or self._placed[0] != key:
+                R = self._root.matrices().astype(local.dtype, copy=False)
+                buf = self._placed[1] if self._placed is not None and self._placed[1].shape == local.shape \
+                    and self._placed[1].dtype == local.dtype else None
+                self._placed = (key, np.matmul(R[:, None], local, out=buf))
+            w = self._placed[1]
+        w = w[0] if self.bodies == 1 else w
+        w = w.view()
+        w.flags.writeable = False
+        return w
+
+    @property
+    def local_world(self) -> np.ndarray:
+        """World matrices of :attr:`pose` before the root transform (``skeleton.forward(pose)``),
+        shaped as :attr:`world`."""
+        w = self._local_world()
+        w = w[0] if self.bodies == 1 else w
+        w = w.view()
+        w.flags.writeable = False
+        return w
+
+    def _local_world(self) -> np.ndarray:
         if self._stale:
             self._refresh()
         if self._world is None:
             self._world = self.skeleton.forward(self._pose)
-        w = self._world[0] if self.bodies == 1 else self._world
-        w = w.view()
-        w.flags.writeable = False
-        return w
+        return self._world
+
+    @property
+    def root(self) -> np.ndarray:
+        """Each body's root transform, (bodies, 4, 4) (one body: (4, 4)), float64: ``world =
+        root @ local_world``. It is the placement (:meth:`set_root`) times the root motion the
+        actions played so far (see :mod:`varteng.runtime.root`)."""
+        if self._stale:
+            self._refresh()
+        R = self._root.matrices()
+        R = R[0] if self.bodies == 1 else R
+        R = R.view()
+        R.flags.writeable = False
+        return R
+
+    def root_matrices(self) -> np.ndarray:
+        """The root transforms of every body, (bodies, 4, 4) float64 (also for one body)."""
+        return self._root.matrices()
+
+    @property
+    def contacts(self):
+        """Foot contacts (:class:`~varteng.runtime.contacts.FootContacts`) once tracked
+        (:meth:`track_contacts`, ``play(..., plant_feet=True)``), else None."""
+        return self._contacts
+
+    def track_contacts(self, feet=None, **thresholds):
+        """Detect foot contacts every tick from now on (``foot_down`` / ``foot_up`` events, and
+        :attr:`contacts`); ``feet`` and ``thresholds`` as for
+        :class:`~varteng.runtime.contacts.FootContacts`. Returns the detector (the existing one
+        when contacts are tracked already and no argument is given)."""
+        from .contacts import FootContacts
+
+        if self._contacts is None or feet is not None or thresholds:
+            self._contacts = FootContacts(self.skeleton, self.bodies, feet, **thresholds)
+        return self._contacts
+
+    def set_root(self, position, yaw: float = 0.0, body=None) -> None:
+        """Place bodies on the floor: ``position`` (3,) or (n, 3) metres, ``yaw`` degrees about +Y
+        (0: facing +Z; a scalar or one per body), ``body`` None (all), an index or a list of
+        indices. Root motion carries on from there."""
+        self._root.set_root(position, yaw, body)
+        if self._contacts is not None:
+            self._contacts.reset()  # a jump, not a speed
+
+    def joint_positions(self) -> np.ndarray:
+        """World positions of every joint's pivot now: (bodies, n_joints, 3), one body
+        (n_joints, 3), metres (:meth:`~varteng.scene.Skeleton.joint_positions` of :attr:`world`)."""
+        return self.skeleton.joint_positions(self.world)
 
     def set_pose(self, pose: np.ndarray) -> None:
         """Set the pose state of every body (``(n_dofs,)`` or ``(bodies, n_dofs)``), as if the
@@ -359,6 +457,7 @@ class Player:
         self._anim[:] = self._state
         self._pose[:] = self._state
         self._world = None
+        self._world_version += 1
 
     @property
     def handles(self) -> list[Handle]:
@@ -395,7 +494,7 @@ class Player:
     def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
              fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
              layer: str = "override", mask=None, ttl: float | None = None,
-             reload_fade: float = 0.1) -> Handle:
+             reload_fade: float = 0.1, root_motion: str | None = None, plant_feet: bool = False) -> Handle:
         """Start an action at the player's current time (plus ``offset`` seconds, a scalar or one
         per body; a negative offset starts a body part-way into the action).
 
@@ -406,7 +505,15 @@ class Player:
         (V-ART's time-to-live). ``watch=True`` (with a path) hot-reloads the file when it changes:
         each valid version is swapped in at a tick boundary with a ``reload_fade`` crossfade
         (seconds, 0 allowed) and a ``reload`` event; an invalid one keeps the playing action and
-        posts ``reload_failed`` (:mod:`varteng.runtime.watch`). :meth:`close` stops the watchers."""
+        posts ``reload_failed`` (:mod:`varteng.runtime.watch`). :meth:`close` stops the watchers.
+
+        ``root_motion``: ``apply`` (the action's root channel moves the body, accumulated across
+        loops), ``in_place`` (the channel is ignored: the body stays on its spot) or ``extract``
+        (the root follows the stance foot, for actions without a root channel); default
+        ``apply`` for an action with a root channel, ``in_place`` otherwise
+        (:mod:`varteng.runtime.root`). ``plant_feet=True`` tracks foot contacts and adds a
+        :class:`~varteng.ik.FootLock` to :attr:`constraints` (if it has none), so feet stay
+        where they came down; it needs a root that moves (``apply`` or ``extract``)."""
         if watch and not isinstance(action_or_path, (str, os.PathLike)):
             raise VartengError("play(..., watch=True) needs the action's file path, not an action object")
         if layer not in LAYERS:
@@ -418,9 +525,24 @@ class Player:
             raise VartengError(f"ttl must be a finite number of seconds >= 0, not {ttl!r}")
         path = action_or_path if isinstance(action_or_path, (str, os.PathLike)) else None
         action = self._as_action(action_or_path)
+        mode = _root_mode(action, root_motion)
+        if plant_feet and mode == "in_place":
+            raise VartengError("plant_feet=True with root_motion='in_place' contradict each other: planted feet "
+                               "need a body that moves (root_motion='apply' for an action with a root channel, "
+                               "'extract' for one without)")
         clip = action.compile(self.skeleton)
         self._seq += 1
         h = Handle(self, action, clip, weight, speed, priority, fade, offset, layer, mask, ttl, self._seq)
+        h.root_motion = mode
+        if mode == "extract" and self._root.extractor is None:
+            from .contacts import Extractor
+
+            self._root.use_extractor(Extractor(self.skeleton), lambda: self._anim)
+        if plant_feet:
+            from .ik.footlock import FootLock
+
+            if not any(isinstance(c, FootLock) for c in self.constraints):
+                self.constraints.append(FootLock())
         h.path = Path(path) if path is not None else None
         self._handles.append(h)
         self._stale = True
@@ -503,6 +625,7 @@ class Player:
         # with no constraints the JIT fast path runs FK as well, chunk by chunk (then it returns
         # the share of its threads' time that sampling and blending took)
         share = self._blend(samples, fk=not self.constraints)
+        self._root.step(self._handles, tick)
         t3 = pc()
         pose = self._pose
         if self._pose_fresh:  # the JIT fast path wrote it
@@ -516,6 +639,9 @@ class Player:
         t4 = pc()
         if share is None:
             self._forward(pose)
+        self._world_version += 1
+        if self._contacts is not None:  # once a tick (a FootLock may have done it from the motion)
+            self._contacts.update_from(self, self._contacts.feet.points_in(self._world, self._root.matrices()))
         t5 = pc()
         self._deliver()
         t6 = pc()
@@ -618,6 +744,7 @@ class Player:
         self._stale = False
         samples = self._sample(self.clock.tick, events=False)
         self._blend(samples)
+        self._root.step(self._handles, self.clock.tick, move=False)
         pose = self._pose
         if self._pose_fresh:  # the JIT fast path wrote it
             self._pose_fresh = False
@@ -626,6 +753,7 @@ class Player:
         for c in self.constraints:
             c.apply(self, pose)
         self._forward(pose)
+        self._world_version += 1
 
     def _handle_events(self, h: Handle, tick: int, L0: float, L: np.ndarray) -> None:
         clip = h.clip
@@ -802,6 +930,19 @@ class Player:
     def __repr__(self) -> str:
         return (f"<Player {self.bodies} bodies, {len(self.handles)} actions, tick {self.tick} "
                 f"({self.time:.3f} s @ {self.rate:g} Hz)>")
+
+
+def _root_mode(action, root_motion: str | None) -> str:
+    """The root motion mode of playing ``action`` (see :meth:`Player.play`), or a VartengError."""
+    has_root = bool(getattr(action, "root", None))
+    if root_motion is None:
+        return "apply" if has_root else "in_place"
+    if root_motion not in ROOT_MODES:
+        raise VartengError(f"root_motion={root_motion!r}: expected one of {', '.join(ROOT_MODES)}")
+    if root_motion == "apply" and not has_root:
+        raise VartengError(f"root_motion='apply' but action '{getattr(action, 'name', '?')}' has no root "
+                           "channel (use 'extract' to move the body by its stance foot, or 'in_place')")
+    return root_motion
 
 
 _TICK_JIT: dict[str, Any] = {}

@@ -301,3 +301,404 @@ class RootTrack:
         """The sampled root transforms (N, 4, 4) at times ``tau`` (N,)."""
         pos, rot = self.sample(tau)
         return rigid_matrix(pos, rot)
+
+
+# -- trajectories: the part of the root that accumulates ---------------------------------------------
+#
+# A root transform (position p, rotation q) splits exactly into a *trajectory* — the ground-plane
+# position (p.x, p.z) and the heading psi about +Y — and the rest: the height p.y (the *lift*) and
+# the *tilt* (q with its heading taken out). ``T(x, 0, z) Ry(psi)`` followed by ``T(0, y, 0) tilt``
+# is the whole transform again (a turn about Y leaves (0, y, 0) where it is). Root motion
+# accumulates the trajectory (a looping walk keeps going, a turning one walks a circle); the lift
+# and the tilt are taken as they are at the current time (the pelvis bob stays a bob).
+# A trajectory is an array (..., 3): x, z (metres) and psi (radians).
+
+def _rot_xz(psi: np.ndarray, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(x, z) turned by ``psi`` about +Y (Ry(psi) on (x, 0, z))."""
+    c, s = np.cos(psi), np.sin(psi)
+    return c * x + s * z, c * z - s * x
+
+
+def traj_compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The trajectory ``a`` followed by ``b`` in ``a``'s frame, (..., 3)."""
+    x, z = _rot_xz(a[..., 2], b[..., 0], b[..., 1])
+    return np.stack([a[..., 0] + x, a[..., 1] + z, a[..., 2] + b[..., 2]], axis=-1)
+
+
+def traj_inverse(a: np.ndarray) -> np.ndarray:
+    """The inverse trajectory, (..., 3)."""
+    x, z = _rot_xz(-a[..., 2], a[..., 0], a[..., 1])
+    return np.stack([-x, -z, -a[..., 2]], axis=-1)
+
+
+def traj_power(e: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """``e`` composed with itself ``m`` times (``m`` >= 0 integers, (...,)), in closed form: work
+    does not grow with ``m``. Translation: ``sum_{i<m} Ry(i psi) d``, a geometric series."""
+    m = np.asarray(m, dtype=np.float64)
+    psi = np.broadcast_to(e[..., 2], m.shape)
+    d = e[..., 0] + 1j * e[..., 1]  # Ry(psi) is multiplication by exp(-i psi) on x + i z
+    small = np.abs(psi) < 1e-9
+    r = np.exp(-1j * np.where(small, 1.0, psi))
+    series = np.where(small, m + 0j, (1.0 - r ** m) / np.where(small, 1.0, 1.0 - r))
+    s = d * series
+    return np.stack([s.real, s.imag, m * psi], axis=-1)
+
+
+def wrap_angle(a: np.ndarray) -> np.ndarray:
+    """Angles (radians) wrapped into [-pi, pi)."""
+    return np.mod(np.asarray(a) + np.pi, 2.0 * np.pi) - np.pi
+
+
+def split_root(position: np.ndarray, rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A root transform (positions (N, 3), unit quaternions (N, 4)) as trajectory (N, 3), lift
+    (N,) metres and tilt (N, 4) quaternions (see above)."""
+    psi = quat_yaw(rotation)
+    tilt = quat_mul(yaw_quat(-psi), rotation)
+    traj = np.stack([position[:, 0], position[:, 2], psi], axis=-1)
+    return traj, position[:, 1].copy(), tilt
+
+
+def root_matrices(pos: np.ndarray, heading: np.ndarray, lift: np.ndarray, tilt: np.ndarray | None,
+                  out: np.ndarray | None = None) -> np.ndarray:
+    """Root transforms (B, 4, 4) ``T(x, y + lift, z) Ry(heading) tilt`` of placements ``pos``
+    (B, 3) metres, ``heading`` (B,) radians, ``lift`` (B,) metres and ``tilt`` (B, 4) (None: no
+    tilt)."""
+    B = pos.shape[0]
+    if out is None:
+        out = np.zeros((B, 4, 4))
+        out[:, 3, 3] = 1.0
+    r = quat_to_matrix(yaw_quat(heading)) if tilt is None else quat_to_matrix(quat_mul(yaw_quat(heading), tilt))
+    out[:, :3, :3] = r
+    out[:, 0, 3] = pos[:, 0]
+    out[:, 1, 3] = pos[:, 1] + lift
+    out[:, 2, 3] = pos[:, 2]
+    return out
+
+
+class TrajectoryTrack:
+    """A :class:`RootTrack` split for root motion: ``sample(tau)`` gives trajectory, lift and
+    tilt at times inside the action; :meth:`motion` the accumulated trajectory at unbounded action
+    times (loops included), :meth:`delta` the trajectory moved between two action times.
+
+    For ``repeat`` the trajectory after ``k`` whole loops and ``tau`` seconds is ``G^k T(tau)``
+    with ``G = T(length) T(0)^-1`` (products of rigid motions, applied right to left): each loop
+    carries on from where the last one ended, so k loops of a straight walk move the body k times
+    one loop's displacement. ``ping-pong`` goes back along its path; ``once`` holds its end.
+    """
+
+    def __init__(self, track: RootTrack, loop: str):
+        self.track = track
+        self.loop = loop
+        self.length = track.length
+        self.rotates = track.rotates
+        t0, _, _ = self.sample(np.zeros(1))
+        tT, _, _ = self.sample(np.full(1, self.length))
+        self.first = t0[0]
+        self.loop_step = traj_compose(tT, traj_inverse(t0))[0]  # E, in the world frame of T(0)
+
+    def sample(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """(trajectory (N, 3), lift (N,), tilt (N, 4) or None when the track does not rotate)."""
+        pos, rot = self.track.sample(tau)
+        if not self.rotates:
+            traj = np.stack([pos[:, 0], pos[:, 2], np.zeros(pos.shape[0])], axis=-1)
+            return traj, pos[:, 1].copy(), None
+        return split_root(pos, rot)
+
+    def split_time(self, L: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(loops completed (N,) float, time inside the action (N,)) of action times ``L``."""
+        from .clip import loop_time
+
+        T = self.length
+        L = np.maximum(np.asarray(L, dtype=np.float64), 0.0)
+        if self.loop == "repeat" and T > 0:
+            k = np.floor(L / T)
+            tau = L - k * T
+            tau = np.where(tau >= T, 0.0, tau)  # fmod rounding: a full period is the next loop
+            k = np.where(L - k * T >= T, k + 1, k)
+            return k, tau
+        return np.zeros_like(L), loop_time(L, T, self.loop)
+
+    def motion(self, L: np.ndarray) -> np.ndarray:
+        """The accumulated trajectory (N, 3) at action times ``L`` (N,): ``G^k T(tau)``."""
+        k, tau = self.split_time(L)
+        tr, _, _ = self.sample(tau)
+        if not np.any(k):
+            return tr
+        return traj_compose(traj_power(np.broadcast_to(self.loop_step, tr.shape), k), tr)
+
+    def delta(self, La: np.ndarray, Lb: np.ndarray, prev: np.ndarray | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+        """The trajectory moved from action times ``La`` to ``Lb`` (N,) in the frame of the body
+        at ``La``, ``T(tau_a)^-1 G^m T(tau_b)`` with ``m`` the loops completed in between, (N, 3);
+        the trajectory sample at ``Lb`` (pass it back as ``prev`` next time: the sample at
+        ``La``), and the lift (N,) and tilt (N, 4) or None at ``Lb``.
+
+        Only samples inside a loop and whole loops in closed form enter, so the numbers stay
+        small however long the action has played."""
+        ka, ta = self.split_time(La)
+        kb, tb = self.split_time(Lb)
+        if prev is None:
+            prev, _, _ = self.sample(ta)
+        cur, lift, tilt = self.sample(tb)
+        m = kb - ka
+        if not np.any(m):
+            d = traj_compose(traj_inverse(prev), cur)
+        else:
+            g = traj_power(np.broadcast_to(self.loop_step, cur.shape), m)
+            d = traj_compose(traj_compose(traj_inverse(prev), g), cur)
+        d[..., 2] = wrap_angle(d[..., 2])
+        return d, cur, lift, tilt
+
+
+# -- the player's root stage --------------------------------------------------------------------------
+
+ROOT_MODES = ("apply", "in_place", "extract")
+
+
+class _HandleRoot:
+    """What the root stage keeps of one playing action between ticks."""
+
+    __slots__ = ("key", "track", "prev_L", "prev", "epoch", "lift", "tilt")
+
+    def __init__(self) -> None:
+        self.key: tuple | None = None
+        self.track: TrajectoryTrack | None = None
+        self.prev_L: np.ndarray | None = None
+        self.prev: np.ndarray | None = None
+        self.epoch = -1
+        self.lift: np.ndarray | None = None
+        self.tilt: np.ndarray | None = None
+
+
+def track_of(action) -> TrajectoryTrack | None:
+    """The trajectory track of ``action``'s root channel (None: it has none); compiled once per
+    version of the channel and the action's timing."""
+    keys = getattr(action, "root", None)
+    if not keys:
+        return None
+    key = (action.root_version, action.loop, float(action.length))
+    cache = getattr(action, "_root_track_cache", None)
+    if cache is not None and cache[0] == key:
+        return cache[1]
+    tr = TrajectoryTrack(RootTrack(keys, float(action.length)), action.loop)
+    action.__dict__["_root_track_cache"] = (key, tr)
+    return tr
+
+
+class RootStage:
+    """Per-body root transforms of a :class:`~varteng.runtime.Player` and the root stage of its
+    tick (after the blend, before the constraints).
+
+    State per body (B bodies): ``pos`` (B, 3) the trajectory's x and z and the placement's height
+    y, metres; ``heading`` (B,) radians about +Y; ``lift`` (B,) metres and ``tilt`` (B, 4) (or
+    None: no tilt) taken from the root channels at the current time. The root transform is
+    ``T(x, y + lift, z) Ry(heading) tilt`` (:func:`root_matrices`).
+
+    Each playing override action whose ``root_motion`` is ``apply`` (or ``extract``) writes the
+    root like one more channel, under the DOFs' rule: in blend order (priority, then start) it
+    takes ``min(weight × fade, what is left)`` of it per body, and the trajectory moves by the
+    weighted sum of the actions' deltas since the last tick (what is left moves nothing, as a DOF
+    no action writes holds). Lift and tilt blend by value, what is left coming from their held
+    state. The first tick an action runs on a body nothing has moved yet (a new player, or just
+    after :meth:`set_root`), the body takes the action's trajectory at its start time, so an
+    imported capture plays where it was captured; afterwards it only moves by deltas, so
+    restarting or crossfading never snaps the body back.
+    """
+
+    def __init__(self, bodies: int):
+        B = int(bodies)
+        self.bodies = B
+        self.pos = np.zeros((B, 3))
+        self.heading = np.zeros(B)
+        self.lift = np.zeros(B)
+        self.lift_state = np.zeros(B)
+        self.tilt: np.ndarray | None = None
+        self.tilt_state: np.ndarray | None = None
+        self.fresh = np.ones(B, dtype=bool)
+        self.moving = False          # some body's root is not the identity
+        self.version = 0             # bumped whenever a root changes
+        self._states: dict[int, _HandleRoot] = {}
+        self._matrices: np.ndarray | None = None
+        self._matrices_version = -1
+        self.extractor = None        # a contacts.Extractor once an action extracts its root motion
+        self._anim = None            # () -> the animated pose (B, D), for the extractor
+        self._extract_key = None
+        self._extract_points: np.ndarray | None = None
+        self.evaluations = 0         # bumped by every step: the key of the extractor's cache
+
+    def use_extractor(self, extractor, animated_pose) -> None:
+        """Extract root motion with ``extractor`` (:class:`~varteng.runtime.contacts.Extractor`)
+        from the poses ``animated_pose()`` returns ((B, n_dofs), this tick's blend)."""
+        self.extractor = extractor
+        self._anim = animated_pose
+
+    # -- state ----------------------------------------------------------------------------------
+    def matrices(self) -> np.ndarray:
+        """Root transforms (B, 4, 4), float64 (cached until a root changes)."""
+        if self._matrices is None or self._matrices_version != self.version:
+            self._matrices = root_matrices(self.pos, self.heading, self.lift, self.tilt, self._matrices)
+            self._matrices_version = self.version
+        return self._matrices
+
+    def set_root(self, position, yaw: float = 0.0, body=None) -> None:
+        """Place bodies: ``position`` (3,) or (n, 3) metres, ``yaw`` degrees about +Y (scalar or
+        (n,)), ``body`` None (every body), an index or a sequence of n indices. The bodies count
+        as not moved (see the class doc); their lift and tilt carry on."""
+        idx = np.arange(self.bodies) if body is None else np.atleast_1d(np.asarray(body))
+        if idx.dtype.kind not in "iu" or idx.ndim != 1:
+            raise VartengError(f"body must be None, an index or a list of indices, not {body!r}")
+        if np.any((idx < 0) | (idx >= self.bodies)):
+            raise VartengError(f"body {body!r} is out of range (the player has {self.bodies} bodies)")
+        p = np.asarray(position, dtype=np.float64)
+        if p.shape not in ((3,), (idx.size, 3)):
+            raise VartengError(f"position must be (3,) or ({idx.size}, 3) metres, not shape {p.shape}")
+        if not np.all(np.isfinite(p)) or np.any(np.abs(p) > MAX_POSITION):
+            raise VartengError(f"position must be finite metres within ±{MAX_POSITION:g}")
+        y = np.asarray(yaw, dtype=np.float64)
+        if y.shape not in ((), (idx.size,)) or not np.all(np.isfinite(y)):
+            raise VartengError(f"yaw must be a finite number of degrees (or one per body), not {yaw!r}")
+        self.pos[idx] = p
+        self.heading[idx] = np.radians(y)
+        self.fresh[idx] = True
+        self._changed()
+
+    def _changed(self) -> None:
+        self.version += 1
+        self.moving = True
+
+    def forget(self, handle) -> None:
+        self._states.pop(id(handle), None)
+
+    # -- the stage ------------------------------------------------------------------------------
+    def step(self, handles, tick: int, move: bool = True, anim_world=None) -> None:
+        """Move every body's root for ``tick`` from the playing ``handles`` (the player's, in
+        start order). ``move=False`` (re-evaluating the current tick) only starts new actions."""
+        live = {id(h) for h in handles}
+        for k in [k for k in self._states if k not in live]:
+            del self._states[k]
+        self.evaluations += 1
+        writers = [h for h in handles if h.layer == "override" and h.root_motion != "in_place" and h.playing]
+        if not writers:
+            return
+        writers.sort(key=lambda h: (-h.priority, h.sequence))
+        B = self.bodies
+        parts = []
+        for h in writers:
+            st = self._states.get(id(h))
+            if st is None:
+                st = self._states[id(h)] = _HandleRoot()
+            L = h.body_times(tick)
+            d, lift, tilt = self._handle_delta(h, st, L, move)  # every writer's time moves on
+            parts.append((h.blend_weight(tick), L >= 0.0, d, lift, tilt))
+        w0, started0, d, lift, tilt = parts[0]
+        if w0 >= 1.0 and started0.all():
+            # the common case: the first writer, at full weight, on every body: it takes it all
+            self._apply(d, None, lift, tilt)
+            return
+        acc = np.zeros((B, 3))
+        rem = np.ones(B)
+        lift_acc = np.zeros(B)
+        tilt_acc = None
+        base = self.tilt_state if self.tilt_state is not None else _identity_quats(B)
+        for w, started, d, lift, tilt in parts:
+            take = np.minimum(np.where(started, min(w, 1.0), 0.0), rem)
+            if d is not None:
+                acc += take[:, None] * d
+            if lift is not None:
+                lift_acc += take * lift
+            else:  # no lift of its own: it holds the state's
+                lift_acc += take * self.lift_state
+            if tilt is not None or tilt_acc is not None or self.tilt_state is not None:
+                tilt_acc = np.zeros((B, 4)) if tilt_acc is None else tilt_acc
+                t = base if tilt is None else np.where((np.sum(tilt * base, axis=1) < 0)[:, None], -tilt, tilt)
+                tilt_acc += take[:, None] * t
+            rem = rem - take
+        self._apply(acc, rem, lift_acc, tilt_acc)
+
+    def _handle_delta(self, h, st: _HandleRoot, L: np.ndarray, move: bool):
+        """(trajectory delta (B, 3) or None, lift (B,), tilt (B, 4) or None) of one action."""
+        if h.root_motion == "extract":
+            return self._extract_delta(h, st, move)
+        track = track_of(h.action)
+        if track is None:
+            return None, None, None
+        key = (id(track), h.epoch)
+        if st.key != key or st.prev_L is None:
+            # a new action, a seek, a swap or an edited root channel: carry on from here
+            first = st.key is None or st.key[1] != h.epoch or st.prev_L is None
+            st.key = key
+            st.track = track
+            cur, lift, tilt = track.sample(track.split_time(L)[1])
+            if first and self.fresh.any():
+                self._absorb(track.motion(L))
+            st.prev_L, st.prev, st.lift, st.tilt = L.copy(), cur, lift, tilt
+            return None, lift, tilt
+        if not move:
+            return None, st.lift, st.tilt
+        d, cur, lift, tilt = track.delta(st.prev_L, L, st.prev)
+        st.prev_L, st.prev, st.lift, st.tilt = L.copy(), cur, lift, tilt
+        return d, lift, tilt
+
+    def _extract_delta(self, h, st: _HandleRoot, move: bool):
+        """The stance foot's travel (contacts.Extractor) since the last tick, and the lift that
+        puts the lowest sole on the floor, from the animated pose."""
+        ex = self.extractor
+        if ex is None or self._anim is None:
+            return None, None, None
+        if self._extract_key != self.evaluations:
+            W = ex.skeleton.forward(self._anim())
+            self._extract_points = ex.feet.points_in(W.reshape(-1, *W.shape[-3:]))
+            self._extract_key = self.evaluations
+        cur = self._extract_points
+        key = ("extract", h.epoch)
+        if st.key != key or st.prev is None or not move:
+            st.key, st.prev = key, cur
+            return None, ex.step(None, cur)[1], None
+        d, lift = ex.step(st.prev, cur)
+        st.prev = cur
+        return d, lift, None
+
+    def _absorb(self, motion: np.ndarray) -> None:
+        """Bodies nothing has moved yet take ``motion`` (B, 3) on top of their placement."""
+        f = self.fresh
+        place = np.stack([self.pos[f, 0], self.pos[f, 2], self.heading[f]], axis=-1)
+        t = traj_compose(place, motion[f])
+        self.pos[f, 0], self.pos[f, 2], self.heading[f] = t[:, 0], t[:, 1], t[:, 2]
+        self.fresh[:] = False
+        self._changed()
+
+    def _apply(self, d: np.ndarray | None, rem: np.ndarray | None, lift: np.ndarray | None,
+               tilt: np.ndarray | None) -> None:
+        """Move by the blended trajectory delta ``d`` (B, 3); lift and tilt blended by value,
+        ``rem`` (B,) the share left to the held state (None: nothing left)."""
+        if d is not None:
+            x, z = _rot_xz(self.heading, d[:, 0], d[:, 1])
+            self.pos[:, 0] += x
+            self.pos[:, 2] += z
+            if np.any(d[:, 2]):
+                self.heading += d[:, 2]
+            self.fresh[:] = False
+        if lift is not None:
+            full = rem <= 0.0 if rem is not None else None
+            if full is None or full.all():
+                self.lift[:] = lift
+                self.lift_state[:] = lift
+            else:
+                self.lift[:] = lift + rem * self.lift_state
+                self.lift_state[full] = self.lift[full]
+        if tilt is not None:
+            if rem is None:
+                self.tilt = self.tilt_state = tilt
+            else:
+                base = self.tilt_state if self.tilt_state is not None else _identity_quats(self.bodies)
+                q = tilt + rem[:, None] * base
+                q /= np.linalg.norm(q, axis=1, keepdims=True)
+                self.tilt = q
+                self.tilt_state = np.where((rem <= 0.0)[:, None], q, base)
+        self._changed()
+
+
+def _identity_quats(n: int) -> np.ndarray:
+    q = np.zeros((n, 4))
+    q[:, 3] = 1.0
+    return q

@@ -4,6 +4,7 @@
   batch, by ``"ccd"`` (:mod:`.ccd`), ``"dls"`` (:mod:`.dls`) or ``"two-bone"`` (:mod:`.twobone`).
 - :func:`effector_point`: an effector's default point (the pivot of its joint's first DOF).
 - :class:`Pin`: a player constraint holding an effector on a world point while actions play.
+- :class:`FootLock`: a player constraint keeping feet where they came down (planted feet).
 - :func:`key_ik_pose`: solved DOF values as keys of a keyframe action; :func:`pose_action`.
 - :mod:`.bench`: the functions the benchmarks time.
 
@@ -19,9 +20,10 @@ positions, (n_dofs,) for one body or (B, n_dofs) for a batch.
 """
 
 from .common import IKResult, effector_point
+from .footlock import FootLock
 from .keys import key_ik_pose, pose_action
 from .pin import Pin
 from .solve import METHODS, Goal, solve, solve_many
 
-__all__ = ["METHODS", "Goal", "IKResult", "Pin", "effector_point", "key_ik_pose", "pose_action", "solve",
+__all__ = ["METHODS", "FootLock", "Goal", "IKResult", "Pin", "effector_point", "key_ik_pose", "pose_action", "solve",
            "solve_many"]

@@ -1,0 +1,235 @@
+"""Feet: their soles, their contacts with the floor, and root motion extracted from them.
+
+- :class:`Feet`: which joints are feet and where their soles are — a heel and a toe point per
+  foot in the foot joint's coordinates, found from the geometry hanging from the joint (the
+  lowest rear and front points of its spheres and cylinders in the rest model; a foot without
+  geometry uses its pivot). :meth:`Feet.points` gives them in world space for a batch of world
+  matrices.
+- :class:`FootContacts`: contacts detected from the motion, per body and foot, with hysteresis: a
+  foot comes down when its lowest sole point is within ``down_height`` of the floor and moves
+  slower than ``down_speed`` horizontally; it lifts when it rises above ``up_height`` or moves
+  faster than ``up_speed``. Each change is a ``foot_down`` / ``foot_up`` event of the player
+  (``name``: the foot joint, ``detail``: a :class:`Contact`).
+- :class:`Extractor`: root motion for ``play(..., root_motion="extract")``: the body moves so that
+  its stance foot does not — the horizontal travel of the sole points, weighted towards the
+  lowest (a soft minimum over the heights, so double support hands over smoothly), and the body
+  is lifted so that its lowest sole point is on the floor.
+
+Heights are world Y above ``floor`` (metres, default 0); speeds are metres per second.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import VartengError
+
+#: contact events delivered per tick at most (the rest are in :attr:`FootContacts.down` only)
+MAX_CONTACT_EVENTS = 256
+
+
+def _geometry_box(sk, j: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """Bounding box (lo, hi) (3,) in the rest model of the spheres and cylinders of joint j."""
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for a in sk.attachments:
+        if a.joint != j:
+            continue
+        n = a.node
+        if n.kind == "sphere":
+            c = a.local[:3, 3]
+            r = float(n.radius)
+            lo, hi = np.minimum(lo, c - r), np.maximum(hi, c + r)
+        elif n.kind == "cylinder":
+            r, h = float(n.radius), float(n.height)
+            for z in (0.0, h):
+                for ang in np.linspace(0.0, 2 * math.pi, 16, endpoint=False):
+                    p = a.local @ np.array([r * math.cos(ang), r * math.sin(ang), z, 1.0])
+                    lo, hi = np.minimum(lo, p[:3]), np.maximum(hi, p[:3])
+    if not np.all(np.isfinite(lo)):
+        return None
+    return lo, hi
+
+
+class Feet:
+    """The feet of a skeleton: ``joints`` (F,) indices, ``points`` (F, 2, 3) heel and toe in each
+    foot joint's coordinates (metres; for the rest model, where the body faces +Z).
+
+    ``names``: foot joints (default: every joint whose name contains ``foot``, e.g. the
+    humanoid's ``L_footJoint`` and ``R_footJoint``). A skeleton without feet raises
+    :class:`VartengError`."""
+
+    def __init__(self, skeleton, names: Sequence[str] | None = None):
+        sk = skeleton
+        if names is None:
+            names = [n for n in sk.joint_names if "foot" in n.lower()]
+        if not names:
+            raise VartengError("this skeleton has no feet (no joint named '*foot*'; pass the foot joints' names)")
+        self.skeleton = sk
+        self.names = list(names)
+        self.joints = np.array([sk.joint_index(n) for n in self.names], dtype=np.int64)
+        zero = sk.forward(sk.zero_pose())
+        pts = np.zeros((len(self.names), 2, 3))
+        for f, j in enumerate(self.joints):
+            box = _geometry_box(sk, int(j))
+            pivot_model = (zero[j] @ np.append(sk.pivot[j], 1.0))[:3]
+            if box is None:
+                model = np.array([pivot_model, pivot_model])
+            else:
+                lo, hi = box
+                model = np.array([[pivot_model[0], lo[1], lo[2]], [pivot_model[0], lo[1], hi[2]]])
+            inv = np.linalg.inv(zero[j])
+            pts[f] = (inv[:3, :3] @ model.T).T + inv[:3, 3]
+        self.points = pts
+
+    @property
+    def count(self) -> int:
+        return len(self.names)
+
+    def points_in(self, world: np.ndarray, root: np.ndarray | None = None) -> np.ndarray:
+        """Sole points (B, F, 2, 3) of world matrices ``world`` (B, J, 4, 4), float64; with
+        ``root`` (B, 4, 4) they are moved by it (``world`` then being the local world)."""
+        W = np.asarray(world)[:, self.joints].astype(np.float64, copy=False)  # (B, F, 4, 4)
+        if root is not None:
+            W = np.matmul(root[:, None], W)
+        p = np.einsum("bfij,fkj->bfki", W[..., :3, :3], self.points)
+        p += W[..., None, :3, 3]
+        return p
+
+
+@dataclass(frozen=True)
+class Contact:
+    """The ``detail`` of a ``foot_down`` / ``foot_up`` event: ``body`` index, ``foot`` index in
+    :attr:`Feet.names`, ``position`` (3,) of the lowest sole point (world, metres)."""
+
+    body: int
+    foot: int
+    position: tuple[float, float, float]
+
+
+class FootContacts:
+    """Foot contacts of every body from the motion, with hysteresis (see the module doc).
+
+    ``down`` (B, F) bool: the feet on the floor now; ``anchor`` (B, F, 3): where each foot's
+    lowest sole point was when it came down (world metres); ``slip`` (B, F, 3): how far the
+    contact has slid horizontally since (world metres; summed tick by tick on the sole point that
+    is lowest, so a foot rolling from heel to toe does not count as sliding); ``height`` and
+    ``speed`` (B, F): the last tick's values. ``down_height`` < ``up_height`` (m) and ``down_speed`` < ``up_speed``
+    (m/s) are the two thresholds of the hysteresis; ``floor`` the floor's height (m).
+    """
+
+    def __init__(self, skeleton, bodies: int, feet: Sequence[str] | None = None, *, floor: float = 0.0,
+                 down_height: float = 0.03, up_height: float = 0.05, down_speed: float = 0.25,
+                 up_speed: float = 0.5):
+        vals = {"floor": floor, "down_height": down_height, "up_height": up_height,
+                "down_speed": down_speed, "up_speed": up_speed}
+        for n, v in vals.items():
+            if not math.isfinite(float(v)):
+                raise VartengError(f"{n}={v!r} must be a finite number")
+        if not 0 < down_height < up_height:
+            raise VartengError(f"need 0 < down_height ({down_height}) < up_height ({up_height}) metres")
+        if not 0 < down_speed < up_speed:
+            raise VartengError(f"need 0 < down_speed ({down_speed}) < up_speed ({up_speed}) m/s")
+        self.feet = feet if isinstance(feet, Feet) else Feet(skeleton, feet)
+        F = self.feet.count
+        self.bodies = int(bodies)
+        self.floor = float(floor)
+        self.down_height, self.up_height = float(down_height), float(up_height)
+        self.down_speed, self.up_speed = float(down_speed), float(up_speed)
+        self.down = np.zeros((self.bodies, F), dtype=bool)
+        self.anchor = np.zeros((self.bodies, F, 3))
+        self.height = np.full((self.bodies, F), np.inf)
+        self.speed = np.zeros((self.bodies, F))
+        self.lowest = np.zeros((self.bodies, F, 3))
+        self.slip = np.zeros((self.bodies, F, 3))
+        self._prev_points: np.ndarray | None = None
+        self.tick = -1  # the tick of the last update
+
+    def update_from(self, player, points: np.ndarray) -> None:
+        """:meth:`update` for ``player``'s current tick (once per tick: a second call in the same
+        tick does nothing), posting ``foot_down`` / ``foot_up`` events to it."""
+        tick = player.tick
+        if tick == self.tick:
+            return
+        came, left = self.update(points, player.dt, tick)
+        n = 0
+        for kind, (bs, fs) in (("foot_down", came), ("foot_up", left)):
+            for b, f in zip(bs.tolist(), fs.tolist(), strict=True):
+                if n >= MAX_CONTACT_EVENTS:
+                    return
+                pos = tuple(float(x) for x in self.lowest[b, f])
+                player.post_event(kind, None, self.feet.names[f], Contact(b, f, pos))  # type: ignore[arg-type]
+                n += 1
+
+    def reset(self) -> None:
+        """Forget the previous points (after a jump: the next update measures no speed)."""
+        self._prev_points = None
+
+    def update(self, points: np.ndarray, dt: float, tick: int) -> tuple[np.ndarray, np.ndarray]:
+        """Update from sole points (B, F, 2, 3) in world space ``dt`` seconds after the last
+        ones; returns the (body, foot) index arrays of feet that came down and that lifted."""
+        self.tick = tick
+        h = points[..., 1] - self.floor                              # (B, F, 2)
+        low = np.argmin(h, axis=2)                                   # the lower of heel and toe
+        height = np.take_along_axis(h, low[..., None], axis=2)[..., 0]
+        prev = self._prev_points
+        sel = low[..., None, None].repeat(3, axis=3)
+        if prev is None or dt <= 0:
+            speed = np.zeros_like(height)
+            moved = np.zeros(height.shape + (3,))
+        else:
+            # the same material point's motion (the lowest now), not a jump from heel to toe
+            moved = np.take_along_axis(points - prev, sel, axis=2)[:, :, 0]   # (B, F, 3)
+            speed = np.hypot(moved[..., 0], moved[..., 2]) / dt
+        self._prev_points = points
+        self.lowest = np.take_along_axis(points, sel, axis=2)[:, :, 0]
+        was = self.down
+        down_now = np.where(was, (height <= self.up_height) & (speed <= self.up_speed),
+                            (height <= self.down_height) & (speed <= self.down_speed))
+        came = down_now & ~was
+        left = was & ~down_now
+        stay = down_now & was
+        self.slip[..., 0] += np.where(stay, moved[..., 0], 0.0)
+        self.slip[..., 2] += np.where(stay, moved[..., 2], 0.0)
+        if came.any():
+            self.anchor[came] = self.lowest[came]
+            self.slip[came] = 0.0
+        self.down = down_now
+        self.height, self.speed = height, speed
+        return np.nonzero(came), np.nonzero(left)
+
+
+class Extractor:
+    """Root motion extracted from the motion (``root_motion="extract"``): see the module doc.
+
+    ``softness`` (m): the soft minimum's scale; a foot ``softness`` higher than the lowest one
+    counts e⁻¹ as much."""
+
+    def __init__(self, skeleton, feet: Feet | None = None, softness: float = 0.01):
+        self.skeleton = skeleton
+        self.feet = feet if feet is not None else Feet(skeleton)
+        self.softness = float(softness)
+
+    def weights(self, pts: np.ndarray) -> np.ndarray:
+        """Soft-minimum weights (B, F, 2) of the sole points' heights, summing to 1 per body."""
+        h = pts[..., 1]
+        B = h.shape[0]
+        flat = h.reshape(B, -1)
+        e = np.exp(-(flat - flat.min(axis=1, keepdims=True)) / self.softness)
+        return (e / e.sum(axis=1, keepdims=True)).reshape(h.shape)
+
+    def step(self, prev: np.ndarray | None, cur: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+        """(trajectory delta (B, 3) or None without ``prev``, lift (B,)) from sole points
+        ``prev`` and ``cur`` (B, F, 2, 3) in body space."""
+        lift = -cur[..., 1].reshape(cur.shape[0], -1).min(axis=1)
+        if prev is None:
+            return None, lift
+        w = self.weights(cur)
+        d = cur - prev
+        dx = -(w * d[..., 0]).reshape(cur.shape[0], -1).sum(axis=1)
+        dz = -(w * d[..., 2]).reshape(cur.shape[0], -1).sum(axis=1)
+        return np.stack([dx, dz, np.zeros_like(dx)], axis=-1), lift
