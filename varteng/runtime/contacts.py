@@ -8,8 +8,11 @@
 - :class:`FootContacts`: contacts detected from the motion, per body and foot, with hysteresis: a
   foot comes down when its lowest sole point is within ``down_height`` of the floor and moves
   slower than ``down_speed`` horizontally; it lifts when it rises above ``up_height`` or moves
-  faster than ``up_speed``. Each change is a ``foot_down`` / ``foot_up`` event of the player
-  (``name``: the foot joint, ``detail``: a :class:`Contact`).
+  faster than ``up_speed``. Changes are ``foot_down`` / ``foot_up`` events of the player, one
+  per foot and tick for all the bodies whose foot changed (``name``: the foot joint,
+  ``detail``: a :class:`Contact` with those bodies and where their feet are), so a crowd of
+  thousands posts a few events a tick, not thousands. For a crowd the per-tick work runs a
+  numba kernel (:mod:`varteng.runtime._root_jit`, the numpy code its tested reference).
 - :class:`Extractor`: root motion for ``play(..., root_motion="extract")``: the body moves so that
   its stance foot does not — the horizontal travel of the sole points, weighted towards the
   lowest (a soft minimum over the heights, so double support hands over smoothly), and the body
@@ -28,8 +31,8 @@ import numpy as np
 
 from ..errors import VartengError
 
-#: contact events delivered per tick at most (the rest are in :attr:`FootContacts.down` only)
-MAX_CONTACT_EVENTS = 256
+#: from this many bodies the contact update runs the numba kernel (when the JIT is on)
+JIT_MIN_BODIES = 64
 
 
 def _geometry_box(sk, j: int) -> tuple[np.ndarray, np.ndarray] | None:
@@ -101,14 +104,25 @@ class Feet:
         return p
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Contact:
-    """The ``detail`` of a ``foot_down`` / ``foot_up`` event: ``body`` index, ``foot`` index in
-    :attr:`Feet.names`, ``position`` (3,) of the lowest sole point (world, metres)."""
+    """The ``detail`` of a ``foot_down`` / ``foot_up`` event: ``foot`` index in
+    :attr:`Feet.names`, ``bodies`` (n,) the indices of the bodies whose foot came down (or
+    lifted) this tick, ``positions`` (n, 3) where their lowest sole points are (world, metres)."""
 
-    body: int
     foot: int
-    position: tuple[float, float, float]
+    bodies: np.ndarray
+    positions: np.ndarray
+
+    @property
+    def body(self) -> int:
+        """The first body's index (the body, for a player of one)."""
+        return int(self.bodies[0])
+
+    @property
+    def position(self) -> tuple[float, float, float]:
+        """The first body's sole point."""
+        return tuple(float(x) for x in self.positions[0])  # type: ignore[return-value]
 
 
 class FootContacts:
@@ -146,37 +160,66 @@ class FootContacts:
         self.speed = np.zeros((self.bodies, F))
         self.lowest = np.zeros((self.bodies, F, 3))
         self.slip = np.zeros((self.bodies, F, 3))
+        self.change = np.zeros((self.bodies, F), dtype=np.int8)
         self._prev_points: np.ndarray | None = None
+        self._has_prev = False
         self.tick = -1  # the tick of the last update
 
-    def update_from(self, player, points: np.ndarray) -> None:
-        """:meth:`update` for ``player``'s current tick (once per tick: a second call in the same
-        tick does nothing), posting ``foot_down`` / ``foot_up`` events to it."""
+    def update_world(self, player, world: np.ndarray, roots) -> None:
+        """Update for ``player``'s current tick from its local world matrices ``world`` (B, J, 4,
+        4) and root transforms ``roots``: the root stage's parts (pos, heading, lift, tilt) (see
+        :meth:`varteng.runtime.root.RootStage.parts`); once per tick (a second call in the same
+        tick does nothing). Posts the ``foot_down`` / ``foot_up`` events."""
         tick = player.tick
         if tick == self.tick:
             return
-        came, left = self.update(points, player.dt, tick)
-        n = 0
-        for kind, (bs, fs) in (("foot_down", came), ("foot_up", left)):
-            for b, f in zip(bs.tolist(), fs.tolist(), strict=True):
-                if n >= MAX_CONTACT_EVENTS:
-                    return
-                pos = tuple(float(x) for x in self.lowest[b, f])
-                player.post_event(kind, None, self.feet.names[f], Contact(b, f, pos))  # type: ignore[arg-type]
-                n += 1
+        w = np.asarray(world).reshape(-1, *np.shape(world)[-3:])
+        if self.bodies >= JIT_MIN_BODIES and _jit_on():
+            self._update_jit(w, roots, player.dt, tick)
+        else:
+            from .root import root_matrices
+
+            self.update(self.feet.points_in(w, root_matrices(*roots)), player.dt, tick)
+        F = self.feet.count
+        for f in range(F):
+            col = self.change[:, f]
+            if not col.any():
+                continue
+            for kind, code in (("foot_down", 1), ("foot_up", -1)):
+                bodies = np.flatnonzero(col == code)
+                if bodies.size:
+                    player.post_event(kind, None, self.feet.names[f], Contact(f, bodies, self.lowest[bodies, f]))
+
+    def _update_jit(self, world: np.ndarray, roots, dt: float, tick: int) -> None:
+        from . import _root_jit
+        from ..scene import fk
+
+        self.tick = tick
+        if self._prev_points is None:
+            self._prev_points = np.zeros((self.bodies, self.feet.count, 2, 3))
+            self._has_prev = False
+        pos, heading, lift, tilt = roots
+        args = (world, self.feet.joints, self.feet.points, pos, heading, lift,
+                np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev, self._prev_points, float(dt), self.floor, self.down_height, self.up_height,
+                self.down_speed, self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed,
+                self.lowest, self.change)
+        kern = _root_jit.sole_contacts
+        kern(*args, 0, self.bodies)  # cheap: one thread (a hand-off to the FK threads costs more)
+        self._has_prev = True
 
     def reset(self) -> None:
         """Forget the previous points (after a jump: the next update measures no speed)."""
-        self._prev_points = None
+        self._has_prev = False
 
-    def update(self, points: np.ndarray, dt: float, tick: int) -> tuple[np.ndarray, np.ndarray]:
+    def update(self, points: np.ndarray, dt: float, tick: int) -> None:
         """Update from sole points (B, F, 2, 3) in world space ``dt`` seconds after the last
-        ones; returns the (body, foot) index arrays of feet that came down and that lifted."""
+        ones (the numpy reference of the kernel): :attr:`change` (B, F) is then +1 where a foot
+        came down, -1 where one lifted, 0 elsewhere."""
         self.tick = tick
         h = points[..., 1] - self.floor                              # (B, F, 2)
         low = np.argmin(h, axis=2)                                   # the lower of heel and toe
         height = np.take_along_axis(h, low[..., None], axis=2)[..., 0]
-        prev = self._prev_points
+        prev = self._prev_points if self._has_prev else None
         sel = low[..., None, None].repeat(3, axis=3)
         if prev is None or dt <= 0:
             speed = np.zeros_like(height)
@@ -185,8 +228,9 @@ class FootContacts:
             # the same material point's motion (the lowest now), not a jump from heel to toe
             moved = np.take_along_axis(points - prev, sel, axis=2)[:, :, 0]   # (B, F, 3)
             speed = np.hypot(moved[..., 0], moved[..., 2]) / dt
-        self._prev_points = points
-        self.lowest = np.take_along_axis(points, sel, axis=2)[:, :, 0]
+        self._prev_points = np.array(points, dtype=np.float64)
+        self._has_prev = True
+        self.lowest[:] = np.take_along_axis(points, sel, axis=2)[:, :, 0]
         was = self.down
         down_now = np.where(was, (height <= self.up_height) & (speed <= self.up_speed),
                             (height <= self.down_height) & (speed <= self.down_speed))
@@ -198,9 +242,16 @@ class FootContacts:
         if came.any():
             self.anchor[came] = self.lowest[came]
             self.slip[came] = 0.0
-        self.down = down_now
-        self.height, self.speed = height, speed
-        return np.nonzero(came), np.nonzero(left)
+        self.down[:] = down_now
+        self.height[:] = height
+        self.speed[:] = speed
+        self.change[:] = came.astype(np.int8) - left.astype(np.int8)
+
+
+def _jit_on() -> bool:
+    from ..scene import fk
+
+    return fk.jit_enabled()
 
 
 class Extractor:

@@ -419,6 +419,11 @@ class Player:
         """The root transforms of every body, (bodies, 4, 4) float64 (also for one body)."""
         return self._root.matrices()
 
+    def root_parts(self) -> tuple:
+        """The root transforms as kept: (position (bodies, 3) m, heading (bodies,) rad, lift
+        (bodies,) m, tilt (bodies, 4) or None); see :class:`varteng.runtime.root.RootStage`."""
+        return self._root.parts()
+
     @property
     def contacts(self):
         """Foot contacts (:class:`~varteng.runtime.contacts.FootContacts`) once tracked
@@ -641,7 +646,7 @@ class Player:
             self._forward(pose)
         self._world_version += 1
         if self._contacts is not None:  # once a tick (a FootLock may have done it from the motion)
-            self._contacts.update_from(self, self._contacts.feet.points_in(self._world, self._root.matrices()))
+            self._contacts.update_world(self, self._world, self._root.parts())
         t5 = pc()
         self._deliver()
         t6 = pc()

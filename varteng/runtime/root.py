@@ -268,9 +268,15 @@ class RootTrack:
         self.length = float(length)
         K = self.times.size
         dt = np.diff(self.times)
-        self._inv_dt = np.zeros(K)
-        self._inv_dt[:-1] = np.where(dt > 0, 1.0 / np.where(dt > 0, dt, 1.0), 0.0)
+        self.inv_dt = np.zeros(K)
+        self.inv_dt[:-1] = np.where(dt > 0, 1.0 / np.where(dt > 0, dt, 1.0), 0.0)
         self._identity_rotation = bool(np.all(np.abs(q[:, :3]) == 0.0))
+        # keys evenly spaced from their first time (the kernel then finds a segment without search)
+        self.inv_step = 0.0
+        if K > 2 and dt.min() > 0:
+            h = (self.times[-1] - self.times[0]) / (K - 1)
+            if np.allclose(dt, h, rtol=1e-12, atol=0.0):
+                self.inv_step = 1.0 / h
         self.start = self.sample(np.zeros(1))
         self.end = self.sample(np.full(1, self.length))
 
@@ -287,7 +293,7 @@ class RootTrack:
             n = tau.shape[0]
             return np.tile(self.position[0], (n, 1)), np.tile(self.rotation[0], (n, 1))
         i = np.clip(np.searchsorted(self.times, tau, side="right") - 1, 0, K - 2)
-        u = np.clip((tau - self.times[i]) * self._inv_dt[i], 0.0, 1.0)
+        u = np.clip((tau - self.times[i]) * self.inv_dt[i], 0.0, 1.0)
         p0 = self.position[i]
         pos = p0 + u[:, None] * (self.position[i + 1] - p0)
         if self._identity_rotation:
@@ -441,11 +447,11 @@ class TrajectoryTrack:
             prev, _, _ = self.sample(ta)
         cur, lift, tilt = self.sample(tb)
         m = kb - ka
-        if not np.any(m):
-            d = traj_compose(traj_inverse(prev), cur)
-        else:
-            g = traj_power(np.broadcast_to(self.loop_step, cur.shape), m)
-            d = traj_compose(traj_compose(traj_inverse(prev), g), cur)
+        d = traj_compose(traj_inverse(prev), cur)
+        wrapped = np.flatnonzero(m)
+        if wrapped.size:  # the bodies that completed loops since La (few in any tick)
+            g = traj_power(np.broadcast_to(self.loop_step, (wrapped.size, 3)), m[wrapped])
+            d[wrapped] = traj_compose(traj_compose(traj_inverse(prev[wrapped]), g), cur[wrapped])
         d[..., 2] = wrap_angle(d[..., 2])
         return d, cur, lift, tilt
 
@@ -453,6 +459,8 @@ class TrajectoryTrack:
 # -- the player's root stage --------------------------------------------------------------------------
 
 ROOT_MODES = ("apply", "in_place", "extract")
+#: from this many bodies the common case runs the numba kernel (when the JIT is on)
+JIT_MIN_BODIES = 64
 
 
 class _HandleRoot:
@@ -566,6 +574,10 @@ class RootStage:
         self.version += 1
         self.moving = True
 
+    def parts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+        """The roots as kept: (pos (B, 3), heading (B,), lift (B,), tilt (B, 4) or None)."""
+        return self.pos, self.heading, self.lift, self.tilt
+
     def forget(self, handle) -> None:
         self._states.pop(id(handle), None)
 
@@ -582,6 +594,8 @@ class RootStage:
             return
         writers.sort(key=lambda h: (-h.priority, h.sequence))
         B = self.bodies
+        if len(writers) == 1 and move and self._step_jit(writers[0], tick):
+            return
         parts = []
         for h in writers:
             st = self._states.get(id(h))
@@ -614,6 +628,44 @@ class RootStage:
                 tilt_acc += take[:, None] * t
             rem = rem - take
         self._apply(acc, rem, lift_acc, tilt_acc)
+
+    def _step_jit(self, h, tick: int) -> bool:
+        """The common case of a crowd — one action applying its root channel at full weight on
+        every body, already running — in the numba kernel (:mod:`varteng.runtime._root_jit`).
+        False (nothing done) when it does not apply."""
+        if self.bodies < JIT_MIN_BODIES or h.root_motion != "apply" or h.blend_weight(tick) < 1.0:
+            return False
+        st = self._states.get(id(h))
+        track = track_of(h.action)
+        if st is None or track is None or st.key != (id(track), h.epoch) or st.prev_L is None:
+            return False
+        L = h.body_times(tick)
+        if not (L >= 0.0).all():
+            return False
+        from ..scene import fk
+
+        if not fk.jit_enabled():
+            return False
+        from . import _root_jit
+
+        tr = track.track
+        if track.rotates and self.tilt is None:
+            self.tilt = _identity_quats(self.bodies)
+            self.tilt_state = self.tilt.copy()
+        tilt = self.tilt if self.tilt is not None else np.zeros((0, 4))
+        args = (tr.times, tr.position, tr.rotation, tr.inv_dt, tr.inv_step, track.rotates,
+                _root_jit.LOOP_CODES[track.loop],
+                track.length, np.asarray(track.loop_step, dtype=np.float64), np.ascontiguousarray(L),
+                st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt)
+        kern = _root_jit.step_track
+        kern(*args, 0, self.bodies)  # cheap: one thread (a hand-off to the FK threads costs more)
+        st.lift = st.tilt = None  # the bodies' own lift and tilt are this tick's
+        self.lift_state[:] = self.lift
+        if self.tilt is not None and self.tilt_state is not None:
+            self.tilt_state[:] = self.tilt
+        self.fresh[:] = False
+        self._changed()
+        return True
 
     def _handle_delta(self, h, st: _HandleRoot, L: np.ndarray, move: bool):
         """(trajectory delta (B, 3) or None, lift (B,), tilt (B, 4) or None) of one action."""

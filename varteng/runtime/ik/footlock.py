@@ -104,8 +104,7 @@ class FootLock:
         feet = contacts.feet
         root = player.root_matrices()
         W = sk.forward(np.asarray(pose, dtype=np.float64))
-        pts = feet.points_in(W, root)
-        contacts.update_from(player, pts)
+        contacts.update_world(player, W, player.root_parts())
         # lock weights: ramp in while down, out after lifting
         dt = player.dt
         step = 1.0 if self.ramp <= 0 else dt / self.ramp
