@@ -192,7 +192,6 @@ class FootContacts:
 
     def _update_jit(self, world: np.ndarray, roots, dt: float, tick: int) -> None:
         from . import _root_jit
-        from ..scene import fk
 
         self.tick = tick
         if self._prev_points is None:
