@@ -171,3 +171,102 @@ def test_root_track_samples_linear_position_and_slerp_rotation():
     single = rt.RootTrack([rt.RootKey(0.3, (1, 2, 3))], 1.0)
     np.testing.assert_allclose(single.sample(np.array([0.0, 5.0]))[0], [[1, 2, 3], [1, 2, 3]])
     assert not single.rotates
+
+
+# -- the root channel in keyframe actions and their XML ---------------------------------------------
+
+ROOT_ACTION = """<?xml version="1.0"?>
+<action action_name="slide" speed="1" cycle="false" numframes="3">
+  <frame time="0">
+    <root/>
+    <joint joint_name="R_armJoint"><dof dofID="FLEX" position="0.3"/></joint>
+  </frame>
+  <frame time="0.5">
+    <root x="0.25" y="-0.02" z="1" yaw="30" pitch="5" roll="-2"/>
+  </frame>
+  <frame time="1">
+    {last}
+    <joint joint_name="R_armJoint"><dof dofID="FLEX" position="0.6"/></joint>
+  </frame>
+</action>
+"""
+
+
+def _root_action(last='<root z="2" yaw="90deg"/>'):
+    return ROOT_ACTION.format(last=last)
+
+
+def test_root_channel_reads_and_round_trips_through_xml(tmp_path):
+    scene = varteng.humanoid()
+    path = tmp_path / "slide.xml"
+    path.write_text(_root_action())
+    act = varteng.load_action(path, scene)
+    assert [k.time for k in act.root] == [0.0, 0.5, 1.0]
+    k = act.root[1]
+    assert k.position == (0.25, -0.02, 1.0) and k.line == 8
+    np.testing.assert_allclose(k.euler, (30.0, 5.0, -2.0), atol=1e-12)
+    np.testing.assert_allclose(rt.quat_to_matrix(np.array(k.rotation)), _ry(30) @ _rx(5) @ _rz(-2), atol=1e-15)
+    np.testing.assert_allclose(act.root[2].euler, (90.0, 0.0, 0.0), atol=1e-12)
+    assert act.length == 1.0 and act.numframes == 3
+    out = tmp_path / "again.xml"
+    act.save(out)
+    again = varteng.load_action(out, scene)
+    assert again == act
+    assert 'yaw="30"' in out.read_text()  # degrees, written as the author would
+    # an edit of the root channel is a difference
+    again.set_root_key(0.5, (0.25, -0.02, 1.0))
+    assert again != act
+
+
+def test_root_key_edits():
+    scene = varteng.humanoid()
+    act = varteng.walk_action(scene)
+    assert act.root_version >= 0
+    v = act.root_version
+    act.set_root_key(0.2, (0, 0, 0.3))
+    act.set_root_key(0.1, (0, 0, 0.1), rt.quat_from_euler(10, 0, 0))
+    act.set_root_key(0.2, (0, 0, 0.25))  # replaces
+    assert [k.time for k in act.root][:2] == [0.1, 0.2] and act.root[1].position == (0.0, 0.0, 0.25)
+    assert act.root_version > v
+    act.delete_root_key(0.1)
+    assert 0.1 not in [k.time for k in act.root]
+    with pytest.raises(VartengError, match="no key"):
+        act.delete_root_key(0.1)
+    with pytest.raises(VartengError, match="duration"):
+        act.set_root_key(5.0)
+    with pytest.raises(VartengError, match="finite"):
+        act.set_root_key(0.3, (0, math.nan, 0))
+    assert act.copy() == act and act.copy().root == act.root
+
+
+@pytest.mark.parametrize("last, message", [
+    ('<root z="nan"/>', "not a finite number"),
+    ('<root x="inf"/>', "not a finite number"),
+    ('<root yaw="1.5708rad"/>', "degrees, not radians"),
+    ('<root pitch="720"/>', "outside"),
+    ('<root roll="NaN"/>', "not a finite number"),
+    ('<root yaw="north"/>', "not a number of degrees"),
+    ('<root/><root/>', "one at most"),
+])
+def test_bad_root_keys_name_file_and_line(tmp_path, last, message):
+    path = tmp_path / "bad.xml"
+    path.write_text(_root_action(last))
+    with pytest.raises(VartengError, match=message) as e:
+        varteng.load_action(path, varteng.humanoid())
+    assert e.value.file == str(path) and e.value.line == 11
+
+
+def test_root_keys_on_a_scene_without_joints(tmp_path):
+    scene_path = tmp_path / "ball.xml"
+    scene_path.write_text('<scene description="ball"><node><sphere description="ball">'
+                          '<radius value="0.1"/><material r="200" g="0" b="0"/></sphere></node></scene>')
+    scene = varteng.load_scene(scene_path)
+    path = tmp_path / "move.xml"
+    path.write_text('<action action_name="m" speed="1" cycle="false" numframes="1">'
+                    '<frame time="0">\n<root z="1"/></frame></action>')
+    with pytest.raises(VartengError, match="no joints") as e:
+        varteng.load_action(path, scene)
+    assert e.value.line == 2
+    loose = varteng.load_action(path)  # no scene: fine until it meets one
+    with pytest.raises(VartengError, match="no joints"):
+        varteng.Player(scene).play(loose)

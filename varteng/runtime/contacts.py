@@ -199,9 +199,10 @@ class FootContacts:
             self._has_prev = False
         pos, heading, lift, tilt = roots
         args = (world, self.feet.joints, self.feet.points, pos, heading, lift,
-                np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev, self._prev_points, float(dt), self.floor, self.down_height, self.up_height,
-                self.down_speed, self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed,
-                self.lowest, self.change)
+                np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
+                self._prev_points, float(dt), self.floor, self.down_height, self.up_height, self.down_speed,
+                self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest,
+                self.change)
         kern = _root_jit.sole_contacts
         kern(*args, 0, self.bodies)  # cheap: one thread (a hand-off to the FK threads costs more)
         self._has_prev = True

@@ -52,7 +52,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import VartengError
+from ..errors import FileFormatError, VartengError
 from ..scene import fk as _fk
 from ..scene.model import Scene
 from .clock import Clock
@@ -531,6 +531,10 @@ class Player:
         path = action_or_path if isinstance(action_or_path, (str, os.PathLike)) else None
         action = self._as_action(action_or_path)
         mode = _root_mode(action, root_motion)
+        if getattr(action, "root", None) and self.skeleton.n_joints == 0:
+            k = action.root[0]
+            raise FileFormatError("root keys need a scene with a root joint (this one has no joints)",
+                                  getattr(action, "path", None), k.line)
         if plant_feet and mode == "in_place":
             raise VartengError("plant_feet=True with root_motion='in_place' contradict each other: planted feet "
                                "need a body that moves (root_motion='apply' for an action with a root channel, "

@@ -86,7 +86,7 @@ class RootKey:
         e = euler_from_quat(np.asarray(self.rotation))
         return (float(e[0]), float(e[1]), float(e[2]))
 
-    def same(self, other: RootKey, tol: float = 1e-12) -> bool:
+    def same(self, other: RootKey, tol: float = 1e-9) -> bool:
         """True when ``other`` is the same key: equal time and position, and a rotation equal
         within ``tol`` (q and -q are one rotation; a round trip through degrees in a file
         changes the last bits)."""
@@ -479,18 +479,9 @@ class _HandleRoot:
 
 
 def track_of(action) -> TrajectoryTrack | None:
-    """The trajectory track of ``action``'s root channel (None: it has none); compiled once per
-    version of the channel and the action's timing."""
-    keys = getattr(action, "root", None)
-    if not keys:
-        return None
-    key = (action.root_version, action.loop, float(action.length))
-    cache = getattr(action, "_root_track_cache", None)
-    if cache is not None and cache[0] == key:
-        return cache[1]
-    tr = TrajectoryTrack(RootTrack(keys, float(action.length)), action.loop)
-    action.__dict__["_root_track_cache"] = (key, tr)
-    return tr
+    """The compiled root channel of ``action`` (None: it has none, e.g. a joint-mover action)."""
+    get = getattr(action, "root_track", None)
+    return get() if get is not None else None
 
 
 class RootStage:

@@ -17,6 +17,7 @@ XML (``schemas/varteng-keyframe.xsd``; the thesis' DTD plus varteng's extensions
              [tension continuity bias min max] [delay="s"] [advance="s"]/>    joint / DOF settings
       <marker name="contact" time="0.5"/>
       <frame time="0">
+        [<root x="0" y="0" z="0" yaw="0" pitch="0" roll="0"/>]   the root transform (below)
         <joint joint_name="L_armJoint">
           [<interpolation type=".."/>]                   this joint's keys in this frame
           <dof dofID="FLEX" position="0.3" [interpolation=".."]
@@ -37,6 +38,19 @@ segment after the key, ``in_dt``/``in_dv`` for the one before; defaults ±1/3 of
 0: flat handles); ``range_sine`` takes ``min``/``max``, the sub-range of the ease (default 0, 1).
 ``numframes`` is written for the thesis' readers and checked on load (a mismatch is a warning:
 the frames themselves are the truth).
+
+**The root channel** (varteng's extension; :mod:`varteng.runtime.root`). A frame may key the
+body's root transform with one ``<root>``: ``x y z`` in metres and ``yaw pitch roll`` in
+**degrees** (never radians: ``"1.57rad"`` is refused, and so is anything beyond ±360°, since a key
+is a rotation and 720° would silently mean 0°), the rotation being ``Ry(yaw) @ Rx(pitch) @
+Rz(roll)`` — turn about +Y (from +Z towards +X), then tilt about the body's +X, then about its
++Z; every attribute defaults to 0. In V-ART terms it is a ``transform`` node placed above the
+scene's root joint whose matrix the action animates: the sampled transform ``R(t)`` (position
+linear between keys, rotation along the shortest arc) gives ``world = placement @ R(t) @
+fk_world``, with ``fk_world`` the joints' world matrices as VART-FORMATS §1 defines them. Keys
+at identity leave the body standing where it is. The keys are :class:`RootKey` (time, position,
+quaternion ``x y z w``) in :attr:`KeyframeAction.root`. NaN, infinity, unknown units and root
+keys on a scene without joints are errors naming file and line.
 
 Positions outside [0, 1] are an error, not clamped: V-ART clamps every DOF move to [0, 1], so such a
 file cannot mean what it says (it is most often radians written where a normalised position

@@ -16,6 +16,7 @@ from ...scene.model import DOF_IDS
 from ...scene.skeleton import DOF_ALIASES
 from ...xmlio import write_tree
 from .. import interp
+from ..root import IDENTITY, RootKey, TrajectoryTrack
 
 if TYPE_CHECKING:
     from ...scene.skeleton import Skeleton
@@ -111,7 +112,9 @@ class KeyframeAction:
     """An editable keyframe action (see the module doc for the file format and the rules).
 
     ``channels`` maps ``(joint_name, dof_id)`` to a :class:`Channel`; ``duration`` (s) is None
-    when the file gives none (then it is the time of the last key: :attr:`length`).
+    when the file gives none (then it is the time of the last key: :attr:`length`). ``root``: the
+    root channel, :class:`~varteng.runtime.root.RootKey` sorted by time (empty: the action has
+    none); edit it with :meth:`set_root_key` and :meth:`delete_root_key`.
     """
 
     name: str = "action"
@@ -125,6 +128,7 @@ class KeyframeAction:
     markers: list[Marker] = field(default_factory=list)
     path: Path | None = None
     skeleton: Skeleton | None = None
+    root: list[RootKey] = field(default_factory=list)
 
     kind = "keyframe"
 
@@ -132,6 +136,8 @@ class KeyframeAction:
         self._chan_version: dict[tuple[str, str], int] = {}
         self._version = 0  # bumped by any edit (timing, markers, channels)
         self._timing_version = 0
+        self._root_version = 0  # bumped by any edit of the root channel
+        self._root_track: tuple | None = None  # (key, TrajectoryTrack) compiled on demand
 
     # -- equality: content only ------------------------------------------------------------------
     def _content(self):
@@ -142,7 +148,9 @@ class KeyframeAction:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, KeyframeAction):
             return NotImplemented
-        return self._content() == other._content()
+        # root keys compare as rotations (a round trip through a file's degrees moves the last bits)
+        return (self._content() == other._content() and len(self.root) == len(other.root)
+                and all(a.same(b) for a, b in zip(self.root, other.root, strict=True)))
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -154,19 +162,72 @@ class KeyframeAction:
 
     @property
     def length(self) -> float:
-        """Duration in seconds of action time: ``duration`` if set, else the last key's time."""
+        """Duration in seconds of action time: ``duration`` if set, else the last key's time
+        (root keys included)."""
         if self.duration is not None:
             return self.duration
-        return max((c.keys[-1].time for c in self.channels.values() if c.keys), default=0.0)
+        return self._last_key_time()
+
+    def _last_key_time(self) -> float:
+        last = max((c.keys[-1].time for c in self.channels.values() if c.keys), default=0.0)
+        return max(last, self.root[-1].time) if self.root else last
 
     @property
     def numframes(self) -> int:
         """Number of distinct key times (the frames the file is written as)."""
-        return len({k.time for c in self.channels.values() for k in c.keys})
+        return len({k.time for c in self.channels.values() for k in c.keys} | {k.time for k in self.root})
 
     @property
     def version(self) -> int:
         return self._version
+
+    @property
+    def root_version(self) -> int:
+        """Bumped by every edit of the root channel (and of the timing that samples it)."""
+        return self._root_version
+
+    # -- the root channel -------------------------------------------------------------------------
+    def root_track(self) -> TrajectoryTrack | None:
+        """The compiled root channel (None: the action has none), compiled once per version."""
+        if not self.root:
+            return None
+        key = (self._root_version, self.loop, float(self.length))
+        if self._root_track is None or self._root_track[0] != key:
+            from ..root import RootTrack
+
+            self._root_track = (key, TrajectoryTrack(RootTrack(self.root, float(self.length)), self.loop))
+        return self._root_track[1]
+
+    def set_root_key(self, time: float, position=(0.0, 0.0, 0.0), rotation=IDENTITY) -> RootKey:
+        """Key the root transform at ``time`` (s): ``position`` (x, y, z metres, relative to the
+        body's placement) and ``rotation`` (a quaternion x, y, z, w; normalised). Replaces a key
+        already at that time. Takes effect at the player's next tick."""
+        k = RootKey(self._check_time(time), position, rotation)
+        if self.skeleton is not None and self.skeleton.n_joints == 0:
+            raise VartengError("root keys need a scene with a root joint (this one has no joints)")
+        if self.duration is not None and k.time > self.duration:
+            raise VartengError(f"root key time {k.time} s is after the action's duration {self.duration} s")
+        keys = [x for x in self.root if x.time != k.time]
+        keys.append(k)
+        keys.sort(key=lambda x: x.time)
+        self.root = keys
+        self._touch_root()
+        return k
+
+    def delete_root_key(self, time: float) -> None:
+        """Remove the root key at ``time`` (s); the last key of the whole action cannot go."""
+        t = float(time)
+        keys = [x for x in self.root if x.time != t]
+        if len(keys) == len(self.root):
+            raise VartengError(f"the root channel has no key at {time} s")
+        if not keys and not any(c.keys for c in self.channels.values()):
+            raise VartengError("cannot delete the action's last key (an action needs at least one)")
+        self.root = keys
+        self._touch_root()
+
+    def _touch_root(self) -> None:
+        self._root_version += 1
+        self._version += 1
 
     def channel_version(self, key: tuple[str, str]) -> int:
         return self._chan_version.get(key, 0)
@@ -217,11 +278,14 @@ class KeyframeAction:
     def validate(self) -> None:
         """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
         where = os.fspath(self.path) if self.path else None
-        if not any(c.keys for c in self.channels.values()):
+        if not any(c.keys for c in self.channels.values()) and not self.root:
             raise FileFormatError(f"action '{self.name}' has no keys", where, 1 if where else None)
         if not math.isfinite(self.speed) or self.speed <= 0:
             raise FileFormatError(f"action speed {self.speed} must be > 0", where, 1 if where else None)
-        last = max(c.keys[-1].time for c in self.channels.values() if c.keys)
+        if self.root and self.skeleton is not None and self.skeleton.n_joints == 0:
+            raise FileFormatError("root keys need a scene with a root joint (this one has no joints)", where,
+                                  self.root[0].line or (1 if where else None))
+        last = self._last_key_time()
         if self.duration is not None and self.duration < last:
             raise FileFormatError(f"duration {self.duration} s is shorter than the last key at {last} s",
                                   where, 1 if where else None)
@@ -246,6 +310,7 @@ class KeyframeAction:
 
     def _touch_timing(self) -> None:
         self._timing_version += 1
+        self._root_version += 1
         self._version += 1
         # periodic tangents depend on the loop mode and the length: recompile channels using them
         self._touch(*[k for k, c in self.channels.items() if c.keys])
@@ -421,7 +486,7 @@ class KeyframeAction:
     def set_duration(self, duration: float | None) -> None:
         if duration is not None:
             d = float(duration)
-            last = max((c.keys[-1].time for c in self.channels.values() if c.keys), default=0.0)
+            last = self._last_key_time()
             if not math.isfinite(d) or d < last:
                 raise VartengError(f"duration {duration!r} s must be finite and >= the last key ({last} s)")
             duration = d
@@ -451,7 +516,7 @@ class KeyframeAction:
             self.name, self.speed, self.loop, self.model, self.duration, replace(self.settings),
             {j: replace(s) for j, s in self.joint_settings.items()},
             {k: Channel([replace(x) for x in c.keys], replace(c.settings)) for k, c in self.channels.items()},
-            [replace(m) for m in self.markers], self.path, self.skeleton)
+            [replace(m) for m in self.markers], self.path, self.skeleton, list(self.root))
         return a
 
     # -- files ------------------------------------------------------------------------------------

@@ -12,6 +12,7 @@ from lxml import etree
 from ...errors import FileFormatError, UnknownNameError, VartengError
 from ...xmlio import Attrs, elements
 from .. import interp
+from ..root import MAX_ANGLE_DEG, MAX_POSITION, RootKey, quat_from_euler
 from .model import KEY_PARAMS, SETTING_PARAMS, Channel, Key, KeyframeAction, Marker, Settings, dof_id, parse_loop
 
 if TYPE_CHECKING:
@@ -100,7 +101,18 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
             raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
                            "(frames must be in time order)")
         last_t = t
+        roots = [el for el in elements(fr) if el.tag == "root"]
+        if len(roots) > 1:
+            raise FileFormatError(f"the frame at {t} s has {len(roots)} <root> elements (one at most)", file,
+                                  roots[1].sourceline)
+        if roots:
+            if skeleton is not None and skeleton.n_joints == 0:
+                raise FileFormatError("root keys need a scene with a root joint (this one has no joints)", file,
+                                      roots[0].sourceline)
+            act.root.append(read_root(roots[0], file, t))
         for jel in elements(fr):
+            if jel.tag != "joint":
+                continue
             ja = Attrs(jel, file)
             jn = ja.str("joint_name")
             check_joint(jn, jel)
@@ -141,3 +153,48 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
             raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
     act.validate()
     return act
+
+
+def _angle(a: Attrs, name: str) -> float:
+    """A root angle in degrees: a number, optionally with the unit ``deg``; radians are refused
+    (the format's angles are degrees), as is anything beyond ±360°."""
+    if not a.has(name):
+        return 0.0
+    raw = a.str(name)
+    text = raw.strip().lower()
+    for unit in ("deg", "°"):
+        if text.endswith(unit):
+            text = text[: -len(unit)].strip()
+            break
+    else:
+        if text.endswith("rad") or text.endswith("radians"):
+            raise a.error(f"<root> {name}='{raw}': root angles are degrees, not radians "
+                          f"(write {name}=\"90\" for a quarter turn)")
+    try:
+        v = float(text)
+    except ValueError:
+        raise a.error(f"<root> {name}='{raw}' is not a number of degrees") from None
+    if not math.isfinite(v):
+        raise a.error(f"<root> {name}='{raw}' is not a finite number")
+    if abs(v) > MAX_ANGLE_DEG:
+        raise a.error(f"<root> {name}={v:g} is outside ±{MAX_ANGLE_DEG:g} degrees (root angles are degrees; "
+                      "a key is a rotation, not a number of turns)")
+    return v
+
+
+def read_root(el, file: str, time: float) -> RootKey:
+    """The :class:`RootKey` of a frame's ``<root x y z yaw pitch roll/>`` (metres; degrees,
+    rotation ``Ry(yaw) @ Rx(pitch) @ Rz(roll)``; every attribute defaults to 0)."""
+    a = Attrs(el, file)
+    p = []
+    for n in ("x", "y", "z"):
+        v = a.float(n, 0.0)
+        if abs(v) > MAX_POSITION:
+            raise a.error(f"<root> {n}={v:g} is more than {MAX_POSITION:g} m away")
+        p.append(v)
+    yaw, pitch, roll = (_angle(a, n) for n in ("yaw", "pitch", "roll"))
+    q = quat_from_euler(yaw, pitch, roll)
+    try:
+        return RootKey(time, (p[0], p[1], p[2]), tuple(float(x) for x in q), line=el.sourceline)
+    except VartengError as e:
+        raise a.error(e.message) from None

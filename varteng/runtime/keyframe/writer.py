@@ -25,6 +25,16 @@ def _put_settings(el, s: Settings) -> None:
         _put(el, n, getattr(s, n))
 
 
+def _put_root(frame, k) -> None:
+    """``<root x y z yaw pitch roll/>`` of a root key (metres, degrees; zeros left out)."""
+    el = etree.SubElement(frame, "root")
+    # degrees to 9 decimals (1e-11 rad: far below anything a body shows), so 30° reads "30"
+    yaw, pitch, roll = (round(a, 9) + 0.0 for a in k.euler)
+    for n, v in zip(("x", "y", "z", "yaw", "pitch", "roll"), (*k.position, yaw, pitch, roll), strict=True):
+        if v != 0.0:
+            el.set(n, fmt(v))
+
+
 def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
     """The keyframe XML tree of ``act`` (numbers in their shortest exact form)."""
     root = etree.Element("action", action_name=act.name, speed=fmt(act.speed),
@@ -57,9 +67,12 @@ def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
     for (j, d), ch in act.channels.items():
         for k in ch.keys:
             by_time.setdefault(k.time, {}).setdefault(j, []).append((d, k))
-    for t in sorted(by_time):
+    roots = {k.time: k for k in act.root}
+    for t in sorted(set(by_time) | set(roots)):
         fr = etree.SubElement(root, "frame", time=fmt(t))
-        joints = by_time[t]
+        if t in roots:
+            _put_root(fr, roots[t])
+        joints = by_time.get(t, {})
         for j in joint_order:
             if j not in joints:
                 continue

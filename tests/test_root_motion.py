@@ -1,0 +1,165 @@
+"""Root motion in the player: accumulation across loops, replay, seek/pause/speed, blends, modes,
+placement, and the numba kernels against their numpy reference."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import varteng
+from varteng.errors import VartengError
+from varteng.runtime import root as rt
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return varteng.humanoid()
+
+
+def travelling(scene, speed=1.3, turn=0.0, bob=0.02, keys=23, length=1.1, name="travel"):
+    """The built-in walk's DOFs with a root channel going ``speed`` m/s forward, turning ``turn``
+    degrees a loop, bobbing ``bob`` m twice a loop."""
+    act = varteng.walk_action(scene)
+    act.name = name
+    for i in range(keys):
+        t = length * i / (keys - 1)
+        act.set_root_key(t, (0.0, bob * np.cos(4 * np.pi * t / length), speed * t),
+                         rt.quat_from_euler(turn * t / length, 0, 0))
+    return act
+
+
+def still(scene, name="stop"):
+    """A standing action with a root channel at identity."""
+    act = varteng.walk_action(scene)
+    act.name = name
+    act.set_root_key(0.0)
+    act.set_root_key(act.length)
+    return act
+
+
+def positions(player, n):
+    out = []
+    for _ in range(n):
+        player.step()
+        out.append(player.root[..., :3, 3].copy())
+    return np.array(out)
+
+
+def test_root_motion_accumulates_exactly_across_100_loops(scene):
+    p = varteng.Player(scene, rate=60)
+    h = p.play(travelling(scene))
+    assert h.root_motion == "apply"
+    per_loop = 66  # 1.1 s at 60 Hz
+    z = [float(p.root[2, 3])]
+    for _ in range(100):
+        p.step(per_loop)
+        z.append(float(p.root[2, 3]))
+    z = np.array(z)
+    one = z[1] - z[0]
+    assert one == pytest.approx(1.3 * 1.1, abs=1e-12)
+    np.testing.assert_allclose(z - z[0], one * np.arange(101), rtol=0, atol=1e-9)
+    # the bob comes back every loop (it is not accumulated)
+    assert p.root[1, 3] == pytest.approx(0.02, abs=1e-12)
+
+
+def test_a_turning_loop_walks_a_circle(scene):
+    p = varteng.Player(scene, rate=60)
+    p.play(travelling(scene, turn=36.0))  # ten loops a full turn
+    start = p.root.copy()
+    p.step(66 * 10)
+    np.testing.assert_allclose(p.root, start, atol=1e-9)
+
+
+def test_replay_is_bit_identical_and_jit_equals_numpy(scene, monkeypatch):
+    def run(bodies, no_jit):
+        if no_jit:
+            monkeypatch.setattr(rt, "JIT_MIN_BODIES", 10**9)
+        else:
+            monkeypatch.setattr(rt, "JIT_MIN_BODIES", 1)
+        p = varteng.Player(scene, rate=60, bodies=bodies)
+        p.set_root(np.random.default_rng(1).uniform(-5, 5, (bodies, 3)) * [1, 0, 1],
+                   yaw=np.random.default_rng(2).uniform(-180, 180, bodies))
+        p.play(travelling(scene, turn=20.0), offset=-np.random.default_rng(3).uniform(0, 1.1, bodies))
+        return positions(p, 200), p.root.copy()
+
+    a, ra = run(70, False)
+    b, rb = run(70, False)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(ra, rb)
+    c, rc = run(70, True)
+    np.testing.assert_allclose(a, c, atol=1e-9)
+    np.testing.assert_allclose(ra, rc, atol=1e-9)
+
+
+def test_seek_pause_and_speed_keep_the_root_continuous(scene):
+    p = varteng.Player(scene, rate=60)
+    h = p.play(travelling(scene))
+    step = 1.3 / 60
+    z = list(positions(p, 30)[:, 2])
+    h.seek(0.9)
+    z += list(positions(p, 30)[:, 2])
+    h.pause()
+    z += list(positions(p, 10)[:, 2])
+    h.resume()
+    h.set_speed(2.0)
+    z += list(positions(p, 30)[:, 2])
+    h.seek(0.1)
+    z += list(positions(p, 30)[:, 2])
+    dz = np.diff(z)
+    assert dz.min() >= -1e-12                 # never back
+    assert dz.max() <= 2 * step + 1e-9        # never more than a tick at the speed it plays
+    assert np.sum(np.abs(dz) < 1e-15) >= 9    # paused: still
+
+
+def test_walk_to_stop_crossfade_moves_the_root_continuously(scene):
+    p = varteng.Player(scene, rate=60)
+    walk = p.play(travelling(scene))
+    z = list(positions(p, 40)[:, 2])
+    p.crossfade(walk, still(scene), 0.5)
+    z += list(positions(p, 60)[:, 2])
+    dz = np.diff(z)
+    assert dz.max() <= 1.3 / 60 + 1e-9 and dz.min() >= -1e-12
+    assert dz[-1] == pytest.approx(0.0, abs=1e-12)   # stopped
+    # the speed ramps down smoothly over the fade: no step larger than the walk's own changes
+    assert np.abs(np.diff(dz[40:70])).max() < 1.3 / 60 / 10
+
+
+def test_modes_defaults_and_bad_arguments(scene):
+    p = varteng.Player(scene)
+    assert p.play(varteng.walk_action(scene)).root_motion == "in_place"
+    assert p.play(travelling(scene)).root_motion == "apply"
+    with pytest.raises(VartengError, match="root_motion"):
+        p.play(travelling(scene), root_motion="teleport")
+    with pytest.raises(VartengError, match="no root channel"):
+        p.play(varteng.walk_action(scene), root_motion="apply")
+    with pytest.raises(VartengError, match="contradict"):
+        p.play(travelling(scene), root_motion="in_place", plant_feet=True)
+    with pytest.raises(VartengError, match="contradict"):
+        p.play(varteng.walk_action(scene), plant_feet=True)
+
+
+def test_in_place_and_joint_mover_leave_the_root_alone(scene):
+    p = varteng.Player(scene)
+    p.play(travelling(scene), root_motion="in_place")
+    p.play("examples/actions/wave.xml", priority=2)
+    p.step(100)
+    np.testing.assert_array_equal(p.root, np.eye(4))
+    np.testing.assert_array_equal(p.world, p.local_world)
+
+
+def test_world_is_root_times_local_world_and_joint_positions_follow(scene):
+    p = varteng.Player(scene, bodies=3)
+    p.set_root([[1.0, 0.0, 2.0], [0.0, 0.5, 0.0], [-3.0, 0.0, 0.0]], yaw=[0.0, 90.0, -45.0])
+    p.play(travelling(scene))
+    p.step(17)
+    R = p.root
+    np.testing.assert_allclose(p.world, np.matmul(R[:, None], p.local_world), atol=1e-12)
+    jp = p.joint_positions()
+    assert jp.shape == (3, scene.skeleton.n_joints, 3)
+    np.testing.assert_allclose(jp, scene.skeleton.joint_positions(p.world), atol=1e-12)
+    # body 1 faces +X (yaw 90°): its walk went along +X
+    assert p.root[1, 0, 3] > 0.3 and abs(p.root[1, 2, 3]) < 1e-9
+    with pytest.raises(VartengError, match="out of range"):
+        p.set_root((0, 0, 0), body=5)
+    with pytest.raises(VartengError, match="position"):
+        p.set_root((0, np.nan, 0))
