@@ -195,3 +195,14 @@ def test_the_cli_refuses_outside_files_unless_allow_outside(layout, capsys):
         assert main(["validate", "--allow-outside", str(p)]) == 0
     finally:
         set_allow_outside(False)
+
+
+def test_a_scene_without_joints_steps_and_computes_fk(tmp_path):
+    p = write_scene(tmp_path, '<node>\n<sphere description="ball"><radius value="0.5"/>'
+                              '<material r="1" g="0" b="0"/></sphere>\n</node>\n')
+    sc = varteng.load_scene(p)
+    assert sc.skeleton.forward(sc.skeleton.rest_pose()).shape == (0, 4, 4)
+    assert sc.skeleton.forward(np.zeros((5, 0))).shape == (5, 0, 4, 4)
+    pl = varteng.Player(sc, bodies=3)
+    pl.step(3)
+    assert pl.pose.shape == (3, 0) and pl.world.shape == (3, 0, 4, 4)

@@ -15,18 +15,53 @@ from .errors import VartengError
 COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot"]
 
 
-def build_parser() -> argparse.ArgumentParser:
+class _Sink:
+    """A parser that builds nothing (see :class:`_Names`)."""
+
+    def __getattr__(self, name: str):
+        return lambda *a, **k: self
+
+
+class _Names:
+    """Stands in for argparse's subparsers when the command line names no command: keeps each
+    command's one-line help for ``varteng --help`` and builds none of their arguments."""
+
+    def __init__(self) -> None:
+        self.helps: dict[str, str] = {}
+
+    def add_parser(self, name: str, **kw) -> _Sink:
+        self.helps[name] = kw.get("help") or ""
+        return _Sink()
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser for ``argv``: every command's full arguments are built only when that command
+    is named (``varteng --help`` builds one line per command, so it answers at once)."""
     ap = argparse.ArgumentParser(prog="varteng", description="Animate articulated bodies from V-ART files.")
     from . import __version__
 
     ap.add_argument("--version", action="version", version=f"varteng {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
+    args = sys.argv[1:] if argv is None else argv
+    chosen = next((a for a in args if not a.startswith("-")), None)
+    modules = {}
     for name in COMMANDS:
         mod_name = f"varteng.commands.{name}"
-        if importlib.util.find_spec(mod_name) is None:
-            continue
-        importlib.import_module(mod_name).register(sub)
+        if importlib.util.find_spec(mod_name) is not None:
+            modules[name] = importlib.import_module(mod_name)
+    names = _Names()
+    if chosen in modules:
+        modules[chosen].register(sub)
+    else:
+        for mod in modules.values():
+            mod.register(names)
+    if chosen not in modules and chosen in names.helps:  # registered by a module of another name
+        for mod in modules.values():
+            mod.register(sub)
+    elif chosen not in modules:  # no command (or an unknown one): names and one-line helps only
+        for name, text in names.helps.items():
+            sub.add_parser(name, help=text, add_help=False)
     for p in sub.choices.values():  # every command reads files a scene names: the same opt-out
         p.add_argument("--allow-outside", action="store_true",
                        help="read mesh and material files outside the scene's folder (trusted scenes only)")
@@ -34,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = build_parser()
+    ap = build_parser(argv)
     args = ap.parse_args(argv)
     if getattr(args, "allow_outside", False):
         from .files import set_allow_outside

@@ -197,11 +197,11 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
     elif out.shape != batch + (J, 4, 4) or out.dtype != dtype or not out.flags.c_contiguous:
         raise ValueError(f"out must be a C-contiguous {np.dtype(dtype).name} array of shape "
                          f"{batch + (J, 4, 4)}, got {out.dtype.name} {out.shape}")
+    if J == 0 or 0 in batch:  # nothing to compute (a scene of fixed geometry only, or no bodies)
+        return out
     p = pose.reshape(-1, D)
     B = p.shape[0]
     W = out.reshape(B, J, 4, 4)
-    if B == 0 or J == 0:
-        return out
     A = plan.arrays(dtype)
     if not jit:
         _compose_numpy(plan, A, *_angles(plan, A, p, dtype), W)
