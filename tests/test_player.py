@@ -174,6 +174,28 @@ def test_additive_layer_adds_change_from_start(scene):
     assert p.pose[d] == pytest.approx(0.4 + 0.5 * 0.1 * 0.5)
 
 
+@pytest.mark.parametrize("jit", [None, False])
+def test_additive_layer_waits_for_bodies_not_started(scene, jit):
+    # body 1 starts the additive action 1 s late (a positive offset): until then it adds nothing.
+    # A joint-mover movement that sets its DOF at time 0 writes (on the evaluation right after
+    # play) a value other than its reference (zero rotation) even at body 1's clamped negative
+    # time, so a missing "started" mask would show in body 1's pose.
+    from varteng.runtime import DofMovement, JointMovement, JointMoverAction
+
+    sk = scene.skeleton
+    d = sk.dof_index("R_armJoint", "FLEX")
+    lift = JointMoverAction("lift", movements=[JointMovement("R_armJoint", 2.0, "linear",
+                                                             [DofMovement("FLEX", 0.0, 0.0, 0.9)])],
+                            skeleton=sk)
+    p = varteng.Player(scene, rate=10, bodies=2, jit=jit)
+    p.play(ramp(sk, v0=0.4, v1=0.4, T=10))
+    p.play(lift, layer="additive", weight=0.5, offset=[0.0, 1.0])
+    assert p.pose[0, d] == pytest.approx(0.4 + 0.5 * (0.9 - sk.zero[d]))
+    assert p.pose[1, d] == pytest.approx(0.4)
+    p.step(12)  # an additive joint-mover adds only while it writes: both bodies are back on the base
+    np.testing.assert_allclose(p.pose[:, d], 0.4)
+
+
 def test_mask_limits_joints(scene):
     sk = scene.skeleton
     p = varteng.Player(scene, rate=30)
@@ -206,12 +228,25 @@ def test_pause_resume_seek_stop(scene):
 
 def test_ttl_stops(scene):
     sk = scene.skeleton
+    d = sk.dof_index("R_armJoint", "FLEX")
     p = varteng.Player(scene, rate=10)
-    h = p.play(ramp(sk, T=10), ttl=0.5)
-    p.step(4)
-    assert h.playing
-    p.step(3)
-    assert not h.playing
+    h = p.play(ramp(sk, v0=0.0, v1=1.0, T=10), ttl=0.5)
+    p.step(5)  # ticks 1..5: 0.5 s of life, every tick at full weight
+    assert h.playing and p.pose[d] == pytest.approx(0.05)
+    p.step(1)  # the next tick: an instant stop (no fade-in, so no fade-out), the DOF stays
+    assert not h.playing and h.stopped and h not in p.handles
+    assert [e.kind for e in p.poll_events()] == ["stopped"]
+    assert p.pose[d] == pytest.approx(0.05)
+    p.step(5)
+    assert p.pose[d] == pytest.approx(0.05)
+    # with a fade-in, the time to live ends with a fade-out as long
+    q = varteng.Player(scene, rate=10)
+    q.set_pose(np.zeros(sk.n_dofs))
+    g = q.play(ramp(sk, v0=1.0, v1=1.0, T=10), ttl=0.5, fade=0.2)
+    q.step(5)
+    assert q.pose[d] == pytest.approx(1.0)
+    q.step(1)  # the state kept 1.0 where the action covered the DOF in full
+    assert g.playing and q.pose[d] == pytest.approx(1.0)
 
 
 def test_speed(scene):
@@ -288,8 +323,11 @@ def test_constraints_run_after_blend_before_fk(scene):
     p = varteng.Player(scene, bodies=2)
     p.constraints.append(Hold())
     p.play(varteng.walk_action(scene))
+    # once per evaluation: play's refresh (the pose shows the action at once), then each tick
+    assert calls == [(2, sk.n_dofs)]
+    assert np.all(p.pose[:, d] == 1.0)
     p.step(2)
-    assert calls == [(2, sk.n_dofs)] * 2
+    assert calls == [(2, sk.n_dofs)] * 3
     assert np.all(p.pose[:, d] == 1.0)
     np.testing.assert_allclose(p.world, sk.forward(p.pose))
 

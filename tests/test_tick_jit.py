@@ -31,12 +31,12 @@ class NumpyPath:
     """Within the block, the player's JIT switch reads off (its numpy path serves)."""
 
     def __enter__(self):
-        player_mod._tick_jit()  # decided once per process; keep the decision to restore it
-        self.saved = player_mod._TICK_JIT["mod"]
-        player_mod._TICK_JIT["mod"] = None
+        player_mod._tick_kernel()  # decided once per process; keep the decision to restore it
+        self.saved = player_mod._KERNEL["mod"]
+        player_mod._KERNEL["mod"] = None
 
     def __exit__(self, *exc):
-        player_mod._TICK_JIT["mod"] = self.saved
+        player_mod._KERNEL["mod"] = self.saved
 
 
 class Pair:
@@ -75,8 +75,8 @@ class Pair:
         with NumpyPath():
             rpose, rworld = r.pose, r.world
         assert r.jit_ticks == 0
-        np.testing.assert_allclose(f._state, r._state, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(f._anim, r._anim, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(f.state, r.state, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(f.animated, r.animated, rtol=0, atol=1e-12)
         tol = 1e-6 if f.dtype == np.float32 else 1e-12
         np.testing.assert_allclose(fpose, rpose, rtol=0, atol=tol)
         np.testing.assert_allclose(fworld, rworld, rtol=0, atol=10 * tol)
@@ -155,8 +155,8 @@ def test_weight_mask_and_several_actions_fall_back(scene):
     assert pr.fast.jit_ticks == 3
     a.stop()
     b.stop()
-    pr.step(4)  # alone again: the fast path
-    assert pr.fast.jit_ticks == 6
+    pr.step(4)  # alone again from the first tick after the instant stop: the fast path
+    assert pr.fast.jit_ticks == 7
     pr2 = Pair(scene, rate=30, bodies=4)
     pr2.play(w, mask=["R_armJoint", "L_thighJoint"], offset=-phases(4))
     pr2.step(6)

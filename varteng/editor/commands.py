@@ -41,7 +41,6 @@ from .recent import RecentFiles
 
 FORMATS = ("keyframe", "joint-mover")
 TIME_DIGITS = 6  # key times are rounded to the microsecond
-_END_EPS = 1e-9  # a once-action is shown up to just before its end (at the end its handle finishes)
 
 
 def key_time(t: float) -> float:
@@ -147,7 +146,8 @@ class Editor:
             self.path = Path(action)
         else:
             act = self._as_keyframe(action)
-        self.handle = self.player.play(act)
+        # hold=True: a once-action that reaches its end stays there (it does not leave the player)
+        self.handle = self.player.play(act, hold=True)
         self.handle.pause()
         self._refresh()
         if self.path is not None:
@@ -216,18 +216,13 @@ class Editor:
     # -- time -------------------------------------------------------------------------------------
     def _refresh(self) -> None:
         """Run one tick so that the pose shows the current action at the current time."""
-        self._keep_handle()
         self.player.tick_once()
-        self._keep_handle()
+        self._hold_at_end()
 
-    def _keep_handle(self) -> None:
-        # a once-action finishes at its end and leaves the player: play it again, paused there
-        h = self.handle
-        if h.finished or h.stopped:
-            act = h.action
-            self.handle = self.player.play(act)
+    def _hold_at_end(self) -> None:
+        # the handle holds a once-action's last frame when it finishes; the editor then pauses there
+        if self.handle.finished and not self.handle.paused:
             self.handle.pause()
-            self.handle.seek(max(self.length - _END_EPS, 0.0))
 
     def _clamp_time(self, t: float) -> float:
         t = float(t)
@@ -235,7 +230,7 @@ class Editor:
             raise VartengError(f"time {t!r} is not a number")
         T = self.length
         if self.action.loop == "once" or t < 0:
-            return min(max(t, 0.0), max(T - _END_EPS, 0.0))
+            return min(max(t, 0.0), max(T, 0.0))
         return t
 
     def seek(self, t: float) -> None:
@@ -246,7 +241,7 @@ class Editor:
 
     def play(self) -> None:
         self.pose_edit.clear()
-        if self.action.loop == "once" and self.time >= self.length - 2 * _END_EPS:
+        if self.action.loop == "once" and (self.handle.finished or self.time >= self.length):
             self.handle.seek(0.0)
         self.handle.resume()
 
@@ -269,9 +264,7 @@ class Editor:
         self._take_reloads()
         if self.playing:
             self.player.advance(seconds)
-            self._keep_handle()
-            if self.handle.paused:  # a once-action reached its end
-                self._refresh()
+            self._hold_at_end()
 
     # -- selection --------------------------------------------------------------------------------
     def select(self, joint: str | int | None) -> None:

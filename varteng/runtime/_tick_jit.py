@@ -21,10 +21,11 @@ path, which :func:`varteng.scene.fk.jit_enabled` decides for both.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numba
 import numpy as np
+
+from .keyframe.clip import Packed as Pack
 
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 # the kernel lets LLVM fuse multiply-adds (as the FK kernel does); _fmod must not be fused
@@ -32,64 +33,6 @@ _jit_fma = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"cont
 
 #: loop modes as the kernel numbers them
 LOOP_CODES = {"once": 0, "repeat": 1, "ping-pong": 2}
-
-
-@dataclass(eq=False)
-class Pack:
-    """A clip's groups as flat arrays for the kernel. Group g owns segments
-    ``soff[g]:soff[g + 1]`` of ``start``/``t0``/``inv_dt`` (s, s, 1/s), coefficients
-    ``table[toff[g]:toff[g + 1]]`` laid out (S, 5, Cg), pose columns ``cols[coff[g]:coff[g + 1]]``;
-    ``delay`` (s), ``factor`` = T / (T - delay - advance) and ``timed`` (delay or advance set).
-    A clip of one group also has ``wide``, its coefficients spread to every pose column (S, 5, D)
-    (zero outside the clip's), and ``mask`` (D,) its columns: one contiguous loop over a body's
-    row then samples, writes, clamps and copies (empty arrays for several groups)."""
-
-    soff: np.ndarray
-    start: np.ndarray
-    t0: np.ndarray
-    inv_dt: np.ndarray
-    toff: np.ndarray
-    table: np.ndarray
-    coff: np.ndarray
-    cols: np.ndarray
-    delay: np.ndarray
-    factor: np.ndarray
-    timed: np.ndarray
-    wide: np.ndarray
-    mask: np.ndarray
-
-
-def pack(clip) -> Pack | None:
-    """The kernel's arrays for ``clip``, or None when the clip is not one the kernel samples (not
-    a keyframe clip, or Bézier segments). Cached on the clip until a live edit rebuilds its
-    groups or changes its length."""
-    groups = getattr(clip, "groups", None)
-    got = getattr(clip, "_tick_pack", None)
-    if got is not None and got[0] is groups and got[1] == clip.length:
-        return got[2]
-    res = None
-    if groups is not None and not clip.stateful and all(g.bez is None for g in groups):
-        T = clip.length
-        sizes = [g.start.size for g in groups]
-        tsz = [g.table.size for g in groups]
-        csz = [g.cols_full.size for g in groups]
-
-        def offs(n):
-            return np.concatenate([[0], np.cumsum(n)]).astype(np.int64)
-
-        def cat(xs, dtype=np.float64):
-            return np.ascontiguousarray(np.concatenate(xs) if xs else np.zeros(0), dtype=dtype)
-
-        timed = np.array([bool(g.delay or g.advance) for g in groups], dtype=np.bool_)
-        factor = np.array([T / (T - g.delay - g.advance) if t else 1.0 for g, t in zip(groups, timed, strict=True)])
-        res = Pack(offs(sizes), cat([g.start for g in groups]), cat([g.t0 for g in groups]),
-                   cat([g.inv_dt for g in groups]), offs(tsz), cat([g.table.ravel() for g in groups]),
-                   offs(csz), cat([g.cols_full for g in groups], np.int64),
-                   np.array([g.delay for g in groups], dtype=np.float64), factor, timed,
-                   np.ascontiguousarray(groups[0].table_full.ravel()) if len(groups) == 1 else np.zeros(0),
-                   clip.dof_mask.copy() if len(groups) == 1 else np.zeros(0, np.bool_))
-    clip._tick_pack = (groups, clip.length, res)
-    return res
 
 
 def sample_blend(pk: Pack, base: float, offsets: np.ndarray | None, mode: int, length: float,

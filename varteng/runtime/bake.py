@@ -51,7 +51,7 @@ def bake(scene, action, fps: float = 30.0, seconds: float | None = None, seed: i
     player = Player(scene, rate=fps, seed=seed)
     if start_pose is not None:
         player.set_pose(start_pose)
-    act = player._as_action(action)
+    act = player.as_action(action)
     speed = float(getattr(act, "speed", 1.0)) or 1.0
     playing_time = act.length / speed
     if seconds is None:

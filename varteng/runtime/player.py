@@ -1,13 +1,17 @@
 """The player: actions on a fixed-rate clock, mixed into one pose per body (DESIGN.md "Time").
 
 The body's pose is state (as in V-ART): a DOF keeps whatever value it was last given, so when an
-action ends its DOFs stay where it left them. One tick (:meth:`Player.tick_once`) runs, in order:
+action ends its DOFs stay where it left them. One tick (:meth:`Player.tick_once`) runs the
+**boundary** — commands queued from other threads (:meth:`Player.call_soon`, used by
+:meth:`Handle.replace`), then every live edit: an action edited since its clip was compiled is
+compiled again (reusing its unchanged channels) and the new immutable clip is swapped in
+without a crossfade — then steps the clock and evaluates the new tick
+(:meth:`Player.evaluate`, the same function that refreshes the state right after
+:meth:`Player.play` and :meth:`Handle.seek`). An evaluation runs four stages, each a function
+on plain arrays in :mod:`varteng.runtime.stages`:
 
-1. **boundary**: commands queued from other threads (:meth:`Player.call_soon`, used by
-   :meth:`Handle.replace`), then every playing action's live edits (its clip recompiles the
-   touched channels only);
-2. **sample**: each playing action evaluates its channels for all bodies at its own time;
-3. **blend**: DOF claims are cleared; *override* actions write in priority order (higher
+1. **sample**: each playing action evaluates its channels for all bodies at its own time;
+2. **blend**: DOF claims are cleared; *override* actions write in priority order (higher
    first; equal priority: the one started first), each taking ``weight × fade × mask`` of what is
    left of every DOF it writes, so an action of priority P writes a DOF only if nothing of higher
    priority took all of it this tick (V-ART's rule: at weight 1 the first writer wins, a higher
@@ -15,27 +19,35 @@ action ends its DOFs stay where it left them. One tick (:meth:`Player.tick_once`
    covers comes from the pose state, which is updated wherever the override actions covered a DOF
    completely. *Additive* actions then add ``weight × (value − value at the action's start)``.
    Positions are clamped to [0, 1];
-4. **constraints**: each item of :attr:`Player.constraints` gets ``item.apply(player, pose)``
+3. **constraints**: each item of :attr:`Player.constraints` gets ``item.apply(player, pose)``
    with ``pose`` the (bodies, n_dofs) float array of this tick, to modify in place (IK pins);
    the result is :attr:`Player.pose` but not the animation state (removing a constraint gives the
    animated pose back);
-5. **FK**: :attr:`Player.world` ← ``scene.skeleton.forward(pose)``.
+4. **FK**: :attr:`Player.world` ← ``scene.skeleton.forward(pose)``.
 
-The common case of a crowd — one override action at full weight, no fade under way, no mask,
-a keyframe clip without Bézier segments — takes a numba fast path when the JIT is on
-(:mod:`varteng.runtime._tick_jit`): sampling, blending and the clamp in one pass over the
-bodies, and with no constraints FK of each chunk of bodies right after it, on the FK threads.
-It gives what the numpy path gives (``tests/test_tick_jit.py``); ``VARTENG_NO_JIT=1`` turns
-it off with the FK kernel. In that fused pass :attr:`Player.timings` shares the pass's time
-out between ``blend`` and ``fk`` in the proportion of the threads' time in each.
+Property getters (:attr:`Player.pose`, :attr:`Player.world`, :attr:`Handle.time`) never run a
+tick: they read what the last evaluation left.
 
-Events (``loop``, ``finished``, ``marker``, ``stopped``, and ``reload``/``reload_failed`` posted by
-a file watcher) are collected during the tick and delivered after it: to every callable in
-:attr:`Player.callbacks` and to the queue read by :meth:`Player.poll_events`. Loop and marker
-events follow body 0's time; ``finished`` comes when every body has finished.
+The tick kernel (:mod:`varteng.runtime._tick_jit`) samples and blends by itself the tracks
+:func:`varteng.runtime.stages.kernel_serves` accepts (today: one override action at full weight,
+no fade under way, no mask, a keyframe clip without Bézier segments), and with no constraints
+runs FK of each chunk of bodies right after it, on the FK threads. It gives what the numpy stages
+give (``tests/test_tick_jit.py``); ``Player(jit=False)`` or ``VARTENG_NO_JIT=1`` turns it off. In
+that fused pass :attr:`Player.timings` shares the pass's time out between ``blend`` and ``fk`` in
+the proportion of the threads' time in each.
+
+Events (``loop``, ``finished``, ``marker``, ``stopped``, ``skipped``, and ``reload``/
+``reload_failed`` posted by a file watcher) are collected during the tick and delivered after it:
+to every callable in :attr:`Player.callbacks` and to the queue read by
+:meth:`Player.poll_events`. Loop and marker events follow body 0's time and are counted in closed
+form (:mod:`varteng.runtime.events`): at most ``limits.MAX_EVENTS_PER_TICK`` of them per action
+and tick are listed, and past that one ``skipped`` event carries how many were not (``detail``;
+the loop count of later ``loop`` events still counts them). ``finished`` comes when every body
+has finished; an action played with ``hold=True`` then stays, holding its last frame (three.js'
+``clampWhenFinished``), until it is stopped or sought back.
 
 :attr:`Player.timings` holds the seconds each stage took in the last tick (``boundary``,
-``sample``, ``blend``, ``constraints``, ``fk``, ``total``).
+``sample``, ``blend``, ``constraints``, ``fk``, ``events``, ``total``).
 """
 
 from __future__ import annotations
@@ -45,26 +57,32 @@ import os
 import threading
 import time as _time
 from collections import deque
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .. import limits
 from ..errors import VartengError
 from ..scene import fk as _fk
 from ..scene.model import Scene
+from . import stages
 from .clock import Clock
+from .events import passed
+from .stages import LAYERS, Sample, Scratch, Track
+from .timing import ActionTime, Envelope
 
-LAYERS = ("override", "additive")
+DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
 
 
 @dataclass(frozen=True)
 class Event:
     """Something that happened during a tick. ``kind``: ``loop``, ``finished``, ``marker``,
-    ``stopped``, ``reload`` or ``reload_failed``; ``name``: the marker's name (or the action's);
-    ``detail``: the loop count, or the error of a failed reload."""
+    ``stopped``, ``skipped`` (more loop/marker events than one tick lists), ``reload`` or
+    ``reload_failed``; ``name``: the marker's name (or the action's); ``detail``: the loop
+    count, the number of events not listed, or the error of a failed reload."""
 
     kind: str
     handle: Handle | None
@@ -74,69 +92,84 @@ class Event:
     detail: Any = field(default=None, compare=False)
 
 
+def _number(value: Any, name: str, lo: float | None = None, hi: float | None = None) -> float:
+    return limits.finite(value, name, lo, hi)
+
+
 class Handle:
     """One action playing on a :class:`Player` (returned by :meth:`Player.play`).
 
-    Attributes a program may change at any time (they take effect at the next tick): ``weight``
-    (0–1), ``priority`` (int), ``layer`` (``override`` or ``additive``). Methods: :meth:`pause`,
-    :meth:`resume`, :meth:`stop`, :meth:`seek`, :meth:`set_speed`, :meth:`replace`.
+    Settings a program may change at any time (they take effect at the next tick): ``weight``
+    (0–``MAX_WEIGHT``), ``priority`` (int), ``layer`` (``override`` or ``additive``). Methods:
+    :meth:`pause`, :meth:`resume`, :meth:`stop`, :meth:`seek`, :meth:`set_speed`,
+    :meth:`replace`. Its clock is :attr:`action_time` (an :class:`ActionTime`), its weight curve
+    :attr:`envelope` (an :class:`Envelope`); both are immutable values the handle replaces.
     """
 
-    def __init__(self, player: Player, action, clip, weight: float, speed: float, priority: int,
-                 fade: float, offset, layer: str, mask, ttl: float | None, seq: int):
+    def __init__(self, player: Player, action, clip, *, weight: float, speed: float, priority: int,
+                 fade: float, offsets: np.ndarray, layer: str, mask: np.ndarray | None, ttl: float | None,
+                 seq: int, hold: bool):
         self.player = player
         self.action = action
         self.clip = clip
-        self.weight = float(weight)
-        self.priority = int(priority)
+        self.weight = weight
+        self.priority = priority
         self.layer = layer
         self.path: Path | None = None
+        self.hold = bool(hold)
         self._seq = seq
         self._speed = float(speed)
-        self._clip_speed = clip.speed
         tick = player.clock.tick
-        self._anchor_tick = tick
-        self._anchor_local = 0.0
-        self._paused = False
-        self._fade_tick = tick
-        self._fade_in = float(fade)
-        self._stop_tick: int | None = None
-        self._fade_out = 0.0
-        self._stop_from = 1.0
-        self._ttl_tick = None if ttl is None else tick + int(round(ttl * player.rate))
+        # offsets: seconds of player time → action time at the speed of the start
+        rate = self._speed * clip.speed
+        self.action_time = ActionTime(tick, 0.0, rate, player.rate, np.asarray(offsets * rate, dtype=np.float64))
+        self.envelope = Envelope.starting(tick, player.rate, fade, ttl)
         self.finished = False
         self.stopped = False
-        off = np.asarray(offset, dtype=np.float64)
-        if off.ndim not in (0, 1) or (off.ndim == 1 and off.shape[0] != player.bodies):
-            raise VartengError(f"offset must be a scalar or one value per body ({player.bodies}), "
-                               f"not shape {off.shape}")
-        if not np.all(np.isfinite(off)):
-            raise VartengError("offset must be finite")
-        # seconds of player time → action time at the speed of the start
-        self._offsets = np.broadcast_to(off * self._rate(), (player.bodies,)).astype(np.float64)
-        self._has_offsets = bool(np.any(self._offsets != 0))
-        self._mask_spec = mask
-        self._mask_dofs = player._dof_mask(mask)
-        self._colmask_for: Any = None
-        self._colmask: np.ndarray | None = None
+        self._mask = mask
+        self._colmask: tuple[Any, np.ndarray] | None = None  # (clip it was made for, mask)
         self._prev_local: float | None = None
         self._loops = 0
         self.state = clip.start(player.bodies, np.random.default_rng([player.seed, seq]))
         self.ghost = False
-        self._buf: np.ndarray | None = None  # (bodies, n_dofs) sampling buffer, reused every tick
         self.watcher = None  # a FileWatcher when played with watch=True
 
-    # -- time -------------------------------------------------------------------------------------
-    def _rate(self) -> float:
-        return self._speed * self.clip.speed
+    # -- settings -----------------------------------------------------------------------------------
+    @property
+    def weight(self) -> float:
+        return self._weight
 
+    @weight.setter
+    def weight(self, value: float) -> None:
+        self._weight = _number(value, "weight", 0.0, limits.MAX_WEIGHT)
+
+    @property
+    def priority(self) -> int:
+        return self._priority
+
+    @priority.setter
+    def priority(self, value: int) -> None:
+        self._priority = limits.integer(value, "priority", -limits.MAX_PRIORITY, limits.MAX_PRIORITY)
+
+    @property
+    def layer(self) -> str:
+        return self._layer
+
+    @layer.setter
+    def layer(self, value: str) -> None:
+        if value not in LAYERS:
+            raise VartengError(f"unknown layer {value!r} (expected override or additive)")
+        self._layer = value
+
+    @property
+    def seq(self) -> int:
+        """Start order on its player (1, 2, ...): equal priorities are decided by it."""
+        return self._seq
+
+    # -- time -------------------------------------------------------------------------------------
     def local_time(self, tick: int | None = None) -> float:
         """Action time (s) of body 0 at ``tick`` (default: the player's), before the loop mode."""
-        tick = self.player.clock.tick if tick is None else tick
-        if self._paused:
-            return self._anchor_local - self._offsets[0]
-        run = (tick - self._anchor_tick) / self.player.rate * self._rate()
-        return self._anchor_local + run - self._offsets[0]
+        return self.action_time.body0(self.player.clock.tick if tick is None else tick)
 
     @property
     def time(self) -> float:
@@ -147,55 +180,44 @@ class Handle:
     def speed(self) -> float:
         return self._speed
 
-    def _reanchor(self) -> None:
-        tick = self.player.clock.tick
-        if not self._paused:
-            self._anchor_local += (tick - self._anchor_tick) / self.player.rate * self._rate()
-        self._anchor_tick = tick
-
     def set_speed(self, speed: float) -> None:
-        """Play at ``speed`` × the action's own speed from now on (time stays continuous)."""
-        s = float(speed)
-        if not math.isfinite(s) or s < 0:
-            raise VartengError(f"speed {speed!r} must be a finite number >= 0")
-        self._reanchor()
+        """Play at ``speed`` × the action's own speed from now on (time stays continuous);
+        ``speed`` in [0, ``MAX_SPEED``]."""
+        s = _number(speed, "speed", 0.0, limits.MAX_SPEED)
         self._speed = s
+        self.action_time = self.action_time.reanchored(self.player.clock.tick, s * self.clip.speed)
 
     def pause(self) -> None:
-        if not self._paused:
-            self._reanchor()
-            self._paused = True
+        self.action_time = self.action_time.pausing(self.player.clock.tick)
 
     def resume(self) -> None:
-        if self._paused:
-            self._anchor_tick = self.player.clock.tick
-            self._paused = False
+        self.action_time = self.action_time.resuming(self.player.clock.tick)
 
     @property
     def paused(self) -> bool:
-        return self._paused
+        return self.action_time.paused
 
     def seek(self, seconds: float) -> None:
-        """Jump to ``seconds`` of action time (body 0; other bodies keep their offsets)."""
-        s = float(seconds)
-        if not math.isfinite(s) or s < 0:
-            raise VartengError(f"cannot seek to {seconds!r} s")
-        self._anchor_tick = self.player.clock.tick
-        self._anchor_local = s + self._offsets[0]
+        """Jump to ``seconds`` of action time (body 0; other bodies keep their offsets), in
+        [0, ``MAX_TIME``]; the pose shows it at once. A held action that had finished plays on
+        from there."""
+        s = _number(seconds, "seek time", 0.0, limits.MAX_TIME)
+        p = self.player
+        self.action_time = self.action_time.sought(p.clock.tick, s)
         # the next tick reports markers passed after this point (from 0: including one at 0)
         self._prev_local = s if s > 0 else None
+        if self.finished and self.hold:
+            self.finished = False
         if self.clip.stateful:
-            rng = np.random.default_rng([self.player.seed, self._seq])
-            self.state = self.clip.start(self.player.bodies, rng, at=s)
-        self.player._stale = True
+            rng = np.random.default_rng([p.seed, self._seq])
+            self.state = self.clip.start(p.bodies, rng, at=s)
+        p.refresh()
 
     def stop(self, fade: float = 0.0) -> None:
-        """Stop: at once (the DOFs stay where they are), or fading out over ``fade`` seconds."""
-        if self._stop_tick is not None:
-            return
-        self._stop_from = self._envelope(self.player.clock.tick)
-        self._stop_tick = self.player.clock.tick
-        self._fade_out = max(float(fade), 0.0)
+        """Stop: at once (the DOFs stay where they are), or fading out over ``fade`` seconds
+        (in [0, ``MAX_TIME``])."""
+        f = _number(fade, "fade", 0.0, limits.MAX_TIME)
+        self.envelope = self.envelope.stopped_at(self.player.clock.tick, f)
 
     @property
     def playing(self) -> bool:
@@ -205,112 +227,190 @@ class Handle:
                 on_swap: Callable[[Player], None] | None = None) -> None:
         """Swap in ``action`` (an action object or a path) at the next tick boundary, crossfading
         from the old one over ``crossfade`` seconds (0: at once). The action time carries on, so a
-        reloaded cycle stays in phase. ``on_swap(player)``, if given, runs right after the swap, at
-        that boundary (a watcher posts its ``reload`` event there, so the event and the new
-        action arrive in the same tick). Safe to call from another thread (a file watcher)."""
-        act = self.player._as_action(action)  # load errors are raised here, nothing changes
-        # compiled here, in the caller's thread (a watcher's): the tick only swaps it in
-        clip = act.compile(self.player.skeleton)
-
-        def swap(p: Player) -> None:
-            self._swap(act, clip, float(crossfade))
-            if on_swap is not None:
-                on_swap(p)
-
-        self.player.call_soon(swap)
-
-    def _swap(self, action, new_clip, crossfade: float) -> None:
+        reloaded cycle stays in phase; an action that had finished (and left the player) starts
+        again from its beginning, a held one shows the new action's end. ``on_swap(player)``, if
+        given, runs right after the swap, at that boundary (a watcher posts its ``reload`` event
+        there, so the event and the new action arrive in the same tick). Safe to call from another
+        thread (a file watcher)."""
+        fade = _number(crossfade, "crossfade", 0.0, limits.MAX_TIME)
         p = self.player
+        act = p.as_action(action)  # load errors are raised here, nothing changes
+        # compiled here, in the caller's thread (a watcher's): the tick only swaps it in
+        clip = act.compile(p.skeleton)
+
+        def swap(pl: Player) -> None:
+            self.swap_clip(act, clip, fade)
+            if on_swap is not None:
+                on_swap(pl)
+
+        p.call_soon(swap)
+
+    # -- what the player calls --------------------------------------------------------------------
+    def swap_clip(self, action, clip, crossfade: float) -> None:
+        """Play ``clip`` (compiled from ``action``) from this tick boundary on, the old clip fading
+        out over ``crossfade`` seconds (0: at once; a live edit). Called by the player at a tick
+        boundary."""
+        p = self.player
+        tick = p.clock.tick
         if crossfade > 0 and self.playing:
-            g = Handle.__new__(Handle)
-            g.__dict__.update(self.__dict__)
-            g.ghost = True
-            g._buf = None
-            g._stop_tick = None
-            g.stop(crossfade)
-            p._handles.append(g)
-        self._reanchor()
+            p.adopt(self.fork_for_fadeout(crossfade))
+        restart = self.finished and not self.hold
+        rate = self._speed * clip.speed
+        if rate != self.action_time.rate:
+            # the clock stays continuous at this boundary, then runs at the new clip's speed
+            self.action_time = self.action_time.reanchored(tick, rate)
         self.action = action
-        self.clip = new_clip
-        self._clip_speed = new_clip.speed
-        self._colmask_for = None
-        self.state = new_clip.start(p.bodies, np.random.default_rng([p.seed, self._seq]))
+        self.clip = clip
+        if restart:
+            # it had finished and left the player: the new version plays from its start
+            self.finished = False
+            self.action_time = self.action_time.sought(tick, 0.0)
+            self._prev_local = None
+            p.adopt(self)
+        at = max(self.local_time(tick), 0.0)
+        self.state = clip.start(p.bodies, np.random.default_rng([p.seed, self._seq, tick]), at=at)
         if crossfade > 0:
-            self._fade_tick = p.clock.tick
-            self._fade_in = crossfade
+            self.envelope = self.envelope.faded_in(tick, crossfade)
 
-    # -- per tick ---------------------------------------------------------------------------------
-    def _envelope(self, tick: int) -> float:
-        rate = self.player.rate
-        w = 1.0
-        if self._fade_in > 0:
-            w = min(max((tick - self._fade_tick) / rate / self._fade_in, 0.0), 1.0)
-        if self._stop_tick is not None:
-            if self._fade_out <= 0:
-                return 0.0
-            w = min(w, self._stop_from * (1.0 - (tick - self._stop_tick) / rate / self._fade_out))
-        return max(w, 0.0)
+    def fork_for_fadeout(self, fade: float) -> Handle:
+        """A copy of this handle that plays its current clip on, fading out over ``fade``
+        seconds from now and posting no events (the outgoing side of a crossfade)."""
+        g = Handle.__new__(Handle)
+        g.player = self.player
+        g.action = self.action
+        g.clip = self.clip
+        g._weight = self._weight
+        g._priority = self._priority
+        g._layer = self._layer
+        g.path = self.path
+        g.hold = self.hold
+        g._seq = self._seq
+        g._speed = self._speed
+        g.action_time = self.action_time
+        g.envelope = Envelope(self.envelope.start_tick, self.envelope.tick_rate, self.envelope.fade_in)
+        g.envelope = g.envelope.stopped_at(self.player.clock.tick, fade)
+        g.finished = self.finished
+        g.stopped = False
+        g._mask = self._mask
+        g._colmask = self._colmask
+        g._prev_local = self._prev_local
+        g._loops = self._loops
+        g.state = self.state
+        g.ghost = True
+        g.watcher = None
+        return g
 
-    def _columns_mask(self) -> np.ndarray | None:
-        if self._mask_dofs is None:
+    def track(self, tick: int) -> Track | None:
+        """What this handle brings to ``tick`` (None when its envelope is over: it has stopped)."""
+        self.envelope = self.envelope.due(tick)
+        env = self.envelope.value(tick)
+        if self.envelope.stopping and env <= 0.0:
             return None
-        if self._colmask_for is not self.clip.dofs:
-            self._colmask = self._mask_dofs[self.clip.dofs]
-            self._colmask_for = self.clip.dofs
-        return self._colmask
+        at = self.action_time
+        return Track(self.clip, at.base(tick), at.offsets if at.has_offsets else None, env * self._weight,
+                     self._layer, self._priority, self._seq, self._column_mask(), self.state)
+
+    def _column_mask(self) -> np.ndarray | None:
+        if self._mask is None:
+            return None
+        if self._colmask is None or self._colmask[0] is not self.clip:
+            self._colmask = (self.clip, self._mask[self.clip.dofs])
+        return self._colmask[1]
+
+    def events(self, tick: int, time: float) -> list[Event]:
+        """Loop, marker and finished events of this handle at ``tick`` (player time ``time``)."""
+        clip = self.clip
+        at = self.action_time
+        L0 = at.body0(tick)
+        prev = self._prev_local
+        self._prev_local = L0
+        if self.ghost:
+            return []
+        out: list[Event] = []
+        name = self.action.name
+        if not self.finished:
+            got = passed(prev, L0, clip.length, clip.loop, clip.markers, limits.MAX_EVENTS_PER_TICK)
+            loops = self._loops
+            for _, kind, mname, k in got.listed:
+                if kind == "loop":
+                    loops += 1
+                    out.append(Event("loop", self, tick, time, name, loops))
+                else:
+                    out.append(Event("marker", self, tick, time, mname, k))
+            self._loops += got.loops
+            if got.unlisted:
+                out.append(Event("skipped", self, tick, time, name, got.unlisted))
+            # the last body to finish is the one furthest behind
+            if clip.loop == "once" and at.base(tick) - float(at.offsets.max()) >= clip.length:
+                self.finished = True
+                out.append(Event("finished", self, tick, time, name))
+        return out
 
     def __repr__(self) -> str:
         st = ("finished" if self.finished else "stopped" if self.stopped
-              else "paused" if self._paused else "playing")
+              else "paused" if self.paused else "playing")
         return f"<Handle '{getattr(self.action, 'name', '?')}' {st} t={self.local_time():.3f}s>"
 
 
 class Player:
     """Plays actions on ``bodies`` copies of ``scene``'s skeleton at ``rate`` ticks per second.
 
-    ``seed`` seeds the random generator of natural-motion noise (replays are identical).
+    ``rate`` in [``MIN_RATE``, ``MAX_RATE``] Hz; ``bodies`` in [1, ``MAX_BODIES``]; ``seed``
+    (an int >= 0) seeds the random generator of natural-motion noise (replays are identical).
     ``dtype``: float64 (default) or float32 for the pose and world arrays (float32 halves the FK
-    work of a large crowd). See the module doc for what a tick does.
+    work of a large crowd). ``jit``: False plays with the numpy stages only (the tick kernel off;
+    the FK follows ``VARTENG_NO_JIT``), None (default) uses the kernel when numba is on. A scene
+    without joints plays: its pose has no DOFs and its world no matrices. See the module doc for
+    what a tick does. The ``MAX_*`` bounds are :mod:`varteng.limits`'.
     """
 
     def __init__(self, scene: Scene | str | os.PathLike[str], rate: float = 60.0, bodies: int = 1,
-                 seed: int = 0, dtype=np.float64):
+                 seed: int = 0, dtype: Any = np.float64, jit: bool | None = None):
+        rate = _number(rate, "rate", limits.MIN_RATE, limits.MAX_RATE)
+        bodies = limits.integer(bodies, "bodies", 1, limits.MAX_BODIES)
+        seed = limits.integer(seed, "seed", 0, limits.MAX_SEED)
+        try:
+            dt = np.dtype(dtype)
+        except TypeError:
+            raise VartengError(f"dtype must be float64 or float32, not {dtype!r}") from None
+        if dt not in DTYPES:
+            raise VartengError(f"dtype must be float64 or float32, not {dt}")
+        if jit not in (None, True, False):
+            raise VartengError(f"jit must be True, False or None, not {jit!r}")
         if not isinstance(scene, Scene):
             from ..scene import load_scene
 
             scene = load_scene(scene)
         self.scene = scene
         self.skeleton = scene.skeleton
+        D = self.skeleton.n_dofs
+        if bodies * max(D, 1) > limits.MAX_BODY_DOFS:
+            raise VartengError(f"bodies must be at most {limits.MAX_BODY_DOFS // max(D, 1)} for this "
+                               f"{D}-DOF skeleton (bodies × DOFs <= {limits.MAX_BODY_DOFS}), not {bodies}")
         self.clock = Clock(rate)
         self.rate = self.clock.rate
-        bodies = int(bodies)
-        if bodies < 1:
-            raise VartengError(f"a player needs at least one body, not {bodies}")
         self.bodies = bodies
-        self.seed = int(seed)
-        self.dtype = np.dtype(dtype)
-        D = self.skeleton.n_dofs
+        self.seed = seed
+        self.dtype = dt
+        self.jit = jit
         rest = self.skeleton.rest_pose()
         self._state = np.tile(rest, (bodies, 1))          # the pose state (override result)
         self._anim = self._state.copy()                   # last tick's animated pose
         self._pose = self._anim.astype(self.dtype)        # after constraints: what .pose shows
-        self._acc = np.zeros((bodies, D))
-        self._rem = np.ones((bodies, D))
-        self._world: np.ndarray | None = None
+        self._scratch = Scratch()
+        self._world: np.ndarray = self.skeleton.forward(self._pose)
         self._handles: list[Handle] = []
         self._seq = 0
         self.constraints: list = []
         self.callbacks: list[Callable[[Event], None]] = []
-        self._mailbox: deque[Event] = deque()
+        self._mailbox: deque[Event] = deque(maxlen=limits.MAX_EVENT_QUEUE)
         self._events: list[Event] = []
-        self._posted: deque[Event] = deque()
+        self._posted: deque[Event] = deque(maxlen=limits.MAX_EVENT_QUEUE)
         self._pending: deque[Callable[[Player], None]] = deque()
         self._lock = threading.Lock()
         self.timings: dict[str, float] = {}
         self._watchers: list = []
-        self._stale = False  # an action was started or sought since the last tick: see _refresh
-        self._pose_fresh = False  # _blend's JIT fast path wrote the pose as well
-        self.jit_ticks = 0  # evaluations the JIT fast path served (varteng.runtime._tick_jit)
+        self.jit_ticks = 0  # ticks the tick kernel served (varteng.runtime._tick_jit)
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -327,46 +427,55 @@ class Player:
         return self.clock.dt
 
     # -- state ------------------------------------------------------------------------------------
+    @staticmethod
+    def _view(a: np.ndarray, one: bool) -> np.ndarray:
+        v = (a[0] if one else a).view()
+        v.flags.writeable = False
+        return v
+
     @property
     def pose(self) -> np.ndarray:
         """The pose at :attr:`time`: (n_dofs,) for one body, (bodies, n_dofs) for a crowd
-        (normalised positions; a read-only view, copy it to keep it)."""
-        if self._stale:
-            self._refresh()
-        v = self._pose[0] if self.bodies == 1 else self._pose
-        v = v.view()
-        v.flags.writeable = False
-        return v
+        (normalised positions, after constraints; a read-only view, copy it to keep it)."""
+        return self._view(self._pose, self.bodies == 1)
+
+    @property
+    def animated(self) -> np.ndarray:
+        """The animated pose of this tick before constraints, float64, shaped as :attr:`pose`."""
+        return self._view(self._anim, self.bodies == 1)
+
+    @property
+    def state(self) -> np.ndarray:
+        """The pose state (what each DOF was last given by an override action or
+        :meth:`set_pose`), float64, shaped as :attr:`pose`."""
+        return self._view(self._state, self.bodies == 1)
 
     @property
     def world(self) -> np.ndarray:
         """World matrices of :attr:`pose`: (n_joints, 4, 4) for one body, (bodies, n_joints, 4, 4)
         for a crowd, column vectors (``scene.skeleton.forward``)."""
-        if self._stale:
-            self._refresh()
-        if self._world is None:
-            self._world = self.skeleton.forward(self._pose)
-        w = self._world[0] if self.bodies == 1 else self._world
-        w = w.view()
-        w.flags.writeable = False
-        return w
+        return self._view(self._world, self.bodies == 1)
 
     def set_pose(self, pose: np.ndarray) -> None:
-        """Set the pose state of every body (``(n_dofs,)`` or ``(bodies, n_dofs)``), as if the
-        body had been moved there; takes effect at once."""
-        p = np.broadcast_to(np.asarray(pose, dtype=np.float64), self._state.shape)
+        """Set the pose state of every body (``(n_dofs,)`` or ``(bodies, n_dofs)``, finite;
+        clamped to [0, 1]), as if the body had been moved there; takes effect at once."""
+        p = limits.finite_array(pose, "pose")
+        D = self.skeleton.n_dofs
+        if p.shape not in ((D,), (self.bodies, D)):
+            raise VartengError(f"pose must have shape ({D},) or ({self.bodies}, {D}), not {p.shape}")
         self._state[:] = np.clip(p, 0.0, 1.0)
         self._anim[:] = self._state
         self._pose[:] = self._state
-        self._world = None
+        self._world = stages.forward(self.skeleton, self._pose, self._world)
 
     @property
     def handles(self) -> list[Handle]:
-        """Actions playing now (in the order they were started)."""
+        """Actions playing now (in the order they were started; held ones included)."""
         return [h for h in self._handles if not h.ghost]
 
     # -- playing ----------------------------------------------------------------------------------
-    def _as_action(self, action):
+    def as_action(self, action):
+        """``action`` itself, or the action loaded from a path against this player's scene."""
         if isinstance(action, (str, os.PathLike)):
             from .action import load_action
 
@@ -377,59 +486,93 @@ class Player:
 
     def _dof_mask(self, mask) -> np.ndarray | None:
         """Per-DOF weights (n_dofs,) of a mask: None (all), joint names (those joints), or
-        {joint name or "joint.DOF": weight}."""
+        {joint name or "joint.DOF": weight in [0, MAX_WEIGHT]}."""
         if mask is None:
             return None
         sk = self.skeleton
         m = np.zeros(sk.n_dofs)
-        items = mask.items() if isinstance(mask, dict) else ((n, 1.0) for n in mask)
+        if isinstance(mask, str):
+            mask = [mask]
+        if isinstance(mask, Mapping):
+            items = list(mask.items())
+        elif isinstance(mask, Iterable):
+            items = [(n, 1.0) for n in mask]
+        else:
+            raise VartengError(f"mask must be joint names or a dict name → weight, not {type(mask).__name__}")
         for name, w in items:
+            if not isinstance(name, str):
+                raise VartengError(f"mask names must be strings, not {name!r}")
+            v = _number(w, f"mask weight of {name!r}", 0.0, limits.MAX_WEIGHT)
             if "." in name and not sk.has_joint(name):
-                m[sk.dof_by_name(name)] = float(w)
+                m[sk.dof_by_name(name)] = v
             else:
-                j = sk.joint_index(name)
-                d = sk.joint_dofs[j]
-                m[d[d >= 0]] = float(w)
+                d = sk.joint_dofs[sk.joint_index(name)]
+                m[d[d >= 0]] = v
         return m
+
+    def _offsets(self, offset) -> np.ndarray:
+        if isinstance(offset, (str, bytes)) or offset is None:
+            raise VartengError(f"offset must be a number or one number per body, not {offset!r}")
+        off = limits.finite_array(offset, "offset", -limits.MAX_TIME, limits.MAX_TIME)
+        if off.ndim not in (0, 1) or (off.ndim == 1 and off.shape[0] != self.bodies):
+            raise VartengError(f"offset must be a scalar or one value per body ({self.bodies}), "
+                               f"not shape {off.shape}")
+        return np.broadcast_to(off, (self.bodies,)).astype(np.float64)
 
     def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
              fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
              layer: str = "override", mask=None, ttl: float | None = None,
-             reload_fade: float = 0.1) -> Handle:
+             reload_fade: float = 0.1, hold: bool = False) -> Handle:
         """Start an action at the player's current time (plus ``offset`` seconds, a scalar or one
-        per body; a negative offset starts a body part-way into the action).
+        per body; a negative offset starts a body part-way into the action). The pose shows the
+        action's start at once.
 
-        ``weight`` 0–1; ``speed`` multiplies the action's own speed; ``priority``: V-ART's rule
-        (see the module doc); ``fade``: seconds of fade-in (and of fade-out when ``ttl`` ends it);
-        ``layer``: ``override`` or ``additive``; ``mask``: joints it may move (names, or a dict
-        name → weight; "joint.DOF" names a single DOF); ``ttl``: stop after this many seconds
-        (V-ART's time-to-live). ``watch=True`` (with a path) hot-reloads the file when it changes:
+        ``weight`` in [0, ``MAX_WEIGHT``]; ``speed`` in [0, ``MAX_SPEED``] multiplies the action's
+        own speed; ``priority``: V-ART's rule (see the module doc); ``fade``: seconds of fade-in
+        (and of fade-out when ``ttl`` ends it); ``layer``: ``override`` or ``additive``; ``mask``:
+        joints it may move (names, or a dict name → weight; "joint.DOF" names a single DOF);
+        ``ttl``: stop after this many seconds (V-ART's time-to-live); ``hold``: a once-action
+        stays at its last frame when it finishes (instead of leaving the player). Times are in
+        [0, ``MAX_TIME``] s. ``watch=True`` (with a path) hot-reloads the file when it changes:
         each valid version is swapped in at a tick boundary with a ``reload_fade`` crossfade
         (seconds, 0 allowed) and a ``reload`` event; an invalid one keeps the playing action and
         posts ``reload_failed`` (:mod:`varteng.runtime.watch`). :meth:`close` stops the watchers."""
         if watch and not isinstance(action_or_path, (str, os.PathLike)):
             raise VartengError("play(..., watch=True) needs the action's file path, not an action object")
         if layer not in LAYERS:
-            raise VartengError(f"unknown layer '{layer}' (expected override or additive)")
-        for n, v in (("weight", weight), ("speed", speed), ("fade", fade)):
-            if not math.isfinite(float(v)) or float(v) < 0:
-                raise VartengError(f"{n} must be a finite number >= 0, not {v!r}")
-        if ttl is not None and (not math.isfinite(float(ttl)) or ttl < 0):
-            raise VartengError(f"ttl must be a finite number of seconds >= 0, not {ttl!r}")
+            raise VartengError(f"unknown layer {layer!r} (expected override or additive)")
+        weight = _number(weight, "weight", 0.0, limits.MAX_WEIGHT)
+        speed = _number(speed, "speed", 0.0, limits.MAX_SPEED)
+        fade = _number(fade, "fade", 0.0, limits.MAX_TIME)
+        reload_fade = _number(reload_fade, "reload_fade", 0.0, limits.MAX_TIME)
+        priority = limits.integer(priority, "priority", -limits.MAX_PRIORITY, limits.MAX_PRIORITY)
+        if ttl is not None:
+            ttl = _number(ttl, "ttl", 0.0, limits.MAX_TIME)
+        offsets = self._offsets(offset)
+        dof_mask = self._dof_mask(mask)
         path = action_or_path if isinstance(action_or_path, (str, os.PathLike)) else None
-        action = self._as_action(action_or_path)
+        action = self.as_action(action_or_path)
         clip = action.compile(self.skeleton)
         self._seq += 1
-        h = Handle(self, action, clip, weight, speed, priority, fade, offset, layer, mask, ttl, self._seq)
+        h = Handle(self, action, clip, weight=weight, speed=speed, priority=priority, fade=fade, offsets=offsets,
+                   layer=layer, mask=dof_mask, ttl=ttl, seq=self._seq, hold=hold)
         h.path = Path(path) if path is not None else None
         self._handles.append(h)
-        self._stale = True
+        self.refresh()
         if watch:
             from .watch import watch_handle
 
-            h.watcher = watch_handle(self, h, h.path, crossfade=float(reload_fade))
+            h.watcher = watch_handle(self, h, h.path, crossfade=reload_fade)
             self._watchers.append(h.watcher)
         return h
+
+    def adopt(self, handle: Handle) -> None:
+        """Play ``handle`` (again) on this player: a crossfade's outgoing copy, or a finished
+        action a reload restarts. Called by :class:`Handle` at a tick boundary."""
+        if handle.player is not self:
+            raise VartengError("a handle plays on the player that started it")
+        if handle not in self._handles:
+            self._handles.append(handle)
 
     def close(self) -> None:
         """Stop every file watcher this player started (hot reload); the player still plays."""
@@ -469,21 +612,23 @@ class Player:
             self._posted.append(Event(kind, handle, -1, math.nan, name, detail))
 
     def poll_events(self) -> list[Event]:
-        """Events delivered since the last call, oldest first."""
+        """Events delivered since the last call, oldest first (at most ``MAX_EVENT_QUEUE``: the
+        oldest are dropped past it)."""
         out = list(self._mailbox)
         self._mailbox.clear()
         return out
 
     # -- ticking ----------------------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
-        """Run ``n`` ticks."""
-        for _ in range(int(n)):
+        """Run ``n`` ticks (0 to ``MAX_ADVANCE_TICKS``)."""
+        for _ in range(limits.integer(n, "n", 0, limits.MAX_ADVANCE_TICKS)):
             self.tick_once()
 
     def advance(self, seconds: float) -> int:
-        """Run as many whole ticks as ``seconds`` of real time hold (the remainder is kept);
-        returns how many ran."""
-        n = self.clock.consume(seconds)
+        """Run as many whole ticks as ``seconds`` of real time hold (the remainder is kept; at most
+        ``MAX_ADVANCE_TICKS`` per call); returns how many ran."""
+        s = _number(seconds, "seconds", 0.0, limits.MAX_ADVANCE_TICKS / self.rate)
+        n = self.clock.consume(s)
         self.step(n)
         return n
 
@@ -494,82 +639,36 @@ class Player:
         t0 = pc()
         self._boundary()
         self.clock.step(1)
-        self._stale = False
-        tick = self.clock.tick
-        self._events = []
-        t1 = pc()
-        samples = self._sample(tick)
-        t2 = pc()
-        # with no constraints the JIT fast path runs FK as well, chunk by chunk (then it returns
-        # the share of its threads' time that sampling and blending took)
-        share = self._blend(samples, fk=not self.constraints)
-        t3 = pc()
-        pose = self._pose
-        if self._pose_fresh:  # the JIT fast path wrote it
-            self._pose_fresh = False
-        elif pose.dtype == np.float64:
-            np.copyto(pose, self._anim)
-        else:
-            pose[:] = self._anim
-        for c in self.constraints:
-            c.apply(self, pose)
-        t4 = pc()
-        if share is None:
-            self._forward(pose)
+        tm = self._evaluate(self.clock.tick, events=True)
         t5 = pc()
         self._deliver()
-        t6 = pc()
-        if share is None:
-            blend, fk = t3 - t2, t5 - t4
-        else:  # the fused pass's time, shared out between its two stages
-            blend, fk = (t3 - t2) * share, (t3 - t2) * (1.0 - share)
-        tm = {"boundary": t1 - t0, "sample": t2 - t1, "blend": blend, "constraints": t4 - t3,
-              "fk": fk, "events": t6 - t5, "total": t6 - t0}
+        tm["boundary"] = tm.pop("start") - t0
+        tm["events"] += pc() - t5
+        tm["total"] = pc() - t0
         self.timings = tm
         if profile is not None:
             profile.update(tm)
 
-    def _forward(self, pose: np.ndarray) -> None:
-        """World matrices of ``pose`` into :attr:`_world` (reused: its constant rows stay)."""
-        if self._world is None:
-            self._world = self.skeleton.forward(pose)
-        else:
-            _fk.forward(self.skeleton, pose, self._world, rows_set=True)
+    def refresh(self) -> None:
+        """Evaluate the current tick again (sample, blend, constraints, FK; no clock step, no
+        events), so that :attr:`pose` is the pose at :attr:`time` right after :meth:`play` or
+        :meth:`Handle.seek` — an action started at tick k shows its time-0 pose at tick k.
+        Keyframe clips are functions of time, and the blend leaves the state unchanged where it
+        was already written this tick, so evaluating a tick twice gives what evaluating it once
+        would have given with the new action in it."""
+        self._evaluate(self.clock.tick, events=False)
 
-    def _boundary(self) -> None:
-        with self._lock:
-            pending = list(self._pending)
-            self._pending.clear()
-        for fn in pending:
-            fn(self)
-        tick = self.clock.tick
-        for h in self._handles:
-            if h.clip.refresh():
-                h._colmask_for = None
-                if h.clip.stateful:
-                    # a joint-mover edit: movements may have come or gone; restart the per-body
-                    # state at the current time (DOFs carry on from where they are)
-                    rng = np.random.default_rng([self.seed, h._seq, tick])
-                    h.state = h.clip.start(self.bodies, rng, at=max(h.local_time(tick), 0.0))
-            if h.clip.speed != h._clip_speed:
-                # the action's speed was edited: keep its time continuous at this boundary
-                s = h.clip.speed
-                h.clip.speed = h._clip_speed
-                h._reanchor()
-                h.clip.speed = h._clip_speed = s
-            if h._ttl_tick is not None and tick >= h._ttl_tick and h._stop_tick is None:
-                h.stop(h._fade_in)
+    def evaluate(self) -> None:
+        """The same as :meth:`refresh` (kept as the name of the stage pipeline)."""
+        self.refresh()
 
-    def _sample(self, tick: int, events: bool = True) -> list:
-        out = []
-        base = self._anim
+    def _tracks(self, tick: int, events: bool) -> list[Track]:
+        """The live handles' tracks; stopped handles leave (with a ``stopped`` event)."""
+        tracks = []
         keep = []
-        # the JIT fast path (varteng.runtime._tick_jit) serves a lone override action at full
-        # weight without a mask: it samples in _blend, straight into the state
-        fast = _tick_jit() if len(self._handles) == 1 else None
         for h in self._handles:
-            env = h._envelope(tick)
-            if h._stop_tick is not None and env <= 0.0:
+            t = h.track(tick)
+            if t is None:
                 if not events:
                     keep.append(h)
                     continue
@@ -578,213 +677,97 @@ class Player:
                     self._events.append(Event("stopped", h, tick, self.time, h.action.name))
                 continue
             keep.append(h)
-            L0 = h.local_time(tick)
-            if fast is not None and h.layer == "override" and env * h.weight >= 1.0 and h._mask_dofs is None:
-                pk = fast.pack(h.clip)
-                if pk is not None:
-                    out.append((h, env * h.weight, pk, None, L0, "jit"))
-                    if events:
-                        # of the per-body times the events need only the earliest, for "once"
-                        L = np.array([(L0 + h._offsets[0]) - h._offsets.max()
-                                      if h._has_offsets and h.clip.loop == "once" else L0])
-                        self._handle_events(h, tick, L0, L)
-                    continue
-            L = (L0 + h._offsets[0]) - h._offsets if h._has_offsets else np.full(self.bodies, L0)
-            wide = h.clip.stateless_full
-            if wide:
-                if h._buf is None:
-                    h._buf = np.empty(self._state.shape)
-                vals, written = h.clip.sample(L, h._buf, h.state, base, full=True)
-            else:
-                vals, written = h.clip.sample(L, None, h.state, base)
-            started = None
-            if h._has_offsets:
-                started = L >= 0
-                if started.all():
-                    started = None
-            out.append((h, env * h.weight, vals, written, started, wide))
-            if events:
-                self._handle_events(h, tick, L0, L)
-        self._handles = [h for h in keep if not h.finished]
-        return out
+            tracks.append(t)
+        self._handles = keep
+        return tracks
 
-    def _refresh(self) -> None:
-        """Evaluate the current tick again (sample, blend, constraints, FK; no clock step, no
-        events), so that :attr:`pose` is the pose at :attr:`time` right after :meth:`play` or
-        :meth:`Handle.seek` — an action started at tick k shows its time-0 pose at tick k.
-        Keyframe clips are functions of time, and the blend leaves the state unchanged where it
-        was already written this tick, so evaluating a tick twice gives what evaluating it once
-        would have given with the new action in it."""
-        self._stale = False
-        samples = self._sample(self.clock.tick, events=False)
-        self._blend(samples)
-        pose = self._pose
-        if self._pose_fresh:  # the JIT fast path wrote it
-            self._pose_fresh = False
+    def _evaluate(self, tick: int, events: bool) -> dict[str, float]:
+        """Evaluate ``tick``: sample → blend → constraints → FK (the module doc); with
+        ``events``, collect its events and drop the handles that finished. Returns the stage
+        times (s)."""
+        pc = _time.perf_counter
+        t1 = pc()
+        if events:
+            self._events = []
+        tracks = self._tracks(tick, events)
+        fk_done = None
+        kern = _tick_kernel() if self.jit is not False else None
+        lone = stages.kernel_serves(tracks) if kern is not None else None
+        if lone is not None:
+            t2 = pc()
+            fk_done = self._kernel_pass(kern, lone, fk=not self.constraints)
+            self.jit_ticks += events
+            t3 = pc()
         else:
-            pose[:] = self._anim
-        for c in self.constraints:
-            c.apply(self, pose)
-        self._forward(pose)
-
-    def _handle_events(self, h: Handle, tick: int, L0: float, L: np.ndarray) -> None:
-        clip = h.clip
-        T = clip.length
-        prev = h._prev_local
-        h._prev_local = L0
-        if h.ghost:
-            return
-        time = self.time
-        # loops and markers passed in this tick, in the order of action time (a marker at the
-        # end of a pass comes before the loop that follows it)
-        found: list[tuple[float, int, str, str, int]] = []
-        if T > 0 and prev is not None and L0 > prev and clip.loop != "once":
-            for k in range(int(math.floor(max(prev, 0.0) / T)) + 1, int(math.floor(L0 / T)) + 1):
-                found.append((k * T, 1, "loop", h.action.name, 0))
-        if clip.markers and L0 >= 0:
-            lo = -1e-12 if prev is None or prev < 0 else prev
-            for name, m in clip.markers:
-                for k, at in _occurrences(m, T, clip.loop, lo, L0):
-                    found.append((at, 0, "marker", name, k))
-        found.sort(key=lambda f: (f[0], f[1]))
-        for _, _, kind, name, k in found:
-            if kind == "loop":
-                h._loops += 1
-                k = h._loops
-            self._events.append(Event(kind, h, tick, time, name, k))
-        if clip.loop == "once" and float(L.min()) >= T:
-            h.finished = True
-            self._events.append(Event("finished", h, tick, time, h.action.name))
-
-    def _blend(self, samples: list, fk: bool = False) -> float | None:
-        """Override actions by priority into the state, then additive ones (see the module doc).
-
-        ``samples``: (handle, weight × envelope, values, written mask or None, started mask or
-        None, wide) per playing action; ``wide`` values are (bodies, n_dofs) in pose order (only
-        the clip's columns meaningful), others (bodies, C) in the order of ``clip.dofs``.
-
-        ``fk=True`` lets the JIT fast path run FK into :attr:`_world` as well (no constraints to
-        run in between); it then returns the share of its time spent sampling and blending,
-        otherwise None."""
-        acc, rem, state = self._acc, self._rem, self._state
-        if len(samples) == 1 and samples[0][5] == "jit":
-            # the JIT fast path (see _sample): sample, blend, clamp, and copy to the pose at once
-            h, _, pk, _, L0, _ = samples[0]
-            base = L0 + h._offsets[0] if h._has_offsets else L0
-            offsets = h._offsets if h._has_offsets else None
-            clip = h.clip
-            mode = _TICK_JIT["mod"].LOOP_CODES[clip.loop]
-            kern = _TICK_JIT["mod"].sample_blend
-            anim, pose = self._anim, self._pose
-            n, T = self.bodies, clip.length
-            fkc = None
-            if fk and self._world is not None:
-                fkc = _fk.jit_chunk(self.skeleton, pose, self._world, rows_set=True)
-            self._pose_fresh = True
-            self.jit_ticks += 1
-            if fkc is None:
-                _fk.run_chunked(n, lambda b0, b1: kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1))
-                return None
-            # each chunk is sampled, then its FK runs while its poses are in cache
-            ks: list[float] = []
-            fs: list[float] = []
-            pc = _time.perf_counter
-
-            def chunk(b0: int, b1: int) -> None:
-                t0 = pc()
-                kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1)
-                t1 = pc()
-                fkc(b0, b1)
-                ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
-                fs.append(pc() - t1)
-
-            _fk.run_chunked(n, chunk)
-            k, f = sum(ks), sum(fs)
-            return k / (k + f) if k + f > 0 else 0.5
-        D = state.shape[1]
-        over = sorted((s for s in samples if s[0].layer == "override"),
-                      key=lambda s: (-s[0].priority, s[0]._seq))
-        free = np.ones(D, dtype=bool)     # columns no handle has written yet this tick
-        full = np.zeros(D, dtype=bool)    # columns fully taken (rem == 0 for every body)
-        partial = False
-        for h, w, vals, written, started, wide in over:
-            if w <= 0:
-                continue
-            cols = h.clip.dofs
-            cm = h._columns_mask()
-            simple = (w >= 1.0 and cm is None and written is None and started is None)
-            if simple and free[cols].all():
-                # the common case: first to write these DOFs, at full weight: straight into the state
-                if wide:
-                    np.putmask(state, np.broadcast_to(h.clip.dof_mask, state.shape), vals)
-                else:
-                    state[:, cols] = vals
-                full[cols] = True
-                free[cols] = False
-                continue
-            if wide:
-                vals = vals[:, cols]
-            # general case: take what is left of each DOF, per body
-            fresh = cols[free[cols]]
-            if fresh.size:
-                acc[:, fresh] = 0.0
-                rem[:, fresh] = 1.0
-            took = cols[full[cols]]
-            if took.size:
-                # written in full by the fast path above (into the state): nothing is left of them
-                acc[:, took] = state[:, took]
-                rem[:, took] = 0.0
-                full[took] = False
-            if cm is None:
-                wb = np.full(vals.shape, min(w, 1.0))
+            samples: list[Sample] = [stages.sample(t, self.bodies, self._anim) for t in tracks]
+            t2 = pc()
+            stages.blend(samples, self._state, self._anim, self._scratch)
+            if self._pose.dtype == np.float64:
+                np.copyto(self._pose, self._anim)
             else:
-                wb = np.broadcast_to(np.minimum(w * cm, 1.0), vals.shape).copy()
-            if written is not None:
-                wb *= written
-            if started is not None:
-                wb *= started[:, None]
-            r = rem[:, cols]
-            take = np.minimum(wb, r)
-            acc[:, cols] += take * vals
-            rem[:, cols] = r - take
-            free[cols] = False
-            partial = True
-        anim = self._anim
-        if partial:
-            touched = np.flatnonzero(~free)
-            fullc = touched[full[touched]]
-            if fullc.size:
-                acc[:, fullc] = state[:, fullc]
-                rem[:, fullc] = 0.0
-            r = rem[:, touched]
-            mixed = np.clip(acc[:, touched] + r * state[:, touched], 0.0, 1.0)
-            state[:, touched] = np.where(r <= 0.0, mixed, state[:, touched])
-            np.copyto(anim, state)
-            anim[:, touched] = mixed
-        else:
-            # every written DOF was fully covered (and written into the state): the rest hold
-            np.clip(state, 0.0, 1.0, out=state)
-            np.copyto(anim, state)
-        additive = False
-        for h, w, vals, written, started, wide in samples:
-            if h.layer != "additive" or w <= 0:
-                continue
-            cols = h.clip.dofs
-            if wide:
-                vals = vals[:, cols]
-            cm = h._columns_mask()
-            d = (vals - h.clip.reference) * w
-            if cm is not None:
-                d *= cm
-            if written is not None:
-                d *= written
-            if started is not None:
-                d *= started[:, None]
-            anim[:, cols] += d
-            additive = True
-        if additive:
-            np.clip(anim, 0.0, 1.0, out=anim)
-        return None
+                self._pose[:] = self._anim
+            t3 = pc()
+        stages.apply_constraints(self.constraints, self, self._pose)
+        t4 = pc()
+        if fk_done is None:
+            self._world = stages.forward(self.skeleton, self._pose, self._world)
+        # the root stage (root motion and placement, varteng.runtime.root) hooks in here
+        t5 = pc()
+        if events:
+            for h in list(self._handles):
+                self._events.extend(h.events(tick, self.time))
+            self._handles = [h for h in self._handles if not h.finished or h.hold]
+        t6 = pc()
+        if fk_done is None:
+            blend, fk = t3 - t2, t5 - t4
+        else:  # the fused pass's time, shared out between its two stages
+            blend, fk = (t3 - t2) * fk_done, (t3 - t2) * (1.0 - fk_done)
+        return {"start": t1, "sample": t2 - t1, "blend": blend, "constraints": t4 - t3, "fk": fk,
+                "events": t6 - t5}
+
+    def _kernel_pass(self, kern, track: Track, fk: bool) -> float | None:
+        """The tick kernel samples and blends ``track`` into the state, animated pose and pose;
+        with ``fk``, it runs FK too, chunk by chunk, and returns the share of its time spent
+        sampling and blending (else None)."""
+        state, anim, pose = self._state, self._anim, self._pose
+        pk = track.clip.packed
+        base, offsets = track.base, track.offsets
+        mode = kern.LOOP_CODES[track.clip.loop]
+        T = track.clip.length
+        run = kern.sample_blend
+        n = self.bodies
+        fkc = _fk.jit_chunk(self.skeleton, pose, self._world, rows_set=True) if fk else None
+        if fkc is None:
+            _fk.run_chunked(n, lambda b0, b1: run(pk, base, offsets, mode, T, state, anim, pose, b0, b1))
+            return None
+        # each chunk is sampled, then its FK runs while its poses are in cache
+        ks: list[float] = []
+        fs: list[float] = []
+        pc = _time.perf_counter
+
+        def chunk(b0: int, b1: int) -> None:
+            t0 = pc()
+            run(pk, base, offsets, mode, T, state, anim, pose, b0, b1)
+            t1 = pc()
+            fkc(b0, b1)
+            ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
+            fs.append(pc() - t1)
+
+        _fk.run_chunked(n, chunk)
+        k, f = sum(ks), sum(fs)
+        return k / (k + f) if k + f > 0 else 0.5
+
+    def _boundary(self) -> None:
+        with self._lock:
+            pending = list(self._pending)
+            self._pending.clear()
+        for fn in pending:
+            fn(self)
+        for h in list(self._handles):
+            a, c = h.action, h.clip
+            if a.version != c.version or a.uid != c.source:
+                # a live edit: the new clip shares the unchanged channels, and swaps in at once
+                h.swap_clip(a, a.compile(self.skeleton, reuse=c), 0.0)
 
     def _deliver(self) -> None:
         with self._lock:
@@ -804,40 +787,18 @@ class Player:
                 f"({self.time:.3f} s @ {self.rate:g} Hz)>")
 
 
-_TICK_JIT: dict[str, Any] = {}
+_KERNEL: dict[str, Any] = {}
 
 
-def _tick_jit():
-    """The JIT tick module (varteng.runtime._tick_jit) when the JIT is on (the FK switch:
+def _tick_kernel():
+    """The tick kernel module (varteng.runtime._tick_jit) when the JIT is on (the FK switch:
     numba imports, ``VARTENG_NO_JIT`` unset), else None. Imported at the first tick."""
-    if "mod" not in _TICK_JIT:
-        from ..scene import fk
-
+    if "mod" not in _KERNEL:
         mod = None
-        if fk.jit_enabled():
+        if _fk.jit_enabled():
             try:
                 from . import _tick_jit as mod
             except ImportError:
                 mod = None
-        _TICK_JIT["mod"] = mod
-    return _TICK_JIT["mod"]
-
-
-def _occurrences(m: float, T: float, loop: str, lo: float, hi: float) -> list[tuple[int, float]]:
-    """(pass number, action time) of each time marker ``m`` is passed in action time (lo, hi]."""
-    if T <= 0:
-        return [(0, 0.0)] if lo < 0 <= hi else []
-    if loop == "once":
-        return [(0, m)] if lo < m <= hi else []
-    period = T if loop == "repeat" else 2 * T
-    # ping-pong passes forward at m + 2kT and back at 2T - m + 2kT (an end once per bounce)
-    firsts = (m,) if loop == "repeat" or m in (0.0, T) else (m, 2 * T - m)
-    out = []
-    for first in firsts:
-        k = math.floor((lo - first) / period) + 1
-        while first + k * period <= hi:
-            at = first + k * period
-            if at > lo:
-                out.append((k, at))
-            k += 1
-    return out
+        _KERNEL["mod"] = mod
+    return _KERNEL["mod"]

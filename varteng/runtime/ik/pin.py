@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ...errors import VartengError
+from ..timing import Envelope
 from .chain import as_points
 from .solve import METHODS, solve
 
@@ -51,10 +52,10 @@ class Pin:
         self.max_iter = int(max_iter)
         self.last = None
         self._ids = None  # (skeleton, effector index, chain indices)
-        self._start: float | None = None     # player time of the first tick
-        self._release: float | None = None   # player time release() took effect
-        self._release_fade = 0.0
-        self._released = False
+        # the weight curve over player time in seconds (an Envelope with one "tick" a second),
+        # started at the first tick the pin runs; a release() is applied at the next one
+        self._env: Envelope | None = None
+        self._release_fade: float | None = None
 
     # -- settings ------------------------------------------------------------------------------
     @property
@@ -96,22 +97,16 @@ class Pin:
         s = self.fade if fade is None else float(fade)
         if not (s >= 0 and math.isfinite(s)):
             raise VartengError(f"a release fade must be >= 0 seconds, not {fade}")
-        self._released, self._release, self._release_fade = True, None, s
+        self._release_fade = s
 
     def current_weight(self, time: float) -> float:
         """The weight at player time ``time`` (seconds), fades included."""
-        if self._start is None:
-            self._start = time
-        w = self.weight
-        if self.fade > 0:
-            w *= min(1.0, (time - self._start) / self.fade)
-        if self._released:
-            if self._release is None:
-                self._release = time
-            if self._release_fade <= 0:
-                return 0.0
-            w *= max(0.0, 1.0 - (time - self._release) / self._release_fade)
-        return w
+        if self._env is None:
+            self._env = Envelope.starting(time, 1.0, self.fade)  # type: ignore[arg-type]
+        if self._release_fade is not None:
+            self._env = self._env.stopped_at(time, self._release_fade)  # type: ignore[arg-type]
+            self._release_fade = None
+        return self.weight * self._env.value(time)  # type: ignore[arg-type]
 
     # -- the constraint --------------------------------------------------------------------------
     def apply(self, player, pose: np.ndarray) -> None:

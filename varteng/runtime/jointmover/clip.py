@@ -30,24 +30,24 @@ class JointMoverClip:
     (DOF, end time). :meth:`sample` runs V-ART's semantics for every body at once."""
 
     stateful = True
-    stateless_full = False
 
-    def __init__(self, action: JointMoverAction, skeleton: Skeleton):
-        self.action = action
+    def __init__(self, action: JointMoverAction, skeleton: Skeleton, reuse: JointMoverClip | None = None):
         self.skeleton = skeleton
-        self.channel_compiles = 0
-        self._seen = -1
-        self.refresh(force=True)
+        self.name = action.name
+        self.source = action.uid
+        self.version = action.version
+        # a joint-mover action compiles as a whole (its movements share the DOF columns)
+        self.channel_compiles = reuse.channel_compiles if reuse is not None else 0
+        self._compile(action)
+        self._sealed = True
 
-    def refresh(self, force: bool = False) -> bool:
-        if not force and self.action.version == self._seen:
-            return False
-        self._seen = self.action.version
-        self._compile()
-        return True
+    def __setattr__(self, name: str, value) -> None:
+        if self.__dict__.get("_sealed"):
+            raise AttributeError(f"a JointMoverClip is immutable (compile a new one instead of setting '{name}')")
+        super().__setattr__(name, value)
 
-    def _compile(self) -> None:
-        act, sk = self.action, self.skeleton
+    def _compile(self, act: JointMoverAction) -> None:
+        sk = self.skeleton
         rows = []
         for jm in act.movements:
             for dm in jm.dofs:
@@ -223,4 +223,4 @@ class JointMoverClip:
         return np.clip(out_vals, 0.0, 1.0), written
 
     def __repr__(self) -> str:
-        return f"<JointMoverClip '{self.action.name}' {self.n_moves} movements on {self.n_channels} DOFs>"
+        return f"<JointMoverClip '{self.name}' {self.n_moves} movements on {self.n_channels} DOFs>"

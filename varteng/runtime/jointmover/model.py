@@ -12,6 +12,7 @@ from lxml import etree
 
 from ...errors import FileFormatError, UnknownNameError
 from ...xmlio import write_tree
+from ..keyframe.model import new_uid
 
 if TYPE_CHECKING:
     from ...scene.skeleton import Skeleton
@@ -90,6 +91,7 @@ class JointMoverAction:
 
     def __post_init__(self) -> None:
         self._version = 0
+        self._uid = new_uid()
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, JointMoverAction):
@@ -101,11 +103,17 @@ class JointMoverAction:
 
     @property
     def version(self) -> int:
+        """Bumped by :meth:`touch`: a clip compiled at another version is out of date."""
         return self._version
 
+    @property
+    def uid(self) -> int:
+        """A number no other action object of this process has (what a clip records as its source)."""
+        return self._uid
+
     def touch(self) -> None:
-        """Mark the action edited (after changing its movements in place): players recompile
-        it at their next tick."""
+        """Mark the action edited (after changing its movements in place): players compile it
+        again and swap the new clip in at their next tick."""
         self._version += 1
 
     @property
@@ -156,10 +164,11 @@ class JointMoverAction:
                                           where,
                                           dm.line)
 
-    def compile(self, skeleton: Skeleton) -> JointMoverClip:
+    def compile(self, skeleton: Skeleton, reuse: JointMoverClip | None = None) -> JointMoverClip:
+        """A new immutable :class:`~varteng.runtime.jointmover.clip.JointMoverClip` of this action."""
         from .clip import JointMoverClip
 
-        return JointMoverClip(self, skeleton)
+        return JointMoverClip(self, skeleton, reuse)
 
     def to_tree(self) -> etree._Element:
         from .writer import write_joint_mover_tree

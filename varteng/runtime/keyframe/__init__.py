@@ -5,8 +5,9 @@ A :class:`KeyframeAction` holds what the author wrote: per DOF channel a sorted 
 settings at action, joint, DOF and key level, the thesis' time control (action ``speed`` and
 ``duration``, per-DOF start ``delay`` and end ``advance``), a loop mode and named markers. Every
 edit method validates first and changes nothing when it raises; it bumps the version of the
-channels it touched, so a :class:`~varteng.runtime.clip.Clip` compiled from the action recompiles
-only those at the next tick (:meth:`Clip.refresh`).
+channels it touched, so the clip the player compiles from the edited action at the next tick
+(``action.compile(skeleton, reuse=old_clip)``, a new immutable :class:`Clip`) recompiles only
+those.
 
 XML (``schemas/varteng-keyframe.xsd``; the thesis' DTD plus varteng's extensions, all optional)::
 
@@ -43,7 +44,7 @@ file cannot mean what it says (it is most often radians written where a normalis
 belongs); naming the line is more useful than a silently flattened curve.
 """
 
-from .clip import ChannelCode, Clip, compile_channel, compile_keyframe
+from .clip import ChannelCode, Clip, Group, Packed, compile_channel, compile_keyframe
 from .model import (
     KEY_PARAMS,
     LOOP_MODES,
@@ -59,6 +60,6 @@ from .model import (
 from .reader import read_keyframe
 from .writer import write_keyframe_tree
 
-__all__ = ["KEY_PARAMS", "LOOP_MODES", "SETTING_PARAMS", "Channel", "ChannelCode", "Clip", "Key",
-           "KeyframeAction", "Marker", "Settings", "compile_channel", "compile_keyframe", "dof_id",
+__all__ = ["KEY_PARAMS", "LOOP_MODES", "SETTING_PARAMS", "Channel", "ChannelCode", "Clip", "Group", "Key",
+           "KeyframeAction", "Marker", "Packed", "Settings", "compile_channel", "compile_keyframe", "dof_id",
            "parse_loop", "read_keyframe", "write_keyframe_tree"]

@@ -11,16 +11,23 @@ Channels with the same key times and the same time control (delay, advance) form
 ``[1, u, u², u³, E(u)]`` per body, and one small matrix product per segment gives every channel of
 the group for the bodies in that segment. No Python loop runs over bodies or channels per tick.
 
-A live edit changes the :class:`~varteng.runtime.keyframe.KeyframeAction`; :meth:`Clip.refresh`
-(called by the player at each tick boundary) recompiles only the channels whose version changed
-and rebuilds the groups from the cached per-channel arrays. ``Clip.channel_compiles`` counts the
-channel compilations, which is how the tests see that an edit touched one channel only.
+A clip is immutable (its arrays are read-only) and holds no reference to its action. A live edit
+changes the :class:`~varteng.runtime.keyframe.KeyframeAction`; the player then compiles a new clip
+with ``compile_keyframe(action, skeleton, reuse=old_clip)``, which recompiles only the channels
+whose version changed (the others' compiled arrays are shared with the old clip), and swaps it in
+at a tick boundary. ``Clip.channel_compiles`` counts the channel compilations along such a chain
+of clips, which is how the tests see that an edit touched one channel only.
+
+Each group's coefficients are stored once, in :attr:`Clip.packed` (:class:`Packed`, the flat
+arrays the tick kernel reads); the numpy sampler reads the same memory through per-group views.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -129,121 +136,173 @@ def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> 
             coef[s] = interp.linear.coefficients(v0, v1)  # unused: the Bézier row replaces it
     a = act.resolve(j, d, "delay") or 0.0
     b = act.resolve(j, d, "advance") or 0.0
-    return ChannelCode(skeleton.dof_index(j, d), t, start, t0, inv_dt, coef, bez, float(a), float(b))
+    return ChannelCode(skeleton.dof_index(j, d), _frozen(t), _frozen(start), _frozen(t0), _frozen(inv_dt),
+                       _frozen(coef), None if bez is None else _frozen(bez), float(a), float(b))
 
 
-@dataclass(eq=False)
-class _Group:
-    cols: np.ndarray       # (Cg,) columns of the clip's output
-    start: np.ndarray      # (S,) shared segment starts (first is -inf)
+@dataclass(frozen=True, eq=False)
+class Packed:
+    """A clip's groups as flat read-only arrays: the one stored layout of its coefficients (the
+    numpy sampler's per-group arrays are views of these) and what the tick kernel reads.
+
+    Group g owns segments ``soff[g]:soff[g + 1]`` of ``start``/``t0``/``inv_dt`` (s, s, 1/s; the
+    first segment of a group starts at -inf), coefficients ``table[toff[g]:toff[g + 1]]`` laid
+    out (S, 5, Cg) (the basis ``[1, u, u², u³, E(u)]`` of :func:`varteng.runtime.interp.basis`),
+    pose columns ``cols[coff[g]:coff[g + 1]]`` (Cg,); ``delay`` (s), ``factor`` =
+    T / (T - delay - advance) and ``timed`` (delay or advance set) per group. Bézier segments:
+    ``bez[boff[g]:boff[g + 1]]`` laid out (S, 4, Cg) (inner control points ``x1, y1, x2, y2``,
+    x in units of the segment; NaN rows: not Bézier), empty for a group without any;
+    ``has_bezier`` is True when any group has some. ``wide``/``mask``: empty (kept for the
+    kernel's signature; the coefficients are not stored a second time)."""
+
+    soff: np.ndarray
+    start: np.ndarray
     t0: np.ndarray
     inv_dt: np.ndarray
-    table: np.ndarray      # (S, 5, Cg)
-    gather: np.ndarray     # (S, Cg*5) the same, laid out for the small-batch gather
+    toff: np.ndarray
+    table: np.ndarray
+    coff: np.ndarray
+    cols: np.ndarray
+    delay: np.ndarray
+    factor: np.ndarray
+    timed: np.ndarray
+    boff: np.ndarray
+    bez: np.ndarray
+    has_bezier: bool
+    wide: np.ndarray
+    mask: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Group:
+    """Views of :class:`Packed` for one group of channels sharing key times and time control:
+    ``cols`` (Cg,) columns of the clip's output, ``dofs`` (Cg,) their pose indices, ``start``/
+    ``t0``/``inv_dt`` (S,), ``table`` (S, 5, Cg), ``bez`` (S, 4, Cg) or None, ``bez_cols``
+    (Cb,) positions inside the group of the channels with Bézier segments, ``contiguous`` the
+    slice of output columns when they are contiguous."""
+
+    cols: np.ndarray
+    dofs: np.ndarray
+    start: np.ndarray
+    t0: np.ndarray
+    inv_dt: np.ndarray
+    table: np.ndarray
     delay: float
     advance: float
-    bez_cols: np.ndarray   # (Cb,) positions inside the group of channels with Bézier segments
-    bez: np.ndarray | None  # (S, 4, Cb)
+    bez_cols: np.ndarray
+    bez: np.ndarray | None
     contiguous: slice | None
-    cols_full: np.ndarray   # (Cg,) pose indices of the group's channels
-    table_full: np.ndarray  # (S, 5, n_dofs): table spread to pose columns, zero elsewhere
-    gather_full: np.ndarray
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
+
+
+def _pack(codes: list[ChannelCode], T: float) -> tuple[Packed, list[Group]]:
+    """Group ``codes`` (sorted by pose index) and lay their arrays out once."""
+    by_key: dict[tuple, list[int]] = {}
+    for col, c in enumerate(codes):
+        by_key.setdefault((c.times.tobytes(), c.delay, c.advance), []).append(col)
+    starts, t0s, invs, tables, colss, bezs = [], [], [], [], [], []
+    delays, advances = [], []
+    for cols in by_key.values():
+        cs = [codes[i] for i in cols]
+        starts.append(cs[0].start)
+        t0s.append(cs[0].t0)
+        invs.append(cs[0].inv_dt)
+        tables.append(np.stack([c.coef for c in cs], axis=2))  # (S, 5, Cg)
+        colss.append(np.array(cols, dtype=np.int64))
+        if any(c.bez is not None for c in cs):
+            S = cs[0].start.size
+            bezs.append(np.stack([c.bez if c.bez is not None else np.full((S, 4), np.nan) for c in cs], axis=2))
+        else:
+            bezs.append(None)
+        delays.append(cs[0].delay)
+        advances.append(cs[0].advance)
+
+    def offs(sizes) -> np.ndarray:
+        return np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)]).astype(np.int64)
+
+    def cat(xs, dtype=np.float64) -> np.ndarray:
+        return _frozen(np.concatenate([np.ravel(x) for x in xs]).astype(dtype) if xs else np.zeros(0, dtype))
+
+    dof_of = np.array([c.dof for c in codes], dtype=np.int64)
+    timed = np.array([bool(d or a) for d, a in zip(delays, advances, strict=True)], dtype=np.bool_)
+    factor = np.array([T / (T - d - a) if t else 1.0 for d, a, t in zip(delays, advances, timed, strict=True)])
+    bez_present = [b for b in bezs if b is not None]
+    pk = Packed(offs([x.size for x in starts]), cat(starts), cat(t0s), cat(invs), offs([x.size for x in tables]),
+                cat(tables), offs([x.size for x in colss]), cat([dof_of[c] for c in colss], np.int64),
+                _frozen(np.array(delays, dtype=np.float64)), _frozen(factor), _frozen(timed),
+                offs([0 if b is None else b.size for b in bezs]), cat(bez_present), bool(bez_present),
+                _frozen(np.zeros(0)), _frozen(np.zeros(0, np.bool_)))
+    groups = []
+    for g, cols in enumerate(colss):
+        S = starts[g].size
+        Cg = cols.size
+        table = pk.table[pk.toff[g]:pk.toff[g + 1]].reshape(S, interp.N_BASIS, Cg)
+        bez = None if bezs[g] is None else pk.bez[pk.boff[g]:pk.boff[g + 1]].reshape(S, 4, Cg)
+        bcols = (np.flatnonzero(~np.all(np.isnan(bez[:, 0, :]), axis=0)).astype(np.int64) if bez is not None
+                 else np.zeros(0, np.int64))
+        contiguous = (slice(int(cols[0]), int(cols[-1]) + 1)
+                      if np.array_equal(cols, np.arange(cols[0], cols[-1] + 1)) else None)
+        ss = pk.soff[g]
+        groups.append(Group(cols, pk.cols[pk.coff[g]:pk.coff[g + 1]], pk.start[ss:ss + S],
+                            pk.t0[ss:ss + S], pk.inv_dt[ss:ss + S], table, delays[g], advances[g],
+                            bcols, bez, contiguous))
+    return pk, groups
 
 
 class Clip:
-    """The compiled form of a :class:`~varteng.runtime.keyframe.KeyframeAction` for one skeleton.
+    """The compiled, immutable form of a :class:`~varteng.runtime.keyframe.KeyframeAction` for one
+    skeleton (see the module doc; build it with :func:`compile_keyframe`).
 
-    ``dofs`` (C,) the pose indices written, in output column order; ``length`` (s); ``loop`` mode;
-    ``speed`` (the action's); ``markers`` [(name, time)]. :meth:`sample` evaluates all channels
-    for a batch of action times.
+    ``name``; ``dofs`` (C,) the pose indices written, in output column order; ``dof_mask``
+    (n_dofs,) those columns; ``length`` (s); ``loop`` mode; ``speed`` (the action's);
+    ``markers`` ((name, time s), ...); ``packed`` the kernel's arrays; ``groups`` views of them;
+    ``reference`` (C,) the values at time 0 (an additive layer adds ``value - reference``);
+    ``source`` and ``version``: which action, at which edit version, it was compiled from (the
+    action's ``uid`` and ``version``). :meth:`sample` evaluates all channels for a batch of
+    action times.
     """
 
     stateful = False
-    stateless_full = True  # sample(..., full=True) gives pose-wide values (the player's fast path)
 
-    def __init__(self, action: KeyframeAction, skeleton: Skeleton):
-        self.action = action
-        self.skeleton = skeleton
-        self.channel_compiles = 0
-        self._codes: dict[tuple[str, str], ChannelCode] = {}
-        self._versions: dict[tuple[str, str], int] = {}
-        self._seen_version = -1
-        self.refresh(force=True)
+    def __init__(self, *, skeleton: Skeleton, name: str, source: int, version: int, length: float, loop: str,
+                 speed: float, markers: tuple[tuple[str, float], ...], codes: Mapping[tuple[str, str], ChannelCode],
+                 versions: Mapping[tuple[str, str], int], channel_compiles: int):
+        s = self.__dict__
+        s["skeleton"] = skeleton
+        s["name"] = name
+        s["source"] = source
+        s["version"] = version
+        s["length"] = float(length)
+        s["loop"] = loop
+        s["speed"] = float(speed)
+        s["markers"] = markers
+        s["codes"] = MappingProxyType(dict(codes))
+        s["versions"] = MappingProxyType(dict(versions))
+        s["channel_compiles"] = channel_compiles
+        ordered = sorted(codes.values(), key=lambda c: c.dof)
+        dofs = _frozen(np.array([c.dof for c in ordered], dtype=np.int64))
+        mask = np.zeros(skeleton.n_dofs, dtype=bool)
+        mask[dofs] = True
+        s["dofs"] = dofs
+        s["dof_mask"] = _frozen(mask)
+        s["n_channels"] = len(ordered)
+        s["packed"], s["groups"] = _pack(ordered, self.length)
+        ref = self.sample(np.zeros(1))[0][0] if ordered else np.zeros(0)
+        s["reference"] = _frozen(ref)
 
-    # -- compilation ------------------------------------------------------------------------------
-    def refresh(self, force: bool = False) -> bool:
-        """Bring the clip up to date with its action; recompiles only the channels whose version
-        changed. Returns True if anything changed."""
-        act = self.action
-        if not force and act.version == self._seen_version:
-            return False
-        live = {k for k, c in act.channels.items() if c.keys}
-        changed = False
-        for k in list(self._codes):
-            if k not in live:
-                del self._codes[k]
-                self._versions.pop(k, None)
-                changed = True
-        for k in act.channels:
-            if k not in live:
-                continue
-            ver = act.channel_version(k)
-            if force or k not in self._codes or self._versions.get(k) != ver:
-                try:
-                    self._codes[k] = compile_channel(act, k[0], k[1], self.skeleton)
-                except UnknownNameError as e:
-                    # an action loaded without a scene meets its skeleton here: keep file and line
-                    keys = act.channels[k].keys
-                    line = keys[0].line if keys else act.channels[k].settings.line
-                    where = os.fspath(act.path) if act.path else None
-                    raise FileFormatError(e.message, where, line) from None
-                self._versions[k] = ver
-                self.channel_compiles += 1
-                changed = True
-        self._seen_version = act.version
-        self.length = float(act.length)
-        self.loop = act.loop
-        self.speed = float(act.speed)
-        self.markers = [(m.name, float(m.time)) for m in act.markers]
-        if changed or force:
-            self._assemble()
-        return True
+    def __setattr__(self, name: str, value) -> None:
+        raise AttributeError(f"a Clip is immutable (compile a new one instead of setting '{name}')")
 
-    def _assemble(self) -> None:
-        codes = list(self._codes.values())
-        codes.sort(key=lambda c: c.dof)
-        self.dofs = np.array([c.dof for c in codes], dtype=np.int64)
-        C = len(codes)
-        D = self.skeleton.n_dofs
-        self.dof_mask = np.zeros(D, dtype=bool)
-        self.dof_mask[self.dofs] = True
-        groups: dict[tuple, list[int]] = {}
-        for col, c in enumerate(codes):
-            groups.setdefault((c.times.tobytes(), c.delay, c.advance), []).append(col)
-        self.groups: list[_Group] = []
-        for cols in groups.values():
-            cs = [codes[i] for i in cols]
-            c0 = cs[0]
-            table = np.stack([c.coef for c in cs], axis=2)  # (S, 5, Cg)
-            bcols = np.array([i for i, c in enumerate(cs) if c.bez is not None], dtype=np.int64)
-            bez = np.stack([cs[i].bez for i in bcols], axis=2) if bcols.size else None
-            cols_a = np.array(cols, dtype=np.int64)
-            contiguous = (slice(int(cols_a[0]), int(cols_a[-1]) + 1)
-                          if np.array_equal(cols_a, np.arange(cols_a[0], cols_a[-1] + 1)) else None)
-            gather = np.ascontiguousarray(table.transpose(0, 2, 1)).reshape(table.shape[0], -1)
-            cols_full = np.array([c.dof for c in cs], dtype=np.int64)
-            table_full = np.zeros((table.shape[0], interp.N_BASIS, D))
-            table_full[:, :, cols_full] = table
-            gather_full = np.ascontiguousarray(table_full.transpose(0, 2, 1)).reshape(table.shape[0], -1)
-            self.groups.append(_Group(cols_a, c0.start, c0.t0, c0.inv_dt, table, gather,
-                                      c0.delay, c0.advance, bcols, bez, contiguous, cols_full, table_full,
-                                      gather_full))
-        self.n_channels = C
-        # values at the action's start: the reference of an additive layer
-        self.reference = self.sample(np.zeros(1))[0] if C else np.zeros(0)
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError("a Clip is immutable")
 
     # -- sampling ---------------------------------------------------------------------------------
-    def start(self, bodies: int, rng: np.random.Generator | None = None):
+    def start(self, bodies: int, rng: np.random.Generator | None = None, at: float = 0.0):
         """Per-body playback state (none for keyframe clips)."""
         return None
 
@@ -251,19 +310,15 @@ class Clip:
         """Time inside the action for action times ``t`` (loop mode applied)."""
         return loop_time(t, self.length, self.loop)
 
-    def sample(self, t: np.ndarray, out: np.ndarray | None = None, state=None, base=None, full: bool = False):
+    def sample(self, t: np.ndarray, out: np.ndarray | None = None, state=None, base=None):
         """Values of every channel at action times ``t`` (N,) (seconds since the action started;
         the loop mode maps them into the action). Returns ``(values, None)`` (a keyframe clip
-        writes every channel at every time): values (N, C) in the order of :attr:`dofs`, or with
-        ``full=True`` (N, n_dofs) in pose order, where only the columns of :attr:`dof_mask` are
-        meaningful (the player copies them into the pose with one masked copy)."""
+        writes every channel at every time): values (N, C) in the order of :attr:`dofs`."""
         tau = self.local_time(t)
         N = tau.shape[0]
-        width = self.skeleton.n_dofs if full else self.n_channels
         if out is None:
-            out = np.empty((N, width))
+            out = np.empty((N, self.n_channels))
         T = self.length
-        first = True
         for g in self.groups:
             tg = tau
             if g.delay or g.advance:
@@ -272,48 +327,65 @@ class Clip:
             u = (tg - g.t0[seg]) * g.inv_dt[seg]
             np.clip(u, 0.0, 1.0, out=u)
             W = interp.basis(u)  # (N, 5)
-            table = g.table_full if full else g.table
-            # a lone group fills ``out`` itself; several add up (each is zero outside its columns)
-            dst = out if (full and first and len(self.groups) == 1) else None
+            table = g.table
             if N <= _SMALL_BATCH:
-                G = (g.gather_full if full else g.gather)[seg].reshape(N, table.shape[2], interp.N_BASIS)
-                vals = np.einsum("nk,nck->nc", W, G)
+                vals = np.einsum("nk,nkc->nc", W, table[seg])
             else:
-                vals = dst if dst is not None else np.empty((N, table.shape[2]))
+                vals = np.empty((N, table.shape[2]))
                 for s in range(g.start.size):
                     rows = np.flatnonzero(seg == s)
                     if rows.size:
                         vals[rows] = W[rows] @ table[s]
             if g.bez is not None:
-                src = g.cols_full[g.bez_cols] if full else g.bez_cols
-                bz = g.bez[seg]  # (N, 4, Cb)
+                bz = g.bez[seg][:, :, g.bez_cols]  # (N, 4, Cb)
                 isb = ~np.isnan(bz[:, 0, :])
                 if isb.any():
                     x1 = np.where(isb, bz[:, 0, :], 1.0 / 3.0)
                     x2 = np.where(isb, bz[:, 2, :], 2.0 / 3.0)
                     uu = np.broadcast_to(u[:, None], x1.shape)
-                    c0 = g.table[seg, 0, :][:, g.bez_cols]
-                    c1 = g.table[seg, 1, :][:, g.bez_cols]
+                    c0 = table[seg, 0, :][:, g.bez_cols]
+                    c1 = table[seg, 1, :][:, g.bez_cols]
                     bv = _bezier.value(uu, c0, c0 + c1, x1, bz[:, 1, :], x2, bz[:, 3, :])
-                    vals[:, src] = np.where(isb, bv, vals[:, src])
-            if full:
-                if vals is not out:
-                    if first:
-                        out[:] = vals
-                    else:
-                        out += vals
-            elif g.contiguous is not None:
+                    vals[:, g.bez_cols] = np.where(isb, bv, vals[:, g.bez_cols])
+            if g.contiguous is not None:
                 out[:, g.contiguous] = vals
             else:
                 out[:, g.cols] = vals
-            first = False
         return out, None
 
     def __repr__(self) -> str:
-        return (f"<Clip '{self.action.name}' {self.n_channels} channels in {len(self.groups)} groups, "
+        return (f"<Clip '{self.name}' {self.n_channels} channels in {len(self.groups)} groups, "
                 f"{self.length:g} s {self.loop}>")
 
 
-def compile_keyframe(action: KeyframeAction, skeleton: Skeleton) -> Clip:
-    """Compile ``action`` for ``skeleton`` (names are resolved once, here)."""
-    return Clip(action, skeleton)
+def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | None = None) -> Clip:
+    """Compile ``action`` for ``skeleton`` (names are resolved once, here) into a new :class:`Clip`.
+
+    ``reuse``: a clip compiled earlier from the same action (same ``uid``) for the same skeleton;
+    its channels whose version has not changed since are shared, not compiled again."""
+    ok = reuse is not None and reuse.source == action.uid and reuse.skeleton is skeleton
+    old_codes = reuse.codes if ok else {}
+    old_versions = reuse.versions if ok else {}
+    compiles = reuse.channel_compiles if reuse is not None else 0
+    codes: dict[tuple[str, str], ChannelCode] = {}
+    versions: dict[tuple[str, str], int] = {}
+    for k, ch in action.channels.items():
+        if not ch.keys:
+            continue
+        ver = action.channel_version(k)
+        code = old_codes.get(k)
+        if code is None or old_versions.get(k) != ver:
+            try:
+                code = compile_channel(action, k[0], k[1], skeleton)
+            except UnknownNameError as e:
+                # an action loaded without a scene meets its skeleton here: keep file and line
+                line = ch.keys[0].line
+                where = os.fspath(action.path) if action.path else None
+                raise FileFormatError(e.message, where, line) from None
+            compiles += 1
+        codes[k] = code
+        versions[k] = ver
+    return Clip(skeleton=skeleton, name=action.name, source=action.uid, version=action.version,
+                length=float(action.length), loop=action.loop, speed=float(action.speed),
+                markers=tuple((m.name, float(m.time)) for m in action.markers), codes=codes, versions=versions,
+                channel_compiles=compiles)

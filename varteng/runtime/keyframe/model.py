@@ -3,6 +3,7 @@ file format is described in :mod:`varteng.runtime.keyframe`)."""
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 from dataclasses import dataclass, field, fields, replace
@@ -22,6 +23,13 @@ if TYPE_CHECKING:
     from .clip import Clip
 
 LOOP_MODES = ("once", "repeat", "ping-pong")
+_UIDS = itertools.count(1)
+
+
+def new_uid() -> int:
+    """A number no other action object of this process has (keyframe and joint-mover alike)."""
+    return next(_UIDS)
+
 _LOOP_ALIASES = {"once": "once", "repeat": "repeat", "loop": "repeat", "cycle": "repeat",
                  "ping-pong": "ping-pong", "pingpong": "ping-pong", "ping_pong": "ping-pong"}
 KEY_PARAMS = ("in_slope", "out_slope", "tension", "continuity", "bias", "in_dt", "in_dv", "out_dt", "out_dv")
@@ -129,6 +137,7 @@ class KeyframeAction:
     kind = "keyframe"
 
     def __post_init__(self) -> None:
+        self._uid = new_uid()
         self._chan_version: dict[tuple[str, str], int] = {}
         self._version = 0  # bumped by any edit (timing, markers, channels)
         self._timing_version = 0
@@ -166,7 +175,13 @@ class KeyframeAction:
 
     @property
     def version(self) -> int:
+        """Bumped by every edit: a clip compiled at another version is out of date."""
         return self._version
+
+    @property
+    def uid(self) -> int:
+        """A number no other action object of this process has (what a clip records as its source)."""
+        return self._uid
 
     def channel_version(self, key: tuple[str, str]) -> int:
         return self._chan_version.get(key, 0)
@@ -185,11 +200,13 @@ class KeyframeAction:
                     return v
         return None
 
-    def compile(self, skeleton: Skeleton) -> Clip:
-        """The compiled :class:`~varteng.runtime.clip.Clip` of this action for ``skeleton``."""
+    def compile(self, skeleton: Skeleton, reuse: Clip | None = None) -> Clip:
+        """A new immutable :class:`~varteng.runtime.keyframe.clip.Clip` of this action for
+        ``skeleton``; ``reuse``: an earlier clip of this action, whose unchanged channels are
+        shared instead of compiled again."""
         from .clip import compile_keyframe
 
-        return compile_keyframe(self, skeleton)
+        return compile_keyframe(self, skeleton, reuse)
 
     # -- checks -----------------------------------------------------------------------------------
     def _check_target(self, joint: str, dof: str) -> tuple[str, str]:
