@@ -98,7 +98,7 @@ def test_walk_crowd_random_phases(scene, dtype):
     assert pr.fast.jit_ticks == 40
     # the walk moves: the state is not the rest pose and differs between bodies
     sk = scene.skeleton
-    assert np.ptp(pr.fast._state[:, sk.dof_index("R_thighJoint", "FLEX")]) > 0.1
+    assert np.ptp(pr.fast.state[:, sk.dof_index("R_thighJoint", "FLEX")]) > 0.1
 
 
 def test_single_body_and_events(scene):
@@ -258,7 +258,7 @@ def test_constraints_see_the_fast_paths_pose(scene):
     pr.step(10)
     assert pr.fast.jit_ticks == 10
     # the constraint changes the pose, not the animation state
-    assert np.all(pr.fast.pose[:, d] > pr.fast._anim[:, d])
+    assert np.all(pr.fast.pose[:, d] > pr.fast.animated[:, d])
 
 
 def test_kernel_fmod_is_numpys():

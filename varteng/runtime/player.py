@@ -52,6 +52,7 @@ has finished; an action played with ``hold=True`` then stays, holding its last f
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import threading
@@ -65,12 +66,13 @@ from typing import Any
 import numpy as np
 
 from .. import limits
-from ..errors import VartengError
+from ..errors import FileFormatError, VartengError
 from ..scene import fk as _fk
 from ..scene.model import Scene
 from . import stages
 from .clock import Clock
 from .events import passed
+from .root import ROOT_MODES, RootStage
 from .stages import LAYERS, Sample, Scratch, Track
 from .timing import ActionTime, Envelope
 
@@ -133,6 +135,8 @@ class Handle:
         self.state = clip.start(player.bodies, np.random.default_rng([player.seed, seq]))
         self.ghost = False
         self.watcher = None  # a FileWatcher when played with watch=True
+        self.root_motion = "in_place"  # apply | in_place | extract (set by Player.play)
+        self.epoch = 0  # bumped by a seek or a swap: the root stage carries on from the new time
 
     # -- settings -----------------------------------------------------------------------------------
     @property
@@ -165,6 +169,16 @@ class Handle:
     def seq(self) -> int:
         """Start order on its player (1, 2, ...): equal priorities are decided by it."""
         return self._seq
+
+    sequence = seq
+
+    def body_times(self, tick: int | None = None) -> np.ndarray:
+        """Action time (s, before the loop mode) of every body at ``tick``, (bodies,)."""
+        return self.action_time.times(self.player.clock.tick if tick is None else tick)
+
+    def blend_weight(self, tick: int | None = None) -> float:
+        """``weight`` × the fade envelope at ``tick``: the share of what is left it takes."""
+        return self.envelope.value(self.player.clock.tick if tick is None else tick) * self._weight
 
     # -- time -------------------------------------------------------------------------------------
     def local_time(self, tick: int | None = None) -> float:
@@ -206,6 +220,7 @@ class Handle:
         self.action_time = self.action_time.sought(p.clock.tick, s)
         # the next tick reports markers passed after this point (from 0: including one at 0)
         self._prev_local = s if s > 0 else None
+        self.epoch += 1
         if self.finished and self.hold:
             self.finished = False
         if self.clip.stateful:
@@ -259,6 +274,7 @@ class Handle:
         if rate != self.action_time.rate:
             # the clock stays continuous at this boundary, then runs at the new clip's speed
             self.action_time = self.action_time.reanchored(tick, rate)
+        self.epoch += 1
         self.action = action
         self.clip = clip
         if restart:
@@ -275,27 +291,10 @@ class Handle:
     def fork_for_fadeout(self, fade: float) -> Handle:
         """A copy of this handle that plays its current clip on, fading out over ``fade``
         seconds from now and posting no events (the outgoing side of a crossfade)."""
-        g = Handle.__new__(Handle)
-        g.player = self.player
-        g.action = self.action
-        g.clip = self.clip
-        g._weight = self._weight
-        g._priority = self._priority
-        g._layer = self._layer
-        g.path = self.path
-        g.hold = self.hold
-        g._seq = self._seq
-        g._speed = self._speed
-        g.action_time = self.action_time
-        g.envelope = Envelope(self.envelope.start_tick, self.envelope.tick_rate, self.envelope.fade_in)
-        g.envelope = g.envelope.stopped_at(self.player.clock.tick, fade)
-        g.finished = self.finished
+        g = copy.copy(self)  # every field is an immutable value or shared on purpose (the clip state)
+        g.envelope = Envelope(self.envelope.start_tick, self.envelope.tick_rate,
+                              self.envelope.fade_in).stopped_at(self.player.clock.tick, fade)
         g.stopped = False
-        g._mask = self._mask
-        g._colmask = self._colmask
-        g._prev_local = self._prev_local
-        g._loops = self._loops
-        g.state = self.state
         g.ghost = True
         g.watcher = None
         return g
@@ -411,6 +410,10 @@ class Player:
         self.timings: dict[str, float] = {}
         self._watchers: list = []
         self.jit_ticks = 0  # ticks the tick kernel served (varteng.runtime._tick_jit)
+        self._root = RootStage(bodies)  # per-body root transforms (varteng.runtime.root)
+        self._placed: tuple | None = None  # (key, world with the roots applied)
+        self._world_version = 0  # bumped by every evaluation (the key of _placed)
+        self._contacts = None  # a contacts.FootContacts once contacts are tracked
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -452,9 +455,74 @@ class Player:
 
     @property
     def world(self) -> np.ndarray:
-        """World matrices of :attr:`pose`: (n_joints, 4, 4) for one body, (bodies, n_joints, 4, 4)
-        for a crowd, column vectors (``scene.skeleton.forward``)."""
+        """World matrices of :attr:`pose` in world space: (n_joints, 4, 4) for one body,
+        (bodies, n_joints, 4, 4) for a crowd, column vectors: ``root @ local_world`` with
+        :attr:`root` each body's root transform. Composed when first read after an evaluation
+        (a renderer can take :attr:`root` as its placement and :attr:`local_world` instead)."""
+        local = self._world
+        if not self._root.moving:
+            w = local
+        else:
+            key = (self._root.version, self._world_version, id(local))
+            if self._placed is None or self._placed[0] != key:
+                R = self._root.matrices().astype(local.dtype, copy=False)
+                old = self._placed[1] if self._placed is not None else None
+                buf = old if old is not None and old.shape == local.shape and old.dtype == local.dtype else None
+                self._placed = (key, np.matmul(R[:, None], local, out=buf))
+            w = self._placed[1]
+        return self._view(w, self.bodies == 1)
+
+    @property
+    def local_world(self) -> np.ndarray:
+        """World matrices of :attr:`pose` before the root transform (``skeleton.forward(pose)``),
+        shaped as :attr:`world`."""
         return self._view(self._world, self.bodies == 1)
+
+    @property
+    def root(self) -> np.ndarray:
+        """Each body's root transform, (bodies, 4, 4) (one body: (4, 4)), float64: ``world =
+        root @ local_world``. It is the placement (:meth:`set_root`) times the root motion the
+        actions played so far (see :mod:`varteng.runtime.root`)."""
+        return self._view(self._root.matrices(), self.bodies == 1)
+
+    def root_matrices(self) -> np.ndarray:
+        """The root transforms of every body, (bodies, 4, 4) float64 (also for one body)."""
+        return self._root.matrices()
+
+    def root_parts(self) -> tuple:
+        """The root transforms as kept: (position (bodies, 3) m, heading (bodies,) rad, lift
+        (bodies,) m, tilt (bodies, 4) or None); see :class:`varteng.runtime.root.RootStage`."""
+        return self._root.parts()
+
+    @property
+    def contacts(self):
+        """Foot contacts (:class:`~varteng.runtime.contacts.FootContacts`) once tracked
+        (:meth:`track_contacts`, ``play(..., plant_feet=True)``), else None."""
+        return self._contacts
+
+    def track_contacts(self, feet=None, **thresholds):
+        """Detect foot contacts every tick from now on (``foot_down`` / ``foot_up`` events, and
+        :attr:`contacts`); ``feet`` and ``thresholds`` as for
+        :class:`~varteng.runtime.contacts.FootContacts`. Returns the detector (the existing one
+        when contacts are tracked already and no argument is given)."""
+        from .contacts import FootContacts
+
+        if self._contacts is None or feet is not None or thresholds:
+            self._contacts = FootContacts(self.skeleton, self.bodies, feet, **thresholds)
+        return self._contacts
+
+    def set_root(self, position, yaw: float = 0.0, body=None) -> None:
+        """Place bodies on the floor: ``position`` (3,) or (n, 3) metres, ``yaw`` degrees about +Y
+        (0: facing +Z; a scalar or one per body), ``body`` None (all), an index or a list of
+        indices. Root motion carries on from there."""
+        self._root.set_root(position, yaw, body)
+        if self._contacts is not None:
+            self._contacts.reset()  # a jump, not a speed
+
+    def joint_positions(self) -> np.ndarray:
+        """World positions of every joint's pivot now: (bodies, n_joints, 3), one body
+        (n_joints, 3), metres (:meth:`~varteng.scene.Skeleton.joint_positions` of :attr:`world`)."""
+        return self.skeleton.joint_positions(self.world)
 
     def set_pose(self, pose: np.ndarray) -> None:
         """Set the pose state of every body (``(n_dofs,)`` or ``(bodies, n_dofs)``, finite;
@@ -467,6 +535,7 @@ class Player:
         self._anim[:] = self._state
         self._pose[:] = self._state
         self._world = stages.forward(self.skeleton, self._pose, self._world)
+        self._world_version += 1
 
     @property
     def handles(self) -> list[Handle]:
@@ -522,7 +591,8 @@ class Player:
     def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
              fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
              layer: str = "override", mask=None, ttl: float | None = None,
-             reload_fade: float = 0.1, hold: bool = False) -> Handle:
+             reload_fade: float = 0.1, hold: bool = False, root_motion: str | None = None,
+             plant_feet: bool = False) -> Handle:
         """Start an action at the player's current time (plus ``offset`` seconds, a scalar or one
         per body; a negative offset starts a body part-way into the action). The pose shows the
         action's start at once.
@@ -536,7 +606,15 @@ class Player:
         [0, ``MAX_TIME``] s. ``watch=True`` (with a path) hot-reloads the file when it changes:
         each valid version is swapped in at a tick boundary with a ``reload_fade`` crossfade
         (seconds, 0 allowed) and a ``reload`` event; an invalid one keeps the playing action and
-        posts ``reload_failed`` (:mod:`varteng.runtime.watch`). :meth:`close` stops the watchers."""
+        posts ``reload_failed`` (:mod:`varteng.runtime.watch`). :meth:`close` stops the watchers.
+
+        ``root_motion``: ``apply`` (the action's root channel moves the body, accumulated across
+        loops), ``in_place`` (the channel is ignored: the body stays on its spot) or ``extract``
+        (the root follows the stance foot, for actions without a root channel); default
+        ``apply`` for an action with a root channel, ``in_place`` otherwise
+        (:mod:`varteng.runtime.root`). ``plant_feet=True`` tracks foot contacts and adds a
+        :class:`~varteng.ik.FootLock` to :attr:`constraints` (if it has none), so feet stay
+        where they came down; it needs a root that moves (``apply`` or ``extract``)."""
         if watch and not isinstance(action_or_path, (str, os.PathLike)):
             raise VartengError("play(..., watch=True) needs the action's file path, not an action object")
         if layer not in LAYERS:
@@ -552,10 +630,29 @@ class Player:
         dof_mask = self._dof_mask(mask)
         path = action_or_path if isinstance(action_or_path, (str, os.PathLike)) else None
         action = self.as_action(action_or_path)
+        mode = _root_mode(action, root_motion)
+        if getattr(action, "root", None) and self.skeleton.n_joints == 0:
+            k = action.root[0]
+            raise FileFormatError("root keys need a scene with a root joint (this one has no joints)",
+                                  getattr(action, "path", None), k.line)
+        if plant_feet and mode == "in_place":
+            raise VartengError("plant_feet=True with root_motion='in_place' contradict each other: planted feet "
+                               "need a body that moves (root_motion='apply' for an action with a root channel, "
+                               "'extract' for one without)")
         clip = action.compile(self.skeleton)
         self._seq += 1
         h = Handle(self, action, clip, weight=weight, speed=speed, priority=priority, fade=fade, offsets=offsets,
                    layer=layer, mask=dof_mask, ttl=ttl, seq=self._seq, hold=hold)
+        h.root_motion = mode
+        if mode == "extract" and self._root.extractor is None:
+            from .contacts import Extractor
+
+            self._root.use_extractor(Extractor(self.skeleton), lambda: self._anim)
+        if plant_feet:
+            from .ik.footlock import FootLock
+
+            if not any(isinstance(c, FootLock) for c in self.constraints):
+                self.constraints.append(FootLock())
         h.path = Path(path) if path is not None else None
         self._handles.append(h)
         self.refresh()
@@ -690,6 +787,12 @@ class Player:
         if events:
             self._events = []
         tracks = self._tracks(tick, events)
+        if events:
+            # loops, markers and finishing follow the action times alone (no pose needed); an
+            # action finishing now is still blended at this tick, then leaves (unless held)
+            for h in list(self._handles):
+                self._events.extend(h.events(tick, self.time))
+            self._handles = [h for h in self._handles if not h.finished or h.hold]
         fk_done = None
         kern = _tick_kernel() if self.jit is not False else None
         lone = stages.kernel_serves(tracks) if kern is not None else None
@@ -697,7 +800,6 @@ class Player:
             t2 = pc()
             fk_done = self._kernel_pass(kern, lone, fk=not self.constraints)
             self.jit_ticks += events
-            t3 = pc()
         else:
             samples: list[Sample] = [stages.sample(t, self.bodies, self._anim) for t in tracks]
             t2 = pc()
@@ -706,17 +808,17 @@ class Player:
                 np.copyto(self._pose, self._anim)
             else:
                 self._pose[:] = self._anim
-            t3 = pc()
+        # the root stage: each body's root transform from the actions' root channels (root.py)
+        self._root.step(self._handles, tick, move=events)
+        t3 = pc()
         stages.apply_constraints(self.constraints, self, self._pose)
         t4 = pc()
         if fk_done is None:
             self._world = stages.forward(self.skeleton, self._pose, self._world)
-        # the root stage (root motion and placement, varteng.runtime.root) hooks in here
+        self._world_version += 1
+        if events and self._contacts is not None:  # once a tick (a FootLock may have done it from the motion)
+            self._contacts.update_world(self, self._world, self._root.parts())
         t5 = pc()
-        if events:
-            for h in list(self._handles):
-                self._events.extend(h.events(tick, self.time))
-            self._handles = [h for h in self._handles if not h.finished or h.hold]
         t6 = pc()
         if fk_done is None:
             blend, fk = t3 - t2, t5 - t4
@@ -785,6 +887,19 @@ class Player:
     def __repr__(self) -> str:
         return (f"<Player {self.bodies} bodies, {len(self.handles)} actions, tick {self.tick} "
                 f"({self.time:.3f} s @ {self.rate:g} Hz)>")
+
+
+def _root_mode(action, root_motion: str | None) -> str:
+    """The root motion mode of playing ``action`` (see :meth:`Player.play`), or a VartengError."""
+    has_root = bool(getattr(action, "root", None))
+    if root_motion is None:
+        return "apply" if has_root else "in_place"
+    if root_motion not in ROOT_MODES:
+        raise VartengError(f"root_motion={root_motion!r}: expected one of {', '.join(ROOT_MODES)}")
+    if root_motion == "apply" and not has_root:
+        raise VartengError(f"root_motion='apply' but action '{getattr(action, 'name', '?')}' has no root "
+                           "channel (use 'extract' to move the body by its stance foot, or 'in_place')")
+    return root_motion
 
 
 _KERNEL: dict[str, Any] = {}
