@@ -1,7 +1,10 @@
 #version 330
 // Bodies, instanced: one instance per body, every vertex moved by one of its body's joint matrices.
 // Lighting is computed here, per vertex, so the fragment shader stays trivial (llvmpipe shades
-// pixels on the CPU: a cheap fragment stage is most of the frame rate).
+// pixels on the CPU: a cheap fragment stage is most of the frame rate). Compiled with N_SUNS
+// defined when every light is directional (the default lights are): then u_light_pos holds unit
+// directions and the loop has a constant count (unrolled; no normalisation per light), about a
+// tenth of a crowd's frame on llvmpipe.
 
 in vec3 in_pos;      // in the joint's coordinates (metres)
 in vec3 in_norm;
@@ -43,9 +46,15 @@ void main() {
         glow = 0.25 * u_sel_color * u_sel_color;
     }
     vec3 light = mix(u_ground, u_sky, 0.5 + 0.5 * n.y);
+#ifdef N_SUNS
+    for (int i = 0; i < N_SUNS; ++i) {
+        light += u_light_col[i] * max(dot(n, u_light_pos[i].xyz), 0.0);
+    }
+#else
     for (int i = 0; i < u_n_lights; ++i) {
         vec3 L = normalize(u_light_pos[i].xyz - wp.xyz * u_light_pos[i].w);
         light += u_light_col[i] * max(dot(n, L), 0.0);
     }
+#endif
     v_color = sqrt(clamp(albedo * light + glow, 0.0, 1.0));  // back to sRGB
 }

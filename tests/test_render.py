@@ -376,6 +376,31 @@ def test_the_scene_files_lights_replace_the_default_ones(surf, tmp_path, human):
     assert redness[1] - redness[0] > 60, redness
 
 
+def test_a_far_point_light_lights_like_a_directional_one(surf, human):
+    """Directional lights take the shader's unrolled variant, point lights the general one: a
+    point light far along a directional light's direction gives the same picture."""
+    from varteng.scene import humanoid_path
+
+    text = humanoid_path().read_text()
+    i = text.rindex("</scene>")
+    light = ('<node><{k}light description="l"><intensity value="1"/><ambientIntensity value="0.2"/>'
+             '<color red="1" green="0.9" blue="0.8" alpha="1"/><enabled value="true"/>'
+             '<position x="{x}" y="{y}" z="{z}"/>{att}</{k}light></node>')
+    d = np.array([0.3, 0.8, 1.0])
+    far = d / np.linalg.norm(d) * 900
+    imgs = []
+    for kind, p in (("directional", d), ("point", far)):
+        att = '<attenuation x="1" y="0" z="0"/>' if kind == "point" else ""
+        scene = from_string(text[:i] + light.format(k=kind, x=p[0], y=p[1], z=p[2], att=att) + text[i:])
+        r = Renderer(surf.ctx, scene)
+        r.set_view(20, 10)
+        r.draw(rest_world(scene), surf.fbo)
+        imgs.append(surf.read().astype(int))
+        r.release()
+    assert (np.abs(imgs[0] - imgs[1]).max(axis=2) > 3).mean() < 0.002
+    assert background_mask(imgs[0].astype(np.uint8)).mean() > 0.05
+
+
 # -- sizes, errors, leaks -------------------------------------------------------------------------
 @pytest.mark.parametrize("size", [(0, 10), (10, 0), (8193, 10), (10, 9000), (-1, 5)])
 def test_sizes_of_zero_or_over_8192_are_refused(size):

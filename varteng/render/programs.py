@@ -48,10 +48,23 @@ def compile_error(message: str, sources: dict[str, Path]) -> RenderError:
     return RenderError(f"shader program failed: {text}", first)
 
 
-def load_program(ctx: moderngl.Context, name: str, folder: Path | None = None) -> moderngl.Program:
-    """Compile and link ``<name>.vert.glsl`` + ``<name>.frag.glsl`` in ``ctx``."""
+def with_defines(src: str, defines: dict[str, object] | None) -> str:
+    """``src`` with ``#define NAME VALUE`` lines after its ``#version`` line, and a ``#line`` so the
+    driver's line numbers still match the file's."""
+    if not defines:
+        return src
+    first, _, rest = src.partition("\n")
+    lines = "".join(f"#define {k} {v}\n" for k, v in defines.items())
+    return f"{first}\n{lines}#line 2\n{rest}"
+
+
+def load_program(ctx: moderngl.Context, name: str, folder: Path | None = None,
+                 defines: dict[str, object] | None = None) -> moderngl.Program:
+    """Compile and link ``<name>.vert.glsl`` + ``<name>.frag.glsl`` in ``ctx``, with ``defines``
+    (``#define`` names and values, e.g. ``{"N_SUNS": 2}``) in both stages."""
     vpath, vsrc = read_source(name, "vert", folder)
     fpath, fsrc = read_source(name, "frag", folder)
+    vsrc, fsrc = with_defines(vsrc, defines), with_defines(fsrc, defines)
     try:
         return ctx.program(vertex_shader=vsrc, fragment_shader=fsrc)
     except moderngl.Error as e:

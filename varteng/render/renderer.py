@@ -177,8 +177,8 @@ class Renderer:
         self.meshes: list[BodyMesh] = [build_body(sk, d) for d in (LODS if lod else LODS[:1])]
         if lod and self.meshes[-1].n_triangles >= self.meshes[0].n_triangles:
             self.meshes = self.meshes[:1]  # nothing to gain (e.g. an OBJ-only scene)
-        self._progs = {name: self._keep(load_program(ctx, name))
-                       for name in ("body", "floor", "shadow", "overlay")}
+        self._progs = {name: self._keep(load_program(ctx, name)) for name in ("floor", "shadow", "overlay")}
+        self._progs["body"] = self._keep(self._body_program())
         self.mesh_buffers: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
         for m in self.meshes:
             vbo = self._keep(ctx.buffer(m.interleaved().tobytes() or b"\0" * 40))
@@ -423,6 +423,25 @@ class Renderer:
         """Read the scene graph's lights again (after an edit); drawing uses what this found."""
         self._scene_lights = scene_lights(self.scene)[:4]
         self._light_key = None
+        if "body" in getattr(self, "_progs", {}) and self._suns() != self._body_suns:
+            # another kind of lights: the other variant of the body program, and its vertex arrays
+            self._drop(self._progs["body"])
+            self._progs["body"] = self._keep(self._body_program())
+            self._view_key = None
+            n, self.n_bodies = self.n_bodies, 0
+            self._allocate(n)
+
+    def _suns(self) -> int | None:
+        """The number of lights when all are directional (the default ones are two), else None."""
+        lights = self._scene_lights
+        if not lights:
+            return 2
+        return len(lights) if all(L.light_type == "directionallight" for L, _ in lights) else None
+
+    def _body_program(self) -> moderngl.Program:
+        self._body_suns = self._suns()
+        defines = {"N_SUNS": self._body_suns} if self._body_suns else None
+        return load_program(self.ctx, "body", defines=defines)
 
     def _light_values(self, azimuth: float) -> tuple:
         lights = self._scene_lights
@@ -459,9 +478,13 @@ class Renderer:
         ``u_ground``: what ``shaders/body.vert.glsl`` lights with, for a pass of another module."""
         az = getattr(self, "_azimuth", 0.0) if azimuth is None else float(azimuth)
         pos, col, n, sky, ground = self._light_values(az)
-        prog["u_light_pos"].write(pos)
-        prog["u_light_col"].write(col)
-        prog["u_n_lights"].value = n
+        for name, data, each in (("u_light_pos", pos, 16), ("u_light_col", col, 12)):
+            u = prog.get(name, None)
+            if u is not None:  # a program using fewer lights has a shorter array
+                u.write(data[: u.array_length * each])
+        u = prog.get("u_n_lights", None)
+        if u is not None:
+            u.value = n
         prog["u_sky"].value = sky
         prog["u_ground"].value = ground
 
