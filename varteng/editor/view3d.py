@@ -9,6 +9,7 @@ image of frame k (on llvmpipe that wait was most of the editor's frame)."""
 
 from __future__ import annotations
 
+import moderngl
 import numpy as np
 
 from ..render.picking import Picker, project, unproject
@@ -46,6 +47,8 @@ class View3D:
         self._free_targets()
         for _ in range(2):
             tex = self.ctx.texture((w, h), 4)
+            # shown pixel for pixel: nearest sampling is the same picture, and llvmpipe's fast path
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             depth = self.ctx.depth_renderbuffer((w, h))
             self._targets.append((self.ctx.framebuffer([tex], depth), tex, depth))
         self.size = (w, h)
