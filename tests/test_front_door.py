@@ -64,16 +64,21 @@ def test_help_loads_no_heavy_module():
 
 
 def test_the_first_jit_compile_says_so(tmp_path):
-    code = "import numpy as np, varteng\ns = varteng.humanoid()\ns.skeleton.forward(np.zeros((2, 36), np.float32))"
+    # varteng's kernel modules install the note on import; a fresh cache folder makes the next
+    # compile a real one (a small kernel, so the test does not spend a minute compiling FK)
+    code = ("import numba, varteng.scene._fk_jit, varteng.runtime._tick_jit\n"
+            "@numba.njit(cache=True)\ndef f(x):\n    return x + 1\n"
+            "assert f(1) == 2")
+    script = tmp_path / "k.py"
+    script.write_text(code)
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-    env.pop("VARTENG_NO_JIT", None)
     env.pop("VARTENG_QUIET_JIT", None)
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, env=env)
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600, env=env)
     assert r.returncode == 0, r.stderr
-    assert "varteng: compiling JIT kernels (first run only, cached afterwards)" in r.stderr, r.stderr
-    assert "varteng: compiled" in r.stderr
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, env=env)
-    assert "compiling" not in r.stderr, r.stderr  # from the cache: nothing to say
+    assert "varteng: compiling JIT kernels (first run only, cached afterwards): 0 done, f..." in r.stderr, r.stderr
+    assert "varteng: compiled 1 JIT kernel(s) in" in r.stderr
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600, env=env)
+    assert r.returncode == 0 and "compiling" not in r.stderr, r.stderr  # from the cache: nothing to say
 
 
 @pytest.mark.parametrize("args, pattern", [
