@@ -16,6 +16,7 @@ venv: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check varteng tests benchmarks examples
+	$(BIN)/mypy  # varteng/scene and varteng/runtime ([tool.mypy] in pyproject.toml)
 
 test: $(STAMP) lint
 	$(BIN)/python -m pytest

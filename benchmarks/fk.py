@@ -18,7 +18,7 @@ def run(sec: Section) -> None:
     rng = np.random.default_rng(0)
     runs = sec.runs(60, 10)
     jit = "JIT" if fk.jit_enabled() else "numpy"
-    threads = fk._threads()
+    threads = fk.threads()
     for n in (1, 100, 1_000, 10_000):
         pose = rng.random((n, sk.n_dofs)).astype(np.float32)
         out = np.empty((n, sk.n_joints, 4, 4), np.float32)

@@ -178,7 +178,7 @@ def header() -> dict:
         "blas": _blas(),
         "numba": numba_v,
         "jit": fk.jit_enabled(),
-        "fk_threads": fk._threads(),
+        "fk_threads": fk.threads(),
         "varteng": varteng.__version__,
         "platform": platform.platform(),
         "load_average": _loadavg(),

@@ -192,7 +192,7 @@ def test_dragging_a_key_mark_on_the_timeline_moves_the_keys(ui):
     io.add_mouse_button_event(0, True)
     frames(app, surf)
     assert ed.selected_keys == set(ed.keys_at("chestJoint", t0))
-    dx = 6 / 60 * tl._geom[1]                     # six ticks later
+    dx = 6 / 60 * tl.geom[1]                     # six ticks later
     for k in range(1, 4):
         io.add_mouse_pos_event(x + dx * k / 3, y)
         frames(app, surf)
@@ -291,7 +291,7 @@ def test_keys_mark_and_key_refs_shown(ui):
     app, surf, ed = ui
     ed.add_key("L_handJoint", "FLEX", 0.5, 0.7)
     frames(app, surf)
-    marks = [h for h in app.timeline._hits if h[2][0] == "mark" and h[2][1] == "L_handJoint"]
+    marks = [h for h in app.timeline.hits if h[2][0] == "mark" and h[2][1] == "L_handJoint"]
     assert [m[2][2] for m in marks] == [0.5]
     assert KeyRef("L_handJoint", "FLEX", 0.5) in set(ed.keys_at("L_handJoint", 0.5))
 
@@ -362,7 +362,7 @@ def test_dragging_a_dof_start_handle_on_the_timeline_sets_its_delay(ui):
     row = rows.index(("chestJoint", "TWIST"))
     y = tl.row_y(row)
     x = tl.x_of(0.0)
-    drag(app, surf, (x, y), (x + 12 / 60 * tl._geom[1], y))
+    drag(app, surf, (x, y), (x + 12 / 60 * tl.geom[1], y))
     s = ed.action.channels[("chestJoint", "TWIST")].settings
     assert s.delay == pytest.approx(0.2)
     d = ed.skeleton.dof_index("chestJoint", "TWIST")
@@ -401,11 +401,11 @@ def test_dragging_a_bezier_handle_sets_it(ui):
     assert {(ref, "out"), (ref, "in")} <= set(app.curves.handle_pixels)
     x, y = app.curves.handle_pixels[(ref, "out")]
     drag(app, surf, (x, y), (x + 10, y - 35))
-    k2 = ed._key(ref)
+    k2 = ed.key_at(ref)
     assert k2.out_dt is not None and k2.out_dt > 0 and k2.out_dv > 0.02
     assert k2.in_dt is None
     ed.undo()
-    assert ed._key(ref).out_dv is None
+    assert ed.key_at(ref).out_dv is None
 
 
 def test_orbit_pan_and_zoom_in_the_3d_view(ui):

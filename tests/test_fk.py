@@ -196,7 +196,7 @@ def test_numpy_path_equals_jit_path(dtype):
 def test_threaded_split_equals_one_thread():
     sk = varteng.humanoid().skeleton
     pose = np.random.default_rng(6).random((fk.PARALLEL_MIN * 2 + 37, sk.n_dofs)).astype(np.float32)
-    before = fk._threads()
+    before = fk.threads()
     try:
         fk.set_threads(1)
         one = fk.forward_jit(sk, pose)
@@ -283,3 +283,19 @@ def test_no_jit_switch_and_lazy_numba_import():
     off = subprocess.run([sys.executable, "-c", code], env={**env, "VARTENG_NO_JIT": "1"},
                          capture_output=True, text=True, check=True)
     assert off.stdout.split() == ["False", "False"]
+
+
+@pytest.mark.parametrize("value", ["0", "two", "-1", "1.5", "1000"])
+def test_fk_threads_variable_must_be_a_thread_count(value, monkeypatch):
+    from varteng.errors import VartengError
+
+    before = fk.threads()
+    try:
+        monkeypatch.setenv("VARTENG_FK_THREADS", value)
+        fk.reset_threads()  # the count is read once per process: read it again
+        with pytest.raises(VartengError, match="VARTENG_FK_THREADS"):
+            fk.threads()
+        monkeypatch.setenv("VARTENG_FK_THREADS", "3")
+        assert fk.threads() == 3
+    finally:
+        fk.set_threads(before)

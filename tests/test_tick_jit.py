@@ -14,7 +14,6 @@ import pytest
 
 import varteng
 from varteng.runtime import KeyframeAction, Settings
-from varteng.runtime import player as player_mod
 from varteng.runtime.walk import CYCLE
 
 pytestmark = pytest.mark.skipif(
@@ -27,24 +26,13 @@ def scene():
     return varteng.humanoid()
 
 
-class NumpyPath:
-    """Within the block, the player's JIT switch reads off (its numpy path serves)."""
-
-    def __enter__(self):
-        player_mod._tick_kernel()  # decided once per process; keep the decision to restore it
-        self.saved = player_mod._KERNEL["mod"]
-        player_mod._KERNEL["mod"] = None
-
-    def __exit__(self, *exc):
-        player_mod._KERNEL["mod"] = self.saved
-
-
 class Pair:
-    """Two players of the same scene and arguments: ``fast`` (JIT path) and ``ref`` (numpy)."""
+    """Two players of the same scene and arguments: ``fast`` (JIT path) and ``ref`` (numpy:
+    ``Player(jit=False)``)."""
 
     def __init__(self, scene, **kw):
         self.fast = varteng.Player(scene, **kw)
-        self.ref = varteng.Player(scene, **kw)
+        self.ref = varteng.Player(scene, jit=False, **kw)
         self.events = ([], [])
         self.fast.callbacks.append(self.events[0].append)
         self.ref.callbacks.append(self.events[1].append)
@@ -52,28 +40,24 @@ class Pair:
     def play(self, *a, **kw):
         """Play on both; returns the two handles."""
         h = self.fast.play(*a, **kw)
-        with NumpyPath():
-            g = self.ref.play(*a, **kw)
+        g = self.ref.play(*a, **kw)
         return h, g
 
     def each(self, fn):
         fn(self.fast)
-        with NumpyPath():
-            fn(self.ref)
+        fn(self.ref)
 
     def step(self, n=1, check=True):
         for _ in range(n):
             self.fast.tick_once()
-            with NumpyPath():
-                self.ref.tick_once()
+            self.ref.tick_once()
             if check:
                 self.check()
 
     def check(self):
         f, r = self.fast, self.ref
         fpose, fworld = f.pose, f.world  # (after a seek these evaluate the tick again)
-        with NumpyPath():
-            rpose, rworld = r.pose, r.world
+        rpose, rworld = r.pose, r.world
         assert r.jit_ticks == 0
         np.testing.assert_allclose(f.state, r.state, rtol=0, atol=1e-12)
         np.testing.assert_allclose(f.animated, r.animated, rtol=0, atol=1e-12)
@@ -217,8 +201,7 @@ def test_live_edit_seek_pause_and_set_pose(scene):
     w1, w2 = varteng.walk_action(scene), varteng.walk_action(scene)
     pr = Pair(scene, rate=60, bodies=6)
     h = pr.fast.play(w1, offset=-phases(6))
-    with NumpyPath():
-        g = pr.ref.play(w2, offset=-phases(6))
+    g = pr.ref.play(w2, offset=-phases(6))
     pr.step(5)
     for act in (w1, w2):  # the same edit on both: the kernel must see the recompiled clip
         k = act.keys("R_armJoint", "FLEX")[2]
@@ -226,8 +209,7 @@ def test_live_edit_seek_pause_and_set_pose(scene):
         act.set_duration(1.3)
     pr.step(30)
     h.seek(0.4)
-    with NumpyPath():
-        g.seek(0.4)
+    g.seek(0.4)
     pr.check()  # the pose right after a seek (evaluated again, no tick)
     h.pause()
     g.pause()

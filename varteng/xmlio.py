@@ -66,7 +66,7 @@ def parse_bytes(data: bytes, file: str | os.PathLike[str]) -> etree._Element:
                 getattr(decl, "sourceline", None) or 1)
     root = tree.getroot()
     for el in root.iter(etree.Entity):  # filtered in C: no Python object per element
-        if isinstance(el, etree._Entity):
+        if isinstance(el, etree._Entity):  # noqa: SLF001 - lxml's entity class has no public name
             raise FileFormatError(f"entity reference '&{el.name};' refused", file, el.sourceline)
     return root
 

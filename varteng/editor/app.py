@@ -146,6 +146,21 @@ class App:
         imgui, ed = self.imgui, self.editor
         if not imgui.begin_main_menu_bar():
             return
+        self._file_menu()
+        self._edit_menu()
+        self._view_menu()
+        # status: the file, its state, then the last error (red) or message
+        name = ed.path.name if ed.path else "(unsaved)"
+        imgui.text_disabled(f"  {ed.action.name} - {name} [{ed.format}]{' *' if ed.dirty else ''}"
+                            f"{'  IK' if self.ik_mode else ''}")
+        if ed.error:
+            imgui.text_colored(imgui.ImVec4(*RED), "  " + ed.error)
+        elif ed.messages:
+            imgui.text_disabled("  " + ed.messages[-1])
+        imgui.end_main_menu_bar()
+
+    def _file_menu(self) -> None:
+        imgui, ed = self.imgui, self.editor
         if imgui.begin_menu("File"):
             if imgui.menu_item_simple("New"):
                 self.run_safely(ed.new)
@@ -164,6 +179,9 @@ class App:
             if imgui.menu_item_simple("Quit"):
                 self.request_quit()
             imgui.end_menu()
+
+    def _edit_menu(self) -> None:
+        imgui, ed = self.imgui, self.editor
         if imgui.begin_menu("Edit"):
             h = ed.history
             if imgui.menu_item_simple(f"Undo {h.undo_label or ''}", "Ctrl+Z", False, h.can_undo):
@@ -182,24 +200,18 @@ class App:
             if imgui.menu_item_simple("Delete keys", "Del", False, bool(ed.selected_keys)):
                 self.run_safely(ed.delete_keys)
             imgui.end_menu()
+
+    def _view_menu(self) -> None:
+        imgui = self.imgui
         if imgui.begin_menu("View"):
             _, self.show_skeleton = imgui.menu_item("Skeleton overlay", "S", self.show_skeleton)
             _, self.ik_mode = imgui.menu_item("IK mode", "I", self.ik_mode)
             _, self.timeline.only_selected = imgui.menu_item("Timeline: selected joint only", "",
                                                               self.timeline.only_selected)
             imgui.end_menu()
-        # status: the file, its state, then the last error (red) or message
-        name = ed.path.name if ed.path else "(unsaved)"
-        imgui.text_disabled(f"  {ed.action.name} - {name} [{ed.format}]{' *' if ed.dirty else ''}"
-                            f"{'  IK' if self.ik_mode else ''}")
-        if ed.error:
-            imgui.text_colored(imgui.ImVec4(*RED), "  " + ed.error)
-        elif ed.messages:
-            imgui.text_disabled("  " + ed.messages[-1])
-        imgui.end_main_menu_bar()
 
     def _shortcuts(self) -> None:
-        imgui, ed = self.imgui, self.editor
+        imgui = self.imgui
         io = imgui.get_io()
         if io.want_text_input:
             return
@@ -210,19 +222,27 @@ class App:
             return imgui.is_key_pressed(k, repeat)
 
         if ctrl:
-            if pressed(K.z):
-                self.run_safely(ed.redo if shift else ed.undo)
-            elif pressed(K.y):
-                self.run_safely(ed.redo)
-            elif pressed(K.c):
-                self.run_safely(ed.copy)
-            elif pressed(K.v):
-                self.run_safely(ed.paste)
-            elif pressed(K.s):
-                ed.save() if ed.path is not None else self.ask_save()
-            elif pressed(K.o):
-                self.ask_open()
+            self._ctrl_shortcut(pressed, K, shift)
             return
+        self._plain_shortcut(pressed, K, shift)
+
+    def _ctrl_shortcut(self, pressed, K, shift: bool) -> None:
+        ed = self.editor
+        if pressed(K.z):
+            self.run_safely(ed.redo if shift else ed.undo)
+        elif pressed(K.y):
+            self.run_safely(ed.redo)
+        elif pressed(K.c):
+            self.run_safely(ed.copy)
+        elif pressed(K.v):
+            self.run_safely(ed.paste)
+        elif pressed(K.s):
+            ed.save() if ed.path is not None else self.ask_save()
+        elif pressed(K.o):
+            self.ask_open()
+
+    def _plain_shortcut(self, pressed, K, shift: bool) -> None:
+        ed = self.editor
         if pressed(K.space):
             ed.toggle_play()
         elif pressed(K.right_arrow, True):
@@ -269,6 +289,12 @@ class App:
             imgui.open_popup("Unsaved changes")
         flags = imgui.WindowFlags_.always_auto_resize
         self.shown_popup = None
+        self._open_popup(flags)
+        self._save_popup(flags)
+        self._unsaved_popup(flags)
+
+    def _open_popup(self, flags) -> None:
+        imgui, ed = self.imgui, self.editor
         if imgui.begin_popup_modal("Open action", None, flags)[0]:
             self.shown_popup = "Open action"
             imgui.text("Action file (keyframe or joint-mover XML):")
@@ -285,6 +311,9 @@ class App:
             if imgui.button("Cancel"):
                 imgui.close_current_popup()
             imgui.end_popup()
+
+    def _save_popup(self, flags) -> None:
+        imgui, ed = self.imgui, self.editor
         if imgui.begin_popup_modal("Save action", None, flags)[0]:
             self.shown_popup = "Save action"
             imgui.set_next_item_width(460)
@@ -298,6 +327,9 @@ class App:
             if imgui.button("Cancel"):
                 imgui.close_current_popup()
             imgui.end_popup()
+
+    def _unsaved_popup(self, flags) -> None:
+        imgui, ed = self.imgui, self.editor
         if imgui.begin_popup_modal("Unsaved changes", None, flags)[0]:
             self.shown_popup = "Unsaved changes"
             pr = ed.prompt

@@ -272,7 +272,7 @@ class Editor:
         self.selected = None if joint is None else self._joint(joint)
 
     def select_key(self, ref: KeyRef, add: bool = False) -> None:
-        self._key(ref)  # must exist
+        self.key_at(ref)  # must exist
         if not add:
             self.selected_keys.clear()
         self.selected_keys.add(ref)
@@ -280,7 +280,7 @@ class Editor:
     def select_keys(self, refs: Iterable[KeyRef]) -> None:
         refs = list(refs)
         for r in refs:
-            self._key(r)
+            self.key_at(r)
         self.selected_keys = set(refs)
 
     def keys_at(self, joint: str | int, time: float) -> list[KeyRef]:
@@ -295,7 +295,8 @@ class Editor:
         name = self._name(joint)
         return sorted({k.time for _, d in self.joint_dofs(name) for k in self.action.keys(name, d)})
 
-    def _key(self, ref: KeyRef) -> Key:
+    def key_at(self, ref: KeyRef) -> Key:
+        """The key ``ref`` names (a :class:`VartengError` if there is none)."""
         for k in self.action.keys(ref.joint, ref.dof):
             if k.time == ref.time:
                 return k
@@ -306,7 +307,7 @@ class Editor:
         if not out:
             raise VartengError("no keys selected")
         for r in out:
-            self._key(r)
+            self.key_at(r)
         return out
 
     # -- doing ------------------------------------------------------------------------------------
@@ -439,7 +440,7 @@ class Editor:
 
     def set_value(self, ref: KeyRef, value: float) -> None:
         """Set a key's value (normalised position)."""
-        k = self._key(ref)
+        k = self.key_at(ref)
         op = ("set", ref.joint, ref.dof, ref.time, replace(k, value=float(value)))
         self._do(f"set {ref.joint}.{ref.dof}", [op])
 
@@ -473,7 +474,7 @@ class Editor:
 
     def move_key(self, ref: KeyRef, time: float | None = None, value: float | None = None) -> KeyRef:
         """Drag one key to ``time`` and/or ``value`` (the curve editor); one undo step."""
-        k = self._key(ref)
+        k = self.key_at(ref)
         ops: list[Op] = []
         t = ref.time
         if time is not None and key_time(time) != ref.time:
@@ -497,7 +498,7 @@ class Editor:
             refs = self.keys_at(self.selected, self.time)
         rs = self._refs(refs)
         t0 = min(r.time for r in rs)
-        self.clipboard = [(r.joint, r.dof, replace(self._key(r), time=key_time(r.time - t0), line=None))
+        self.clipboard = [(r.joint, r.dof, replace(self.key_at(r), time=key_time(r.time - t0), line=None))
                           for r in rs]
         return len(rs)
 
@@ -527,7 +528,7 @@ class Editor:
         if keys is not None:
             ops: list[Op] = []
             for r in self._refs(keys):
-                k = self._key(r)
+                k = self.key_at(r)
                 ops.append(("set", r.joint, r.dof, r.time, replace(k, interpolation=kind)))
             self._do(f"interpolation {kind}", ops)
             return
@@ -557,7 +558,7 @@ class Editor:
         bad = set(params) - set(KEY_PARAMS)
         if bad:
             raise VartengError(f"not tangent parameters: {', '.join(sorted(bad))}")
-        k = self._key(ref)
+        k = self.key_at(ref)
         op = ("set", ref.joint, ref.dof, ref.time, replace(k, **params))
         self._do(f"tangents {ref.joint}.{ref.dof}", [op])
 

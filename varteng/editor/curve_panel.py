@@ -181,7 +181,7 @@ class CurvePanel:
         cur = 0
         if sel:
             try:
-                k = ed._key(sel[0])
+                k = ed.key_at(sel[0])
                 cur = names.index(k.interpolation) if k.interpolation else 0
             except Exception:  # noqa: BLE001 - a key that just went away shows as inherited
                 cur = 0

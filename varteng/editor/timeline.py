@@ -23,23 +23,24 @@ class Timeline:
         self._press_x = 0.0
         self._speed: float | None = None
         self._scrolled_for: int | None = None  # the selection the track list last scrolled to
-        self._geom = (0.0, 0.0, 1.0)      # x of time 0, pixels per second, top y
+        self.geom = (0.0, 0.0, 1.0)      # x of time 0, pixels per second, top y
+        self.hits: list[tuple[float, float, tuple]] = []  # (x, y, what) of the marks drawn last frame
         self._top = 0.0                   # screen y of the ruler (the visible top of the tracks)
         self._marks: dict[str, list] = {}  # joint -> [(time, keys there)], for the action version below
         self._marks_for: tuple | None = None
 
     # -- geometry ---------------------------------------------------------------------------------
     def x_of(self, t: float) -> float:
-        x0, pps, _ = self._geom
+        x0, pps, _ = self.geom
         return x0 + t * pps
 
     def t_of(self, x: float) -> float:
-        x0, pps, _ = self._geom
+        x0, pps, _ = self.geom
         return (x - x0) / pps
 
     def row_y(self, i: int) -> float:
         """Screen y of the middle of track row ``i`` (see :meth:`rows`) in the last frame."""
-        return self._geom[2] + RULER + i * ROW + ROW / 2
+        return self.geom[2] + RULER + i * ROW + ROW / 2
 
     def snap(self, t: float) -> float:
         """Times snap to the player's ticks."""
@@ -128,7 +129,7 @@ class Timeline:
         rows = self.rows()
         height = RULER + ROW * len(rows) + 4
         T = max(ed.length, 1e-6)
-        self._geom = (origin.x + NAME_W, (width - NAME_W - 12) / T, origin.y)
+        self.geom = (origin.x + NAME_W, (width - NAME_W - 12) / T, origin.y)
         if ed.selected != self._scrolled_for:
             # bring a newly selected joint's track (and its DOF bars) into view
             self._scrolled_for = ed.selected
@@ -150,7 +151,7 @@ class Timeline:
         # tracks
         drag_dt = self._drag_dt(imgui) if self._drag and self._drag[0] == "keys" else 0.0
         sel = ed.selected_keys
-        self._hits: list[tuple[float, float, tuple]] = []
+        self.hits = []
         for i, (joint, dof) in enumerate(rows):
             y = origin.y + RULER + i * ROW + ROW / 2
             if dof is None:
@@ -161,7 +162,7 @@ class Timeline:
                     chosen = any(r in sel for r in refs)
                     x = self.x_of(t + (drag_dt if chosen else 0.0))
                     _diamond(dl, V2, x, y, MARK + (1 if chosen else 0), c_sel if chosen else c_mark)
-                    self._hits.append((self.x_of(t), y, ("mark", joint, t)))
+                    self.hits.append((self.x_of(t), y, ("mark", joint, t)))
             else:
                 a = ed.action.resolve(joint, dof, "delay") or 0.0
                 b = ed.action.resolve(joint, dof, "advance") or 0.0
@@ -174,7 +175,7 @@ class Timeline:
                 dl.add_rect_filled(V2(xa, y - 3), V2(xb, y + 3), colr, 2.0)
                 for x, kind in ((xa, "delay"), (xb, "advance")):
                     dl.add_rect_filled(V2(x - 3, y - 6), V2(x + 3, y + 6), c_text)
-                    self._hits.append((x, y, (kind, joint, dof)))
+                    self.hits.append((x, y, (kind, joint, dof)))
         # the ruler (the scrubber): stuck to the top of the visible part of the track list
         top = self._top = max(origin.y, imgui.get_window_pos().y)
         dl.add_rect_filled(V2(origin.x, top), V2(origin.x + width, top + RULER), u32(V4(0.16, 0.16, 0.18, 1)))
@@ -206,11 +207,11 @@ class Timeline:
     # -- mouse ------------------------------------------------------------------------------------
     def _drag_dt(self, imgui) -> float:
         mx = imgui.get_io().mouse_pos.x
-        return self.snap((mx - self._press_x) / self._geom[1])
+        return self.snap((mx - self._press_x) / self.geom[1])
 
     def _handle_value(self, imgui) -> float:
         kind, joint, dof, v0 = self._drag
-        d = (imgui.get_io().mouse_pos.x - self._press_x) / self._geom[1]
+        d = (imgui.get_io().mouse_pos.x - self._press_x) / self.geom[1]
         v = v0 + d if kind == "delay" else v0 - d
         return max(self.snap(v), 0.0)
 
@@ -219,32 +220,8 @@ class Timeline:
         io = imgui.get_io()
         m = io.mouse_pos
         if hovered and imgui.is_mouse_clicked(0):
-            self._press_x = m.x
-            hit = self._hit(m.x, m.y)
-            if m.y < self._top + RULER:
-                self._drag = ("scrub",)
-            elif hit is not None and hit[0] == "mark":
-                _, joint, t = hit
-                refs = ed.keys_at(joint, t)
-                if not io.key_shift and not any(r in ed.selected_keys for r in refs):
-                    ed.selected_keys.clear()
-                ed.selected_keys.update(refs)
-                ed.select(joint)
-                self._drag = ("keys",)
-            elif hit is not None:
-                kind, joint, dof = hit
-                v0 = ed.action.resolve(joint, dof, kind) or 0.0
-                self._drag = (kind, joint, dof, v0)
-            else:
-                if not io.key_shift:
-                    ed.selected_keys.clear()
-                row = int((m.y - origin.y - RULER) // ROW)
-                rows = self.rows()
-                if 0 <= row < len(rows):
-                    ed.select(rows[row][0])
-                if m.x >= self._geom[0]:
-                    ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
-        if hovered and imgui.is_mouse_double_clicked(0) and m.x >= self._geom[0] and ed.selected is not None:
+            self._press(io, m, origin)
+        if hovered and imgui.is_mouse_double_clicked(0) and m.x >= self.geom[0] and ed.selected is not None:
             ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
             app.run_safely(ed.key)
         if self._drag is None:
@@ -252,21 +229,55 @@ class Timeline:
         if self._drag[0] == "scrub" and imgui.is_mouse_down(0):
             ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
         if not imgui.is_mouse_down(0):
-            kind = self._drag[0]
-            if kind == "keys":
-                dt = self._drag_dt(imgui)
-                if dt and ed.selected_keys:
-                    app.run_safely(ed.move_keys, None, dt)
-            elif kind in ("delay", "advance"):
-                v = self._handle_value(imgui)
-                if v != self._drag[3]:
-                    _, joint, dof, _ = self._drag
-                    app.run_safely(ed.set_delay, joint, dof, **{kind: v})
-            self._drag = None
+            self._release(imgui)
+
+    def _press(self, io, m, origin) -> None:
+        """A click at mouse position ``m``: scrub, pick marks or a delay handle, or select a row."""
+        ed = self.ed
+        self._press_x = m.x
+        hit = self._hit(m.x, m.y)
+        if m.y < self._top + RULER:
+            self._drag = ("scrub",)
+        elif hit is not None and hit[0] == "mark":
+            _, joint, t = hit
+            refs = ed.keys_at(joint, t)
+            if not io.key_shift and not any(r in ed.selected_keys for r in refs):
+                ed.selected_keys.clear()
+            ed.selected_keys.update(refs)
+            ed.select(joint)
+            self._drag = ("keys",)
+        elif hit is not None:
+            kind, joint, dof = hit
+            v0 = ed.action.resolve(joint, dof, kind) or 0.0
+            self._drag = (kind, joint, dof, v0)
+        else:
+            if not io.key_shift:
+                ed.selected_keys.clear()
+            row = int((m.y - origin.y - RULER) // ROW)
+            rows = self.rows()
+            if 0 <= row < len(rows):
+                ed.select(rows[row][0])
+            if m.x >= self.geom[0]:
+                ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+
+    def _release(self, imgui) -> None:
+        """The button went up: finish the drag under way."""
+        ed, app = self.ed, self.app
+        kind = self._drag[0]
+        if kind == "keys":
+            dt = self._drag_dt(imgui)
+            if dt and ed.selected_keys:
+                app.run_safely(ed.move_keys, None, dt)
+        elif kind in ("delay", "advance"):
+            v = self._handle_value(imgui)
+            if v != self._drag[3]:
+                _, joint, dof, _ = self._drag
+                app.run_safely(ed.set_delay, joint, dof, **{kind: v})
+        self._drag = None
 
     def _hit(self, x: float, y: float):
         best = None
-        for hx, hy, what in getattr(self, "_hits", []):
+        for hx, hy, what in self.hits:
             d = abs(hx - x) + abs(hy - y)
             if d <= MARK + 3 and (best is None or d < best[0]):
                 best = (d, what)

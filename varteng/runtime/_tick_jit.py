@@ -82,8 +82,9 @@ NB = 64
 
 
 @_jit_fma
-def _sample_blend(soff, start, t0, inv_dt, toff, table, coff, cols, delay, factor, timed, wide, mask, base, offsets,
-                  has_off, mode, T, state, anim, pose, b0, b1):
+# a numba kernel: one loop nest compiled as a whole (its helpers are inlined), hence its size
+def _sample_blend(soff, start, t0, inv_dt, toff, table, coff, cols, delay, factor, timed, wide, mask,  # noqa: C901
+                  base, offsets, has_off, mode, T, state, anim, pose, b0, b1):
     G = soff.shape[0] - 1
     D = state.shape[1]
     tau = np.empty(NB)

@@ -134,7 +134,7 @@ class Handle:
         self._loops = 0
         self.state = clip.start(player.bodies, np.random.default_rng([player.seed, seq]))
         self.ghost = False
-        self.watcher = None  # a FileWatcher when played with watch=True
+        self.watcher: Any = None  # a FileWatcher when played with watch=True
         self.root_motion = "in_place"  # apply | in_place | extract (set by Player.play)
         self.epoch = 0  # bumped by a seek or a swap: the root stage carries on from the new time
 
@@ -659,7 +659,7 @@ class Player:
         if watch:
             from .watch import watch_handle
 
-            h.watcher = watch_handle(self, h, h.path, crossfade=reload_fade)
+            h.watcher = watch_handle(self, h, Path(os.fspath(action_or_path)), crossfade=reload_fade)
             self._watchers.append(h.watcher)
         return h
 

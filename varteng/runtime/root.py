@@ -723,7 +723,7 @@ class RootStage:
             self.fresh[:] = False
         if lift is not None:
             full = rem <= 0.0 if rem is not None else None
-            if full is None or full.all():
+            if full is None or rem is None or full.all():
                 self.lift[:] = lift
                 self.lift_state[:] = lift
             else:

@@ -43,8 +43,8 @@ def _half(v: list[float]) -> list[float]:
 
 # degrees at phases 0, 1/8, ..., 7/8 of the cycle (right side; the left is _half of it)
 _THIGH = [8 + 18 * c for c in _c]
-_KNEE = [4, 15, 10, 6, 30, 55, 58, 25]
-_FOOT = [0, -4, 4, 9, -5, -15, 0, 2]
+_KNEE = [4.0, 15.0, 10.0, 6.0, 30.0, 55.0, 58.0, 25.0]
+_FOOT = [0.0, -4.0, 4.0, 9.0, -5.0, -15.0, 0.0, 2.0]
 _ARM_R = [-12 * c for c in _c]
 _FOREARM_R = [20 + 5 * (-c) for c in _c]
 

@@ -44,15 +44,18 @@ class Reload:
 
 
 class _Handler(FileSystemEventHandler):
-    def __init__(self, watcher: FileWatcher):
-        self.w = watcher
+    """Calls ``touch(kind)`` for each file-system event about the file at absolute path ``target``."""
+
+    def __init__(self, target: str, touch: Callable[[str], None]):
+        self.target = target
+        self.touch = touch
 
     def on_any_event(self, event: FileSystemEvent) -> None:
         if event.is_directory or event.event_type in ("opened", "closed_no_write"):
             return
         paths = [event.src_path, getattr(event, "dest_path", "") or ""]
-        if any(p and os.path.abspath(os.fsdecode(p)) == self.w._target for p in paths):
-            self.w._touch(event.event_type)
+        if any(p and os.path.abspath(os.fsdecode(p)) == self.target for p in paths):
+            self.touch(event.event_type)
 
 
 class FileWatcher:
@@ -78,7 +81,7 @@ class FileWatcher:
         self._closed = False
         self._digest = self._hash()
         self._observer = Observer()
-        self._observer.schedule(_Handler(self), str(self.path.parent.resolve()), recursive=False)
+        self._observer.schedule(_Handler(self._target, self._touch), str(self.path.parent.resolve()), recursive=False)
         self._observer.daemon = True
         self._observer.start()
         self._thread = threading.Thread(target=self._run, name=f"varteng-watch {self.path.name}", daemon=True)
@@ -108,7 +111,13 @@ class FileWatcher:
                     return
                 self._due = None
                 changed_at = self._first_event
-            self._reload(changed_at)
+            try:
+                self._reload(changed_at)
+            except Exception as e:  # noqa: BLE001 - the watcher never dies: report, wait for the next save
+                r = Reload(self.path, error=VartengError(f"reload failed: {type(e).__name__}: {e}", self.path),
+                           changed_at=changed_at, loaded_at=time.monotonic())
+                with self._lock:
+                    self._results.append(r)
 
     def _reload(self, changed_at: float) -> None:
         if not self.path.exists():
@@ -192,6 +201,8 @@ def watch_handle(player, handle, path: str | os.PathLike[str], crossfade: float 
                 return
             except VartengError as e:
                 r.error, r.value = e, None
+            except Exception as e:  # noqa: BLE001 - a compile bug must not end hot reload
+                r.error, r.value = VartengError(f"cannot compile: {type(e).__name__}: {e}", r.path), None
         if not r.ok:
             log.warning("hot reload failed, keeping the playing action: %s", r.error)
             player.post_event("reload_failed", handle, None, r.error)

@@ -34,7 +34,8 @@ _jit = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract
 
 
 @_jit
-def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarray, mod_o: np.ndarray,
+# a numba kernel: one loop nest compiled as a whole (its helpers are inlined), hence its size
+def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarray, mod_o: np.ndarray,  # noqa: C901
             mod_lo: np.ndarray, mod_hi: np.ndarray, evo_row: np.ndarray, evo_ctrl: np.ndarray,
             centre: np.ndarray, axis: np.ndarray, RA: np.ndarray, RC: np.ndarray, RS: np.ndarray,
             U: np.ndarray, V: np.ndarray, akind: np.ndarray, asign: np.ndarray, pivot: np.ndarray,

@@ -32,12 +32,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import VartengError
+
 if TYPE_CHECKING:
     from .skeleton import Skeleton
 
 #: bodies per block in the numpy path: (3, 4, D + 1, BLOCK) float32 DOF matrices are ~0.6 MB
 BLOCK = 512
-#: a JIT call with at least this many bodies is split across threads (see :func:`_threads`)
+#: a JIT call with at least this many bodies is split across threads (see :func:`threads`)
 PARALLEL_MIN = 2048
 #: a threaded call is cut into this many chunks per thread, shared out as threads become free
 CHUNKS_PER_THREAD = 4
@@ -204,7 +206,8 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
         return out
     A = plan.arrays(dtype)
     if not jit:
-        _compose_numpy(plan, A, *_angles(plan, A, p, dtype), W)
+        c, s, cen = _angles(plan, A, p, dtype)
+        _compose_numpy(plan, A, c, s, cen, W)
         return out
     kernel = kernel or _jit_state["kernel"]
     p = np.ascontiguousarray(p, dtype=dtype)
@@ -233,16 +236,16 @@ def jit_chunk(sk: Skeleton, pose: np.ndarray, out: np.ndarray, rows_set: bool = 
 
 def run_chunked(B: int, fn) -> None:
     """Run ``fn(b0, b1)`` over bodies ``0:B``: at once below :data:`PARALLEL_MIN` bodies, else in
-    chunks on :func:`_threads` threads (``fn`` must release the GIL: a nogil numba kernel). The
+    chunks on :func:`threads` threads (``fn`` must release the GIL: a nogil numba kernel). The
     runtime's tick kernel (:mod:`varteng.runtime._tick_jit`) shares these threads."""
-    threads = _threads() if B >= PARALLEL_MIN else 1
-    if threads <= 1:
+    n_threads = threads() if B >= PARALLEL_MIN else 1
+    if n_threads <= 1:
         fn(0, B)
         return
     # the kernel runs without the GIL: the main thread and the pool's workers take chunks of
     # bodies from one counter until none is left, so a thread the OS delays (another
     # process on the core) holds the call up by one chunk at most
-    n_chunks = min(CHUNKS_PER_THREAD * threads, max(threads, B // 512))
+    n_chunks = min(CHUNKS_PER_THREAD * n_threads, max(n_threads, B // 512))
     cuts = [B * k // n_chunks for k in range(n_chunks + 1)]
     counter = itertools.count()
 
@@ -252,7 +255,7 @@ def run_chunked(B: int, fn) -> None:
                 return
             fn(cuts[k], cuts[k + 1])
 
-    futs = [_pool().submit(work) for _ in range(threads - 1)]
+    futs = [_pool().submit(work) for _ in range(n_threads - 1)]
     work()
     for f in futs:
         f.result()
@@ -266,14 +269,26 @@ def _run_jit(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, W: np.ndarra
            W.reshape(W.shape[0], -1), dtype(1.0), rows_set)
 
 
-def _threads() -> int:
-    """Threads for one large JIT call: ``VARTENG_FK_THREADS`` if set, else min(2, CPU count)."""
+def threads() -> int:
+    """Threads for one large JIT call: ``VARTENG_FK_THREADS`` if set (a whole number from 1 to
+    64; anything else, 0 and words included, is a :class:`VartengError` naming the variable), else
+    min(2, CPU count)."""
     n = _jit_state.get("threads")
     if n is None:
         env = os.environ.get("VARTENG_FK_THREADS", "").strip()
-        n = int(env) if env.isdigit() and int(env) > 0 else min(2, os.cpu_count() or 1)
+        if env:
+            if not (env.isdigit() and 1 <= int(env) <= 64):
+                raise VartengError(f"VARTENG_FK_THREADS={env!r}: expected a whole number of threads from 1 to 64")
+            n = int(env)
+        else:
+            n = min(2, os.cpu_count() or 1)
         _jit_state["threads"] = n
-    return int(n)
+    return int(n)  # type: ignore[call-overload]
+
+
+def reset_threads() -> None:
+    """Forget the thread count: the next :func:`threads` reads ``VARTENG_FK_THREADS`` again."""
+    _jit_state.pop("threads", None)
 
 
 def set_threads(n: int) -> None:
@@ -283,7 +298,7 @@ def set_threads(n: int) -> None:
 
 def _pool():
     pool = _jit_state.get("pool")
-    want = _threads() - 1
+    want = threads() - 1
     if pool is None or pool._max_workers != want:  # noqa: SLF001
         from concurrent.futures import ThreadPoolExecutor
 

@@ -54,10 +54,10 @@ def read_mtl(path: Path, within: Path | None = None, shown: str | None = None) -
             name = " ".join(parts[1:])
         elif parts[0] == "Kd" and name is not None:
             try:
-                rgb = tuple(float(x) for x in parts[1:4])
-                if len(rgb) != 3 or not all(math.isfinite(c) and abs(c) <= MAX_COORD for c in rgb):
+                r, g, b = (float(x) for x in parts[1:4])  # ValueError unless three numbers
+                if not all(math.isfinite(c) and abs(c) <= MAX_COORD for c in (r, g, b)):
                     raise ValueError
-                out[name] = rgb  # type: ignore[assignment]
+                out[name] = (r, g, b)
             except ValueError:
                 raise FileFormatError(f"bad Kd colour '{raw.strip()}'", path, ln) from None
     return out
@@ -69,7 +69,41 @@ def _face_index(tok: str, n: int, path: Path, ln: int) -> int:
     return i
 
 
-_cache: dict[tuple[str, float], dict[str, Mesh]] = {}
+_cache: dict[tuple[str, float, str | None], dict[str, Mesh]] = {}
+
+
+def _mtllib(path: Path, folder: Path | None, lib: str, ln: int) -> dict[str, tuple[float, float, float]]:
+    """The materials of the ``mtllib lib`` on line ``ln`` of the OBJ file ``path``."""
+    try:
+        return read_mtl(path.parent / lib, folder, lib)
+    except FileFormatError as e:
+        raise FileFormatError(f"mtllib: {e}", path, ln) from None
+
+
+def _xyz(parts: list[str]) -> list[float]:
+    """x, y, z of a ``v`` or ``vn`` line (ValueError if there are not three numbers)."""
+    xyz = [float(x) for x in parts[1:4]]
+    if len(xyz) != 3:
+        raise ValueError
+    return xyz
+
+
+def _face(tokens: list[str], nv: int, nn: int, path: Path, ln: int) -> list[tuple]:
+    """The triangles (a fan) of one ``f`` line of ``tokens``, ``nv`` vertices and ``nn`` normals
+    read so far: ((vertex, normal or -1), ...) corners."""
+    corners = []
+    for tok in tokens:
+        fields = tok.split("/")
+        vi = _face_index(fields[0], nv, path, ln)
+        ni = _face_index(fields[2], nn, path, ln) if len(fields) > 2 and fields[2] else -1
+        if not 0 <= vi < nv:
+            raise FileFormatError(f"face uses vertex {fields[0]} but only {nv} are defined", path, ln)
+        if ni != -1 and not 0 <= ni < nn:
+            raise FileFormatError(f"face uses normal {fields[2]} but only {nn} are defined", path, ln)
+        corners.append((vi, ni))
+    if len(corners) < 3:
+        raise FileFormatError("face with fewer than 3 vertices", path, ln)
+    return [(corners[0], corners[k], corners[k + 1]) for k in range(1, len(corners) - 1)]
 
 
 def read_obj(path: str | os.PathLike[str], within: str | os.PathLike[str] | None = None) -> dict[str, Mesh]:
@@ -108,23 +142,13 @@ def read_obj(path: str | os.PathLike[str], within: str | os.PathLike[str] | None
             continue
         tag = parts[0]
         try:
-            if tag == "v":
-                v.append([float(x) for x in parts[1:4]])
-                if len(v[-1]) != 3:
-                    raise ValueError
-            elif tag == "vn":
-                vn.append([float(x) for x in parts[1:4]])
-                if len(vn[-1]) != 3:
-                    raise ValueError
+            if tag in ("v", "vn"):
+                (v if tag == "v" else vn).append(_xyz(parts))
             elif tag in ("o", "g") and len(parts) > 1:
-                if tag == "o" or cur is None:
-                    cur = start(" ".join(parts[1:]))
+                # a group inside an object stays in it; a new object starts its own
+                cur = start(" ".join(parts[1:])) if tag == "o" or cur is None else cur
             elif tag == "mtllib" and len(parts) > 1:
-                lib = " ".join(parts[1:])
-                try:
-                    materials.update(read_mtl(path.parent / lib, folder, lib))
-                except FileFormatError as e:
-                    raise FileFormatError(f"mtllib: {e}", path, ln) from None
+                materials.update(_mtllib(path, folder, " ".join(parts[1:]), ln))
             elif tag == "usemtl" and len(parts) > 1:
                 cur_mtl = " ".join(parts[1:])
             elif tag == "f":
@@ -132,22 +156,7 @@ def read_obj(path: str | os.PathLike[str], within: str | os.PathLike[str] | None
                     cur = start(path.stem)
                 if cur["mtl"] is None:  # an object's colour: the material in use at its first face
                     cur["mtl"] = cur_mtl
-                corners = []
-                for tok in parts[1:]:
-                    fields = tok.split("/")
-                    vi = _face_index(fields[0], len(v), path, ln)
-                    ni = _face_index(fields[2], len(vn), path, ln) if len(fields) > 2 and fields[2] else -1
-                    if not 0 <= vi < len(v):
-                        raise FileFormatError(f"face uses vertex {fields[0]} but only {len(v)} are defined",
-                                              path, ln)
-                    if ni != -1 and not 0 <= ni < len(vn):
-                        raise FileFormatError(f"face uses normal {fields[2]} but only {len(vn)} are defined",
-                                              path, ln)
-                    corners.append((vi, ni))
-                if len(corners) < 3:
-                    raise FileFormatError("face with fewer than 3 vertices", path, ln)
-                for k in range(1, len(corners) - 1):
-                    cur["faces"].append((corners[0], corners[k], corners[k + 1]))
+                cur["faces"].extend(_face(parts[1:], len(v), len(vn), path, ln))
         except ValueError:
             raise FileFormatError(f"cannot read '{raw.strip()}'", path, ln) from None
 

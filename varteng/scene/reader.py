@@ -76,6 +76,11 @@ class _Reader:
     def value(self, el, tag: str, bound: float = MAX_COORD) -> float:
         return self.at(self.child(el, tag)).float("value", lo=-bound, hi=bound)
 
+    def _material(self, el) -> Material:
+        m = self.material(el)
+        assert m is not None  # required: a missing one raised
+        return m
+
     def material(self, el, required: bool = True) -> Material | None:
         m = self.child(el, "material", required)
         if m is None:
@@ -239,13 +244,13 @@ class _Reader:
         r = self.value(el, "radius")
         if r <= 0:
             raise self.err(el, f"sphere radius {r:g} is not positive")
-        return Sphere(el.get("description", ""), radius=r, material=self.material(el))
+        return Sphere(el.get("description", ""), radius=r, material=self._material(el))
 
     def n_cylinder(self, el) -> Cylinder:
         r, h = self.value(el, "radius"), self.value(el, "height")
         if r <= 0 or h <= 0:
             raise self.err(el, f"cylinder radius {r:g} and height {h:g} must be positive")
-        return Cylinder(el.get("description", ""), radius=r, height=h, material=self.material(el))
+        return Cylinder(el.get("description", ""), radius=r, height=h, material=self._material(el))
 
     def n_meshobject(self, el) -> MeshObject:
         a = self.at(el)

@@ -133,19 +133,7 @@ class Skeleton:
             if d.evoluta is not None:
                 self.evoluta[i] = d.evoluta
         # coupled limits: (this dof, the other dof, (8, 2) control points)
-        self.modifiers: list[tuple[int, int, np.ndarray]] = []
-        for j, jn in enumerate(joints):
-            descs = [d.description for d in jn.dofs]
-            for s, d in enumerate(jn.dofs):
-                if d.modifier is None:
-                    continue
-                rel = d.modifier.relation
-                o = DOF_ALIASES.get(rel.upper(), descs.index(rel) if rel in descs else -1)
-                if not 0 <= o < len(jn.dofs) or o == s:
-                    raise VartengError(f"modifier of dof '{d.description}' relates to '{rel}', which is not "
-                                       f"another dof of joint '{jn.description}'", scene.path, d.line)
-                self.modifiers.append((int(self.joint_dofs[j, s]), int(self.joint_dofs[j, o]),
-                                       np.asarray(d.modifier.points, dtype=np.float64)))
+        self.modifiers = self._coupled_limits(scene, joints)
         # the curves tabulated once (1025 samples; linear between them is within 1e-6 rad of the
         # Bézier for any sensible control polygon), so clamping is one np.interp per curve
         grid = np.linspace(0.0, 1.0, 1025)
@@ -163,6 +151,23 @@ class Skeleton:
         from .fk import FKPlan
 
         self.plan = FKPlan(self)
+
+    def _coupled_limits(self, scene: Scene, joints: list[Joint]) -> list[tuple[int, int, np.ndarray]]:
+        """(this dof, the other dof, (8, 2) control points) of every modifier of ``joints``."""
+        out: list[tuple[int, int, np.ndarray]] = []
+        for j, jn in enumerate(joints):
+            descs = [d.description for d in jn.dofs]
+            for s, d in enumerate(jn.dofs):
+                if d.modifier is None:
+                    continue
+                rel = d.modifier.relation
+                o = DOF_ALIASES.get(rel.upper(), descs.index(rel) if rel in descs else -1)
+                if not 0 <= o < len(jn.dofs) or o == s:
+                    raise VartengError(f"modifier of dof '{d.description}' relates to '{rel}', which is not "
+                                       f"another dof of joint '{jn.description}'", scene.path, d.line)
+                out.append((int(self.joint_dofs[j, s]), int(self.joint_dofs[j, o]),
+                                       np.asarray(d.modifier.points, dtype=np.float64)))
+        return out
 
     @classmethod
     def from_scene(cls, scene: Scene) -> Skeleton:

@@ -150,6 +150,10 @@ class DofGeom:
     span: float
 
 
+def _xyz(v) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
 def dof_geoms(sk: Skeleton) -> list[DofGeom]:
     out = []
     for d in range(sk.n_dofs):
@@ -158,9 +162,9 @@ def dof_geoms(sk: Skeleton) -> list[DofGeom]:
         for k in range(3):
             if abs(abs(a[k]) - 1.0) < 1e-15 and np.count_nonzero(a) == 1:
                 kind, sign = k, float(np.sign(a[k]))
-        evo = tuple(tuple(float(v) for v in row) for row in sk.evoluta[d]) if sk.has_evoluta[d] else None
-        out.append(DofGeom(d, kind, sign, tuple(float(v) for v in a), tuple(float(v) for v in sk.centre[d]),
-                           evo, float(sk.lo[d]), float(sk.hi[d] - sk.lo[d])))
+        evo = tuple(_xyz(row) for row in sk.evoluta[d]) if sk.has_evoluta[d] else None
+        out.append(DofGeom(d, kind, sign, _xyz(a), _xyz(sk.centre[d]), evo, float(sk.lo[d]),
+                           float(sk.hi[d] - sk.lo[d])))
     return out
 
 
@@ -178,6 +182,7 @@ def dof_centre(g: DofGeom, p):
 
 def dof_centre_rate(g: DofGeom, p):
     """d(centre)/d(angle) of an evoluta DOF at position ``p`` (metres per radian)."""
+    assert g.evo is not None
     (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = g.evo
     u = 1.0 - p
     k = 3.0 / g.span

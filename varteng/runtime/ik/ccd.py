@@ -97,7 +97,8 @@ def sweep(body: Body, gain: list[float]):
         cd, sd = cos(d), sin(d)
         if not ch.evoluta[i]:
             for k in aff:
-                E[k] = list(rotate_about(*E[k], W[i], P[i], cd, sd))
+                ex, ey, ez = E[k]
+                E[k] = list(rotate_about(ex, ey, ez, W[i], P[i], cd, sd))
         else:
             # the centre moves too: e' = P_n + R(θ_n)(P_o − P_n) + R(Δ)(e − P_o)
             f = Fin[i]
@@ -108,7 +109,8 @@ def sweep(body: Body, gain: list[float]):
             tn = lo_s + pn * span
             hx, hy, hz = rotate_about(px, py, pz, W[i], Pn, cos(tn), sin(tn))
             for k in aff:
-                rx, ry, rz = rotate_about(*E[k], W[i], P[i], cd, sd)
+                ex, ey, ez = E[k]
+                rx, ry, rz = rotate_about(ex, ey, ez, W[i], P[i], cd, sd)
                 E[k] = [rx + hx - px, ry + hy - py, rz + hz - pz]
         p[i] = pn
     body.fkc = None
@@ -262,7 +264,7 @@ def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts
         q = np.array([pt], dtype=np.float64)
         T = np.array([body.T[0]], dtype=np.float64)
         p0 = np.array([body.p], dtype=np.float64)
-    consts = _jit.get(id(ch))
+    consts: Any = _jit.get(id(ch))
     if consts is None or consts[0] is not ch:
         geo = ch.geoms
         consts = (ch, np.array([s for s, _ in body.steps], dtype=np.int64),

@@ -89,10 +89,12 @@ class Chain:
                 self.coupled.append((slot_of[d], slot_of.get(o, -1), o, tab))
         self.coupled_slot = {c[0]: c for c in self.coupled}
         self.reach = self._reach()
+        # what a solver derives from the chain once and keeps with it (two-bone: its Limb)
+        self.solver_data: dict[str, Any] = {}
 
     def _reach(self) -> float:
         sk = self.sk
-        rest = sk.rest_world() if sk.n_joints else None
+        rest = sk.rest_world() if sk.n_joints else np.zeros((0, 4, 4))
         pts = []
         for d in self.movable:
             j = int(sk.dof_joint[d])

@@ -16,6 +16,8 @@ at ``0.05 × reach`` (reach: the chain's length in metres).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .backends import dof_centre_rate
@@ -86,7 +88,7 @@ class DLS:
             r[:, 3 * k] = tx - ex
             r[:, 3 * k + 1] = ty - ey
             r[:, 3 * k + 2] = tz - ez
-        rot = None
+        rot: Any = None
         if self.orient is not None:
             frames = self.ch.effector_frames(body.q, Fout)
             rot = []

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -61,10 +62,11 @@ class FootLock:
         self.feet = None if feet is None else list(feet)
         self.weight, self.ramp, self.iterations, self.damping = w, r, it, dm
         self.contact_options = contacts
-        self.locked: np.ndarray | None = None
-        self.error: np.ndarray | None = None
-        self._offset: np.ndarray | None = None
-        self._plan = None
+        # set at the first tick the lock runs (per player: bodies × feet)
+        self.locked: Any = None
+        self.error: Any = None
+        self._offset: Any = None
+        self._plan: Any = None
 
     # -- set-up ------------------------------------------------------------------------------------
     def _setup(self, player) -> None:
@@ -157,8 +159,8 @@ class FootLock:
             dq = np.einsum("bfkn,bfk->bfn", J, y)
             for k in range(n):
                 cols = dofs[:, k]
-                ok = np.flatnonzero(cols >= 0)
-                p[b_idx[:, None], cols[ok][None, :]] += dq[:, ok, k]
+                at = np.flatnonzero(cols >= 0)
+                p[b_idx[:, None], cols[at][None, :]] += dq[:, at, k]
             np.clip(p, 0.0, 1.0, out=p)
         final = sk.joint_positions(sk.forward(p))[:, joints]
         self._last_error = np.linalg.norm((target - final) * mask[..., None], axis=-1)

@@ -59,6 +59,10 @@ class Body:
     fixed transforms, effector points, targets, weights and the movable positions ``p``. Solvers
     keep their own extra state in attributes; :meth:`take` keeps the bodies of a mask (batch)."""
 
+    # what solvers keep on a body (DLS: its damping and orientation goals), set through ``extra``
+    lam: Any
+    orient: Any
+
     def __init__(self, chain: Chain, bk, pose_cols, targets, weights, **extra):
         self.chain = chain
         self.bk = bk
@@ -132,28 +136,38 @@ def run(body: Body, step, score, tol: float, max_iter):
     effector errors, extra, iterations and objective. A batch drops bodies that are done once
     fewer than half of those it carries still run, so a few slow bodies do not make everyone pay.
     """
-    bk = body.bk
-    rel = STALL
-    if not bk.batched:
-        best = None
-        hist: list[float] = []
-        for it in range(max_iter + 1):
-            err, errs, extra, obj = score(body)
-            stalled = False
-            if best is None or obj < best[5]:
-                stalled = best is not None and best[5] - obj <= rel * best[5]
-                best = (list(body.p), err, errs, extra, it, obj)
-            else:
-                stalled = True
-            hist.append(best[5])
-            if it >= WINDOW and best[5] > (1.0 - PROGRESS) * hist[it - WINDOW]:
-                stalled = True
-            if err <= tol or it == max_iter or stalled:
-                break
-            step(body)
-        p, err, errs, extra, _, obj = best
-        return Attempt(p, err, errs, extra, it, obj)
+    if not body.bk.batched:
+        return _run_one(body, step, score, tol, max_iter)
+    return _run_batch(body, step, score, tol, max_iter)
 
+
+def _run_one(body: Body, step, score, tol: float, max_iter: int) -> Attempt:
+    """:func:`run` for one body (Python floats)."""
+    rel = STALL
+    best = None
+    hist: list[float] = []
+    for it in range(max_iter + 1):
+        err, errs, extra, obj = score(body)
+        stalled = False
+        if best is None or obj < best[5]:
+            stalled = best is not None and best[5] - obj <= rel * best[5]
+            best = (list(body.p), err, errs, extra, it, obj)
+        else:
+            stalled = True
+        hist.append(best[5])
+        if it >= WINDOW and best[5] > (1.0 - PROGRESS) * hist[it - WINDOW]:
+            stalled = True
+        if err <= tol or it == max_iter or stalled:
+            break
+        step(body)
+    assert best is not None
+    p, err, errs, extra, _, obj = best
+    return Attempt(p, err, errs, extra, it, obj)
+
+
+def _run_batch(body: Body, step, score, tol: float, max_iter) -> Attempt:
+    """:func:`run` for a batch ((B,) arrays)."""
+    rel = STALL
     B = len(body.p[0])
     K = body.chain.K
     idx = np.arange(B)
@@ -197,7 +211,7 @@ def run(body: Body, step, score, tol: float, max_iter):
                 out_errs[k][dst] = best_errs[k][fin]
             out_err[dst] = best_err[fin]
             out_obj[dst] = best_obj[fin]
-            if best_extra is not None:
+            if best_extra is not None and out_extra is not None:
                 out_extra[dst] = best_extra[fin]
             out_it[dst] = it
             live &= ~fin

@@ -9,6 +9,7 @@ change) and blends the result in with its current weight.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -50,8 +51,8 @@ class Pin:
         self.pole = pole
         self.tol = float(tol)
         self.max_iter = int(max_iter)
-        self.last = None
-        self._ids = None  # (skeleton, effector index, chain indices)
+        self.last: Any = None
+        self._ids: tuple[Any, int, list[int]] | None = None  # (skeleton, effector index, chain indices)
         # the weight curve over player time in seconds (an Envelope with one "tick" a second),
         # started at the first tick the pin runs; a release() is applied at the next one
         self._env: Envelope | None = None

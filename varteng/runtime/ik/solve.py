@@ -80,6 +80,35 @@ def _score(body: Body):
     return err, errs, None, objective(body, E)
 
 
+def _check_settings(method: str, tol: float, max_iter: int) -> tuple[float, int]:
+    if method not in METHODS:
+        raise VartengError(f"unknown IK method '{method}' (use one of {', '.join(METHODS)})")
+    tol = float(tol)
+    if not (tol > 0 and math.isfinite(tol)):
+        raise VartengError(f"IK tolerance must be a positive number of metres, not {tol}")
+    if int(max_iter) != max_iter or max_iter < 0:
+        raise VartengError(f"max_iter must be a whole number >= 0, not {max_iter}")
+    return tol, int(max_iter)
+
+
+def _goal_weights(sk, joints: list[int], gl: list[Goal]) -> list[float]:
+    weights = []
+    for j, g in zip(joints, gl, strict=True):
+        w = float(g.weight)
+        if not (w > 0 and math.isfinite(w)):
+            raise VartengError(f"IK goal weight must be > 0, not {g.weight} (joint '{sk.joint_names[j]}')")
+        weights.append(w)
+    return weights
+
+
+def _stiffness(sk, stiffness: Mapping) -> dict[int, float]:
+    out = {joint_id(sk, k): float(v) for k, v in stiffness.items()}
+    bad = [v for v in out.values() if not 0.0 <= v <= 1.0]
+    if bad:
+        raise VartengError(f"stiffness must be in [0, 1], not {bad[0]}")
+    return out
+
+
 def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=None, tol: float = 1e-4,
                max_iter: int = 100, *, stiffness: Mapping | None = None, pole=None, rot_weight: float = 0.1,
                rot_tol: float = 1e-3, accelerate: bool = True, restarts: int = 8,
@@ -105,14 +134,7 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
     target gives the closest pose found, never an exception.
     """
     sk = _skeleton(sk)
-    if method not in METHODS:
-        raise VartengError(f"unknown IK method '{method}' (use one of {', '.join(METHODS)})")
-    tol = float(tol)
-    if not (tol > 0 and math.isfinite(tol)):
-        raise VartengError(f"IK tolerance must be a positive number of metres, not {tol}")
-    if int(max_iter) != max_iter or max_iter < 0:
-        raise VartengError(f"max_iter must be a whole number >= 0, not {max_iter}")
-    max_iter = int(max_iter)
+    tol, max_iter = _check_settings(method, tol, max_iter)
     gl = _goals(goals)
     P0 = as_pose(sk, pose)
     batched = P0.ndim == 2
@@ -120,12 +142,7 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
     joints = [joint_id(sk, g.joint) for g in gl]
     if len(set(joints)) != len(joints):
         raise VartengError("two IK goals for the same joint; give one goal a different joint or point")
-    weights = []
-    for j, g in zip(joints, gl, strict=True):
-        w = float(g.weight)
-        if not (w > 0 and math.isfinite(w)):
-            raise VartengError(f"IK goal weight must be > 0, not {g.weight} (joint '{sk.joint_names[j]}')")
-        weights.append(w)
+    weights = _goal_weights(sk, joints, gl)
     if method == "two-bone" and len(gl) != 1:
         raise VartengError("the two-bone solver takes one effector; use 'ccd' or 'dls' for several")
     orient = [g.orientation for g in gl]
@@ -135,12 +152,12 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
     ids = chain_ids(sk, chain, joints, up_to=2 if method == "two-bone" else None)
     ch = get_chain(sk, effectors, ids)
     if stiffness:
-        stiffness = {joint_id(sk, k): float(v) for k, v in stiffness.items()}
-        bad = [v for v in stiffness.values() if not 0.0 <= v <= 1.0]
-        if bad:
-            raise VartengError(f"stiffness must be in [0, 1], not {bad[0]}")
+        stiffness = _stiffness(sk, stiffness)
     tgts = [as_points(g.target, B, f"the IK target of '{sk.joint_names[j]}'")
             for j, g in zip(joints, gl, strict=True)]
+    bk: Any
+    cols: Any
+    T: Any
     if batched:
         bk = ARRAY
         cols = [np.ascontiguousarray(P0[:, d]) for d in range(sk.n_dofs)]

@@ -26,6 +26,8 @@ still above ``tol`` (from elsewhere too if they stall, as :func:`~.common.multis
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ...errors import VartengError
@@ -96,7 +98,7 @@ class Limb:
         if not slots_m:
             raise VartengError(f"two-bone: the middle joint '{sk.joint_names[m]}' has no DOF that can bend")
         self.bend = slots_m[0]
-        self.upper = None
+        self.upper: Any = None
         if len(slots_u) == 3:
             g = [ch.geoms[i] for i in slots_u]
             ax = [np.asarray(x.axis) for x in g]
@@ -142,7 +144,7 @@ def analytic(body: Body, limb: Limb, pole) -> np.ndarray:
     rho = np.hypot(A, Bs)
     psi = np.arctan2(Bs, A)
     ratio = np.clip(0.5 * (K - D * D) / np.where(rho > 0, rho, 1.0), -1.0, 1.0)
-    best = None
+    best: Any = None
     for sgn in (1.0, -1.0):
         phi, _ = _into(th[:, b] + psi + sgn * np.arccos(ratio), lo[:, b], hi[:, b])
         dl = phi - th[:, b]
@@ -217,7 +219,7 @@ def _decompose(M: np.ndarray, limb: Limb, th, lo, hi):
     B = M.shape[0]
     mm = np.clip(np.einsum("i,bij,j->b", a1, M, a3), -1.0, 1.0)
     psi = np.arctan2(a1 @ np.cross(a2, a3), a1 @ a3)
-    best = None
+    best: Any = None
     for sgn in (1.0, -1.0):
         beta = psi + sgn * np.arccos(mm)
         R2 = _rot(a2, beta)
@@ -225,7 +227,8 @@ def _decompose(M: np.ndarray, limb: Limb, th, lo, hi):
         gam = np.where(ok, gam, th[:, u[2]])
         X = M @ np.swapaxes(_rot(a3, gam), 1, 2) @ np.swapaxes(R2, 1, 2)
         alp, _ = _signed_angle(a1, np.broadcast_to(a2, (B, 3)), np.einsum("bij,j->bi", X, a2))
-        angs, miss = [], 0.0
+        angs: list = []
+        miss: Any = 0.0
         for slot, a in zip(u, (alp, beta, gam), strict=True):
             c, ms = _into(a, lo[:, slot], hi[:, slot])
             angs.append(c)
@@ -244,9 +247,9 @@ def solve(body: Body, pole, tol: float, max_iter: int, restarts: int = 0):
     """Two-bone IK on ``body``; returns (positions list, per-effector errors, iterations). The
     finishing DLS may restart elsewhere (``restarts``, see :func:`multistart`)."""
     ch = body.chain
-    limb = getattr(ch, "_limb", None)
+    limb = ch.solver_data.get("limb")
     if limb is None:
-        limb = ch._limb = Limb(ch)
+        limb = ch.solver_data["limb"] = Limb(ch)
     if pole is not None:
         pole = np.asarray(pole, dtype=np.float64)
         if pole.shape[-1:] != (3,) or not np.isfinite(pole).all():

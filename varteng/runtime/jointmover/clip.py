@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ...errors import FileFormatError, UnknownNameError
+from ...limits import MIN_INTERVAL
 from ..looping import loop_time
 from .model import _CODE, MoveError
 
@@ -20,9 +21,35 @@ if TYPE_CHECKING:
 
 class _State:
     """Per-body playback state: status (N, M) 0 pending / 1 active / 2 done, start (N, M),
-    cycle (N,) index of the cycle each body is in, noise sub-goals (N, Mn, K)."""
+    cycle (N,) index of the cycle each body is in, key (N,) uint64 each body's noise key."""
 
-    __slots__ = ("status", "start", "cycle", "noise", "rng")
+    __slots__ = ("status", "start", "cycle", "key")
+    status: np.ndarray
+    start: np.ndarray
+    cycle: np.ndarray
+    key: np.ndarray
+
+
+_M1, _M2 = np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
+_G = np.uint64(0x9E3779B97F4A7C15)
+
+
+def _mix(z: np.ndarray) -> np.ndarray:
+    """SplitMix64's finaliser on uint64 arrays (wrapping arithmetic)."""
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31))
+
+
+def _uniform(key: np.ndarray, move: np.ndarray, cycle: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """A uniform number in [-0.5, 0.5) for each (body key, noisy movement, cycle, sub-goal index),
+    broadcast together: a counter-based generator, so a sub-goal is computed where it is needed
+    and nothing is stored per sub-goal (the work does not grow with 1 / length)."""
+    with np.errstate(over="ignore"):
+        z = _mix(key.astype(np.uint64) + _G * move.astype(np.uint64))
+        z = _mix(z ^ (cycle.astype(np.int64).astype(np.uint64) * _M1))
+        z = _mix(z + index.astype(np.int64).astype(np.uint64) * _G)
+    return (z >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0) - 0.5
 
 
 class JointMoverClip:
@@ -37,7 +64,7 @@ class JointMoverClip:
         self.source = action.uid
         self.version = action.version
         # a joint-mover action compiles as a whole (its movements share the DOF columns)
-        self.channel_compiles = reuse.channel_compiles if reuse is not None else 0
+        self.channel_compiles: int = reuse.channel_compiles if reuse is not None else 0
         self._compile(action)
         self._sealed = True
 
@@ -69,7 +96,8 @@ class JointMoverClip:
         self.m_dof = np.array([r[0] for r in rows], dtype=np.int64)
         self.ti = np.array([r[1] for r in rows])
         self.tf = np.array([r[2] for r in rows])
-        self.span = self.tf - self.ti
+        # a movement shorter than MIN_INTERVAL is an instant one (1 / span would overflow)
+        self.span = np.where(self.tf - self.ti >= MIN_INTERVAL, self.tf - self.ti, 0.0)
         self.inv_span = np.divide(1.0, self.span, out=np.zeros(M), where=self.span > 0)
         offset = np.array([r[7].offset if r[7] else 0.0 for r in rows])
         self.goal = np.clip(np.array([r[3] for r in rows]) + offset, 0.0, 1.0)
@@ -81,8 +109,10 @@ class JointMoverClip:
         self.has_over = self.overshoot != 0
         self.noisy = np.array([i for i, r in enumerate(rows) if r[8] is not None], dtype=np.int64)
         self.noise_amp = np.array([rows[i][8].amplitude for i in self.noisy])
-        self.noise_len = np.array([rows[i][8].length for i in self.noisy])
-        self.noise_k = int(max((math.ceil(1.0 / x - 1e-12) for x in self.noise_len), default=0))
+        # the sub-goal spacing (fraction of the movement) and the number of segments it makes,
+        # at least 1 and at most 2^52 (a length of 1e-300 is as good as that many)
+        self.noise_len = np.array([max(float(rows[i][8].length), 2.0 ** -52) for i in self.noisy])
+        self.noise_seg = np.maximum(np.ceil(1.0 / self.noise_len - 1e-12), 1.0)
         # output columns: the distinct DOFs; movements of one DOF are contiguous
         self.dofs, self.group_start = np.unique(self.m_dof, return_index=True)
         self.n_channels = self.dofs.size
@@ -99,24 +129,12 @@ class JointMoverClip:
         if M > 1:
             self._has_prev[1:] = self.m_dof[1:] == self.m_dof[:-1]
 
-    def _draw_noise(self, st: _State, rows: np.ndarray) -> None:
-        """New noise sub-goals for bodies ``rows``: index i sits at u = i·length; index 0 and every
-        index from the end of the movement (u = 1) on are zero."""
-        if not self.noisy.size:
-            return
-        k = self.noise_k + 1
-        sub = st.rng.uniform(-0.5, 0.5, size=(rows.size, self.noisy.size, k)) * self.noise_amp[None, :, None]
-        n_int = np.ceil(1.0 / self.noise_len - 1e-12).astype(np.int64)
-        zero = np.arange(k)[None, :] >= n_int[:, None]  # (Mn, k)
-        zero[:, 0] = True
-        sub[:, zero] = 0.0
-        st.noise[rows] = sub
-
     def start(self, bodies: int, rng: np.random.Generator | None = None, at: float = 0.0) -> _State:
         """Fresh per-body state; ``at`` (s of action time): movements that end by then count as done."""
         st = _State()
         M = self.n_moves
-        st.rng = rng if rng is not None else np.random.default_rng(0)
+        rng = rng if rng is not None else np.random.default_rng(0)
+        st.key = rng.integers(0, 2**63, size=bodies, dtype=np.int64).astype(np.uint64)
         st.status = np.zeros((bodies, M), dtype=np.int8)
         if at > 0:
             tau = float(loop_time(np.array([at]), self.length, self.loop)[0])
@@ -124,8 +142,6 @@ class JointMoverClip:
         st.start = np.zeros((bodies, M))
         cyc = math.floor(at / self.length) if (self.length > 0 and self.loop == "repeat") else 0
         st.cycle = np.full(bodies, cyc, dtype=np.int64)
-        st.noise = np.zeros((bodies, self.noisy.size, self.noise_k + 1))
-        self._draw_noise(st, np.arange(bodies))
         return st
 
     def local_time(self, t: np.ndarray) -> np.ndarray:
@@ -154,22 +170,31 @@ class JointMoverClip:
         over = np.where(u <= pk, first, second)
         return np.where(self.has_over, over, start + rng * f)
 
+    def _subgoal(self, st: _State, i: np.ndarray) -> np.ndarray:
+        """Sub-goals (N, Mn) at indices ``i`` (N, Mn): index i sits at u = i·length, uniform in
+        ±amplitude/2, drawn per body and per cycle; index 0 and every index from the end of the
+        movement (u = 1) on are zero."""
+        v = _uniform(st.key[:, None], self.noisy[None, :], st.cycle[:, None], i) * self.noise_amp[None, :]
+        return np.where((i <= 0) | (i >= self.noise_seg[None, :]), 0.0, v)
+
     def _noise(self, st: _State, u: np.ndarray) -> np.ndarray:
-        """Noise (N, Mn) at fractions ``u`` (N, Mn) of the noisy movements."""
+        """Noise (N, Mn) at fractions ``u`` (N, Mn) of the noisy movements: the sub-goals either
+        side of ``u`` joined by the sine ease."""
         L = self.noise_len
-        x = u / L
-        k = np.minimum(np.floor(x).astype(np.int64), self.noise_k - 1)
-        k = np.maximum(k, 0)
-        a = np.take_along_axis(st.noise, k[..., None], axis=2)[..., 0]
-        b = np.take_along_axis(st.noise, (k + 1)[..., None], axis=2)[..., 0]
-        end = np.minimum((k + 1) * L, 1.0)
-        w = np.clip((u - k * L) / (end - k * L), 0.0, 1.0)
+        k = np.clip(np.floor(u / L), 0.0, self.noise_seg - 1.0)
+        a = self._subgoal(st, k)
+        b = self._subgoal(st, k + 1.0)
+        lo = k * L
+        span = np.minimum(lo + L, 1.0) - lo
+        w = np.divide(u - lo, span, out=np.ones_like(u), where=span > 0)
+        w = np.clip(w, 0.0, 1.0)
         return a + (b - a) * (0.5 - 0.5 * np.cos(np.pi * w))
 
     def sample(self, t: np.ndarray, out=None, state: _State | None = None, base: np.ndarray | None = None):
         """Values (N, C) and written mask (N, C) of the action's DOFs at action times ``t`` (N,);
         ``base`` (N, n_dofs) is the current pose (the relative start), ``state`` from :meth:`start`."""
         st = state
+        assert st is not None, "a joint-mover clip samples with the state start() made"
         N = t.shape[0]
         M = self.n_moves
         T = self.length
@@ -189,8 +214,7 @@ class JointMoverClip:
                 tail = wrapped[:, None] & (st.status != 2)
                 rows = np.flatnonzero(wrapped)
                 st.status[rows] = 0
-                st.cycle[rows] = cyc[rows]
-                self._draw_noise(st, rows)
+                st.cycle[rows] = cyc[rows]  # new noise with the new cycle
         status = st.status
         ti, tf = self.ti, self.tf
         tcol = tau[:, None]

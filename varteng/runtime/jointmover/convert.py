@@ -96,7 +96,7 @@ def to_joint_mover(action: KeyframeAction) -> JointMoverAction:
     if action.markers:
         warnings.warn(f"action '{action.name}': markers have no joint-mover equivalent and are dropped",
                       stacklevel=2)
-    by_joint: dict[tuple[str, str], JointMovement] = {}
+    by_joint: dict[tuple, JointMovement] = {}
     order: list[JointMovement] = []
     for (j, d), ch in action.channels.items():
         if action.resolve(j, d, "delay") or action.resolve(j, d, "advance"):

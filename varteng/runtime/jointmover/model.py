@@ -142,27 +142,27 @@ class JointMoverAction:
             if self.skeleton is not None and not self.skeleton.has_joint(jm.joint):
                 raise FileFormatError(f"unknown joint '{jm.joint}'", where, jm.line)
             for dm in jm.dofs:
-                if self.skeleton is not None:
-                    try:
-                        self.skeleton.dof_index(jm.joint, dm.dof)
-                    except UnknownNameError as e:
-                        raise FileFormatError(e.message, where, dm.line) from None
-                for n, v in (("initialTime", dm.initial), ("finalTime", dm.final)):
-                    if not 0.0 <= v <= 1.0:
-                        raise FileFormatError(f"{n}={v} is outside [0, 1] (times are fractions of the joint "
-                                              "movement's duration)", where, dm.line)
-                if dm.final < dm.initial:
-                    raise FileFormatError(f"finalTime {dm.final} is before initialTime {dm.initial}", where,
-                                          dm.line)
-                if not 0.0 <= dm.target <= 1.0:
-                    raise FileFormatError(f"finalPosition {dm.target} is outside [0, 1] (normalised DOF "
-                                          "positions)", where, dm.line)
-                if dm.noise is not None and not (dm.noise.length > 0 and dm.noise.amplitude >= 0):
-                    raise FileFormatError("noise needs length > 0 and amplitude >= 0", where, dm.line)
-                if dm.error is not None and not 0.0 < dm.error.peak_time < 1.0:
-                    raise FileFormatError(f"error peak_time {dm.error.peak_time} must be inside (0, 1)",
-                                          where,
-                                          dm.line)
+                self._validate_dof(jm, dm, where)
+
+    def _validate_dof(self, jm: JointMovement, dm: DofMovement, where: str | None) -> None:
+        if self.skeleton is not None:
+            try:
+                self.skeleton.dof_index(jm.joint, dm.dof)
+            except UnknownNameError as e:
+                raise FileFormatError(e.message, where, dm.line) from None
+        for n, v in (("initialTime", dm.initial), ("finalTime", dm.final)):
+            if not 0.0 <= v <= 1.0:
+                raise FileFormatError(f"{n}={v} is outside [0, 1] (times are fractions of the joint "
+                                      "movement's duration)", where, dm.line)
+        if dm.final < dm.initial:
+            raise FileFormatError(f"finalTime {dm.final} is before initialTime {dm.initial}", where, dm.line)
+        if not 0.0 <= dm.target <= 1.0:
+            raise FileFormatError(f"finalPosition {dm.target} is outside [0, 1] (normalised DOF "
+                                  "positions)", where, dm.line)
+        if dm.noise is not None and not (dm.noise.length > 0 and dm.noise.amplitude >= 0):
+            raise FileFormatError("noise needs length > 0 and amplitude >= 0", where, dm.line)
+        if dm.error is not None and not 0.0 < dm.error.peak_time < 1.0:
+            raise FileFormatError(f"error peak_time {dm.error.peak_time} must be inside (0, 1)", where, dm.line)
 
     def compile(self, skeleton: Skeleton, reuse: JointMoverClip | None = None) -> JointMoverClip:
         """A new immutable :class:`~varteng.runtime.jointmover.clip.JointMoverClip` of this action."""

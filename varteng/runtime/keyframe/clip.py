@@ -28,7 +28,7 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -93,13 +93,14 @@ def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> 
     T = act.length
     periodic = act.loop != "once" and K > 2 and t[0] == 0.0 and t[-1] == T and v[0] == v[-1]
     types = [_segment_type(act, j, d, k) for k in keys[:-1]]
-    cr = None
+    cr: Any = None
     if any(ty in interp.TANGENT_TYPES for ty in types):
         cr = interp.catmull_rom.tangents(t, v, periodic)
-    tcb_in = tcb_out = None
+    tcb_in: Any = None
+    tcb_out: Any = None
     if "tcb" in types:
-        par = [[act.resolve(j, d, n, k) or 0.0 for k in keys] for n in ("tension", "continuity", "bias")]
-        tcb_in, tcb_out = interp.tcb.tangents(t, v, *par, periodic=periodic)
+        ten, con, bia = ([act.resolve(j, d, n, k) or 0.0 for k in keys] for n in ("tension", "continuity", "bias"))
+        tcb_in, tcb_out = interp.tcb.tangents(t, v, ten, con, bia, periodic=periodic)
     for i, ty in enumerate(types):
         s = i + 1
         dt = t[i + 1] - t[i]
@@ -205,7 +206,12 @@ def _pack(codes: list[ChannelCode], T: float) -> tuple[Packed, list[Group]]:
     by_key: dict[tuple, list[int]] = {}
     for col, c in enumerate(codes):
         by_key.setdefault((c.times.tobytes(), c.delay, c.advance), []).append(col)
-    starts, t0s, invs, tables, colss, bezs = [], [], [], [], [], []
+    starts: list[np.ndarray] = []
+    t0s: list[np.ndarray] = []
+    invs: list[np.ndarray] = []
+    tables: list[np.ndarray] = []
+    colss: list[np.ndarray] = []
+    bezs: list[np.ndarray | None] = []
     delays, advances = [], []
     for cols in by_key.values():
         cs = [codes[i] for i in cols]
@@ -238,17 +244,17 @@ def _pack(codes: list[ChannelCode], T: float) -> tuple[Packed, list[Group]]:
                 offs([0 if b is None else b.size for b in bezs]), cat(bez_present), bool(bez_present),
                 _frozen(np.zeros(0)), _frozen(np.zeros(0, np.bool_)))
     groups = []
-    for g, cols in enumerate(colss):
+    for g, gcols in enumerate(colss):
         S = starts[g].size
-        Cg = cols.size
+        Cg = gcols.size
         table = pk.table[pk.toff[g]:pk.toff[g + 1]].reshape(S, interp.N_BASIS, Cg)
         bez = None if bezs[g] is None else pk.bez[pk.boff[g]:pk.boff[g + 1]].reshape(S, 4, Cg)
         bcols = (np.flatnonzero(~np.all(np.isnan(bez[:, 0, :]), axis=0)).astype(np.int64) if bez is not None
                  else np.zeros(0, np.int64))
-        contiguous = (slice(int(cols[0]), int(cols[-1]) + 1)
-                      if np.array_equal(cols, np.arange(cols[0], cols[-1] + 1)) else None)
+        contiguous = (slice(int(gcols[0]), int(gcols[-1]) + 1)
+                      if np.array_equal(gcols, np.arange(gcols[0], gcols[-1] + 1)) else None)
         ss = pk.soff[g]
-        groups.append(Group(cols, pk.cols[pk.coff[g]:pk.coff[g + 1]], pk.start[ss:ss + S],
+        groups.append(Group(gcols, pk.cols[pk.coff[g]:pk.coff[g + 1]], pk.start[ss:ss + S],
                             pk.t0[ss:ss + S], pk.inv_dt[ss:ss + S], table, delays[g], advances[g],
                             bcols, bez, contiguous))
     return pk, groups
@@ -268,6 +274,23 @@ class Clip:
     """
 
     stateful = False
+    skeleton: Skeleton
+    name: str
+    source: int
+    version: int
+    length: float
+    loop: str
+    speed: float
+    markers: tuple[tuple[str, float], ...]
+    codes: Mapping[tuple[str, str], ChannelCode]
+    versions: Mapping[tuple[str, str], int]
+    channel_compiles: int
+    dofs: np.ndarray
+    dof_mask: np.ndarray
+    n_channels: int
+    packed: Packed
+    groups: list[Group]
+    reference: np.ndarray
 
     def __init__(self, *, skeleton: Skeleton, name: str, source: int, version: int, length: float, loop: str,
                  speed: float, markers: tuple[tuple[str, float], ...], codes: Mapping[tuple[str, str], ChannelCode],
@@ -317,7 +340,7 @@ class Clip:
         tau = self.local_time(t)
         N = tau.shape[0]
         if out is None:
-            out = np.empty((N, self.n_channels))
+            out = np.empty((int(N), self.n_channels))
         T = self.length
         for g in self.groups:
             tg = tau
@@ -364,8 +387,8 @@ def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | N
     ``reuse``: a clip compiled earlier from the same action (same ``uid``) for the same skeleton;
     its channels whose version has not changed since are shared, not compiled again."""
     ok = reuse is not None and reuse.source == action.uid and reuse.skeleton is skeleton
-    old_codes = reuse.codes if ok else {}
-    old_versions = reuse.versions if ok else {}
+    old_codes: Mapping[tuple[str, str], ChannelCode] = reuse.codes if ok and reuse is not None else {}
+    old_versions: Mapping[tuple[str, str], int] = reuse.versions if ok and reuse is not None else {}
     compiles = reuse.channel_compiles if reuse is not None else 0
     codes: dict[tuple[str, str], ChannelCode] = {}
     versions: dict[tuple[str, str], int] = {}

@@ -270,7 +270,7 @@ class KeyframeAction:
         return compile_keyframe(self, skeleton, reuse)
 
     # -- checks -----------------------------------------------------------------------------------
-    def _check_target(self, joint: str, dof: str) -> tuple[str, str]:
+    def _check_target(self, joint: str, dof: str | int) -> tuple[str, str]:
         d = dof_id(dof)
         if self.skeleton is not None:
             self.skeleton.dof_index(joint, d)  # UnknownNameError naming what is missing
@@ -332,7 +332,7 @@ class KeyframeAction:
         # periodic tangents depend on the loop mode and the length: recompile channels using them
         self._touch(*[k for k, c in self.channels.items() if c.keys])
 
-    def _find(self, joint: str, dof: str, time: float) -> tuple[Channel, int]:
+    def _find(self, joint: str, dof: str | int, time: float) -> tuple[Channel, int]:
         key = self._check_target(joint, dof)
         ch = self.channels.get(key)
         if ch is not None:

@@ -56,93 +56,11 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
                          duration=_opt(a, "duration"), path=Path(file), skeleton=skeleton)
     if act.speed <= 0:
         raise a.error(f"speed {act.speed} must be > 0")
-
-    def check_joint(name: str, el) -> None:
-        if skeleton is not None and not skeleton.has_joint(name):
-            raise FileFormatError(f"unknown joint '{name}'", file, el.sourceline)
-
-    def check_dof(joint: str, dof: str, el) -> str:
-        try:
-            d = dof_id(dof)
-            if skeleton is not None:
-                skeleton.dof_index(joint, d)
-        except UnknownNameError as e:
-            raise FileFormatError(e.message, file, el.sourceline) from None
-        return d
-
-    frames = []
-    for el in elements(root):
-        ea = Attrs(el, file)
-        if el.tag == "interpolation":
-            act.settings = _settings(ea, el)
-        elif el.tag == "track":
-            j = ea.str("joint_name")
-            check_joint(j, el)
-            s = _settings(ea, el)
-            if ea.has("dofID"):
-                d = check_dof(j, ea.str("dofID"), el)
-                ch = act.channels.setdefault((j, d), Channel())
-                ch.settings = s
-            else:
-                act.joint_settings[j] = s
-        elif el.tag == "marker":
-            act.markers.append(Marker(ea.str("name"), ea.float("time"), el.sourceline))
-        elif el.tag == "frame":
-            frames.append(el)
+    r = _Reader(act, file, skeleton)
+    frames = r.settings_and_markers(root)
     last_t = -math.inf
     for fr in frames:
-        fa = Attrs(fr, file)
-        t = fa.float("time")
-        if t < 0:
-            raise fa.error(f"frame time {t} s is negative")
-        if t == last_t:
-            raise fa.error(f"duplicated frame at time {t} s")
-        if t < last_t:
-            raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
-                           "(frames must be in time order)")
-        last_t = t
-        roots = [el for el in elements(fr) if el.tag == "root"]
-        if len(roots) > 1:
-            raise FileFormatError(f"the frame at {t} s has {len(roots)} <root> elements (one at most)", file,
-                                  roots[1].sourceline)
-        if roots:
-            if skeleton is not None and skeleton.n_joints == 0:
-                raise FileFormatError("root keys need a scene with a root joint (this one has no joints)", file,
-                                      roots[0].sourceline)
-            act.root.append(read_root(roots[0], file, t))
-        for jel in elements(fr):
-            if jel.tag != "joint":
-                continue
-            ja = Attrs(jel, file)
-            jn = ja.str("joint_name")
-            check_joint(jn, jel)
-            joint_interp = None
-            for del_ in elements(jel):
-                if del_.tag == "interpolation":
-                    joint_interp = _settings(Attrs(del_, file), del_).interpolation
-            seen = set()
-            for del_ in elements(jel):
-                if del_.tag != "dof":
-                    continue
-                da = Attrs(del_, file)
-                d = check_dof(jn, da.str("dofID"), del_)
-                if d in seen:
-                    raise da.error(f"DOF {jn}.{d} appears twice in the frame at {t} s")
-                seen.add(d)
-                pos = da.float("position")
-                if not 0.0 <= pos <= 1.0:
-                    raise da.error(f"position {pos} of {jn}.{d} is outside [0, 1] (normalised DOF positions)")
-                k = Key(t, pos, line=del_.sourceline)
-                ki = joint_interp
-                for c in elements(del_):
-                    if c.tag == "interpolation":
-                        ki = _settings(Attrs(c, file), c).interpolation
-                if da.has("interpolation"):
-                    ki = _settings(da, del_).interpolation
-                k.interpolation = ki
-                for n in KEY_PARAMS:
-                    setattr(k, n, _opt(da, n))
-                act.channels.setdefault((jn, d), Channel()).keys.append(k)
+        last_t = r.frame(fr, last_t)
     if a.has("numframes"):
         n = a.float("numframes")
         if n != len(frames):
@@ -153,6 +71,114 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
             raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
     act.validate()
     return act
+
+
+class _Reader:
+    """The parts of a keyframe file, read into ``act``."""
+
+    def __init__(self, act: KeyframeAction, file: str, skeleton: Skeleton | None):
+        self.act = act
+        self.file = file
+        self.skeleton = skeleton
+
+    def check_joint(self, name: str, el) -> None:
+        if self.skeleton is not None and not self.skeleton.has_joint(name):
+            raise FileFormatError(f"unknown joint '{name}'", self.file, el.sourceline)
+
+    def check_dof(self, joint: str, dof: str, el) -> str:
+        try:
+            d = dof_id(dof)
+            if self.skeleton is not None:
+                self.skeleton.dof_index(joint, d)
+        except UnknownNameError as e:
+            raise FileFormatError(e.message, self.file, el.sourceline) from None
+        return d
+
+    def settings_and_markers(self, root: etree._Element) -> list:
+        """Read the action's settings, tracks and markers; returns the ``<frame>`` elements."""
+        act, file = self.act, self.file
+        frames = []
+        for el in elements(root):
+            ea = Attrs(el, file)
+            if el.tag == "interpolation":
+                act.settings = _settings(ea, el)
+            elif el.tag == "track":
+                j = ea.str("joint_name")
+                self.check_joint(j, el)
+                s = _settings(ea, el)
+                if ea.has("dofID"):
+                    d = self.check_dof(j, ea.str("dofID"), el)
+                    ch = act.channels.setdefault((j, d), Channel())
+                    ch.settings = s
+                else:
+                    act.joint_settings[j] = s
+            elif el.tag == "marker":
+                act.markers.append(Marker(ea.str("name"), ea.float("time"), el.sourceline))
+            elif el.tag == "frame":
+                frames.append(el)
+        return frames
+
+    def frame(self, fr, last_t: float) -> float:
+        """Read one ``<frame>`` (after one at ``last_t`` s); returns its time."""
+        file, skeleton = self.file, self.skeleton
+        fa = Attrs(fr, file)
+        t = fa.float("time")
+        if t < 0:
+            raise fa.error(f"frame time {t} s is negative")
+        if t == last_t:
+            raise fa.error(f"duplicated frame at time {t} s")
+        if t < last_t:
+            raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
+                           "(frames must be in time order)")
+        roots = [el for el in elements(fr) if el.tag == "root"]
+        if len(roots) > 1:
+            raise FileFormatError(f"the frame at {t} s has {len(roots)} <root> elements (one at most)", file,
+                                  roots[1].sourceline)
+        if roots:
+            if skeleton is not None and skeleton.n_joints == 0:
+                raise FileFormatError("root keys need a scene with a root joint (this one has no joints)", file,
+                                      roots[0].sourceline)
+            self.act.root.append(read_root(roots[0], file, t))
+        for jel in elements(fr):
+            if jel.tag == "joint":
+                self.joint(jel, t)
+        return t
+
+    def joint(self, jel, t: float) -> None:
+        """Read one ``<joint>`` of the frame at ``t`` s: its DOF keys."""
+        file = self.file
+        jn = Attrs(jel, file).str("joint_name")
+        self.check_joint(jn, jel)
+        joint_interp = None
+        for del_ in elements(jel):
+            if del_.tag == "interpolation":
+                joint_interp = _settings(Attrs(del_, file), del_).interpolation
+        seen: set[str] = set()
+        for del_ in elements(jel):
+            if del_.tag != "dof":
+                continue
+            da = Attrs(del_, file)
+            d = self.check_dof(jn, da.str("dofID"), del_)
+            if d in seen:
+                raise da.error(f"DOF {jn}.{d} appears twice in the frame at {t} s")
+            seen.add(d)
+            self.act.channels.setdefault((jn, d), Channel()).keys.append(self.key(del_, da, jn, d, t, joint_interp))
+
+    def key(self, del_, da: Attrs, jn: str, d: str, t: float, joint_interp: str | None) -> Key:
+        pos = da.float("position")
+        if not 0.0 <= pos <= 1.0:
+            raise da.error(f"position {pos} of {jn}.{d} is outside [0, 1] (normalised DOF positions)")
+        k = Key(t, pos, line=del_.sourceline)
+        ki = joint_interp
+        for c in elements(del_):
+            if c.tag == "interpolation":
+                ki = _settings(Attrs(c, self.file), c).interpolation
+        if da.has("interpolation"):
+            ki = _settings(da, del_).interpolation
+        k.interpolation = ki
+        for n in KEY_PARAMS:
+            setattr(k, n, _opt(da, n))
+        return k
 
 
 def _angle(a: Attrs, name: str) -> float:
@@ -195,6 +221,7 @@ def read_root(el, file: str, time: float) -> RootKey:
     yaw, pitch, roll = (_angle(a, n) for n in ("yaw", "pitch", "roll"))
     q = quat_from_euler(yaw, pitch, roll)
     try:
-        return RootKey(time, (p[0], p[1], p[2]), tuple(float(x) for x in q), line=el.sourceline)
+        quat = (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+        return RootKey(time, (p[0], p[1], p[2]), quat, line=el.sourceline)
     except VartengError as e:
         raise a.error(e.message) from None

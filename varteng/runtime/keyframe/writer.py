@@ -44,6 +44,13 @@ def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
     if act.loop == "ping-pong":
         root.set("loop", act.loop)
     _put(root, "duration", act.duration)
+    _put_tracks(root, act)
+    _put_frames(root, act)
+    return root
+
+
+def _put_tracks(root: etree._Element, act: KeyframeAction) -> None:
+    """The action's, joints' and DOFs' settings and the markers."""
     s = act.settings
     if not s.empty():
         el = etree.SubElement(root, "interpolation", type=s.interpolation or "linear")
@@ -59,6 +66,10 @@ def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
             _put_settings(el, ch.settings)
     for m in act.markers:
         etree.SubElement(root, "marker", name=m.name, time=fmt(m.time))
+
+
+def _put_frames(root: etree._Element, act: KeyframeAction) -> None:
+    """The frames: every distinct key time (root keys included)."""
     # frames: every distinct key time, joints in their first appearance order, DOFs in slot order
     joint_order: dict[str, None] = {}
     for j, _ in act.channels:
@@ -82,4 +93,3 @@ def write_keyframe_tree(act: KeyframeAction) -> etree._Element:
                 _put(kel, "interpolation", k.interpolation)
                 for n in KEY_PARAMS:
                     _put(kel, n, getattr(k, n))
-    return root
