@@ -198,3 +198,42 @@ def test_the_benchmark_floor_draws_the_renderers_bodies(surf, human):
     assert mask.sum() > 300 and inter / union > 0.97
     loop.release()
     r.release()
+
+
+def test_a_pass_of_another_module_draws_after_the_bodies(surf, human):
+    """``add_pass``: called every frame with the frame's matrices and levels; what it draws is in
+    the picture, its draw calls are counted, and removing it restores the picture."""
+    ctx = surf.ctx
+    prog = ctx.program(vertex_shader="""#version 330
+        in vec3 in_pos; uniform mat4 u_viewproj;
+        void main() { gl_Position = u_viewproj * vec4(in_pos, 1.0); }""",
+                       fragment_shader="#version 330\nout vec4 f; void main() { f = vec4(1, 0, 0, 1); }")
+    # a red square 2 m in front of the body, facing the camera at azimuth 0
+    quad = np.array([[-0.3, 0.6, 0.5], [0.3, 0.6, 0.5], [0.3, 1.2, 0.5], [-0.3, 0.6, 0.5], [0.3, 1.2, 0.5],
+                     [-0.3, 1.2, 0.5]], np.float32)
+    buf = ctx.buffer(quad.tobytes())
+    vao = ctx.vertex_array(prog, [(buf, "3f", "in_pos")])
+    seen = []
+
+    def red_square(frame):
+        seen.append((frame.viewport, [len(ids) for ids in frame.levels], frame.world.shape))
+        prog["u_viewproj"].write(frame.view_proj_gl)
+        vao.render()
+        return 1, 2
+
+    r = Renderer(surf.ctx, human)
+    r.set_view(0, 0)
+    plain = shot(r, surf, rest(human))
+    bodies = r.stats.draw_calls - (0 if r.stats.floor_cached else 2)  # floor and shadows: 2 unless cached
+    r.add_pass(red_square)
+    red = shot(r, surf, rest(human))
+    assert seen == [((0, 0, *SIZE), list(r.stats.lod), (1, human.skeleton.n_joints, 4, 4))]
+    is_red = (red[..., 0] > 200) & (red[..., 1] < 40) & (red[..., 2] < 40)
+    assert is_red.sum() > 100 and not ((plain[..., 0] > 200) & (plain[..., 1] < 40)).any()
+    assert r.stats.draw_calls - (0 if r.stats.floor_cached else 2) == bodies + 1
+    r.remove_pass(red_square)
+    np.testing.assert_array_equal(shot(r, surf, rest(human)), plain)
+    assert len(seen) == 1
+    r.release()
+    for o in (vao, buf, prog):
+        o.release()
