@@ -24,6 +24,7 @@ venv: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check varteng tests benchmarks examples tools
+	$(BIN)/mypy  # varteng/scene and varteng/runtime ([tool.mypy] in pyproject.toml)
 
 test: setup-test $(STAMP) lint
 	$(BIN)/python -m pytest
