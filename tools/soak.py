@@ -52,7 +52,7 @@ def _wait_reload(p, kinds: tuple[str, ...], timeout: float = 10.0) -> str | None
     return None
 
 
-def soak(seconds: float, bodies: int, folder: Path, rate: float = 60.0) -> dict:
+def soak(seconds: float, bodies: int, folder: Path, rate: float = 60.0) -> dict:  # noqa: C901 - one scenario, read top to bottom
     import numpy as np
 
     import varteng
