@@ -1,0 +1,267 @@
+"""Who renders the shards: this process, local worker processes, or Ray.
+
+Every backend hands out whole shards (:func:`varteng.dataset.shards.render_shard`) to workers
+that each open one EGL context when they start and keep it until they stop. A worker that dies
+(killed, crashed) is replaced and its shard given out again, up to :data:`MAX_ATTEMPTS` times; a
+shard that fails with an error is not retried (the same spec fails the same way) and ends the
+run. Since a frame depends on the spec, its seed and its index only, the output is the same
+whichever backend and however many workers rendered it.
+
+- :func:`run_inline`: this process (``workers=1``), the reference.
+- :func:`run_processes`: ``workers`` processes started with ``multiprocessing``'s *spawn*
+  method (a fresh interpreter each: no GL state or threads inherited through fork).
+- :func:`run_ray`: one Ray actor per worker (``pip install 'varteng[ray]'``), on a running
+  cluster (``address``) or a local one; ``gpus_per_worker`` > 0 reserves GPUs for each actor and
+  opens the EGL device Ray assigns it (untested here: this machine has no GPU).
+"""
+
+from __future__ import annotations
+
+import queue
+import shutil
+import traceback
+from collections import deque
+from collections.abc import Callable
+from pathlib import Path
+
+from ..errors import VartengError
+from .shards import render_shard
+from .spec import Spec
+
+MAX_ATTEMPTS = 3
+Progress = Callable[[int], None]
+
+
+def _noop(n: int) -> None:
+    pass
+
+
+def run_inline(spec: Spec, out: Path, shards: list[int], progress: Progress = _noop, library=None) -> None:
+    """Render ``shards`` of ``spec`` into ``out`` in this process."""
+    from .frames import FrameRenderer
+
+    r = FrameRenderer(spec, library=library)
+    try:
+        for k in shards:
+            render_shard(spec, k, out, r, on_frame=lambda: progress(1))
+    finally:
+        r.release()
+
+
+# -- local processes ------------------------------------------------------------------------------
+def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, results) -> None:
+    """A worker process: one FrameRenderer (one EGL context) for its life, shards from ``tasks``
+    until a None arrives; every frame and every finished shard reported on ``results``."""
+    from .frames import FrameRenderer
+
+    try:
+        r = FrameRenderer(spec, device)
+    except Exception as e:  # noqa: BLE001 - reported to the coordinator, which ends the run
+        results.put(("error", wid, None, str(e)))
+        return
+    while True:
+        k = tasks.get()
+        if k is None:
+            break
+        try:
+            n = render_shard(spec, k, Path(out), r, on_frame=lambda k=k: results.put(("frame", wid, k, 1)))
+            results.put(("done", wid, k, n))
+        except VartengError as e:
+            results.put(("error", wid, k, str(e)))
+        except Exception:  # noqa: BLE001
+            results.put(("error", wid, k, traceback.format_exc()))
+    r.release()
+
+
+class _Pool:
+    """Worker processes, each with its own task queue (so the coordinator knows which shard a
+    dead worker held), and one result queue."""
+
+    def __init__(self, spec: Spec, out: Path, n: int, gpus_per_worker: float):
+        import multiprocessing as mp
+
+        self.mp = mp.get_context("spawn")
+        self.spec, self.out, self.gpus = spec, str(out), gpus_per_worker
+        self.results = self.mp.Queue()
+        self.procs: dict[int, tuple] = {}
+        self.started = 0
+        for _ in range(n):
+            self.start()
+
+    def start(self) -> int:
+        wid = self.started
+        self.started += 1
+        device = wid if self.gpus > 0 else None
+        tasks = self.mp.Queue()
+        p = self.mp.Process(target=_worker_main, args=(wid, self.spec, self.out, device, tasks, self.results),
+                            name=f"varteng-dataset-{wid}", daemon=True)
+        p.start()
+        self.procs[wid] = (p, tasks)
+        return wid
+
+    def pids(self) -> list[int]:
+        return [p.pid for p, _ in self.procs.values() if p.pid is not None]
+
+    def stop(self, wait: bool) -> None:
+        for p, tasks in self.procs.values():
+            if p.is_alive():
+                if wait:
+                    tasks.put(None)
+                else:
+                    p.terminate()
+        for p, _ in self.procs.values():
+            p.join(timeout=10 if wait else 2)
+            if p.is_alive():
+                p.kill()
+                p.join(timeout=2)
+        self.procs.clear()
+
+
+def run_processes(spec: Spec, out: Path, shards: list[int], workers: int, progress: Progress = _noop,
+                  gpus_per_worker: float = 0.0, on_start: Callable[[list[int]], None] | None = None) -> None:
+    """Render ``shards`` with ``workers`` local processes (see the module doc). ``on_start``
+    receives the workers' process ids once they are started."""
+    pool = _Pool(spec, out, workers, gpus_per_worker)
+    if on_start is not None:
+        on_start(pool.pids())
+    pending: deque[int] = deque(shards)
+    busy: dict[int, int] = {}
+    partial: dict[int, int] = {}
+    attempts: dict[int, int] = {}
+    ok = False
+    try:
+        while pending or busy:
+            for wid in list(pool.procs):
+                if wid not in busy and pending:
+                    k = pending.popleft()
+                    busy[wid] = k
+                    pool.procs[wid][1].put(k)
+            try:
+                kind, wid, k, value = pool.results.get(timeout=0.2)
+            except queue.Empty:
+                kind = None
+            if kind == "frame":
+                partial[k] = partial.get(k, 0) + 1
+                progress(1)
+            elif kind == "done":
+                busy.pop(wid, None)
+                partial.pop(k, None)
+            elif kind == "error":
+                where = f"shard {k}: " if k is not None else ""
+                raise VartengError(f"dataset worker failed: {where}{value}")
+            _replace_dead(pool, busy, pending, partial, attempts, progress)
+        ok = True
+    finally:
+        pool.stop(wait=ok)
+
+
+def _replace_dead(pool: _Pool, busy: dict, pending: deque, partial: dict, attempts: dict, progress: Progress) -> None:
+    for wid, (p, _) in list(pool.procs.items()):
+        if p.is_alive():
+            continue
+        p.join(timeout=1)
+        del pool.procs[wid]
+        for tmp in Path(pool.out).glob(f".shard-*.tmp-{p.pid}-*"):  # what it left part-way
+            shutil.rmtree(tmp, ignore_errors=True)
+        k = busy.pop(wid, None)
+        if k is not None:
+            attempts[k] = attempts.get(k, 0) + 1
+            if attempts[k] >= MAX_ATTEMPTS:
+                raise VartengError(f"shard {k}: its worker died {attempts[k]} times (exit code {p.exitcode}); "
+                                   "giving up")
+            progress(-partial.pop(k, 0))
+            pending.appendleft(k)
+        pool.start()
+
+
+# -- Ray ----------------------------------------------------------------------------------------
+class ShardWorker:
+    """The body of a Ray actor: one FrameRenderer (one EGL context) for the actor's life."""
+
+    def __init__(self, spec: Spec, out: str, gpus: float):
+        from .frames import FrameRenderer
+
+        device = None
+        if gpus > 0:
+            import ray
+
+            ids = ray.get_gpu_ids()
+            device = int(ids[0]) if ids else None
+        self.spec, self.out = spec, Path(out)
+        self.renderer = FrameRenderer(spec, device)
+
+    def render(self, k: int) -> int:
+        return render_shard(self.spec, k, self.out, self.renderer)
+
+    def pid(self) -> int:
+        import os
+
+        return os.getpid()
+
+
+def connect_ray(address: str | None):
+    """The ``ray`` module, connected: to Ray already initialised in this process, to ``address``
+    (``auto``: a cluster started with ``ray start`` if there is one, else a new local one)."""
+    try:
+        import ray
+    except ImportError:
+        raise VartengError("--ray needs Ray: pip install 'varteng[ray]'") from None
+    if ray.is_initialized():
+        return ray
+    if address in (None, "", "auto"):
+        try:
+            ray.init(address="auto", log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError):
+            ray.init(log_to_driver=False)
+    else:
+        try:
+            ray.init(address=address, log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError) as e:
+            raise VartengError(f"cannot connect to the Ray cluster at {address} ({e})") from None
+    return ray
+
+
+def run_ray(spec: Spec, out: Path, shards: list[int], workers: int, address: str | None = "auto",
+            progress: Progress = _noop, gpus_per_worker: float = 0.0) -> None:
+    """Render ``shards`` with ``workers`` Ray actors (see the module doc). ``out`` must be on a
+    file system every node of the cluster sees."""
+    ray = connect_ray(address)
+    from ray.exceptions import RayActorError, RayTaskError
+
+    Actor = ray.remote(num_cpus=1, num_gpus=gpus_per_worker, max_restarts=0)(ShardWorker)
+
+    def spawn():
+        return Actor.remote(spec, str(Path(out).resolve()), gpus_per_worker)
+
+    actors = [spawn() for _ in range(workers)]
+    pending: deque[int] = deque(shards)
+    running: dict = {}  # future -> (actor index, shard)
+    attempts: dict[int, int] = {}
+    try:
+        while pending or running:
+            idle = [i for i in range(len(actors)) if i not in {a for a, _ in running.values()}]
+            for i in idle:
+                if not pending:
+                    break
+                k = pending.popleft()
+                running[actors[i].render.remote(k)] = (i, k)
+            done, _ = ray.wait(list(running), num_returns=1, timeout=1.0)
+            for f in done:
+                i, k = running.pop(f)
+                try:
+                    progress(ray.get(f))
+                    if not (Path(out) / f"shard-{k:05d}").is_dir():
+                        raise VartengError(f"shard {k}: the Ray worker finished but the shard is not in {out} "
+                                           "(is the output folder shared with every node?)")
+                except RayActorError:
+                    attempts[k] = attempts.get(k, 0) + 1
+                    if attempts[k] >= MAX_ATTEMPTS:
+                        raise VartengError(f"shard {k}: its Ray worker died {attempts[k]} times; giving up") from None
+                    actors[i] = spawn()
+                    pending.appendleft(k)
+                except RayTaskError as e:
+                    cause = getattr(e, "cause", None)
+                    raise VartengError(f"dataset worker failed: shard {k}: {cause or e}") from None
+    finally:  # the actors go; the cluster stays the caller's
+        for a in actors:
+            ray.kill(a)

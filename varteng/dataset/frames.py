@@ -1,0 +1,359 @@
+"""Rendering one labelled frame: the bodies posed by their actions, the RGB image, the id + depth
+label pass, keypoints with visibility, and the label record of ``labels.jsonl``.
+
+:class:`Library` loads what a spec names (scenes, actions compiled once per scene) and checks
+that it fits together — every action on every scene, the camera never inside a body — naming the
+spec key of a problem; :class:`FrameRenderer` owns one EGL context for its life (one per worker)
+and turns a :class:`~varteng.dataset.draws.FrameSetup` into a :class:`Frame`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import VartengError
+from .draws import FrameSetup
+from .spec import Spec, spec_error
+
+MIN_PART_RADIUS = 0.02  # metres: the radius of a joint without shapes of its own
+SLANT = 1.5  # a ray through a pivot leaves a cylinder seen at a slant up to ~this many radii away
+LIMB_MARGIN = 1.25  # limbs reach beyond the rest pose's bounding sphere by up to this factor
+
+
+class _Compiled:
+    """An action compiled once for one skeleton; the player asks it for its clip."""
+
+    def __init__(self, action, skeleton):
+        self.action = action
+        self.skeleton = skeleton
+        self.clip = action.compile(skeleton)
+
+    def compile(self, skeleton):
+        return self.clip if skeleton is self.skeleton else self.action.compile(skeleton)
+
+
+@dataclass
+class SceneInfo:
+    """One scene of a spec: ``scene``, its ``actions`` (a :class:`_Compiled` per spec action, None
+    for ``rest``), per joint ``part_radius`` (metres: the largest shape of the joint or its
+    parent, the depth tolerance of its keypoint), ``pivot_dofs`` (each joint's first DOF or -1)
+    and the rest pose's bounding sphere (``centre``, ``radius``, metres)."""
+
+    scene: Any
+    actions: list
+    part_radius: np.ndarray
+    centre: np.ndarray
+    radius: float
+
+
+def _load_scene(spec: Spec, i: int):
+    from ..scene import humanoid, load_scene
+
+    src = spec.scenes[i].source
+    try:
+        return humanoid() if src == "humanoid" else load_scene(src)
+    except VartengError as e:
+        raise spec_error(spec, f"scenes[{i}].file", str(e)) from None
+
+
+def _load_action(spec: Spec, k: int, scene):
+    from ..runtime import load_action, walk_action
+
+    a = spec.actions[k]
+    try:
+        if a.name == "rest":
+            return None
+        action = walk_action(scene) if a.name == "walk" else load_action(a.path, scene)
+        return _Compiled(action, scene.skeleton)
+    except VartengError as e:
+        key = f"actions[{k}].name" if a.name else f"actions[{k}].file"
+        raise spec_error(spec, key, str(e)) from None
+
+
+def part_radius(skeleton) -> np.ndarray:
+    """(J,) metres: how deep inside the body each joint's pivot may lie along a viewing ray, the
+    depth tolerance of its keypoint: :data:`SLANT` × the largest radius of the spheres and
+    cylinders moved by the joint or by its parent (the pivot sits inside one of them)."""
+    J = skeleton.n_joints
+    own = np.full(J, MIN_PART_RADIUS)
+    for a in skeleton.attachments:
+        r = getattr(a.node, "radius", None)
+        if a.joint >= 0 and r is not None:
+            own[a.joint] = max(own[a.joint], float(r))
+    par = np.where(skeleton.parent >= 0, skeleton.parent, np.arange(J))
+    return SLANT * np.maximum(own, own[par])
+
+
+def _bounds(skeleton) -> tuple[np.ndarray, float]:
+    from ..render.meshes import build_body, world_points
+
+    mesh = build_body(skeleton)
+    rest = skeleton.forward(skeleton.rest_pose()) if skeleton.n_joints else np.zeros((0, 4, 4))
+    pts = world_points(mesh, np.concatenate([rest, np.eye(4)[None]])) if len(mesh.positions) else np.zeros((1, 3))
+    lo, hi = pts.min(0), pts.max(0)
+    c = (lo + hi) / 2
+    return c, max(float(np.linalg.norm(pts - c, axis=1).max()), 1e-3)
+
+
+class Library:
+    """The scenes and actions of ``spec``, loaded and checked (see the module doc)."""
+
+    def __init__(self, spec: Spec):
+        self.spec = spec
+        self.scenes: list[SceneInfo] = []
+        for i in range(len(spec.scenes)):
+            scene = _load_scene(spec, i)
+            sk = scene.skeleton
+            slots = sk.n_joints + 1
+            if spec.bodies[1] * slots + 1 > 65535:
+                raise spec_error(spec, "bodies.count", f"{spec.bodies[1]} bodies of {sk.n_joints} joints do not "
+                                 "fit the 16-bit mask")
+            actions = [_load_action(spec, k, scene) for k in range(len(spec.actions))]
+            centre, radius = _bounds(sk)
+            self.scenes.append(SceneInfo(scene, actions, part_radius(sk), centre, radius))
+        self._check_camera()
+
+    def _check_camera(self) -> None:
+        """The nearest camera must stay outside every body's bounding sphere (with room for limbs)."""
+        spec, cam = self.spec, self.spec.camera
+        look = np.asarray(cam.look_at)
+        reach = 0.0
+        for s in self.scenes:
+            # a body's sphere centre is at most placement_radius from the origin horizontally
+            c = s.centre.copy()
+            off = np.array([c[0], 0.0, c[2]])
+            horiz = spec.placement_radius + float(np.linalg.norm(off))
+            gap = math.hypot(horiz + math.hypot(look[0], look[2]), c[1] - look[1])
+            reach = max(reach, gap + s.radius * LIMB_MARGIN + cam.look_at_jitter * math.sqrt(3))
+        if cam.distance[0] <= reach:
+            raise spec_error(spec, "camera.distance",
+                             f"the nearest camera ({cam.distance[0]:g} m from the look-at point) can be inside a "
+                             f"body: bodies reach {reach:.2f} m from it (bodies.radius, the body's size and "
+                             "camera.look_at_jitter); keep the distance above that")
+
+
+@dataclass
+class Frame:
+    """One rendered frame: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) uint16 (units of
+    ``depth_scale`` metres, 0 where no body is), ``mask`` (H, W) uint16 ids, ``label`` the JSON
+    record of ``labels.jsonl``."""
+
+    rgb: np.ndarray
+    depth: np.ndarray
+    mask: np.ndarray
+    label: dict[str, Any]
+
+
+def placement_matrix(x: float, z: float, heading_deg: float) -> np.ndarray:
+    """(4, 4): a yaw of ``heading_deg`` about +Y, then a move to (x, 0, z) metres."""
+    from ..render.glmath import rotation_y
+
+    m = rotation_y(math.radians(heading_deg))
+    m[0, 3], m[2, 3] = x, z
+    return m
+
+
+def joint_pivots(skeleton, world: np.ndarray) -> np.ndarray:
+    """(..., J, 3) world positions of each joint's pivot (its first DOF's centre, carried by the
+    joint's matrix: a V-ART joint rotates about its pivot, so this is not ``world[..., :3, 3]``)."""
+    d0 = skeleton.joint_dofs[:, 0]
+    piv = np.where((d0 >= 0)[:, None], skeleton.centre[np.maximum(d0, 0)] if skeleton.n_dofs else 0.0, 0.0)
+    return np.einsum("...jab,jb->...ja", world[..., :3, :3], piv) + world[..., :3, 3]
+
+
+def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
+    """(n, J, 3) ``[u, v, visibility]``: pixel coordinates (OpenCV, pixel centres at integers) of
+    camera-space joints (n, J, 3), visibility 2 where the joint is in the image and no surface of
+    ``depth`` (H, W) metres lies more than its ``tolerance`` (J,) metres in front of it, 1 in the
+    image but hidden, 0 outside the image or behind the camera (COCO's convention)."""
+    from ..render.labels import project
+
+    h, w = depth.shape
+    uv = project(K, joints_camera)
+    z = joints_camera[..., 2]
+    ui, vi = np.rint(uv[..., 0]), np.rint(uv[..., 1])
+    inside = (z > 0) & (ui >= 0) & (ui < w) & (vi >= 0) & (vi < h)
+    d = depth[np.where(inside, vi, 0).astype(np.intp), np.where(inside, ui, 0).astype(np.intp)]
+    seen = (d == 0) | (d >= z - tolerance)
+    vis = np.where(inside, np.where(seen, 2, 1), 0)
+    return np.concatenate([uv, vis[..., None].astype(np.float64)], axis=-1)
+
+
+class FrameRenderer:
+    """Renders frames of ``spec`` with one EGL context (made here, kept for the object's life).
+
+    ``device``: the EGL device index (GPU machines; None takes the default, llvmpipe here).
+    """
+
+    def __init__(self, spec: Spec, device: int | None = None, library: Library | None = None):
+        import moderngl
+
+        from ..render import Offscreen
+        from ..render.context import create_egl_context
+
+        self.spec = spec
+        self.library = library or Library(spec)
+        self.size = spec.camera.resolution
+        if device is None:
+            ctx = create_egl_context()
+        else:
+            try:
+                ctx = moderngl.create_context(standalone=True, backend="egl", require=330, device_index=int(device))
+            except Exception as e:
+                raise VartengError(f"cannot open EGL device {device} ({e})") from None
+        self.ctx = ctx
+        self.surface = Offscreen(self.size, ctx=ctx)
+        self._views: dict[int, tuple] = {}
+
+    def _view(self, i: int):
+        got = self._views.get(i)
+        if got is None:
+            from ..render import Renderer
+            from ..render.labels import LabelPass
+            from ..scene.model import Light
+
+            scene = self.library.scenes[i].scene
+            for n in scene.walk():  # the spec's lighting replaces the scene file's
+                if isinstance(n, Light):
+                    n.enabled = False
+            key, fill = Light(description="dataset key"), Light(description="dataset fill")
+            scene.roots += [key, fill]
+            r = Renderer(self.ctx, scene, lod=False)
+            got = (r, LabelPass(self.ctx, r.meshes[0], scene.skeleton.n_joints), key, fill)
+            self._views[i] = got
+        return got
+
+    def _pose(self, setup: FrameSetup, info: SceneInfo) -> tuple[np.ndarray, list]:
+        """World matrices (n, J, 4, 4) of the bodies (before placement) and their action records."""
+        from ..runtime import Player
+
+        spec = self.spec
+        sk = info.scene.skeleton
+        worlds, records = [], []
+        for b, body in enumerate(setup.bodies):
+            seed = int(np.random.SeedSequence([spec.seed, 3, setup.index, b]).generate_state(1)[0])
+            p = Player(info.scene, rate=spec.rate, seed=seed)
+            rec = []
+            played = False
+            for k, (a, w) in enumerate(body.actions):
+                compiled = info.actions[a]
+                speed = spec.actions[a].speed
+                entry = {"name": spec.actions[a].label, "weight": w, "time": body.time * speed}
+                if compiled is not None:
+                    # a second action takes what the first left: weight 1 gives it its share w
+                    weight = 1.0 if (k > 0 and played) else w
+                    h = p.play(compiled, weight=weight, speed=speed, offset=-body.time)
+                    entry["time"] = float(h.time)
+                    played = True
+                rec.append(entry)
+            worlds.append(np.array(p.world) if sk.n_joints else np.zeros((0, 4, 4)))
+            records.append(rec)
+        return np.stack(worlds), records
+
+    def render(self, setup: FrameSetup) -> Frame:
+        """Draw ``setup`` and compute its labels."""
+        from ..render import OrbitCamera
+        from ..render.labels import fovy_for_focal
+
+        spec, info = self.spec, self.library.scenes[setup.scene]
+        r, labels, key, fill = self._view(setup.scene)
+        sk = info.scene.skeleton
+        world, records = self._pose(setup, info)
+        P = np.stack([placement_matrix(b.position[0], b.position[1], b.heading) for b in setup.bodies])
+        cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
+                          elevation=setup.elevation, distance=setup.distance,
+                          fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
+        self._light(setup, key, fill)
+        r.refresh_lights()
+        r.background = setup.background
+        r.set_placement(P)
+        r.camera = cam
+        r.draw(world, self.surface.fbo)
+        rgb = self.surface.read()
+        placed = np.matmul(P[:, None], world)
+        ids, depth_m = labels.draw(placed, P, cam.view(), r.view_proj, self.size)
+        label = self._label(setup, sk, info, cam, placed, ids, depth_m, records)
+        depth = np.clip(np.rint(depth_m / spec.depth_scale), 0, 65535).astype(np.uint16)
+        depth[ids == 0] = 0
+        return Frame(rgb, depth, ids.astype(np.uint16), label)
+
+    @staticmethod
+    def _light(setup: FrameSetup, key, fill) -> None:
+        az, el = math.radians(setup.light_azimuth), math.radians(setup.light_elevation)
+        d = (math.cos(el) * math.sin(az), math.sin(el), math.cos(el) * math.cos(az))
+        key.position = d
+        key.intensity = setup.light_intensity
+        key.ambient_intensity = setup.ambient
+        fill.position = (-d[0], 0.35, -d[2])
+        fill.intensity = 0.35 * setup.light_intensity
+        fill.ambient_intensity = 0.0
+
+    def _label(self, setup, sk, info, cam, placed, ids, depth_m, records) -> dict[str, Any]:
+        from ..render.labels import intrinsics, world_to_camera
+
+        K = intrinsics(cam, self.size)
+        w2c = world_to_camera(cam)
+        jw = joint_pivots(sk, placed)
+        jc = jw @ w2c[:3, :3].T + w2c[:3, 3]
+        kp = keypoints(K, jc, depth_m, info.part_radius)
+        slots = sk.n_joints + 1
+        n = len(placed)
+        names = list(sk.joint_names) + [None]
+        mask_ids = {str(b * slots + s + 1): [b, names[s]] for b in range(n) for s in range(slots)}
+        return {
+            "frame": f"{setup.index:06d}",
+            "time": setup.time,
+            "size": list(self.size),
+            "K": K.tolist(),
+            "world_to_camera": w2c.tolist(),
+            "joints": list(sk.joint_names),
+            "keypoints_2d": kp.tolist(),
+            "joints_world": jw.tolist(),
+            "joints_camera": jc.tolist(),
+            "mask_ids": mask_ids,
+            "depth_scale": self.spec.depth_scale,
+            "actions": records,
+            "bodies": [{"position": [b.position[0], 0.0, b.position[1]], "heading": b.heading,
+                        "bbox": bb, "area": area}
+                       for b, (bb, area) in zip(setup.bodies, _boxes(ids, slots, n), strict=True)],
+            "scene": setup.scene,
+            "camera": {"azimuth": setup.azimuth, "elevation": setup.elevation, "distance": setup.distance,
+                       "focal_length": setup.focal_length, "target": list(setup.target)},
+        }
+
+    def release(self) -> None:
+        for r, labels, _, _ in self._views.values():
+            labels.release()
+            r.release()
+        self._views = {}
+        self.surface.release()
+        self.ctx.release()
+
+
+def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
+    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count."""
+    body = np.where(ids > 0, (ids - 1) // slots, -1)
+    out = []
+    for b in range(n):
+        m = body == b
+        ys, xs = np.flatnonzero(m.any(1)), np.flatnonzero(m.any(0))
+        if len(ys) == 0:
+            out.append(([0, 0, 0, 0], 0))
+            continue
+        out.append(([int(xs[0]), int(ys[0]), int(xs[-1] - xs[0] + 1), int(ys[-1] - ys[0] + 1)], int(m.sum())))
+    return out
+
+
+def write_frame(folder: Path, frame: Frame) -> None:
+    """The three images of ``frame`` into ``folder`` (``NNNNNN.png``, ``.depth.png``, ``.mask.png``)."""
+    from . import png
+
+    stem = frame.label["frame"]
+    png.write(folder / f"{stem}.png", frame.rgb)
+    png.write(folder / f"{stem}.depth.png", frame.depth)
+    png.write(folder / f"{stem}.mask.png", frame.mask)
