@@ -1,54 +1,45 @@
-"""Offscreen frames to numpy for a data set: the humanoid walking, seen from random cameras,
-rendered headless (EGL) into arrays, saved with the poses and cameras that made them.
+"""A labelled dataset from a spec, in a few lines: the humanoid walking, waving and standing in
+random crowds, seen from random cameras, rendered headless (EGL) with RGB, depth, part masks and
+keypoints (examples/dataset.toml says what; the README's "Datasets" section gives the format).
 
-    python examples/dataset.py --frames 64 --size 128x96 --out walk_dataset.npz
+    python examples/dataset.py --frames 8 --out out/ds
 
-The .npz holds ``images`` (N, H, W, 3) uint8, ``poses`` (N, n_dofs) normalised DOF positions,
-``times`` (N,) seconds, ``cameras`` (N, 3) azimuth, elevation (degrees) and distance (metres),
-and ``dof_names``.
+Then it reads the labels back: the 2D keypoints and the camera of the first frame, with numpy.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+from pathlib import Path
 
 import numpy as np
 
-import varteng
-from varteng.render import Offscreen, Renderer, parse_size
+import varteng.dataset as ds
+
+HERE = Path(__file__).resolve().parent
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--frames", type=int, default=64)
-    ap.add_argument("--size", default="128x96")
-    ap.add_argument("--out", default="walk_dataset.npz")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--frames", type=int, default=8)
+    ap.add_argument("--out", default="out/ds")
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--workers", type=int, default=1)
     args = ap.parse_args(argv)
-    size = parse_size(args.size)
-    rng = np.random.default_rng(args.seed)
 
-    scene = varteng.humanoid()
-    player = varteng.Player(scene, rate=60, seed=args.seed)
-    player.play(varteng.walk_action(scene))
-    # frames at random ticks of the first few seconds, in order (the clock only runs forwards)
-    ticks = np.sort(rng.choice(np.arange(1, 60 * 4), size=args.frames, replace=args.frames > 239))
-    images = np.empty((args.frames, size[1], size[0], 3), np.uint8)
-    poses = np.empty((args.frames, scene.skeleton.n_dofs))
-    cameras = np.empty((args.frames, 3))
-    with Offscreen(size) as surf:
-        r = Renderer(surf.ctx, scene)
-        for i, t in enumerate(ticks):
-            player.step(int(t) - player.tick)
-            cam = r.set_view(rng.uniform(0, 360), rng.uniform(0, 35), aspect=size[0] / size[1])
-            r.draw(player.world, surf.fbo)
-            images[i] = surf.read()
-            poses[i] = player.pose
-            cameras[i] = (cam.azimuth, cam.elevation, cam.distance)
-        r.release()
-    np.savez_compressed(args.out, images=images, poses=poses, times=ticks / 60.0, cameras=cameras,
-                        dof_names=np.array(scene.skeleton.dof_names))
-    print(f"wrote {args.out}: {args.frames} images of {size[0]}x{size[1]}, poses of {poses.shape[1]} dofs")
+    spec = ds.load_spec(HERE / "dataset.toml")  # every key checked before anything renders
+    out = ds.render(spec, args.out, frames=args.frames, seed=args.seed, workers=args.workers)
+    sheet = ds.preview(out, Path(out) / "sheet.png", count=min(args.frames, 8))
+
+    first = json.loads((out / "shard-00000" / "labels.jsonl").read_text().splitlines()[0])
+    K = np.array(first["K"])
+    kp = np.array(first["keypoints_2d"])  # bodies x joints x [u, v, visibility]
+    head = first["joints"].index("headJoint")
+    print(f"wrote {args.frames} frames to {out} and {sheet}")
+    print(f"frame {first['frame']}: {len(kp)} bodies, fx = {K[0, 0]:.1f} px, "
+          f"head of body 0 at ({kp[0, head, 0]:.1f}, {kp[0, head, 1]:.1f}) px, "
+          f"{int((kp[..., 2] == 2).sum())} of {kp[..., 2].size} keypoints visible")
     return 0
 
 

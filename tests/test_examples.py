@@ -3,6 +3,7 @@ writer and hot reload on EGL, the host GLFW application under a virtual X server
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -25,18 +26,18 @@ def test_every_example_script_is_covered():
     assert scripts == ["dataset.py", "host_app.py", "hot_reload.py"]
 
 
-def test_dataset_writes_frames_poses_and_cameras(tmp_path):
-    out = tmp_path / "ds.npz"
-    p = run("dataset.py", "--frames", "6", "--size", "96x72", "--out", str(out))
+def test_dataset_writes_a_labelled_dataset(tmp_path):
+    out = tmp_path / "ds"
+    p = run("dataset.py", "--frames", "4", "--out", str(out))
     assert p.returncode == 0, p.stderr
-    d = np.load(out)
-    assert d["images"].shape == (6, 72, 96, 3) and d["images"].dtype == np.uint8
-    assert d["poses"].shape == (6, 36) and d["cameras"].shape == (6, 3)
-    assert (np.diff(d["times"]) >= 0).all()
-    for img in d["images"]:
-        assert background_mask(img).mean() > 0.05  # a body and a floor in every frame
-    # different cameras and times give different pictures
-    assert len({img.tobytes() for img in d["images"]}) == 6
+    assert "keypoints visible" in p.stdout
+    labels = [json.loads(line) for s in sorted(out.glob("shard-*")) for line in (s / "labels.jsonl").open()]
+    assert [r["frame"] for r in labels] == ["000000", "000001", "000002", "000003"]
+    for r in labels:
+        img = np.asarray(Image.open(out / "shard-00000" / f"{r['frame']}.png"))
+        assert img.shape == (240, 320, 3)
+        assert background_mask(img).mean() > 0.05  # bodies and a floor in every frame
+    assert (out / "coco.json").is_file() and (out / "sheet.png").is_file()
 
 
 def test_host_app_draws_into_its_own_context_and_framebuffer(tmp_path):

@@ -158,14 +158,6 @@ def placement_matrix(x: float, z: float, heading_deg: float) -> np.ndarray:
     return m
 
 
-def joint_pivots(skeleton, world: np.ndarray) -> np.ndarray:
-    """(..., J, 3) world positions of each joint's pivot (its first DOF's centre, carried by the
-    joint's matrix: a V-ART joint rotates about its pivot, so this is not ``world[..., :3, 3]``)."""
-    d0 = skeleton.joint_dofs[:, 0]
-    piv = np.where((d0 >= 0)[:, None], skeleton.centre[np.maximum(d0, 0)] if skeleton.n_dofs else 0.0, 0.0)
-    return np.einsum("...jab,jb->...ja", world[..., :3, :3], piv) + world[..., :3, 3]
-
-
 def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
     """(n, J, 3) ``[u, v, visibility]``: pixel coordinates (OpenCV, pixel centres at integers) of
     camera-space joints (n, J, 3), visibility 2 where the joint is in the image and no surface of
@@ -298,7 +290,7 @@ class FrameRenderer:
 
         K = intrinsics(cam, self.size)
         w2c = world_to_camera(cam)
-        jw = joint_pivots(sk, placed)
+        jw = sk.joint_positions(placed)
         jc = jw @ w2c[:3, :3].T + w2c[:3, 3]
         kp = keypoints(K, jc, depth_m, info.part_radius)
         slots = sk.n_joints + 1
