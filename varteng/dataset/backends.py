@@ -234,6 +234,7 @@ def run_ray(spec: Spec, out: Path, shards: list[int], workers: int, address: str
         return Actor.remote(spec, str(Path(out).resolve()), gpus_per_worker)
 
     actors = [spawn() for _ in range(workers)]
+    pids = ray.get([a.pid.remote() for a in actors])
     pending: deque[int] = deque(shards)
     running: dict = {}  # future -> (actor index, shard)
     attempts: dict[int, int] = {}
@@ -257,7 +258,10 @@ def run_ray(spec: Spec, out: Path, shards: list[int], workers: int, address: str
                     attempts[k] = attempts.get(k, 0) + 1
                     if attempts[k] >= MAX_ATTEMPTS:
                         raise VartengError(f"shard {k}: its Ray worker died {attempts[k]} times; giving up") from None
+                    for tmp in Path(out).glob(f".shard-*.tmp-{pids[i]}-*"):  # what it left part-way
+                        shutil.rmtree(tmp, ignore_errors=True)
                     actors[i] = spawn()
+                    pids[i] = ray.get(actors[i].pid.remote())
                     pending.appendleft(k)
                 except RayTaskError as e:
                     cause = getattr(e, "cause", None)

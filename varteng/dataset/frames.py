@@ -10,6 +10,7 @@ and turns a :class:`~varteng.dataset.draws.FrameSetup` into a :class:`Frame`.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -201,6 +202,7 @@ class FrameRenderer:
         self.ctx = ctx
         self.surface = Offscreen(self.size, ctx=ctx)
         self._views: dict[int, tuple] = {}
+        self.timings: dict[str, float] = {}
 
     def _view(self, i: int):
         got = self._views.get(i)
@@ -248,10 +250,14 @@ class FrameRenderer:
         return np.stack(worlds), records
 
     def render(self, setup: FrameSetup) -> Frame:
-        """Draw ``setup`` and compute its labels."""
+        """Draw ``setup`` and compute its labels. :attr:`timings` then holds the seconds of each
+        stage of this frame: ``pose`` (players, FK), ``rgb`` (draw + read-back), ``labels`` (id
+        and depth pass + read-back), ``keypoints`` (projection, visibility, the label record)."""
         from ..render import OrbitCamera
         from ..render.labels import fovy_for_focal
 
+        pc = time.perf_counter
+        t0 = pc()
         spec, info = self.spec, self.library.scenes[setup.scene]
         r, labels, key, fill = self._view(setup.scene)
         sk = info.scene.skeleton
@@ -260,6 +266,7 @@ class FrameRenderer:
         cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
                           elevation=setup.elevation, distance=setup.distance,
                           fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
+        t1 = pc()
         self._light(setup, key, fill)
         r.refresh_lights()
         r.background = setup.background
@@ -267,12 +274,17 @@ class FrameRenderer:
         r.camera = cam
         r.draw(world, self.surface.fbo)
         rgb = self.surface.read()
+        t2 = pc()
         placed = np.matmul(P[:, None], world)
         ids, depth_m = labels.draw(placed, P, cam.view(), r.view_proj, self.size)
+        t3 = pc()
         label = self._label(setup, sk, info, cam, placed, ids, depth_m, records)
         depth = np.clip(np.rint(depth_m / spec.depth_scale), 0, 65535).astype(np.uint16)
         depth[ids == 0] = 0
-        return Frame(rgb, depth, ids.astype(np.uint16), label)
+        frame = Frame(rgb, depth, ids.astype(np.uint16), label)
+        t4 = pc()
+        self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
+        return frame
 
     @staticmethod
     def _light(setup: FrameSetup, key, fill) -> None:
