@@ -75,10 +75,9 @@ def _inline(sec: Section, frames: int) -> None:
             stages["json"].append(t5 - t4)
             total.append(t5 - t0)
     r.release()
-    fps = summarise([1.0 / t for t in total])
-    f = sec.add("dataset.inline.fps", "one worker (this process): frames/s, every label and file", "fps",
-                value=fps.median, target=f">= {TARGET_FPS:g}")
-    f.min, f.max, f.runs = fps.min, fps.max, fps.runs
+    seq = summarise([1.0 / t for t in total])
+    f = sec.add("dataset.sequential.fps", "one worker, stages one after another: frames/s", "fps", value=seq.median)
+    f.min, f.max, f.runs = seq.min, seq.max, seq.runs
     labels = {"pose": "pose (players + FK)", "rgb": "RGB pass: draw + read-back", "labels":
               "label pass (ids + depth): draw + read-back", "keypoints": "keypoints, visibility, record",
               "png_rgb": "PNG: RGB", "png_depth": "PNG: depth (16-bit)", "png_mask": "PNG: mask (16-bit)",
@@ -100,7 +99,7 @@ def _rate(events: list[tuple[float, int]], total: int) -> float:
 
 
 def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> float:
-    from varteng.dataset.backends import run_processes, run_ray
+    from varteng.dataset.backends import run_inline, run_processes, run_ray
 
     spec = _spec(frames, shard_frames)
     events: list[tuple[float, int]] = []
@@ -112,6 +111,8 @@ def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> float:
         shards = list(range(spec.n_shards))
         if kind == "ray":
             run_ray(spec, Path(d), shards, workers, "auto", progress)
+        elif kind == "inline":
+            run_inline(spec, Path(d), shards, progress)
         else:
             run_processes(spec, Path(d), shards, workers, progress)
     return _rate(events, spec.frames)
@@ -127,8 +128,11 @@ def run(sec: Section) -> None:
         sec.missing("dataset.inline.fps", "one worker: frames/s", "fps", f"not available ({e})",
                     target=f">= {TARGET_FPS:g}")
         return
-    _inline(sec, sec.runs(120, 40))
     frames, shard = sec.runs(240, 96), sec.runs(24, 12)
+    inline = _backend("inline", 1, frames, shard)
+    sec.add("dataset.inline.fps", "one worker (this process, PNGs written by 2 threads): frames/s, all labels",
+            "fps", value=inline, target=f">= {TARGET_FPS:g}")
+    _inline(sec, sec.runs(60, 24))
     one = _backend("local", 1, frames, shard)
     two = _backend("local", 2, frames, shard)
     sec.add("dataset.local.1.fps", "local processes, 1 worker: steady frames/s", "fps", value=one)

@@ -29,7 +29,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     spec = ds.load_spec(HERE / "dataset.toml")  # every key checked before anything renders
-    out = ds.render(spec, args.out, frames=args.frames, seed=args.seed, workers=args.workers)
+    # resume: running it again continues (or finds complete) the same dataset
+    out = ds.render(spec, args.out, frames=args.frames, seed=args.seed, workers=args.workers, resume=True)
     sheet = ds.preview(out, Path(out) / "sheet.png", count=min(args.frames, 8))
 
     first = json.loads((out / "shard-00000" / "labels.jsonl").read_text().splitlines()[0])

@@ -265,3 +265,13 @@ def test_coco_export_and_preview(reference, tmp_path):
     assert main(["dataset", "preview", str(out), "-o", str(sheet), "--count", "4", "--columns", "2"]) == 0
     img = read(sheet)
     assert img.shape[1] == 2 * 320 + 3 * 4 and img.std() > 10
+
+
+def test_every_tick_is_one_continuous_take(reference):
+    spec_path, _ = reference
+    spec = load_spec(spec_path).replace(mode="every_tick")
+    a, b = frame_setup(spec, 0), frame_setup(spec, 30)
+    assert (a.time, b.time) == (0.0, 0.5)
+    assert [x.position for x in a.bodies] == [x.position for x in b.bodies]
+    assert (a.azimuth, a.focal_length) == (b.azimuth, b.focal_length)
+    assert [x.time + 0.5 for x in a.bodies] == [x.time for x in b.bodies]

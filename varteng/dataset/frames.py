@@ -279,9 +279,9 @@ class FrameRenderer:
         ids, depth_m = labels.draw(placed, P, cam.view(), r.view_proj, self.size)
         t3 = pc()
         label = self._label(setup, sk, info, cam, placed, ids, depth_m, records)
-        depth = np.clip(np.rint(depth_m / spec.depth_scale), 0, 65535).astype(np.uint16)
-        depth[ids == 0] = 0
-        frame = Frame(rgb, depth, ids.astype(np.uint16), label)
+        # metres -> units of depth_scale; the background clears to depth 0 already
+        depth = np.rint(np.minimum(depth_m, 65535 * spec.depth_scale) * (1.0 / spec.depth_scale)).astype(np.uint16)
+        frame = Frame(rgb, depth, ids, label)
         t4 = pc()
         self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
         return frame
@@ -341,15 +341,21 @@ class FrameRenderer:
 
 def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
     """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count."""
-    body = np.where(ids > 0, (ids - 1) // slots, -1)
+    if n == 1:
+        masks = [ids > 0]
+    else:
+        lut = np.full(n * slots + 1, -1, np.int16)
+        lut[1:] = np.repeat(np.arange(n, dtype=np.int16), slots)
+        body = lut[ids]
+        masks = [body == b for b in range(n)]
     out = []
-    for b in range(n):
-        m = body == b
+    for m in masks:
         ys, xs = np.flatnonzero(m.any(1)), np.flatnonzero(m.any(0))
         if len(ys) == 0:
             out.append(([0, 0, 0, 0], 0))
             continue
-        out.append(([int(xs[0]), int(ys[0]), int(xs[-1] - xs[0] + 1), int(ys[-1] - ys[0] + 1)], int(m.sum())))
+        out.append(([int(xs[0]), int(ys[0]), int(xs[-1] - xs[0] + 1), int(ys[-1] - ys[0] + 1)],
+                    int(np.count_nonzero(m[ys[0]:ys[-1] + 1, xs[0]:xs[-1] + 1]))))
     return out
 
 
@@ -358,6 +364,5 @@ def write_frame(folder: Path, frame: Frame) -> None:
     from . import png
 
     stem = frame.label["frame"]
-    png.write(folder / f"{stem}.png", frame.rgb)
-    png.write(folder / f"{stem}.depth.png", frame.depth)
-    png.write(folder / f"{stem}.mask.png", frame.mask)
+    for suffix, image in ((".png", frame.rgb), (".depth.png", frame.depth), (".mask.png", frame.mask)):
+        png.write(folder / f"{stem}{suffix}", image)

@@ -17,12 +17,15 @@ import json
 import os
 import shutil
 import uuid
+from collections import deque
 from pathlib import Path
 
 from ..errors import VartengError
 from .spec import Spec
 
 SPEC_FILE = "spec.json"
+WRITERS = 2  # threads encoding and writing a shard's PNGs
+IN_FLIGHT = 4  # frames rendered but not yet written, at most
 FORMAT = "varteng-dataset/1"
 
 
@@ -38,7 +41,12 @@ def dumps(obj) -> str:
 def render_shard(spec: Spec, k: int, out: Path, renderer, on_frame=None) -> int:
     """Render shard ``k`` of ``spec`` into ``out`` with ``renderer`` (a
     :class:`~varteng.dataset.frames.FrameRenderer`); returns the frames rendered (0 when the shard
-    is already complete). ``on_frame()`` is called after each frame (progress)."""
+    is already complete). ``on_frame()`` is called after each frame (progress).
+
+    The PNGs of a frame are encoded and written by :data:`WRITERS` threads while the next frame
+    renders (zlib lets go of the GIL), at most :data:`IN_FLIGHT` frames behind."""
+    from concurrent.futures import ThreadPoolExecutor
+
     from .draws import frame_setup
     from .frames import write_frame
 
@@ -49,12 +57,20 @@ def render_shard(spec: Spec, k: int, out: Path, renderer, on_frame=None) -> int:
     tmp.mkdir(parents=True)
     try:
         lines = []
-        for i in spec.shard_range(k):
-            frame = renderer.render(frame_setup(spec, i))
-            write_frame(tmp, frame)
-            lines.append(dumps(frame.label) + "\n")
-            if on_frame is not None:
-                on_frame()
+        with ThreadPoolExecutor(WRITERS, thread_name_prefix="varteng-png") as pool:
+            pending: deque = deque()
+            for i in spec.shard_range(k):
+                frame = renderer.render(frame_setup(spec, i))
+                pending.append(pool.submit(write_frame, tmp, frame))
+                lines.append(dumps(frame.label) + "\n")
+                while len(pending) > IN_FLIGHT or (pending and pending[0].done()):
+                    pending.popleft().result()
+                    if on_frame is not None:
+                        on_frame()
+            while pending:
+                pending.popleft().result()
+                if on_frame is not None:
+                    on_frame()
         (tmp / "labels.jsonl").write_text("".join(lines), encoding="utf-8")
         try:
             os.rename(tmp, final)

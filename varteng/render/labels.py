@@ -124,8 +124,9 @@ class LabelPass:
         fixed root frames ``placement`` (n, 4, 4), seen through ``view`` and ``view_proj`` (4, 4)
         (a renderer's last ``camera.view()`` and ``view_proj``), at ``size`` (width, height).
 
-        Returns ``ids`` (H, W) int32 (see the class doc) and ``depth`` (H, W) float32, the camera
-        z in metres of the nearest surface (0 where there is none), top row first."""
+        Returns ``ids`` (H, W) uint16 (see the class doc; the caller keeps ids below 65536) and
+        ``depth`` (H, W) float32 (a read-only view), the camera z in metres of the nearest surface
+        (0 where there is none), top row first."""
         ctx = self.ctx
         ctx.__enter__()
         placed = np.asarray(placed, dtype=np.float64)
@@ -150,9 +151,7 @@ class LabelPass:
             self.vao.render(moderngl.TRIANGLES, instances=n)
         w, h = fbo.size
         data = np.frombuffer(fbo.read(components=2, dtype="f4"), dtype=np.float32).reshape(h, w, 2)[::-1]
-        ids = data[..., 0].astype(np.int32)
-        depth = np.ascontiguousarray(data[..., 1])
-        return ids, depth
+        return data[..., 0].astype(np.uint16), data[..., 1]
 
     def release(self) -> None:
         self.ctx.__enter__()
