@@ -59,23 +59,23 @@ seconds, pixels, millimetres for the lens. Every key is optional except ``action
 
 from __future__ import annotations
 
-import math
 import re
 import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .. import limits
 from ..errors import VartengError
 
 BUILTIN_ACTIONS = ("rest", "walk")
-MAX_FRAMES = 1_000_000
+MAX_FRAMES = limits.MAX_FRAMES
 MAX_SHARD_FRAMES = 100_000
-MAX_BODIES = 64
-MAX_RESOLUTION = 8192
+MAX_BODIES = 64  # bodies in one frame: a crowd this size already hides most keypoints
+MAX_RESOLUTION = 8192  # what an offscreen surface takes (varteng.render.context.MAX_SIZE)
 MAX_DISTANCE = 50.0  # metres: keeps every body within the 16-bit depth range at 1 mm
-MAX_SPEC_BYTES = 1 << 20
-MAX_DURATION = 24 * 3600.0
+MAX_SPEC_BYTES = limits.MAX_TOML_BYTES
+MAX_DURATION = limits.MAX_TIME
 Range = tuple[float, float]
 
 
@@ -208,22 +208,16 @@ class _Where:
 
 def _num(w: _Where, key: str, v: Any, lo: float | None = None, hi: float | None = None,
          integer: bool = False) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
-        raise w.error(key, f"expected {'an integer' if integer else 'a number'}, not {v!r}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise w.error(key, f"{v!r} is not a finite number")
-    if (lo is not None and x < lo) or (hi is not None and x > hi):
-        raise w.error(key, f"{v!r} is out of range {_span(lo, hi)}")
-    return x
-
-
-def _span(lo, hi) -> str:
-    if hi is None:
-        return f">= {lo:g}"
-    if lo is None:
-        return f"<= {hi:g}"
-    return f"{lo:g}..{hi:g}"
+    """A number of the spec checked by :mod:`varteng.limits` (real, finite, in [lo, hi]); the
+    error names the key and its line."""
+    try:
+        if integer:
+            if isinstance(v, float):
+                raise VartengError(f"{key} must be a whole number, not {v!r}")
+            return float(limits.integer(v, key, None if lo is None else int(lo), None if hi is None else int(hi)))
+        return limits.finite(v, key, lo, hi)
+    except VartengError as e:
+        raise w.error(key, e.message.removeprefix(key).lstrip()) from None
 
 
 def _range(w: _Where, key: str, v: Any, lo: float | None = None, hi: float | None = None) -> Range:
@@ -261,15 +255,10 @@ TOP_KEYS = {"seed", "frames", "shard_frames", "rate", "scenes", "actions", "mix"
 def load_spec(path: str | Path) -> Spec:
     """Read and check the spec in the TOML file ``path``; relative file names in it are relative
     to its folder. Raises :class:`VartengError` naming the key (and line) of the first problem."""
+    from ..files import read_bytes_bounded
+
     p = Path(path)
-    try:
-        if not p.is_file():
-            raise VartengError("not a regular file" if p.exists() else "no such file", p)
-        if p.stat().st_size > MAX_SPEC_BYTES:
-            raise VartengError(f"spec larger than {MAX_SPEC_BYTES} bytes", p)
-        raw = p.read_bytes()
-    except OSError as e:
-        raise VartengError(f"cannot read the spec ({e.strerror})", p) from None
+    raw = read_bytes_bounded(p, MAX_SPEC_BYTES, what="dataset spec")
     try:
         text = raw.decode("utf-8")
         data = tomllib.loads(text)
@@ -289,13 +278,13 @@ def parse_spec(data: dict, base: str | Path = ".", text: str = "", path: str | N
     base = Path(base)
     kw: dict[str, Any] = {"path": path}
     if "seed" in data:
-        kw["seed"] = int(_num(w, "seed", data["seed"], 0, 2**63 - 1, integer=True))
+        kw["seed"] = int(_num(w, "seed", data["seed"], 0, limits.MAX_SEED, integer=True))
     if "frames" in data:
         kw["frames"] = int(_num(w, "frames", data["frames"], 1, MAX_FRAMES, integer=True))
     if "shard_frames" in data:
         kw["shard_frames"] = int(_num(w, "shard_frames", data["shard_frames"], 1, MAX_SHARD_FRAMES, integer=True))
     if "rate" in data:
-        kw["rate"] = _num(w, "rate", data["rate"], 1, 1000)
+        kw["rate"] = _num(w, "rate", data["rate"], 1, limits.MAX_FPS)
     kw["scenes"] = _scenes(w, data.get("scenes", [{"file": "humanoid"}]), base)
     if "actions" not in data:
         raise w.error("actions", "the spec names no actions (add an [[actions]] table, e.g. name = \"walk\")")
@@ -331,8 +320,8 @@ def _check_counts(spec: Spec, w: _Where) -> None:
                       f"(got {spec.duration:g} s)")
     if not 1 <= spec.frames <= MAX_FRAMES:
         raise w.error("frames", f"{spec.frames} is out of range 1..{MAX_FRAMES}")
-    if not 0 <= spec.seed < 2**63:
-        raise w.error("seed", f"{spec.seed} is out of range 0..2**63-1")
+    if not 0 <= spec.seed <= limits.MAX_SEED:
+        raise w.error("seed", f"{spec.seed} is out of range 0..{limits.MAX_SEED}")
 
 
 def _scenes(w: _Where, v: Any, base: Path) -> tuple[SceneSpec, ...]:
@@ -371,7 +360,7 @@ def _actions(w: _Where, v: Any, base: Path) -> tuple[ActionSpec, ...]:
         weight = _num(w, f"{key}.weight", a.get("weight", 1.0), 0)
         if weight <= 0:
             raise w.error(f"{key}.weight", "must be > 0")
-        speed = _num(w, f"{key}.speed", a.get("speed", 1.0), 0, 100)
+        speed = _num(w, f"{key}.speed", a.get("speed", 1.0), 0, limits.MAX_SPEED)
         if "name" in a:
             name = a["name"]
             if name not in BUILTIN_ACTIONS:
