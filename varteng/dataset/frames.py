@@ -150,15 +150,6 @@ class Frame:
     label: dict[str, Any]
 
 
-def placement_matrix(x: float, z: float, heading_deg: float) -> np.ndarray:
-    """(4, 4): a yaw of ``heading_deg`` about +Y, then a move to (x, 0, z) metres."""
-    from ..render.glmath import rotation_y
-
-    m = rotation_y(math.radians(heading_deg))
-    m[0, 3], m[2, 3] = x, z
-    return m
-
-
 def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
     """(n, J, 3) ``[u, v, visibility]``: pixel coordinates (OpenCV, pixel centres at integers) of
     camera-space joints (n, J, 3), visibility 2 where the joint is in the image and no surface of
@@ -222,16 +213,19 @@ class FrameRenderer:
             self._views[i] = got
         return got
 
-    def _pose(self, setup: FrameSetup, info: SceneInfo) -> tuple[np.ndarray, list]:
-        """World matrices (n, J, 4, 4) of the bodies (before placement) and their action records."""
+    def _pose(self, setup: FrameSetup, info: SceneInfo) -> tuple[np.ndarray, np.ndarray, list]:
+        """Each body's root transform (n, 4, 4: its placement, ``Player.set_root``, times the root
+        motion of its actions), its world matrices below the root (n, J, 4, 4), and its action
+        records. One fresh player a body, so nothing carries over from another frame."""
         from ..runtime import Player
 
         spec = self.spec
         sk = info.scene.skeleton
-        worlds, records = [], []
+        roots, worlds, records = [], [], []
         for b, body in enumerate(setup.bodies):
             seed = int(np.random.SeedSequence([spec.seed, 3, setup.index, b]).generate_state(1)[0])
             p = Player(info.scene, rate=spec.rate, seed=seed)
+            p.set_root((body.position[0], 0.0, body.position[1]), yaw=body.heading)
             rec = []
             played = False
             for k, (a, w) in enumerate(body.actions):
@@ -245,9 +239,10 @@ class FrameRenderer:
                     entry["time"] = float(h.time)
                     played = True
                 rec.append(entry)
-            worlds.append(np.array(p.world) if sk.n_joints else np.zeros((0, 4, 4)))
+            roots.append(np.array(p.root))
+            worlds.append(np.array(p.local_world) if sk.n_joints else np.zeros((0, 4, 4)))
             records.append(rec)
-        return np.stack(worlds), records
+        return np.stack(roots), np.stack(worlds), records
 
     def render(self, setup: FrameSetup) -> Frame:
         """Draw ``setup`` and compute its labels. :attr:`timings` then holds the seconds of each
@@ -261,8 +256,7 @@ class FrameRenderer:
         spec, info = self.spec, self.library.scenes[setup.scene]
         r, labels, key, fill = self._view(setup.scene)
         sk = info.scene.skeleton
-        world, records = self._pose(setup, info)
-        P = np.stack([placement_matrix(b.position[0], b.position[1], b.heading) for b in setup.bodies])
+        P, world, records = self._pose(setup, info)
         cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
                           elevation=setup.elevation, distance=setup.distance,
                           fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
@@ -278,7 +272,7 @@ class FrameRenderer:
         placed = np.matmul(P[:, None], world)
         ids, depth_m = labels.draw(placed, P, cam.view(), r.view_proj, self.size)
         t3 = pc()
-        label = self._label(setup, sk, info, cam, placed, ids, depth_m, records)
+        label = self._label(setup, sk, info, cam, P, placed, ids, depth_m, records)
         # metres -> units of depth_scale; the background clears to depth 0 already
         depth = np.rint(np.minimum(depth_m, 65535 * spec.depth_scale) * (1.0 / spec.depth_scale)).astype(np.uint16)
         frame = Frame(rgb, depth, ids, label)
@@ -297,7 +291,7 @@ class FrameRenderer:
         fill.intensity = 0.35 * setup.light_intensity
         fill.ambient_intensity = 0.0
 
-    def _label(self, setup, sk, info, cam, placed, ids, depth_m, records) -> dict[str, Any]:
+    def _label(self, setup, sk, info, cam, P, placed, ids, depth_m, records) -> dict[str, Any]:
         from ..render.labels import intrinsics, world_to_camera
 
         K = intrinsics(cam, self.size)
@@ -322,9 +316,8 @@ class FrameRenderer:
             "mask_ids": mask_ids,
             "depth_scale": self.spec.depth_scale,
             "actions": records,
-            "bodies": [{"position": [b.position[0], 0.0, b.position[1]], "heading": b.heading,
-                        "bbox": bb, "area": area}
-                       for b, (bb, area) in zip(setup.bodies, _boxes(ids, slots, n), strict=True)],
+            "bodies": [{"root": root.tolist(), "heading": b.heading, "bbox": bb, "area": area}
+                       for b, root, (bb, area) in zip(setup.bodies, P, _boxes(ids, slots, n), strict=True)],
             "scene": setup.scene,
             "camera": {"azimuth": setup.azimuth, "elevation": setup.elevation, "distance": setup.distance,
                        "focal_length": setup.focal_length, "target": list(setup.target)},
