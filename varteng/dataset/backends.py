@@ -49,11 +49,21 @@ def run_inline(spec: Spec, out: Path, shards: list[int], progress: Progress = _n
 
 
 # -- local processes ------------------------------------------------------------------------------
-def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, results) -> None:
+def share_cores(workers: int) -> None:
+    """Before a worker's EGL context exists: let llvmpipe (Mesa's CPU rasteriser) use this
+    worker's share of the cores, so N workers do not run N × cores rendering threads (a user's
+    own ``LP_NUM_THREADS`` wins)."""
+    import os
+
+    os.environ.setdefault("LP_NUM_THREADS", str(max(1, (os.cpu_count() or 1) // max(1, workers))))
+
+
+def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, results, workers: int = 1) -> None:
     """A worker process: one FrameRenderer (one EGL context) for its life, shards from ``tasks``
     until a None arrives; every frame and every finished shard reported on ``results``."""
     from .frames import FrameRenderer
 
+    share_cores(workers)
     try:
         r = FrameRenderer(spec, device)
     except Exception as e:  # noqa: BLE001 - reported to the coordinator, which ends the run
@@ -83,6 +93,7 @@ class _Pool:
         self.mp = mp.get_context("spawn")
         self.spec, self.out, self.gpus = spec, str(out), gpus_per_worker
         self.results = self.mp.Queue()
+        self.n = n
         self.procs: dict[int, tuple] = {}
         self.started = 0
         for _ in range(n):
@@ -93,7 +104,7 @@ class _Pool:
         self.started += 1
         device = wid if self.gpus > 0 else None
         tasks = self.mp.Queue()
-        p = self.mp.Process(target=_worker_main, args=(wid, self.spec, self.out, device, tasks, self.results),
+        p = self.mp.Process(target=_worker_main, args=(wid, self.spec, self.out, device, tasks, self.results, self.n),
                             name=f"varteng-dataset-{wid}", daemon=True)
         p.start()
         self.procs[wid] = (p, tasks)
@@ -178,9 +189,10 @@ def _replace_dead(pool: _Pool, busy: dict, pending: deque, partial: dict, attemp
 class ShardWorker:
     """The body of a Ray actor: one FrameRenderer (one EGL context) for the actor's life."""
 
-    def __init__(self, spec: Spec, out: str, gpus: float):
+    def __init__(self, spec: Spec, out: str, gpus: float, workers_per_node: int = 1):
         from .frames import FrameRenderer
 
+        share_cores(workers_per_node)
         device = None
         if gpus > 0:
             import ray
@@ -231,7 +243,7 @@ def run_ray(spec: Spec, out: Path, shards: list[int], workers: int, address: str
     Actor = ray.remote(num_cpus=1, num_gpus=gpus_per_worker, max_restarts=0)(ShardWorker)
 
     def spawn():
-        return Actor.remote(spec, str(Path(out).resolve()), gpus_per_worker)
+        return Actor.remote(spec, str(Path(out).resolve()), gpus_per_worker, workers)
 
     actors = [spawn() for _ in range(workers)]
     pids = ray.get([a.pid.remote() for a in actors])
