@@ -158,3 +158,17 @@ def test_no_call_sequence_makes_a_non_finite_pose(scene, seq):
     p.step(2)
     assert np.isfinite(p.pose).all() and np.isfinite(p.world).all()
     assert len(p.poll_events()) <= 12 * (limits.MAX_EVENTS_PER_TICK + 2)
+
+
+def test_action_edits_are_bounded(scene):
+    a = ramp(scene.skeleton, loop="repeat")
+    p = varteng.Player(scene)
+    p.play(a)
+    for call, name in ((a.set_duration, "duration"), (a.set_speed, "speed")):
+        for value in (1e308, math.nan, "2"):
+            with pytest.raises(VartengError, match=name):
+                call(value)
+    with pytest.raises(VartengError, match="key time"):
+        a.add_key("R_armJoint", "FLEX", 1e308, 0.5)
+    p.step(3)
+    assert np.isfinite(p.pose).all() and np.isfinite(p.world).all()

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 from lxml import etree
 
+from ... import limits
 from ...errors import FileFormatError, UnknownNameError, VartengError
 from ...scene.model import DOF_IDS
 from ...scene.skeleton import DOF_ALIASES
@@ -287,10 +288,7 @@ class KeyframeAction:
 
     @staticmethod
     def _check_time(time: float) -> float:
-        t = float(time)
-        if not math.isfinite(t) or t < 0:
-            raise VartengError(f"key time {time!r} must be a finite number of seconds >= 0")
-        return t
+        return limits.finite(time, "key time", 0.0, limits.MAX_TIME)
 
     def validate(self) -> None:
         """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
@@ -486,8 +484,8 @@ class KeyframeAction:
                 raise VartengError(f"{n} {v} s must be >= 0 and shorter than the action ({T} s)")
 
     def set_speed(self, speed: float) -> None:
-        s = float(speed)
-        if not math.isfinite(s) or s <= 0:
+        s = limits.finite(speed, "speed", 0.0, limits.MAX_SPEED)
+        if s <= 0:
             raise VartengError(f"speed {speed!r} must be > 0")
         self.speed = s
         self._version += 1
@@ -502,9 +500,9 @@ class KeyframeAction:
 
     def set_duration(self, duration: float | None) -> None:
         if duration is not None:
-            d = float(duration)
+            d = limits.finite(duration, "duration", 0.0, limits.MAX_TIME)
             last = self._last_key_time()
-            if not math.isfinite(d) or d < last:
+            if d < last:
                 raise VartengError(f"duration {duration!r} s must be finite and >= the last key ({last} s)")
             duration = d
         self.duration = duration
