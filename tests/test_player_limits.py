@@ -172,3 +172,15 @@ def test_action_edits_are_bounded(scene):
         a.add_key("R_armJoint", "FLEX", 1e308, 0.5)
     p.step(3)
     assert np.isfinite(p.pose).all() and np.isfinite(p.world).all()
+
+
+def test_subnormal_fades_and_key_spacing_stay_finite(scene):
+    sk = scene.skeleton
+    a = ramp(sk)
+    a.add_key("R_armJoint", "FLEX", 5e-324, 0.5)  # two keys 5e-324 s apart
+    p = varteng.Player(scene, rate=60)
+    h = p.play(a, fade=5e-324)
+    p.step(2)
+    h.stop(fade=5e-324)
+    p.step(2)
+    assert not h.playing and np.isfinite(p.pose).all() and np.isfinite(p.world).all()

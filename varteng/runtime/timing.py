@@ -11,6 +11,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+_SHORTEST = 1e-9  # s
+
 
 @dataclass(frozen=True)
 class ActionTime:
@@ -102,10 +104,11 @@ class Envelope:
     def value(self, tick: int) -> float:
         """The weight factor at ``tick``."""
         w = 1.0
-        if self.fade_in > 0:
+        # a fade shorter than _SHORTEST is none (dividing by 5e-324 s would overflow)
+        if self.fade_in > _SHORTEST:
             w = min(max((tick - self.start_tick) / self.tick_rate / self.fade_in, 0.0), 1.0)
         if self.stop_tick is not None:
-            if self.fade_out <= 0:
+            if self.fade_out <= _SHORTEST:
                 return 0.0
             w = min(w, self.stop_from * (1.0 - (tick - self.stop_tick) / self.tick_rate / self.fade_out))
         return max(w, 0.0)

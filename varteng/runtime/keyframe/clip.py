@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ...errors import FileFormatError, UnknownNameError
+from ...limits import MIN_INTERVAL
 from .. import interp
 from ..interp import bezier as _bezier
 from ..looping import loop_time
@@ -104,7 +105,7 @@ def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> 
     for i, ty in enumerate(types):
         s = i + 1
         dt = t[i + 1] - t[i]
-        inv_dt[s] = 1.0 / dt
+        inv_dt[s] = 1.0 / dt if dt >= MIN_INTERVAL else 0.0  # a shorter segment jumps (1/dt would overflow)
         v0, v1 = v[i], v[i + 1]
         ka, kb = keys[i], keys[i + 1]
         if ty == "step":
