@@ -158,3 +158,29 @@ def test_no_call_sequence_makes_a_non_finite_pose(scene, seq):
     p.step(2)
     assert np.isfinite(p.pose).all() and np.isfinite(p.world).all()
     assert len(p.poll_events()) <= 12 * (limits.MAX_EVENTS_PER_TICK + 2)
+
+
+def test_action_edits_are_bounded(scene):
+    a = ramp(scene.skeleton, loop="repeat")
+    p = varteng.Player(scene)
+    p.play(a)
+    for call, name in ((a.set_duration, "duration"), (a.set_speed, "speed")):
+        for value in (1e308, math.nan, "2"):
+            with pytest.raises(VartengError, match=name):
+                call(value)
+    with pytest.raises(VartengError, match="key time"):
+        a.add_key("R_armJoint", "FLEX", 1e308, 0.5)
+    p.step(3)
+    assert np.isfinite(p.pose).all() and np.isfinite(p.world).all()
+
+
+def test_subnormal_fades_and_key_spacing_stay_finite(scene):
+    sk = scene.skeleton
+    a = ramp(sk)
+    a.add_key("R_armJoint", "FLEX", 5e-324, 0.5)  # two keys 5e-324 s apart
+    p = varteng.Player(scene, rate=60)
+    h = p.play(a, fade=5e-324)
+    p.step(2)
+    h.stop(fade=5e-324)
+    p.step(2)
+    assert not h.playing and np.isfinite(p.pose).all() and np.isfinite(p.world).all()
