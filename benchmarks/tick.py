@@ -20,7 +20,7 @@ def _player(varteng, scene, n: int, dtype):
 
     p = varteng.Player(scene, rate=60, bodies=n, dtype=dtype)
     phase = np.random.default_rng(n).uniform(0.0, CYCLE, n)
-    p.play(varteng.walk_action(scene), offset=-phase if n > 1 else -float(phase[0]))
+    p.play(varteng.walk_action(scene), offset=-phase if n > 1 else -float(phase[0]), root_motion="in_place")
     return p
 
 

@@ -45,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     # -- varteng: a scene, a player on the fixed clock, a renderer on the host's context --------
     scene = varteng.humanoid()
     player = varteng.Player(scene, rate=60)
-    player.play(varteng.walk_action(scene))
+    player.play(varteng.walk_action(scene), root_motion="in_place")  # walking on the spot, in view
     renderer = Renderer(ctx, scene)
     view_w = w * 2 // 3
     renderer.set_view(40.0, 12.0, aspect=view_w / h)

@@ -53,8 +53,8 @@ def test_baseline_walk_equals_the_player(scene):
             q.tick_once()
         body.update(k / 60)
         shifted.update(k / 60)
-        np.testing.assert_allclose(body.world_matrices(), p.world, atol=1e-12)
-        np.testing.assert_allclose(shifted.world_matrices(), q.world, atol=1e-12)
+        np.testing.assert_allclose(body.world_matrices(), p.local_world, atol=1e-12)
+        np.testing.assert_allclose(shifted.world_matrices(), q.local_world, atol=1e-12)
     # and it is moving: two ticks apart the legs differ
     a = body.world_matrices().copy()
     body.update(201 / 60)

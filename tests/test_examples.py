@@ -32,6 +32,10 @@ def test_dataset_writes_frames_poses_and_cameras(tmp_path):
     d = np.load(out)
     assert d["images"].shape == (6, 72, 96, 3) and d["images"].dtype == np.uint8
     assert d["poses"].shape == (6, 36) and d["cameras"].shape == (6, 3)
+    # the joints' world positions: the hips above the root, which walked forward (+Z)
+    assert d["joints"].shape == (6, 16, 3) and d["roots"].shape == (6, 4, 4)
+    np.testing.assert_allclose(d["joints"][:, 0, [0, 2]], d["roots"][:, [0, 2], 3], atol=0.05)
+    assert d["roots"][-1, 2, 3] > d["roots"][0, 2, 3]
     assert (np.diff(d["times"]) >= 0).all()
     for img in d["images"]:
         assert background_mask(img).mean() > 0.05  # a body and a floor in every frame

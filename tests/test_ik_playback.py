@@ -27,7 +27,7 @@ def test_planted_foot_stays_on_its_target_through_a_walk_cycle(method):
     scene = varteng.humanoid()
     p = varteng.Player(scene, rate=60)
     walk = varteng.walk_action(scene)
-    p.play(walk)
+    p.play(walk, root_motion="in_place")  # the pin holds a point of the standing body
     p.step(1)
     target = point_of(p, "L_footJoint")  # where the left foot is now, on the ground at heel strike
     free = []
@@ -49,7 +49,7 @@ def test_planted_foot_stays_on_its_target_through_a_walk_cycle(method):
 def test_pins_on_a_crowd_with_a_target_per_body():
     scene = varteng.humanoid()
     p = varteng.Player(scene, rate=60, bodies=3)
-    p.play(varteng.walk_action(scene))
+    p.play(varteng.walk_action(scene), root_motion="in_place")
     p.step(1)
     targets = np.array([point_of(p, "R_footJoint", b) for b in range(3)]) + [[0, 0, 0], [0, 0.05, 0], [0.02, 0.1, 0.05]]
     p.constraints.append(ik.Pin("R_footJoint", targets, method="two-bone"))
@@ -63,7 +63,7 @@ def test_weight_fade_and_release():
     scene = varteng.humanoid()
     p, twin = varteng.Player(scene, rate=10), varteng.Player(scene, rate=10)  # the twin: no pins
     for q in (p, twin):
-        q.play(varteng.walk_action(scene))
+        q.play(varteng.walk_action(scene), root_motion="in_place")
 
     def step():
         p.step(1)

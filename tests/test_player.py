@@ -38,7 +38,7 @@ def test_pose_shapes(scene):
     c.play(varteng.walk_action(scene))
     c.step(3)
     assert c.pose.shape == (5, sk.n_dofs) and c.world.shape == (5, sk.n_joints, 4, 4)
-    np.testing.assert_allclose(c.world, sk.forward(c.pose))
+    np.testing.assert_allclose(c.local_world, sk.forward(c.pose))  # world: the roots on top
 
 
 def test_linear_ramp_sampled_at_tick_times(scene):
@@ -291,7 +291,7 @@ def test_constraints_run_after_blend_before_fk(scene):
     p.step(2)
     assert calls == [(2, sk.n_dofs)] * 2
     assert np.all(p.pose[:, d] == 1.0)
-    np.testing.assert_allclose(p.world, sk.forward(p.pose))
+    np.testing.assert_allclose(p.local_world, sk.forward(p.pose))
 
 
 def test_replays_bit_identical(scene):

@@ -220,8 +220,8 @@ def test_root_channel_reads_and_round_trips_through_xml(tmp_path):
 
 def test_root_key_edits():
     scene = varteng.humanoid()
-    act = varteng.walk_action(scene)
-    assert act.root_version >= 0
+    act = varteng.walk_action(scene, root=False)
+    assert act.root_version >= 0 and act.root == []
     v = act.root_version
     act.set_root_key(0.2, (0, 0, 0.3))
     act.set_root_key(0.1, (0, 0, 0.1), rt.quat_from_euler(10, 0, 0))

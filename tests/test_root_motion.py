@@ -19,7 +19,7 @@ def scene():
 def travelling(scene, speed=1.3, turn=0.0, bob=0.02, keys=23, length=1.1, name="travel"):
     """The built-in walk's DOFs with a root channel going ``speed`` m/s forward, turning ``turn``
     degrees a loop, bobbing ``bob`` m twice a loop."""
-    act = varteng.walk_action(scene)
+    act = varteng.walk_action(scene, root=False)
     act.name = name
     for i in range(keys):
         t = length * i / (keys - 1)
@@ -30,7 +30,7 @@ def travelling(scene, speed=1.3, turn=0.0, bob=0.02, keys=23, length=1.1, name="
 
 def still(scene, name="stop"):
     """A standing action with a root channel at identity."""
-    act = varteng.walk_action(scene)
+    act = varteng.walk_action(scene, root=False)
     act.name = name
     act.set_root_key(0.0)
     act.set_root_key(act.length)
@@ -126,16 +126,17 @@ def test_walk_to_stop_crossfade_moves_the_root_continuously(scene):
 
 def test_modes_defaults_and_bad_arguments(scene):
     p = varteng.Player(scene)
-    assert p.play(varteng.walk_action(scene)).root_motion == "in_place"
+    assert p.play(varteng.walk_action(scene, root=False)).root_motion == "in_place"
+    assert p.play(varteng.walk_action(scene)).root_motion == "apply"  # the built-in walk travels
     assert p.play(travelling(scene)).root_motion == "apply"
     with pytest.raises(VartengError, match="root_motion"):
         p.play(travelling(scene), root_motion="teleport")
     with pytest.raises(VartengError, match="no root channel"):
-        p.play(varteng.walk_action(scene), root_motion="apply")
+        p.play(varteng.walk_action(scene, root=False), root_motion="apply")
     with pytest.raises(VartengError, match="contradict"):
         p.play(travelling(scene), root_motion="in_place", plant_feet=True)
     with pytest.raises(VartengError, match="contradict"):
-        p.play(varteng.walk_action(scene), plant_feet=True)
+        p.play(varteng.walk_action(scene, root=False), plant_feet=True)
 
 
 def test_in_place_and_joint_mover_leave_the_root_alone(scene):

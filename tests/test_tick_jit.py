@@ -306,4 +306,4 @@ def test_fused_pass_times_its_stages(scene):
     assert p.jit_ticks == 4
     assert prof["blend"] > 0 and prof["fk"] > 0
     assert prof["blend"] + prof["fk"] <= prof["total"]
-    np.testing.assert_allclose(p.world, scene.skeleton.forward(p.pose), rtol=0, atol=1e-6)
+    np.testing.assert_allclose(p.local_world, scene.skeleton.forward(p.pose), rtol=0, atol=1e-6)

@@ -1,5 +1,8 @@
-"""``varteng demo`` (``make demo``): the built-in humanoid walking for 4 s at 30 fps, 640×480,
-rendered headless to ``out/walk.mp4``, with a contact sheet of 8 frames in ``out/walk.png``."""
+"""``varteng demo`` (``make demo``): the built-in humanoid walking across the floor for 4 s at 30
+fps, 640×480, rendered headless to ``out/walk.mp4``, with a contact sheet of 8 frames in
+``out/walk.png``. The walk's root motion carries the body forward with its feet planted
+(``play(..., plant_feet=True)``); the camera follows it (its target moves with the body's root
+through the renderer's public camera), so the floor grid slides by underneath."""
 
 from __future__ import annotations
 
@@ -25,13 +28,19 @@ def run(args) -> int:
     fps, size = 30.0, (640, 480)
     out = Path(args.out)
     scene = humanoid()
-    player = make_player(scene, [walk(scene)])
+    player = make_player(scene, [])
+    player.play(walk(scene), plant_feet=True)
     ticks = video_ticks(args.seconds, fps, float(player.rate))
     pick = set(np.linspace(0, len(ticks) - 1, 8).round().astype(int).tolist())
     kept = []
     with Offscreen(size, samples=4) as surf:
         r = Renderer(surf.ctx, scene)
-        r.set_view(35.0, 12.0)
+        r.set_view(55.0, 12.0, 3.6)
+        start = np.array(r.camera.target, dtype=np.float64)
+
+        def follow(p, rend) -> None:  # the camera keeps the body in the middle of the frame
+            root = p.root_matrices()[0]
+            rend.camera.target = start + [root[0, 3], 0.0, root[2, 3]]
 
         def keep(it):
             for k, f in enumerate(it):
@@ -40,10 +49,11 @@ def run(args) -> int:
                     kept.append(np.asarray(small))
                 yield f
 
-        n = write_video(out / "walk.mp4", keep(frames(player, r, surf, ticks)), fps, total=len(ticks))
+        n = write_video(out / "walk.mp4", keep(frames(player, r, surf, ticks, each=follow)), fps, total=len(ticks))
         r.release()
     save_image(out / "walk.png", contact_sheet(kept, columns=4))
-    print(f"varteng demo: the humanoid walking, {n} frames at {fps:g} fps, {size[0]}x{size[1]}")
+    dist = float(np.hypot(*player.root_matrices()[0, [0, 2], 3]))
+    print(f"varteng demo: the humanoid walking {dist:.1f} m, {n} frames at {fps:g} fps, {size[0]}x{size[1]}")
     print(f"  video:         {(out / 'walk.mp4').resolve()}")
     print(f"  contact sheet: {(out / 'walk.png').resolve()} (8 frames)")
     return 0

@@ -62,16 +62,14 @@ def run(args) -> int:
     from ..render import Renderer, Window, parse_size
     from ..render.viewer import Controls
     from .inputs import load_inputs
-    from .render import apply_camera
+    from .render import apply_camera, draw_player
 
     size = parse_size(args.size)
     scene, actions = load_inputs(args.scene, args.actions)
     session = Session(scene, actions, args.bodies, args.watch)
     with Window(size, title=f"varteng play — {scene.description or 'scene'}") as win:
         r = Renderer(win.ctx, scene, skeleton=args.skeleton)
-        from ..render import grid_placement
-
-        r.set_placement(grid_placement(args.bodies))
+        r.set_placement(session.player.root_matrices())
         apply_camera(r, args.camera, size[0] / size[1])
         g = win.glfw
 
@@ -88,7 +86,7 @@ def run(args) -> int:
             session.advance(min(now - last, 0.25))  # a stall is not replayed as a burst of ticks
             last = now
             fbo = win.begin()
-            r.draw(session.player.world, fbo, viewport=(0, 0, *win.size))
+            draw_player(r, session.player, fbo, viewport=(0, 0, *win.size))
             win.swap()
             n += 1
             if args.frames and n >= args.frames:

@@ -23,7 +23,8 @@ def register(sub) -> None:
                    help="time of a PNG's frame in seconds (default 0)")
     p.add_argument("--size", default="640x480", metavar="WxH", help="image size in pixels (default 640x480)")
     p.add_argument("--bodies", type=int, default=1, metavar="N",
-                   help="a crowd of N bodies on a grid one metre apart (default 1)")
+                   help="a crowd of N bodies starting on a grid one metre apart, at random phases and "
+                        "headings (default 1)")
     p.add_argument("--camera", metavar="AZ,EL,DIST",
                    help="azimuth and elevation in degrees, distance in metres (default: frame the bodies)")
     p.add_argument("--skeleton", action="store_true", help="draw the skeleton overlay (pivots and bones)")
@@ -32,9 +33,11 @@ def register(sub) -> None:
 
 
 def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool = False, seed: int = 0):
-    """A player with every action playing from time 0; a crowd starts each body at its own phase."""
+    """A player with every action playing from time 0; a crowd starts on a grid one metre apart
+    (:func:`varteng.render.grid_placement`), each body at its own phase and heading."""
     import numpy as np
 
+    from ..render import grid_placement
     from ..runtime import Player
 
     if bodies < 1:
@@ -42,7 +45,9 @@ def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool
     p = Player(scene, rate=rate, bodies=bodies, seed=seed)
     offsets = 0.0
     if bodies > 1:  # a crowd walking in step looks mechanical: start each part-way in, up to 1 s
-        offsets = -np.random.default_rng(seed).uniform(0.0, 1.0, bodies)
+        rng = np.random.default_rng(seed)
+        offsets = -rng.uniform(0.0, 1.0, bodies)
+        p.set_root(grid_placement(bodies)[:, :3, 3], yaw=rng.uniform(-180.0, 180.0, bodies))
     if watch and not any(isinstance(a, (str, Path)) for a in actions):
         import warnings
 
@@ -70,11 +75,22 @@ def apply_camera(renderer, text: str | None, aspect: float) -> None:
         renderer.set_view(az, el, dist, aspect)
 
 
-def frames(player, renderer, surface, ticks):
-    """Rendered frames (H, W, 3) uint8 at each tick of ``ticks`` (ascending)."""
+def draw_player(renderer, player, framebuffer=None, viewport=None):
+    """Draw every body of ``player`` where its root transform puts it: the roots are the
+    renderer's placement (so its culling, floor and framing follow the bodies as they walk) and
+    ``player.local_world`` its world matrices."""
+    renderer.set_placement(player.root_matrices())
+    return renderer.draw(player.local_world, framebuffer, viewport=viewport)
+
+
+def frames(player, renderer, surface, ticks, each=None):
+    """Rendered frames (H, W, 3) uint8 at each tick of ``ticks`` (ascending); ``each(player,
+    renderer)``, if given, runs before each frame is drawn (a camera that follows)."""
     for t in ticks:
         advance_to(player, t)
-        renderer.draw(player.world, surface.fbo)
+        if each is not None:
+            each(player, renderer)
+        draw_player(renderer, player, surface.fbo)
         yield surface.read()
 
 
@@ -89,7 +105,7 @@ def video_ticks(seconds: float, fps: float, rate: float) -> list[int]:
 
 
 def run(args) -> int:
-    from ..render import Offscreen, Renderer, grid_placement, parse_size, save_image, write_video
+    from ..render import Offscreen, Renderer, parse_size, save_image, write_video
 
     out = Path(args.output)
     ext = out.suffix.lower()
@@ -104,7 +120,7 @@ def run(args) -> int:
     rate = float(player.rate)
     with Offscreen(size, samples=args.samples) as surf:
         r = Renderer(surf.ctx, scene, skeleton=args.skeleton)
-        r.set_placement(grid_placement(args.bodies))
+        r.set_placement(player.root_matrices())
         apply_camera(r, args.camera, size[0] / size[1])
         if ext == ".png":
             (img,) = frames(player, r, surf, [int(round(args.at * rate))])

@@ -147,7 +147,7 @@ class Editor:
             self.path = Path(action)
         else:
             act = self._as_keyframe(action)
-        self.handle = self.player.play(act)
+        self.handle = self.player.play(act, root_motion="in_place")
         self.handle.pause()
         self._refresh()
         if self.path is not None:
@@ -225,7 +225,7 @@ class Editor:
         h = self.handle
         if h.finished or h.stopped:
             act = h.action
-            self.handle = self.player.play(act)
+            self.handle = self.player.play(act, root_motion="in_place")
             self.handle.pause()
             self.handle.seek(max(self.length - _END_EPS, 0.0))
 

@@ -7,6 +7,8 @@
 - :func:`sole_contacts`: every foot's heel and toe in world space, and the contact update with
   hysteresis (:meth:`varteng.runtime.contacts.Feet.points_in` then
   :meth:`varteng.runtime.contacts.FootContacts.update`).
+- :func:`footlock_step`: one damped least-squares step of the planted-feet solver
+  (:meth:`varteng.runtime.ik.FootLock._solve`), the analytic Jacobian per foot.
 
 Both give what the numpy reference gives (``tests/test_root_motion.py`` checks them equal); the
 numpy code stays the reference and serves every other case. Bodies are independent, so both run
@@ -189,7 +191,7 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
 
 @_jit
 def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,
-                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, b0, b1):
+                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, b0, b1):
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
@@ -265,6 +267,137 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
                 slip[b, f, 0] += mx
                 slip[b, f, 2] += mz
             change[b, f] = c
+            low_out[b, f] = low
             down[b, f] = now
             height[b, f] = h
             speed[b, f] = v
+
+
+@_jit
+def footlock_step(W, pose, pts, target, mask, joints, dofs, dof_joint, dof_slot, joint_dofs, parent, offset,
+                  axis, centre, K, aaT, lo, hi, has_evo, evo, lam2, moved, b0, b1):
+    """One damped least-squares step of FootLock._solve for bodies b0:b1 (rows of the subset):
+    each masked foot's point ``pts[b, f]`` (foot coordinates) towards ``target[b, f]`` by its
+    leg DOFs ``dofs[f]`` (-1 padded), with the analytic Jacobian from the world matrices ``W``
+    (b, J, 4, 4) of ``pose`` (b, D), which is changed in place (clamped to [0, 1]); ``moved``
+    (b, F) gets the error each foot started from (m)."""
+    F, n = dofs.shape
+    Jm = np.zeros((3, n))
+    R = np.empty((3, 3))
+    R2 = np.empty((3, 3))
+    Re = np.empty((3, 3))
+    t = np.empty(3)
+    c = np.empty(3)
+    v = np.empty(3)
+    for b in range(b0, b1):
+        for f in range(F):
+            if not mask[b, f]:
+                moved[b, f] = 0.0
+                continue
+            jf = joints[f]
+            px, py, pz = pts[b, f, 0], pts[b, f, 1], pts[b, f, 2]
+            Wf = W[b, jf]
+            nx = Wf[0, 0] * px + Wf[0, 1] * py + Wf[0, 2] * pz + Wf[0, 3]
+            ny = Wf[1, 0] * px + Wf[1, 1] * py + Wf[1, 2] * pz + Wf[1, 3]
+            nz = Wf[2, 0] * px + Wf[2, 1] * py + Wf[2, 2] * pz + Wf[2, 3]
+            ex, ey, ez = target[b, f, 0] - nx, target[b, f, 1] - ny, target[b, f, 2] - nz
+            moved[b, f] = math.sqrt(ex * ex + ey * ey + ez * ez)
+            for k in range(n):
+                d = dofs[f, k]
+                Jm[0, k] = 0.0
+                Jm[1, k] = 0.0
+                Jm[2, k] = 0.0
+                if d < 0:
+                    continue
+                j = dof_joint[d]
+                par = parent[j]
+                # base = W[par] @ offset[j] (rows 0..2)
+                for r in range(3):
+                    for q in range(3):
+                        acc = 0.0
+                        for m in range(3):
+                            pw = W[b, par, r, m] if par >= 0 else (1.0 if r == m else 0.0)
+                            acc += pw * offset[j, m, q]
+                        R[r, q] = acc
+                    acc = offset[j, r, 3] if par < 0 else W[b, par, r, 3]
+                    if par >= 0:
+                        for m in range(3):
+                            acc += W[b, par, r, m] * offset[j, m, 3]
+                    t[r] = acc
+                for s_ in range(dof_slot[d]):
+                    e = joint_dofs[j, s_]
+                    a = lo[e] + pose[b, e] * (hi[e] - lo[e])
+                    ca, sa = math.cos(a), math.sin(a)
+                    for r in range(3):
+                        for q in range(3):
+                            Re[r, q] = (ca if r == q else 0.0) + sa * K[e, r, q] + (1.0 - ca) * aaT[e, r, q]
+                    _dof_centre(e, pose[b, e], centre, has_evo, evo, c)
+                    # t += R @ (c - Re c); R = R @ Re
+                    for r in range(3):
+                        v[r] = c[r] - (Re[r, 0] * c[0] + Re[r, 1] * c[1] + Re[r, 2] * c[2])
+                    for r in range(3):
+                        t[r] += R[r, 0] * v[0] + R[r, 1] * v[1] + R[r, 2] * v[2]
+                    for r in range(3):
+                        for q in range(3):
+                            R2[r, q] = R[r, 0] * Re[0, q] + R[r, 1] * Re[1, q] + R[r, 2] * Re[2, q]
+                    for r in range(3):
+                        for q in range(3):
+                            R[r, q] = R2[r, q]
+                _dof_centre(d, pose[b, d], centre, has_evo, evo, c)
+                ax = R[0, 0] * axis[d, 0] + R[0, 1] * axis[d, 1] + R[0, 2] * axis[d, 2]
+                ay = R[1, 0] * axis[d, 0] + R[1, 1] * axis[d, 1] + R[1, 2] * axis[d, 2]
+                az = R[2, 0] * axis[d, 0] + R[2, 1] * axis[d, 1] + R[2, 2] * axis[d, 2]
+                cx = R[0, 0] * c[0] + R[0, 1] * c[1] + R[0, 2] * c[2] + t[0]
+                cy = R[1, 0] * c[0] + R[1, 1] * c[1] + R[1, 2] * c[2] + t[1]
+                cz = R[2, 0] * c[0] + R[2, 1] * c[1] + R[2, 2] * c[2] + t[2]
+                lx, ly, lz = nx - cx, ny - cy, nz - cz
+                span = hi[d] - lo[d]
+                Jm[0, k] = (ay * lz - az * ly) * span
+                Jm[1, k] = (az * lx - ax * lz) * span
+                Jm[2, k] = (ax * ly - ay * lx) * span
+            # A = J J^T + lam2 I (3x3, symmetric), y = A^-1 e by Cramer's rule, dq = J^T y
+            a00 = lam2
+            a01 = 0.0
+            a02 = 0.0
+            a11 = lam2
+            a12 = 0.0
+            a22 = lam2
+            for k in range(n):
+                a00 += Jm[0, k] * Jm[0, k]
+                a01 += Jm[0, k] * Jm[1, k]
+                a02 += Jm[0, k] * Jm[2, k]
+                a11 += Jm[1, k] * Jm[1, k]
+                a12 += Jm[1, k] * Jm[2, k]
+                a22 += Jm[2, k] * Jm[2, k]
+            c00 = a11 * a22 - a12 * a12
+            c01 = a02 * a12 - a01 * a22
+            c02 = a01 * a12 - a02 * a11
+            det = a00 * c00 + a01 * c01 + a02 * c02
+            if det == 0.0:
+                continue
+            c11 = a00 * a22 - a02 * a02
+            c12 = a01 * a02 - a00 * a12
+            c22 = a00 * a11 - a01 * a01
+            y0 = (c00 * ex + c01 * ey + c02 * ez) / det
+            y1 = (c01 * ex + c11 * ey + c12 * ez) / det
+            y2 = (c02 * ex + c12 * ey + c22 * ez) / det
+            for k in range(n):
+                d = dofs[f, k]
+                if d < 0:
+                    continue
+                nv = pose[b, d] + Jm[0, k] * y0 + Jm[1, k] * y1 + Jm[2, k] * y2
+                pose[b, d] = 0.0 if nv < 0.0 else (1.0 if nv > 1.0 else nv)
+
+
+@_jit
+def _dof_centre(d, p, centre, has_evo, evo, out):
+    """The rotation centre of DOF d at position p (its evoluta moves it), into out (3,)."""
+    out[0] = centre[d, 0]
+    out[1] = centre[d, 1]
+    out[2] = centre[d, 2]
+    if has_evo[d]:
+        u = 0.0 if p < 0.0 else (1.0 if p > 1.0 else p)
+        w = 1.0 - u
+        b0, b1, b2, b3 = w * w * w, 3.0 * w * w * u, 3.0 * w * u * u, u * u * u
+        for r in range(3):
+            out[r] += b0 * evo[d, 0, r] + b1 * evo[d, 1, r] + b2 * evo[d, 2, r] + b3 * evo[d, 3, r]

@@ -137,8 +137,8 @@ class FootContacts:
     """
 
     def __init__(self, skeleton, bodies: int, feet: Sequence[str] | None = None, *, floor: float = 0.0,
-                 down_height: float = 0.03, up_height: float = 0.05, down_speed: float = 0.25,
-                 up_speed: float = 0.5):
+                 down_height: float = 0.03, up_height: float = 0.05, down_speed: float = 0.1,
+                 up_speed: float = 0.2):
         vals = {"floor": floor, "down_height": down_height, "up_height": up_height,
                 "down_speed": down_speed, "up_speed": up_speed}
         for n, v in vals.items():
@@ -161,6 +161,7 @@ class FootContacts:
         self.lowest = np.zeros((self.bodies, F, 3))
         self.slip = np.zeros((self.bodies, F, 3))
         self.change = np.zeros((self.bodies, F), dtype=np.int8)
+        self.low = np.zeros((self.bodies, F), dtype=np.int64)  # 0: the heel is lowest, 1: the toe
         self._prev_points: np.ndarray | None = None
         self._has_prev = False
         self.tick = -1  # the tick of the last update
@@ -202,7 +203,7 @@ class FootContacts:
                 np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
                 self._prev_points, float(dt), self.floor, self.down_height, self.up_height, self.down_speed,
                 self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest,
-                self.change)
+                self.change, self.low)
         kern = _root_jit.sole_contacts
         kern(*args, 0, self.bodies)  # cheap: one thread (a hand-off to the FK threads costs more)
         self._has_prev = True
@@ -246,6 +247,7 @@ class FootContacts:
         self.height[:] = height
         self.speed[:] = speed
         self.change[:] = came.astype(np.int8) - left.astype(np.int8)
+        self.low[:] = low
 
 
 def _jit_on() -> bool:

@@ -552,6 +552,8 @@ class Player:
 
             if not any(isinstance(c, FootLock) for c in self.constraints):
                 self.constraints.append(FootLock())
+            if self._contacts is None:
+                self.track_contacts()
         h.path = Path(path) if path is not None else None
         self._handles.append(h)
         self._stale = True

@@ -7,7 +7,7 @@ strike; the left leg is the same curve half a cycle later. The humanoid's axes m
 angle the anatomical motion named (tools/make_humanoid.py): thigh FLEX swings the leg forward,
 knee (leg) FLEX bends it back, foot FLEX lifts the toes, arm FLEX swings the arm forward.
 
-- thighs: +26° at heel strike to -10° at push-off; knees: a small bend on loading, ~58° in swing;
+- thighs: +29° at heel strike to -13° at push-off; knees: a small bend on loading, ~58° in swing;
   ankles: plantar flexion at push-off, lifted toes in late stance;
 - arms counter-swing (±12°): each arm is forward when the opposite thigh is (so arm FLEX is
   opposite to the same-side thigh's), elbows bent 15–25°;
@@ -16,6 +16,15 @@ knee (leg) FLEX bends it back, foot FLEX lifts the toes, arm FLEX swings the arm
 
 Interpolation is periodic Catmull-Rom (the last key closes the cycle), so the motion is smooth
 across the loop.
+
+**Root channel.** The walk travels: its root channel (:attr:`KeyframeAction.root`) is the root
+motion extracted from its own legs (:class:`varteng.runtime.contacts.Extractor`, sampled at
+480 Hz): forward (+Z) as fast as the stance foot goes back, so the foot on the floor stays put,
+and up and down so that the lowest sole point is on the floor — the pelvis bobs. For the built-in
+humanoid (1.75 m) that is about 1.28 m/s, 1.41 m a cycle. It is keyed every ``CYCLE /
+ROOT_KEYS`` s (linear between keys); the cycle's last key is one stride ahead of its first, so a
+looping walk keeps going (:mod:`varteng.runtime.root`). ``walk_action(scene, root=False)`` gives
+the walk in place, as it was before it had a root channel.
 """
 
 from __future__ import annotations
@@ -26,9 +35,13 @@ import numpy as np
 
 from ..scene.model import Scene
 from .keyframe import Channel, Key, KeyframeAction, Marker, Settings
+from .root import RootKey
 
 CYCLE = 1.1  # seconds
 PHASES = 8
+ROOT_KEYS = 44  # root keys a cycle (25 ms apart), plus the one closing it
+_ROOT_RATE = 480  # Hz at which the root motion is extracted from the legs
+_SOFTNESS = 0.003  # m: the extractor's soft minimum over the soles (the hand-over between feet)
 
 _c = [math.cos(2 * math.pi * i / PHASES) for i in range(PHASES)]
 _s = [math.sin(2 * math.pi * i / PHASES) for i in range(PHASES)]
@@ -42,7 +55,7 @@ def _half(v: list[float]) -> list[float]:
 
 
 # degrees at phases 0, 1/8, ..., 7/8 of the cycle (right side; the left is _half of it)
-_THIGH = [8 + 18 * c for c in _c]
+_THIGH = [8 + 21 * c for c in _c]
 _KNEE = [4, 15, 10, 6, 30, 55, 58, 25]
 _FOOT = [0, -4, 4, 9, -5, -15, 0, 2]
 _ARM_R = [-12 * c for c in _c]
@@ -68,9 +81,10 @@ CURVES: dict[tuple[str, str], list[float]] = {
 }
 
 
-def walk_action(scene: Scene | None = None) -> KeyframeAction:
+def walk_action(scene: Scene | None = None, root: bool = True) -> KeyframeAction:
     """A cyclic keyframe walk (``CYCLE`` = 1.1 s) for ``scene`` (default: the built-in humanoid),
-    with markers ``right_heel_strike`` (0 s) and ``left_heel_strike`` (0.55 s). Raises
+    with markers ``right_heel_strike`` (0 s) and ``left_heel_strike`` (0.55 s), and a root
+    channel that moves the body forward (``root=False``: none, the walk stays in place). Raises
     :class:`~varteng.errors.UnknownNameError` if the scene lacks one of the humanoid's joints."""
     if scene is None:
         from ..scene import humanoid
@@ -89,4 +103,29 @@ def walk_action(scene: Scene | None = None) -> KeyframeAction:
         p = np.clip((ang - sk.lo[d]) / span, 0.0, 1.0) if span > 0 else np.zeros_like(ang)
         act.channels[(joint, dof)] = Channel([Key(t, float(v)) for t, v in zip(times, p, strict=True)])
     act.markers = [Marker("right_heel_strike", 0.0), Marker("left_heel_strike", CYCLE / 2)]
+    if root:
+        act.root = root_keys(act, sk)
     return act
+
+
+def root_keys(act: KeyframeAction, sk) -> list[RootKey]:
+    """The root channel of the in-place cycle ``act`` on skeleton ``sk``: the motion extracted
+    from its feet (see the module doc), ``ROOT_KEYS`` + 1 keys over the cycle."""
+    from .contacts import Extractor, Feet
+
+    clip = act.compile(sk)
+    n = int(round(CYCLE * _ROOT_RATE))
+    t = np.arange(n + 1) * (CYCLE / n)
+    vals, _ = clip.sample(t, full=True)
+    pose = np.tile(sk.rest_pose(), (t.size, 1))
+    pose[:, clip.dofs] = vals[:, clip.dofs]
+    ex = Extractor(sk, Feet(sk), softness=_SOFTNESS)
+    pts = ex.feet.points_in(sk.forward(pose))
+    d, lift = ex.step(pts[:-1], pts[1:])
+    x = np.concatenate([[0.0], np.cumsum(d[:, 0])])
+    z = np.concatenate([[0.0], np.cumsum(d[:, 1])])
+    lift = np.concatenate([[-pts[0, ..., 1].min()], lift])
+    kt = np.arange(ROOT_KEYS + 1) * (CYCLE / ROOT_KEYS)
+    kt[-1] = CYCLE  # exactly the cycle's end
+    xs, ys, zs = (np.interp(kt, t, v) for v in (x, lift, z))
+    return [RootKey(float(tk), (float(a), float(b), float(c))) for tk, a, b, c in zip(kt, xs, ys, zs, strict=True)]

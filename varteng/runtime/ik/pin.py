@@ -129,7 +129,15 @@ class Pin:
             chain = default_chain(sk, j, 2) if self.chain is None else chain_ids(sk, self.chain, [j])
             self._ids = (sk, j, chain)
         _, j, chain = self._ids
-        r = solve(sk, start, j, self._target, self.method, chain, self.tol, self.max_iter,
+        target = self._target
+        R = player.root_matrices()
+        if np.any(R[:, :3, 3]) or not np.all(R[:, :3, :3] == np.eye(3)):
+            # the target is a world point; the pose is solved in the body's own frame
+            t = np.broadcast_to(target, (R.shape[0], 3)) - R[:, :3, 3]
+            target = np.einsum("bji,bj->bi", R[:, :3, :3], t)
+            if target.shape[0] == 1 and self._target.ndim == 1:
+                target = target[0]
+        r = solve(sk, start, j, target, self.method, chain, self.tol, self.max_iter,
                   point=self.point, pole=self.pole, restarts=0)
         self.last = r
         if w >= 1.0:
