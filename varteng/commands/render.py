@@ -83,9 +83,20 @@ def draw_player(renderer, player, framebuffer=None, viewport=None):
     return renderer.draw(player.local_world, framebuffer, viewport=viewport)
 
 
-def frames(player, renderer, surface, ticks, each=None):
+def frames(player, renderer, surface, ticks, each=None, pipelined: bool = True):
     """Rendered frames (H, W, 3) uint8 at each tick of ``ticks`` (ascending); ``each(player,
-    renderer)``, if given, runs before each frame is drawn (a camera that follows)."""
+    renderer)``, if given, runs before each frame is drawn (a camera that follows);
+    ``pipelined`` reads each back while the next is drawn (:meth:`Offscreen.stream`; the frames
+    are read-only)."""
+    if pipelined and hasattr(surface, "stream"):
+        def draw(t, fbo):
+            advance_to(player, t)
+            if each is not None:
+                each(player, renderer)
+            draw_player(renderer, player, fbo)
+
+        yield from surface.stream(draw, ticks)
+        return
     for t in ticks:
         advance_to(player, t)
         if each is not None:
