@@ -116,9 +116,9 @@ def root_keys(act: KeyframeAction, sk) -> list[RootKey]:
     clip = act.compile(sk)
     n = int(round(CYCLE * _ROOT_RATE))
     t = np.arange(n + 1) * (CYCLE / n)
-    vals, _ = clip.sample(t, full=True)
+    vals, _ = clip.sample(t)  # (N, C) in the order of clip.dofs
     pose = np.tile(sk.rest_pose(), (t.size, 1))
-    pose[:, clip.dofs] = vals[:, clip.dofs]
+    pose[:, clip.dofs] = vals
     ex = Extractor(sk, Feet(sk), softness=_SOFTNESS)
     pts = ex.feet.points_in(sk.forward(pose))
     d, lift = ex.step(pts[:-1], pts[1:])
