@@ -89,7 +89,7 @@ def test_stage_functions_on_plain_arrays_give_the_players_pose(scene):
     np.testing.assert_allclose(anim, p.pose, rtol=0, atol=1e-12)
     np.testing.assert_allclose(state, p.state, rtol=0, atol=1e-12)
     world = stages.forward(sk, anim, None)
-    np.testing.assert_allclose(world, p.world, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(world, p.local_world, rtol=0, atol=1e-9)  # world: the roots on top
 
 
 def test_getters_never_run_a_tick(scene):
