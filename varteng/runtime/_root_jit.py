@@ -274,7 +274,7 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
 
 
 @_jit
-def footlock_step(W, pose, pts, target, mask, joints, dofs, dof_joint, dof_slot, joint_dofs, parent, offset,
+def footlock_step(W, pose, pts, target, mask, joints, dofs, dof_joint, dof_slot, joint_dofs, parent, offset,  # noqa: C901 - a flat numba loop
                   axis, centre, K, aaT, lo, hi, has_evo, evo, lam2, moved, b0, b1):
     """One damped least-squares step of FootLock._solve for bodies b0:b1 (rows of the subset):
     each masked foot's point ``pts[b, f]`` (foot coordinates) towards ``target[b, f]`` by its
