@@ -146,8 +146,9 @@ class Editor:
             self.path = Path(action)
         else:
             act = self._as_keyframe(action)
-        # hold=True: a once-action that reaches its end stays there (it does not leave the player)
-        self.handle = self.player.play(act, hold=True)
+        # hold=True: a once-action that reaches its end stays there (it does not leave the player);
+        # in place: an action is edited where the body stands, its root channel kept but not applied
+        self.handle = self.player.play(act, hold=True, root_motion="in_place")
         self.handle.pause()
         self._refresh()
         if self.path is not None:
