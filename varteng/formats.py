@@ -22,6 +22,7 @@ from .errors import VartengError
 
 _SCENE_READERS: dict[str, str] = {}
 _ACTION_READERS: dict[str, str] = {}
+_MESH_READERS: dict[str, str] = {}
 
 
 def _suffix(suffix: str) -> str:
@@ -39,6 +40,12 @@ def register_scene_reader(suffix: str, ref: str) -> None:
 def register_action_reader(suffix: str, ref: str) -> None:
     """Load actions of ``suffix`` with ``ref`` (``"package.module:function"``)."""
     _ACTION_READERS[_suffix(suffix)] = ref
+
+
+def register_mesh_reader(suffix: str, ref: str) -> None:
+    """Read the meshes a scene's ``<gltfmesh>`` names in files of ``suffix`` with ``ref``, called as
+    ``reader(path, mesh, skin) -> varteng.scene.skin.MeshData``."""
+    _MESH_READERS[_suffix(suffix)] = ref
 
 
 def _resolve(ref: str) -> Callable[..., Any]:
@@ -61,6 +68,11 @@ def scene_reader(path: str | os.PathLike[str]) -> Callable[..., Any] | None:
 def action_reader(path: str | os.PathLike[str]) -> Callable[..., Any] | None:
     """The registered action reader for ``path``'s suffix, or None (a V-ART XML action)."""
     return _lookup(_ACTION_READERS, path)
+
+
+def mesh_reader(path: str | os.PathLike[str]) -> Callable[..., Any] | None:
+    """The registered mesh reader for ``path``'s suffix, or None."""
+    return _lookup(_MESH_READERS, path)
 
 
 def scene_suffixes() -> list[str]:

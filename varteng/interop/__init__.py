@@ -5,9 +5,14 @@ registers each reader under its file suffix (:mod:`varteng.formats`); a reader m
 when a file of its suffix is first opened.
 """
 
-from ..formats import register_action_reader, register_scene_reader
+from ..formats import register_action_reader, register_mesh_reader, register_scene_reader
 
 # Each reader adds its lines here, e.g.:
 #   register_scene_reader(".bvh", "varteng.interop.bvh:read_scene")
 #   register_action_reader(".bvh", "varteng.interop.bvh:read_action")
-__all__ = ["register_action_reader", "register_scene_reader"]
+for _suffix in (".glb", ".gltf"):
+    register_scene_reader(_suffix, "varteng.interop.gltf:read_scene")
+    register_action_reader(_suffix, "varteng.interop.gltf:read_action")
+    register_mesh_reader(_suffix, "varteng.interop.gltf:read_mesh")
+
+__all__ = ["register_action_reader", "register_mesh_reader", "register_scene_reader"]

@@ -7,6 +7,7 @@ from .model import (
     Camera,
     Cylinder,
     Dof,
+    GltfMesh,
     Joint,
     Light,
     Material,
@@ -23,7 +24,7 @@ from .skeleton import Attachment, Skeleton, dof_slot
 from .writer import save_scene
 
 __all__ = [
-    "Attachment", "Bezier", "Camera", "Cylinder", "Dof", "Joint", "Light", "Material", "Mesh", "MeshObject",
+    "Attachment", "Bezier", "Camera", "Cylinder", "Dof", "GltfMesh", "Joint", "Light", "Material", "Mesh", "MeshObject",
     "Modifier", "Node", "Scene", "Skeleton", "Sphere", "Transform", "check_scene", "dof_slot", "humanoid",
     "humanoid_path", "load_scene", "read_obj", "save_scene",
 ]

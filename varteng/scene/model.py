@@ -18,6 +18,7 @@ import numpy as np
 if TYPE_CHECKING:
     from .obj import Mesh
     from .skeleton import Skeleton
+    from .skin import MeshData
 
 Vec3 = tuple[float, float, float]
 
@@ -171,6 +172,23 @@ class MeshObject(Node):
     mesh: Mesh | None = field(default=None, compare=False, repr=False)
 
     kind = "meshobject"
+
+
+@dataclass
+class GltfMesh(Node):
+    """Mesh ``mesh`` (an index) of the glTF file ``filename`` (relative to the scene file's
+    folder, inside it), skinned by the file's skin ``skin`` (an index) or, with ``skin`` None, a
+    rigid part moved by its nearest joint like a ``meshobject``. A skinned mesh is drawn by the
+    joints its skin names, wherever the node sits in the graph. ``data`` is the loaded geometry
+    (:class:`~varteng.scene.skin.MeshData`; not part of equality). Element ``<gltfmesh>``
+    (``schemas/vart-scene.xsd``), varteng's extension of V-ART scenes."""
+
+    filename: str = ""
+    mesh: int = 0
+    skin: int | None = None
+    data: MeshData | None = field(default=None, compare=False, repr=False)
+
+    kind = "gltfmesh"
 
 
 @dataclass

@@ -22,6 +22,7 @@ from .model import (
     Camera,
     Cylinder,
     Dof,
+    GltfMesh,
     Joint,
     Light,
     Material,
@@ -34,7 +35,7 @@ from .model import (
 )
 from .obj import read_obj
 
-CONTENT_KINDS = ("transform", "joint", "sphere", "cylinder", "meshobject", "bezier",
+CONTENT_KINDS = ("transform", "joint", "sphere", "cylinder", "meshobject", "gltfmesh", "bezier",
                  "directionallight", "pointlight", "spotlight")
 
 
@@ -251,6 +252,27 @@ class _Reader:
             raise a.error(f"OBJ file '{fname}' has no object '{desc}' (it has: {names})")
         return MeshObject(desc, filename=fname, type=typ, material=self.material(el, False), mesh=objs[desc])
 
+    def n_gltfmesh(self, el) -> GltfMesh:
+        """A mesh of a glTF file inside the scene's folder, read by the registered mesh reader."""
+        from ..formats import mesh_reader
+
+        a = self.at(el)
+        fname = a.str("filename")
+        mesh = _index(a, "mesh")
+        skin = _index(a, "skin") if a.has("skin") else None
+        reader = mesh_reader(fname)
+        if reader is None:
+            raise a.error(f"gltfmesh file '{fname}' is not a .glb or .gltf file")
+        parts = fname.replace("\\", "/").split("/")
+        if os.path.isabs(fname) or ".." in parts:
+            raise a.error(f"gltfmesh file '{fname}' must be a relative path inside the scene's folder")
+        full = self.path.parent.joinpath(*parts)
+        try:
+            data = reader(full, mesh, skin)
+        except VartengError as e:
+            raise a.error(f"in glTF file '{fname}': {e.message}") from None
+        return GltfMesh(a.str("description", ""), filename=fname, mesh=mesh, skin=skin, data=data)
+
     def n_bezier(self, el) -> Bezier:
         return Bezier(el.get("description", ""), points=tuple(self.xyz(el, f"ponto{i}") for i in range(1, 5)))
 
@@ -269,6 +291,13 @@ class _Reader:
         return L
 
     n_directionallight = n_pointlight = n_spotlight = _light
+
+
+def _index(a: Attrs, name: str) -> int:
+    v = a.str(name)
+    if not v.isdigit():
+        raise a.error(f"<{a.el.tag}> {name}='{v}' is not an index (a whole number >= 0)")
+    return int(v)
 
 
 def _read(path: str | os.PathLike[str], collect: bool) -> tuple[Scene | None, list[VartengError]]:

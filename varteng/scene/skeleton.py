@@ -78,7 +78,7 @@ class Skeleton:
                 par, acc = j, np.eye(4)
             elif isinstance(n, Transform):
                 acc = acc @ n.matrix
-            elif n.kind in ("sphere", "cylinder", "meshobject"):
+            elif n.kind in ("sphere", "cylinder", "meshobject") or (n.kind == "gltfmesh" and n.skin is None):
                 self.attachments.append(Attachment(par, acc.copy(), n))
             for c in n.children:
                 visit(c, par, acc)

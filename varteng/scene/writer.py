@@ -8,7 +8,7 @@ import os
 from lxml import etree
 
 from ..xmlio import fmt, write_tree
-from .model import Bezier, Camera, Cylinder, Dof, Joint, Light, Material, MeshObject, Node, Scene, Sphere, Transform
+from .model import Bezier, Camera, Cylinder, Dof, GltfMesh, Joint, Light, Material, MeshObject, Node, Scene, Sphere, Transform
 
 
 def _xyz(parent, tag: str, v, names=("x", "y", "z")):
@@ -73,6 +73,11 @@ def _content(parent, n: Node):
         el = etree.SubElement(parent, "meshobject", filename=n.filename, type=n.type, description=n.description)
         if n.material is not None:
             _material(el, n.material)
+    elif isinstance(n, GltfMesh):
+        attrs = {"filename": n.filename, "mesh": str(n.mesh)}
+        if n.skin is not None:
+            attrs["skin"] = str(n.skin)
+        etree.SubElement(parent, "gltfmesh", attrs, description=n.description)
     elif isinstance(n, Bezier):
         el = etree.SubElement(parent, "bezier", description=n.description)
         for i, p in enumerate(n.points, 1):

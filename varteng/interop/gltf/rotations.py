@@ -1,0 +1,154 @@
+"""Quaternions, rotation matrices and Euler angles in numpy (x y z w quaternions, as glTF).
+
+An Euler *order* is a string of three distinct axes, ``"XYZ"``: the rotation is
+``R_X(a) @ R_Y(b) @ R_Z(c)`` for column vectors (intrinsic: the first axis is the outermost), the
+same product V-ART forms of a joint's DOFs (``R(dof1) @ R(dof2) @ R(dof3)``). The middle angle is
+the one that locks: at ``|b| = 90°`` the first and third axes line up.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+ORDERS = tuple("".join(p) for p in itertools.permutations("XYZ"))  # "XYZ" first: the default
+AXES = {"X": 0, "Y": 1, "Z": 2}
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) (x, y, z, w)."""
+    x, y, z, w = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
+    m = np.empty(x.shape + (3, 3))
+    m[..., 0, 0] = 1 - 2 * (yy + zz)
+    m[..., 0, 1] = 2 * (xy - wz)
+    m[..., 0, 2] = 2 * (xz + wy)
+    m[..., 1, 0] = 2 * (xy + wz)
+    m[..., 1, 1] = 1 - 2 * (xx + zz)
+    m[..., 1, 2] = 2 * (yz - wx)
+    m[..., 2, 0] = 2 * (xz - wy)
+    m[..., 2, 1] = 2 * (yz + wx)
+    m[..., 2, 2] = 1 - 2 * (xx + yy)
+    return m
+
+
+def matrix_to_quat(m: np.ndarray) -> np.ndarray:
+    """Unit quaternions (..., 4) (x, y, z, w; w >= 0) of rotation matrices (..., 3, 3)."""
+    m = np.asarray(m, dtype=np.float64)
+    tr = m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]
+    # the four candidates (4 q_i^2 = ...); take the largest for stability
+    cand = np.stack([1 + 2 * m[..., 0, 0] - tr, 1 + 2 * m[..., 1, 1] - tr, 1 + 2 * m[..., 2, 2] - tr, 1 + tr], -1)
+    k = np.argmax(cand, axis=-1)
+    q = np.empty(m.shape[:-2] + (4,))
+    s = np.sqrt(np.maximum(np.take_along_axis(cand, k[..., None], -1)[..., 0], 1e-300)) * 2  # 4 |q_k|
+    d = {  # off-diagonal combinations
+        "x": m[..., 2, 1] - m[..., 1, 2], "y": m[..., 0, 2] - m[..., 2, 0], "z": m[..., 1, 0] - m[..., 0, 1],
+        "xy": m[..., 0, 1] + m[..., 1, 0], "xz": m[..., 0, 2] + m[..., 2, 0], "yz": m[..., 1, 2] + m[..., 2, 1],
+    }
+    rows = [
+        (s / 4, d["xy"] / s, d["xz"] / s, d["x"] / s),
+        (d["xy"] / s, s / 4, d["yz"] / s, d["y"] / s),
+        (d["xz"] / s, d["yz"] / s, s / 4, d["z"] / s),
+        (d["x"] / s, d["y"] / s, d["z"] / s, s / 4),
+    ]
+    for i, r in enumerate(rows):
+        sel = k == i
+        if sel.any():
+            q[sel] = np.stack([c[sel] if np.ndim(c) else c for c in r], -1)
+    q *= np.where(q[..., 3:] < 0, -1.0, 1.0)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a * b`` of quaternions (..., 4) (x, y, z, w): rotation ``a`` after ``b``."""
+    ax, ay, az, aw = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
+    bx, by, bz, bw = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw,
+                     aw * bw - ax * bx - ay * by - az * bz], -1)
+
+
+def quat_conj(q: np.ndarray) -> np.ndarray:
+    q = np.array(q, dtype=np.float64)
+    q[..., :3] *= -1
+    return q
+
+
+def axis_matrix(axis: int, angle: np.ndarray) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) by ``angle`` (...) radians about axis 0, 1 or 2 (right hand)."""
+    c, s = np.cos(angle), np.sin(angle)
+    m = np.zeros(np.shape(angle) + (3, 3))
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    m[..., axis, axis] = 1.0
+    m[..., i, i], m[..., i, j], m[..., j, i], m[..., j, j] = c, -s, s, c
+    return m
+
+
+def euler_to_matrix(angles: np.ndarray, order: str) -> np.ndarray:
+    """``R_a(angles[..., 0]) @ R_b(angles[..., 1]) @ R_c(angles[..., 2])`` for ``order`` "abc"."""
+    a = np.asarray(angles, dtype=np.float64)
+    m = axis_matrix(AXES[order[0]], a[..., 0])
+    m = m @ axis_matrix(AXES[order[1]], a[..., 1])
+    return m @ axis_matrix(AXES[order[2]], a[..., 2])
+
+
+def _parity(order: str) -> float:
+    i, j, k = (AXES[c] for c in order)
+    return 1.0 if (j - i) % 3 == 1 else -1.0  # XYZ, YZX, ZXY are even
+
+
+def matrix_to_euler(m: np.ndarray, order: str) -> np.ndarray:
+    """Angles (..., 3) of rotation matrices (..., 3, 3) in ``order``, middle angle in [-90°, 90°]."""
+    i, j, k = (AXES[c] for c in order)
+    s = _parity(order)
+    sb = np.clip(s * m[..., i, k], -1.0, 1.0)
+    b = np.arcsin(sb)
+    a = np.arctan2(-s * m[..., j, k], m[..., k, k])
+    c = np.arctan2(-s * m[..., i, j], m[..., i, i])
+    lock = np.abs(sb) > 1 - 1e-12
+    if lock.any():  # gimbal lock: the third angle is 0, the whole turn goes to the first
+        c = np.where(lock, 0.0, c)
+        n = m @ np.swapaxes(axis_matrix(j, b), -1, -2)  # = R_i(a)
+        i1, i2 = [(1, 2), (2, 0), (0, 1)][i]
+        a = np.where(lock, np.arctan2(n[..., i2, i1], n[..., i1, i1]), a)
+    return np.stack([a, b, c], -1)
+
+
+def lock_measure(m: np.ndarray, order: str) -> np.ndarray:
+    """``|sin b|`` of the middle angle of rotations ``m`` (..., 3, 3) in ``order``: 1 is gimbal lock."""
+    i, k = AXES[order[0]], AXES[order[2]]
+    return np.abs(m[..., i, k])
+
+
+def best_order(m: np.ndarray) -> str:
+    """The Euler order whose middle angle stays farthest from ±90° over rotations ``m`` (n, 3, 3)
+    (ties go to the earlier of :data:`ORDERS`, so a joint without motion gets ``"XYZ"``)."""
+    if len(m) == 0:
+        return ORDERS[0]
+    worst = [float(lock_measure(m, o).max()) for o in ORDERS]
+    best = min(worst)
+    return next(o for o, w in zip(ORDERS, worst, strict=True) if w <= best + 1e-9)
+
+
+def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Shortest-arc spherical interpolation of unit quaternions (..., 4) at ``u`` (...)."""
+    d = np.sum(q0 * q1, axis=-1)
+    q1 = np.where((d < 0)[..., None], -q1, q1)
+    d = np.abs(d)
+    theta = np.arccos(np.clip(d, -1.0, 1.0))
+    sin = np.sin(theta)
+    small = sin < 1e-9
+    safe = np.where(small, 1.0, sin)
+    w0 = np.where(small, 1.0 - u, np.sin((1.0 - u) * theta) / safe)
+    w1 = np.where(small, u, np.sin(u * theta) / safe)
+    q = w0[..., None] * q0 + w1[..., None] * q1
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def angle_between(r0: np.ndarray, r1: np.ndarray) -> np.ndarray:
+    """Angle (radians, ...) of the rotation taking matrices ``r0`` to ``r1`` (..., 3, 3)."""
+    tr = np.einsum("...ij,...ij->...", r0, r1)
+    return np.arccos(np.clip((tr - 1.0) / 2.0, -1.0, 1.0))

@@ -1,0 +1,67 @@
+"""Mesh data of a glTF mesh a scene refers to (``<gltfmesh>``, :class:`~varteng.scene.model.GltfMesh`):
+triangles with base colour or texture, and for a skinned mesh the skin's joints and bind matrices.
+
+Plain arrays, no GL and no glTF: the reader of another format fills them (:mod:`varteng.formats`
+``mesh_reader``), the renderer draws them (``varteng/render/skinned.py``). A skinned vertex goes to
+``sum_i w_i * world[joint(i)] @ bind[i] @ v`` (linear blend skinning), where ``world`` are the
+skeleton's joint matrices (:meth:`Skeleton.forward`) and ``bind[i]`` takes the bind-pose vertex into
+the coordinates of the i-th skin joint's V-ART joint matrix.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(eq=False)
+class MeshPiece:
+    """One primitive: ``positions``/``normals`` (V, 3) float32 (metres, in the bind pose for a
+    skinned piece, in the owning node's coordinates for a rigid one), ``indices`` (T, 3) uint32,
+    ``uv`` (V, 2) float32 or None, ``color`` RGBA 0–1 (the material's base colour factor),
+    ``image`` (H, W, 4) uint8 base colour texture or None, ``joints`` (V, 4) int32 indices into
+    :attr:`MeshData.joint_names` and ``weights`` (V, 4) float32 summing to 1 (None: rigid)."""
+
+    positions: np.ndarray
+    normals: np.ndarray
+    indices: np.ndarray
+    uv: np.ndarray | None = None
+    color: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+    image: np.ndarray | None = None
+    joints: np.ndarray | None = None
+    weights: np.ndarray | None = None
+
+    @property
+    def n_triangles(self) -> int:
+        return int(self.indices.shape[0])
+
+
+@dataclass(eq=False)
+class MeshData:
+    """The pieces of one mesh; for a skinned mesh the V-ART joint each skin joint drives
+    (``joint_names``) and ``bind`` (n, 4, 4): bind-pose vertex → that joint matrix's coordinates."""
+
+    pieces: list[MeshPiece] = field(default_factory=list)
+    joint_names: list[str] = field(default_factory=list)
+    bind: np.ndarray = field(default_factory=lambda: np.zeros((0, 4, 4)))
+
+    @property
+    def skinned(self) -> bool:
+        return bool(self.joint_names)
+
+    @property
+    def n_triangles(self) -> int:
+        return sum(p.n_triangles for p in self.pieces)
+
+
+def skin_vertices(piece: MeshPiece, joint_index: np.ndarray, bind: np.ndarray, world: np.ndarray) -> np.ndarray:
+    """Linear blend skinning in numpy (the reference the shader is tested against).
+
+    ``joint_index`` (n,) skeleton joint of each skin joint, ``bind`` (n, 4, 4), ``world``
+    (..., n_joints, 4, 4) joint matrices → vertex positions (..., V, 3)."""
+    assert piece.joints is not None and piece.weights is not None
+    skin = world[..., joint_index, :, :] @ bind  # (..., n, 4, 4)
+    m = np.einsum("vk,...vkab->...vab", piece.weights.astype(np.float64), skin[..., piece.joints, :, :])
+    p = piece.positions.astype(np.float64)
+    return np.einsum("...vab,vb->...va", m[..., :3, :3], p) + m[..., :3, 3]
