@@ -158,7 +158,8 @@ def test_names_missing_and_duplicate(tmp_path):
     qs = np.array([[0, 0, 0, 1], gs.axis_angle((1, 0, 0), 0.4)])
     b.animation("a", [(n, "rotation", times, qs, "LINEAR") for n in (a, bb, c)])
     sc = varteng.load_scene(b.save(tmp_path / "names.glb"))
-    assert sc.skeleton.joint_names == ["bone", "bone_2", "node0"]
+    # names are given in node index order: node 1 keeps "bone", node 2 (the root) becomes "bone_2"
+    assert sc.skeleton.joint_names == ["bone_2", "bone", "node0"]
 
 
 def test_saved_scene_references_the_glb_and_loads_identically(biped, tmp_path):
@@ -171,7 +172,7 @@ def test_saved_scene_references_the_glb_and_loads_identically(biped, tmp_path):
     out = tmp_path / "biped.xml"
     save_scene(sc, out)
     text = out.read_text()
-    assert '<gltfmesh filename="biped.glb" mesh="0" skin="0"' in text
+    assert '<gltfmesh description="body" filename="biped.glb" mesh="0" skin="0"/>' in text
     again = varteng.load_scene(out)
     assert again == sc
     sk, sk2 = sc.skeleton, again.skeleton
@@ -201,6 +202,6 @@ def test_weights_and_quaternions_normalised_with_one_warning(tmp_path):
         warnings.simplefilter("always")
         sc = varteng.load_scene(b.save(tmp_path / "w.glb"))
     msgs = [str(x.message) for x in w]
-    assert sum("weights" in s for s in msgs) == 1 and sum("quaternion" in s for s in msgs) == 1
+    assert sum("do not sum to 1" in s for s in msgs) == 1 and sum("non-unit quaternions" in s for s in msgs) == 1
     data = [n for n in sc.walk() if isinstance(n, GltfMesh)][0].data
     np.testing.assert_allclose(data.pieces[0].weights.sum(axis=1), 1.0, atol=1e-6)

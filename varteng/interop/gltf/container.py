@@ -52,7 +52,7 @@ class Gltf:
         self.json = doc
         self._bin = bin_chunk
         self._buffers: dict[int, bytes] = {}
-        self._cache: dict[tuple[int, str], np.ndarray] = {}
+        self._cache: dict[tuple[Any, str], np.ndarray] = {}
 
     # -- JSON access ----------------------------------------------------------------------------
     def error(self, pointer: str, msg: str) -> GltfError:
@@ -144,8 +144,9 @@ class Gltf:
     def accessor(self, index: Any, ref: str, types: tuple[str, ...], floats: bool = True) -> np.ndarray:
         """Accessor ``index`` as an array (count, width) (float64 when ``floats``, normalised
         integers mapped to [0, 1] / [-1, 1]; else int64). ``types`` are the accepted types."""
-        if isinstance(index, int) and not isinstance(index, bool) and (index, str(floats)) in self._cache:
-            return self._cache[(index, str(floats))]
+        key = (index, f"{types}{floats}")
+        if isinstance(index, int) and not isinstance(index, bool) and key in self._cache:
+            return self._cache[key]
         a = self.item("accessors", index, ref)
         ptr = f"/accessors/{index}"
         typ = a.get("type")
@@ -176,7 +177,7 @@ class Gltf:
             if ct == 5126:
                 raise self.error(f"{ptr}/componentType", "must be an integer type here")
             res = out.astype(np.int64)
-        self._cache[(index, str(floats))] = res
+        self._cache[key] = res
         return res
 
     def _view_data(self, a: dict, ptr: str, dt: np.dtype, count: int, width: int) -> np.ndarray:
