@@ -149,7 +149,7 @@ def biped(path: Path, seed: int = 1, keys: int = 9, duration: float = 2.0, inter
     faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
                       [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
     P, J, Wt, T = [], [], [], []
-    for k, (name, parent, _) in enumerate(BIPED):
+    for k, (_name, parent, _) in enumerate(BIPED):
         P.append(cube + W[k, :3, 3])
         pk = names.index(parent) if parent else k
         J.append(np.tile([k, pk, 0, 0], (8, 1)))

@@ -8,7 +8,21 @@ import os
 from lxml import etree
 
 from ..xmlio import fmt, write_tree
-from .model import Bezier, Camera, Cylinder, Dof, GltfMesh, Joint, Light, Material, MeshObject, Node, Scene, Sphere, Transform
+from .model import (
+    Bezier,
+    Camera,
+    Cylinder,
+    Dof,
+    GltfMesh,
+    Joint,
+    Light,
+    Material,
+    MeshObject,
+    Node,
+    Scene,
+    Sphere,
+    Transform,
+)
 
 
 def _xyz(parent, tag: str, v, names=("x", "y", "z")):

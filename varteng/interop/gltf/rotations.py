@@ -1,4 +1,5 @@
-"""Quaternions, rotation matrices and Euler angles in numpy (x y z w quaternions, as glTF).
+"""Rotation matrices, Euler angles and quaternions (x y z w, as glTF) in numpy; the quaternion
+product, conjugate, matrix and slerp are :mod:`varteng.runtime.root`'s.
 
 An Euler *order* is a string of three distinct axes, ``"XYZ"``: the rotation is
 ``R_X(a) @ R_Y(b) @ R_Z(c)`` for column vectors (intrinsic: the first axis is the outermost), the
@@ -12,26 +13,13 @@ import itertools
 
 import numpy as np
 
+from ...runtime.root import quat_conj, quat_mul, quat_to_matrix, slerp
+
+__all__ = ["ORDERS", "angle_between", "axis_matrix", "best_order", "euler_to_matrix", "lock_measure",
+           "matrix_to_euler", "matrix_to_quat", "quat_conj", "quat_mul", "quat_to_matrix", "slerp"]
+
 ORDERS = tuple("".join(p) for p in itertools.permutations("XYZ"))  # "XYZ" first: the default
 AXES = {"X": 0, "Y": 1, "Z": 2}
-
-
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) (x, y, z, w)."""
-    x, y, z, w = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
-    m = np.empty(x.shape + (3, 3))
-    m[..., 0, 0] = 1 - 2 * (yy + zz)
-    m[..., 0, 1] = 2 * (xy - wz)
-    m[..., 0, 2] = 2 * (xz + wy)
-    m[..., 1, 0] = 2 * (xy + wz)
-    m[..., 1, 1] = 1 - 2 * (xx + zz)
-    m[..., 1, 2] = 2 * (yz - wx)
-    m[..., 2, 0] = 2 * (xz - wy)
-    m[..., 2, 1] = 2 * (yz + wx)
-    m[..., 2, 2] = 1 - 2 * (xx + yy)
-    return m
 
 
 def matrix_to_quat(m: np.ndarray) -> np.ndarray:
@@ -59,22 +47,6 @@ def matrix_to_quat(m: np.ndarray) -> np.ndarray:
             q[sel] = np.stack([c[sel] if np.ndim(c) else c for c in r], -1)
     q *= np.where(q[..., 3:] < 0, -1.0, 1.0)
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
-
-
-def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product ``a * b`` of quaternions (..., 4) (x, y, z, w): rotation ``a`` after ``b``."""
-    ax, ay, az, aw = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
-    bx, by, bz, bw = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw,
-                     aw * bw - ax * bx - ay * by - az * bz], -1)
-
-
-def quat_conj(q: np.ndarray) -> np.ndarray:
-    q = np.array(q, dtype=np.float64)
-    q[..., :3] *= -1
-    return q
 
 
 def axis_matrix(axis: int, angle: np.ndarray) -> np.ndarray:
@@ -131,21 +103,6 @@ def best_order(m: np.ndarray) -> str:
     worst = [float(lock_measure(m, o).max()) for o in ORDERS]
     best = min(worst)
     return next(o for o, w in zip(ORDERS, worst, strict=True) if w <= best + 1e-9)
-
-
-def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Shortest-arc spherical interpolation of unit quaternions (..., 4) at ``u`` (...)."""
-    d = np.sum(q0 * q1, axis=-1)
-    q1 = np.where((d < 0)[..., None], -q1, q1)
-    d = np.abs(d)
-    theta = np.arccos(np.clip(d, -1.0, 1.0))
-    sin = np.sin(theta)
-    small = sin < 1e-9
-    safe = np.where(small, 1.0, sin)
-    w0 = np.where(small, 1.0 - u, np.sin((1.0 - u) * theta) / safe)
-    w1 = np.where(small, u, np.sin(u * theta) / safe)
-    q = w0[..., None] * q0 + w1[..., None] * q1
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
 def angle_between(r0: np.ndarray, r1: np.ndarray) -> np.ndarray:
