@@ -12,7 +12,7 @@ import warnings
 
 from .errors import VartengError
 
-COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot"]
+COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot", "export", "view"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,5 +1,6 @@
 """``varteng convert IN -o OUT [--to keyframe|joint-mover]``: between V-ART's joint-mover files
-and the thesis' keyframe files."""
+and the thesis' keyframe files; IN may also be an animation of another format (``walk.glb``,
+``--animation`` picks one), on the scene of that same file unless ``--scene`` names another."""
 
 from __future__ import annotations
 
@@ -10,17 +11,31 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", required=True, help="file to write")
     p.add_argument("--to", choices=("keyframe", "joint-mover"), default=None,
                    help="target format (default: the other one)")
-    p.add_argument("--scene", default=None, help="scene the action is for (default: the built-in humanoid)")
+    p.add_argument("--scene", default=None, help="scene the action is for (default: the built-in humanoid, "
+                                                 "or IN itself for a glTF file)")
+    p.add_argument("--animation", default=None, help="which animation of a glTF file: index or name (default 0)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
+    from ..formats import action_reader, scene_reader
     from ..runtime import JointMoverAction, KeyframeAction, load_action, to_joint_mover, to_keyframe
     from .inputs import load_scene_arg
 
-    scene = load_scene_arg(args.scene)
-    action = load_action(args.input, scene)
-    target = args.to or ("keyframe" if isinstance(action, JointMoverAction) else "joint-mover")
+    other = action_reader(args.input) is not None
+    if args.scene is None and other and scene_reader(args.input) is not None:
+        from ..scene import load_scene
+
+        scene = load_scene(args.input)
+    else:
+        scene = load_scene_arg(args.scene)
+    options = {"animation": args.animation} if other and args.animation is not None else {}
+    if args.animation is not None and not other:
+        from ..errors import VartengError
+
+        raise VartengError("--animation applies to a glTF file only", args.input)
+    action = load_action(args.input, scene, **options)
+    target = args.to or ("keyframe" if other or isinstance(action, JointMoverAction) else "joint-mover")
     if target == "keyframe":
         out = action if isinstance(action, KeyframeAction) else to_keyframe(action, scene)
     else:

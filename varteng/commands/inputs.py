@@ -19,12 +19,17 @@ def add_scene_args(p) -> None:
 def load_inputs(scene_arg: str | None, action_args: list[str]):
     """(scene, actions) from the command line: ``actions`` are paths, or the built-in walk when
     none is given and the scene has the humanoid's joints."""
+    from ..formats import scene_reader
     from ..scene import humanoid, load_scene
     from ..xmlio import parse_file
 
     actions: list = list(action_args)
     if scene_arg is None:
         scene = humanoid()
+    elif scene_reader(scene_arg) is not None:  # another format (glTF, BVH): its own motion by default
+        scene = load_scene(scene_arg)
+        if not actions:
+            actions = _own_motion(scene_arg, scene)
     else:
         root = parse_file(scene_arg)
         if root.tag == "action":
@@ -32,11 +37,28 @@ def load_inputs(scene_arg: str | None, action_args: list[str]):
         else:
             scene = load_scene(scene_arg)
     for a in actions:
-        if not Path(a).is_file():
+        if isinstance(a, (str, Path)) and not Path(a).is_file():
             raise VartengError("action file not found", a)
     if not actions and scene.skeleton.has_joint("L_thighJoint") and scene.skeleton.has_joint("R_legJoint"):
         actions = [walk(scene)]
     return scene, actions
+
+
+def _own_motion(path, scene) -> list:
+    """The first animation of a file of another format that holds motion too, or none."""
+    from ..formats import action_reader
+
+    if action_reader(path) is None:
+        return []
+    from ..runtime import load_action
+
+    try:
+        return [load_action(path, scene)]
+    except VartengError as e:
+        import warnings
+
+        warnings.warn(f"{path}: no motion played ({e.message})", stacklevel=3)
+        return []
 
 
 def walk(scene):

@@ -107,9 +107,8 @@ class _Doc:
         if uv is not None:
             at.TEXCOORD_0 = self.accessor(uv, "VEC2", target=pg.ARRAY_BUFFER)
         if joints is not None:
-            at.JOINTS_0 = self.accessor(joints, "VEC4", pg.UNSIGNED_SHORT, target=pg.ARRAY_BUFFER)
-            w = np.asarray(weights, dtype=np.float32)
-            w[:, 0] += 1.0 - w.sum(axis=1)  # exactly 1 in float32 (the validator checks)
+            jt, w = _canonical_weights(np.asarray(joints), np.asarray(weights, dtype=np.float64))
+            at.JOINTS_0 = self.accessor(jt, "VEC4", pg.UNSIGNED_SHORT, target=pg.ARRAY_BUFFER)
             at.WEIGHTS_0 = self.accessor(w, "VEC4", target=pg.ARRAY_BUFFER)
         idx = np.asarray(tris).reshape(-1)
         comp = pg.UNSIGNED_SHORT if len(pos) < 65536 else pg.UNSIGNED_INT
@@ -126,6 +125,26 @@ class _Doc:
         except OSError as e:
             tmp.unlink(missing_ok=True)
             raise VartengError(f"cannot write: {e.strerror or e}", path) from None
+
+
+def _canonical_weights(joints: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each vertex's joints distinct (weights of a repeated joint summed), the largest weight
+    first, unused slots joint 0 with weight 0, and the weights summing to 1 in float32."""
+    jt = joints.astype(np.int64).copy()
+    w = w.copy()
+    for a in range(4):
+        for b in range(a + 1, 4):
+            same = (jt[:, a] == jt[:, b]) & (w[:, b] > 0)
+            w[same, a] += w[same, b]
+            w[same, b] = 0.0
+    order = np.argsort(-w, axis=1, kind="stable")
+    w = np.take_along_axis(w, order, 1)
+    jt = np.take_along_axis(jt, order, 1)
+    jt[w <= 0] = 0
+    w /= w.sum(axis=1, keepdims=True)
+    w32 = w.astype(np.float32)
+    w32[:, 0] += np.float32(1.0) - w32.sum(axis=1, dtype=np.float32)
+    return jt, w32
 
 
 def _trs(m: np.ndarray, what: str) -> tuple[list[float], list[float], list[float]]:
