@@ -6,18 +6,25 @@ STAMP := $(VENV)/.installed
 
 .PHONY: test demo lint venv bench clean
 
+WEB_STAMP := web/node_modules/.installed
+
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
-venv: $(STAMP)
+# three.js and the Khronos glTF validator for the viewer and the glTF tests (web/package-lock.json)
+$(WEB_STAMP): web/package.json web/package-lock.json
+	@if command -v npm >/dev/null 2>&1; then cd web && npm ci --no-audit --no-fund --loglevel=error && touch node_modules/.installed; \
+	else echo "npm not found: install nodejs and npm for the glTF viewer and its tests"; fi
+
+venv: $(STAMP) $(WEB_STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check varteng tests benchmarks examples
 
-test: $(STAMP) lint
+test: $(STAMP) $(WEB_STAMP) lint
 	$(BIN)/python -m pytest
 
 demo: $(STAMP)
