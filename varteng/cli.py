@@ -12,7 +12,8 @@ import warnings
 
 from .errors import VartengError
 
-COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot", "export", "view"]
+COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot",
+            "export", "view"]
 
 
 def build_parser() -> argparse.ArgumentParser:

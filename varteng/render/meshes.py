@@ -16,9 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scene.model import Cylinder, MeshObject, Sphere
+from ..scene.model import Cylinder, GltfMesh, MeshObject, Sphere
 from ..scene.shapes import Shape, unit_box, unit_cylinder, unit_sphere
 from ..scene.skeleton import Attachment, Skeleton
+from ..scene.skin import skinned_nodes
 
 
 @dataclass(frozen=True)
@@ -106,6 +107,19 @@ def _attachment_part(a: Attachment, detail: Detail):
         ln = np.linalg.norm(n, axis=1, keepdims=True)
         n = np.divide(n, ln, out=np.zeros_like(n), where=ln > 1e-12)
         return (p, n, m.indices), color, node.description
+    if isinstance(node, GltfMesh) and node.data is not None:
+        pieces = [p for p in node.data.pieces if p.n_triangles]
+        if not pieces:
+            return None
+        off = np.cumsum([0] + [len(p.positions) for p in pieces])
+        P = np.concatenate([p.positions for p in pieces]).astype(np.float64)
+        N = np.concatenate([p.normals for p in pieces]).astype(np.float64)
+        T = np.concatenate([p.indices.astype(np.int64) + o for p, o in zip(pieces, off, strict=False)])
+        p = P @ a.local[:3, :3].T + a.local[:3, 3]
+        n = N @ np.linalg.inv(a.local[:3, :3])
+        ln = np.linalg.norm(n, axis=1, keepdims=True)
+        n = np.divide(n, ln, out=np.zeros_like(n), where=ln > 1e-12)
+        return (p, n, T), pieces[0].color[:3], node.description
     return None
 
 
@@ -170,7 +184,7 @@ def build_body(sk: Skeleton, detail: Detail = LODS[0]) -> BodyMesh:
             add(geo[0], geo[1], shape_idx, color, slot, name)
         else:
             add(geo[0], geo[1], geo[2], color, slot, name)
-    if not sk.attachments:
+    if not sk.attachments and not skinned_nodes(sk.scene):  # a bare skeleton: a box per bone
         box = unit_box()
         for j, local, scale in bone_boxes(sk):
             p, nn = _part(box, scale, local)

@@ -26,6 +26,7 @@ from . import glmath
 from .camera import OrbitCamera
 from .meshes import LODS, BodyMesh, build_body, world_points
 from .programs import load_program
+from .skinned import SkinnedMeshes, skinned_nodes
 
 TEX_WIDTH = 1024  # texels a row of the matrix texture (4 per matrix: a row never splits a matrix)
 BACKGROUND = (0.80, 0.83, 0.87)
@@ -123,9 +124,13 @@ class Renderer:
         self._floor_vao = self._keep(ctx.vertex_array(self._progs["floor"],
                                                       [(self._quad, "2f", "in_corner")]))
 
+        self._skinned = SkinnedMeshes(ctx, scene, self._keep) if skinned_nodes(scene) else None  # skinned.py
+
         # the rest pose (placement identity) gives the body's extent, used for framing, culling, LOD
         rest = sk.forward(sk.rest_pose()) if sk.n_joints else np.zeros((0, 4, 4))
         pts = world_points(self.meshes[0], np.concatenate([rest, np.eye(4)[None]]))
+        if self._skinned is not None:
+            pts = np.concatenate([pts, self._skinned.rest_points()])
         if len(pts) == 0:
             pts = np.zeros((1, 3))
         self.body_lo, self.body_hi = pts.min(0), pts.max(0)
@@ -434,6 +439,10 @@ class Renderer:
             inst.write(ids.tobytes())
             vao.render(moderngl.TRIANGLES, instances=len(ids))
             calls, tris = calls + 1, tris + mesh.n_triangles * len(ids)
+
+        if self._skinned is not None:  # skinned meshes of every visible body (render/skinned.py)
+            c, t = self._skinned.draw(np.concatenate(levels), self.slots, vp_gl, lambda p: self._lights(p, cam))
+            calls, tris = calls + c, tris + t
 
         # shadows under every body's root pivot
         if J:

@@ -11,8 +11,12 @@ the coordinates of the i-th skin joint's V-ART joint matrix.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from .model import GltfMesh, Scene
 
 
 @dataclass(eq=False)
@@ -65,3 +69,11 @@ def skin_vertices(piece: MeshPiece, joint_index: np.ndarray, bind: np.ndarray, w
     m = np.einsum("vk,...vkab->...vab", piece.weights.astype(np.float64), skin[..., piece.joints, :, :])
     p = piece.positions.astype(np.float64)
     return np.einsum("...vab,vb->...va", m[..., :3, :3], p) + m[..., :3, 3]
+
+
+def skinned_nodes(scene: Scene) -> list[GltfMesh]:
+    """The scene's skinned meshes (``<gltfmesh>`` with a skin) that have geometry."""
+    from .model import GltfMesh
+
+    return [n for n in scene.walk() if isinstance(n, GltfMesh) and n.skin is not None and n.data is not None
+            and n.data.pieces]

@@ -1,0 +1,53 @@
+#version 330
+// Skinned meshes, instanced: one instance per body. Linear blend skinning: each vertex is moved
+// by the weighted sum of its (up to) four joints' matrices, each the joint's world matrix (from
+// the renderer's matrix texture, the same one rigid bodies read) times that skin joint's bind
+// matrix (from a second texture, uploaded once). Lit per vertex like the rigid bodies.
+
+in vec3 in_pos;        // bind pose (metres)
+in vec3 in_norm;
+in vec2 in_uv;
+in ivec4 in_joints;    // matrix slot within the body of each influencing joint
+in ivec4 in_binds;     // row of each influencing skin joint in the bind texture
+in vec4 in_weights;    // sum to 1
+in int in_body;        // per instance
+
+uniform sampler2D u_mats;   // RGBA32F, one texel per matrix column, 4 texels a matrix, 1024 a row
+uniform sampler2D u_binds;  // the same layout: bind matrices
+uniform int u_slots;
+uniform mat4 u_viewproj;
+uniform vec4 u_light_pos[4];
+uniform vec3 u_light_col[4];
+uniform int u_n_lights;
+uniform vec3 u_sky;
+uniform vec3 u_ground;
+
+out vec3 v_light;
+out vec2 v_uv;
+
+mat4 fetch(sampler2D s, int m) {
+    int t = m * 4;
+    ivec2 p = ivec2(t & 1023, t >> 10);
+    return mat4(texelFetch(s, p, 0), texelFetch(s, p + ivec2(1, 0), 0),
+                texelFetch(s, p + ivec2(2, 0), 0), texelFetch(s, p + ivec2(3, 0), 0));
+}
+
+void main() {
+    int base = in_body * u_slots;
+    mat4 M = mat4(0.0);
+    for (int k = 0; k < 4; ++k) {
+        if (in_weights[k] > 0.0) {
+            M += in_weights[k] * (fetch(u_mats, base + in_joints[k]) * fetch(u_binds, in_binds[k]));
+        }
+    }
+    vec4 wp = M * vec4(in_pos, 1.0);
+    vec3 n = normalize(mat3(M) * in_norm);
+    gl_Position = u_viewproj * wp;
+    vec3 light = mix(u_ground, u_sky, 0.5 + 0.5 * n.y);
+    for (int i = 0; i < u_n_lights; ++i) {
+        vec3 L = normalize(u_light_pos[i].xyz - wp.xyz * u_light_pos[i].w);
+        light += u_light_col[i] * max(dot(n, L), 0.0);
+    }
+    v_light = light;
+    v_uv = in_uv;
+}
