@@ -15,7 +15,7 @@ import gltf_synth as gs  # noqa: E402
 
 import varteng  # noqa: E402
 from varteng.scene import GltfMesh, save_scene  # noqa: E402
-from varteng.scene.skin import skin_vertices  # noqa: E402
+from varteng.scene.skin import skin_binds, skin_vertices  # noqa: E402
 
 
 def _positions_at(scene, action, rate, ticks):
@@ -103,16 +103,16 @@ def test_skinned_vertices_match_numpy_lbs(biped):
     assert len(skins) == 1
     data = skins[0].data
     sk = sc.skeleton
-    idx = np.array([sk.joint_index(n) for n in data.joint_names])
+    idx, bind = skin_binds(data, sk)
     ref = gs.Reference(path)
     body = ref.index("body")
-    np.testing.assert_allclose(skin_vertices(data.pieces[0], idx, data.bind, sk.forward(sk.rest_pose())),
+    np.testing.assert_allclose(skin_vertices(data.pieces[0], idx, bind, sk.forward(sk.rest_pose())),
                                ref.skinned(body), atol=1e-5)
     p = varteng.Player(sc, rate=32)
     p.play(act)
     for k in (8, 16, 19):  # two keys and a time between keys
         p.step(k - p.tick)
-        got = skin_vertices(data.pieces[0], idx, data.bind, np.asarray(p.world, dtype=np.float64))
+        got = skin_vertices(data.pieces[0], idx, bind, np.asarray(p.world, dtype=np.float64))
         tol = 1e-5 if k % 8 == 0 else 1e-3
         np.testing.assert_allclose(got, ref.skinned(body, 0, k / 32), atol=tol)
     assert data.pieces[0].color[:3] == pytest.approx((0.8, 0.4, 0.3))

@@ -15,7 +15,7 @@ from render_helpers import background_mask, compare_reference  # noqa: E402
 import varteng  # noqa: E402
 from varteng.render import Offscreen, Renderer  # noqa: E402
 from varteng.scene import GltfMesh  # noqa: E402
-from varteng.scene.skin import skin_vertices  # noqa: E402
+from varteng.scene.skin import skin_binds, skin_vertices  # noqa: E402
 
 SIZE = (200, 150)
 
@@ -63,11 +63,11 @@ def test_gpu_skinning_agrees_with_numpy(surf, biped):
     sc, act = biped
     data = [n for n in sc.walk() if isinstance(n, GltfMesh)][0].data
     sk = sc.skeleton
-    idx = np.array([sk.joint_index(n) for n in data.joint_names])
+    idx, bind = skin_binds(data, sk)
     for t in (0.0, 1.1):
         world = _world_at(sc, act, t)
         img, vp, _ = _draw(surf, sc, world)
-        verts = skin_vertices(data.pieces[0], idx, data.bind, world)
+        verts = skin_vertices(data.pieces[0], idx, bind, world)
         px = np.round(_project(vp, verts, SIZE)).astype(int)
         inside = (px[:, 0] >= 1) & (px[:, 0] < SIZE[0] - 1) & (px[:, 1] >= 1) & (px[:, 1] < SIZE[1] - 1)
         assert inside.mean() > 0.9

@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import VartengError
 from ..scene.model import Scene
 from ..scene.skeleton import Skeleton
-from ..scene.skin import skin_vertices, skinned_nodes
+from ..scene.skin import skin_binds, skin_vertices, skinned_nodes
 from . import glmath
 from .programs import load_program
 
@@ -54,10 +54,10 @@ class SkinnedMeshes:
             data = gm.data
             assert data is not None
             try:
-                slots = np.array([sk.joint_index(n) for n in data.joint_names], dtype=np.int32)
+                slots, bind = skin_binds(data, sk)
             except VartengError as e:
                 raise VartengError(f"skinned mesh '{gm.description}': {e.message}") from None
-            binds.append(data.bind)
+            binds.append(bind)
             for p in data.pieces:
                 if p.joints is None or p.weights is None or p.n_triangles == 0:
                     continue
@@ -66,7 +66,7 @@ class SkinnedMeshes:
                 v["p"], v["n"] = p.positions, p.normals
                 if p.uv is not None:
                     v["uv"] = p.uv
-                v["j"] = slots[p.joints]
+                v["j"] = slots.astype(np.int32)[p.joints]
                 v["b"] = p.joints + rows
                 v["w"] = p.weights
                 vbo = keep(ctx.buffer(v.tobytes()))
@@ -81,8 +81,8 @@ class SkinnedMeshes:
                     tex.build_mipmaps()
                     tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
                 self.pieces.append(_Piece(vao, p.n_triangles, p.color, tex))
-                self._rest.append(skin_vertices(p, slots, data.bind, rest_world))
-            rows += len(data.bind)
+                self._rest.append(skin_vertices(p, slots, bind, rest_world))
+            rows += len(bind)
         bind = np.concatenate(binds) if binds else np.zeros((1, 4, 4))
         trows = max(1, math.ceil(len(bind) * 4 / TEX_WIDTH))
         staging = np.zeros((trows * TEX_WIDTH * 4,), dtype=np.float32)

@@ -3,9 +3,11 @@ triangles with base colour or texture, and for a skinned mesh the skin's joints 
 
 Plain arrays, no GL and no glTF: the reader of another format fills them (:mod:`varteng.formats`
 ``mesh_reader``), the renderer draws them (``varteng/render/skinned.py``). A skinned vertex goes to
-``sum_i w_i * world[joint(i)] @ bind[i] @ v`` (linear blend skinning), where ``world`` are the
-skeleton's joint matrices (:meth:`Skeleton.forward`) and ``bind[i]`` takes the bind-pose vertex into
-the coordinates of the i-th skin joint's V-ART joint matrix.
+``sum_i w_i * world[joint(i)] @ T(pivot[joint(i)]) @ bind[i] @ v`` (linear blend skinning), where
+``world`` are the skeleton's joint matrices (:meth:`Skeleton.forward`), ``pivot`` their pivots
+(:attr:`Skeleton.pivot`: the glTF joint node sits at the V-ART joint's pivot) and ``bind[i]`` takes
+the bind-pose vertex into the i-th skin joint's node frame (the file's inverse bind matrix, after
+the node's own scale). :func:`skin_binds` folds the pivot in once.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from .model import GltfMesh, Scene
+    from .skeleton import Skeleton
 
 
 @dataclass(eq=False)
@@ -44,7 +47,7 @@ class MeshPiece:
 @dataclass(eq=False)
 class MeshData:
     """The pieces of one mesh; for a skinned mesh the V-ART joint each skin joint drives
-    (``joint_names``) and ``bind`` (n, 4, 4): bind-pose vertex → that joint matrix's coordinates."""
+    (``joint_names``) and ``bind`` (n, 4, 4): bind-pose vertex → that joint node's coordinates."""
 
     pieces: list[MeshPiece] = field(default_factory=list)
     joint_names: list[str] = field(default_factory=list)
@@ -59,11 +62,22 @@ class MeshData:
         return sum(p.n_triangles for p in self.pieces)
 
 
+def skin_binds(data: MeshData, skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
+    """(joint index (n,), bind (n, 4, 4)) of ``data``'s skin joints in ``skeleton``, the bind
+    matrices carrying vertices into the joint matrices' own coordinates (``T(pivot) @ bind``).
+    A joint name the skeleton lacks is an :class:`~varteng.errors.UnknownNameError`."""
+    idx = np.array([skeleton.joint_index(n) for n in data.joint_names], dtype=np.int64)
+    shift = np.tile(np.eye(4), (len(idx), 1, 1))
+    shift[:, :3, 3] = skeleton.pivot[idx]
+    return idx, shift @ data.bind
+
+
 def skin_vertices(piece: MeshPiece, joint_index: np.ndarray, bind: np.ndarray, world: np.ndarray) -> np.ndarray:
     """Linear blend skinning in numpy (the reference the shader is tested against).
 
-    ``joint_index`` (n,) skeleton joint of each skin joint, ``bind`` (n, 4, 4), ``world``
-    (..., n_joints, 4, 4) joint matrices → vertex positions (..., V, 3)."""
+    ``joint_index`` (n,) skeleton joint of each skin joint and ``bind`` (n, 4, 4) as
+    :func:`skin_binds` gives them, ``world`` (..., n_joints, 4, 4) joint matrices → vertex
+    positions (..., V, 3)."""
     assert piece.joints is not None and piece.weights is not None
     skin = world[..., joint_index, :, :] @ bind  # (..., n, 4, 4)
     m = np.einsum("vk,...vkab->...vab", piece.weights.astype(np.float64), skin[..., piece.joints, :, :])

@@ -33,6 +33,7 @@ import pygltflib as pg
 from ...errors import VartengError
 from ...scene.model import Cylinder, GltfMesh, MeshObject, Scene, Sphere
 from ...scene.shapes import unit_cylinder, unit_sphere
+from ...scene.skin import skin_binds
 from .rig import _decompose
 from .rotations import matrix_to_quat
 
@@ -319,13 +320,14 @@ class _Exporter:
         data = gm.data
         assert data is not None
         try:
-            joints = [sk.joint_index(n) for n in data.joint_names]
+            idx, bind = skin_binds(data, sk)
         except VartengError as e:
             raise VartengError(f"skinned mesh '{gm.description}': {e.message}") from None
-        # glTF: joint node world @ ibm; varteng: world[j] @ bind, joint node = world[j] @ T(pivot)
+        joints = [int(j) for j in idx]
+        # glTF: joint node world @ ibm; varteng: world[j] @ bind with the joint node = world[j] @ T(pivot)
         shift = np.tile(np.eye(4), (len(joints), 1, 1))
         shift[:, :3, 3] = -sk.pivot[joints]
-        ibm = shift @ data.bind
+        ibm = shift @ bind
         prims = [self.doc.primitive(p.positions, p.normals, p.indices, self.material(p.color, p.image),
                                     p.uv if p.image is not None else None, p.joints, p.weights)
                  for p in data.pieces]
