@@ -1,5 +1,6 @@
-"""``varteng demo`` (``make demo``): the built-in humanoid walking for 4 s at 30 fps, 640×480,
-rendered headless to ``out/walk.mp4``, with a contact sheet of 8 frames in ``out/walk.png``."""
+"""``varteng demo`` (``make demo``): the built-in humanoid (its skinned look; ``--parts`` for the
+capsules) walking for 4 s at 30 fps, 640×480, rendered headless to ``out/walk.mp4``, with a
+contact sheet of 8 frames in ``out/walk.png``."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ def register(sub) -> None:
     p = sub.add_parser("demo", help="render the humanoid walking to out/walk.mp4 and out/walk.png")
     p.add_argument("--out", default="out", help="folder for walk.mp4 and walk.png (default out/)")
     p.add_argument("--seconds", type=float, default=4.0, help="length in seconds (default 4)")
+    p.add_argument("--parts", action="store_true", help="the capsule humanoid instead of the skinned one")
     p.set_defaults(func=run)
 
 
@@ -24,7 +26,7 @@ def run(args) -> int:
 
     fps, size = 30.0, (640, 480)
     out = Path(args.out)
-    scene = humanoid()
+    scene = humanoid(style="parts" if args.parts else "skinned")
     player = make_player(scene, [walk(scene)])
     ticks = video_ticks(args.seconds, fps, float(player.rate))
     pick = set(np.linspace(0, len(ticks) - 1, 8).round().astype(int).tolist())

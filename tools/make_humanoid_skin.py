@@ -1,0 +1,288 @@
+"""Writes the built-in humanoid's skin: ``varteng/data/humanoid_skin.glb`` (a smooth, closed,
+skinned body mesh) and ``varteng/data/humanoid_skinned.xml`` (the humanoid's joints with that
+mesh instead of its capsules). Run from the repository's top after ``tools/make_humanoid.py``.
+
+The body is an implicit surface: a signed distance field made of round cones (limbs, tapering),
+ellipsoids (torso, head, palms) and capsules (nose, thumbs, feet), joined with a smooth minimum
+so there are no seams at the waist, shoulders or knees, with eye sockets carved out by a smooth
+subtraction. Its zero level set is meshed by naive surface nets on a 13 mm grid (at an offset where it comes out closed) (a vertex per
+cell the surface crosses, a quad per crossed grid edge: closed by construction), each vertex
+pulled onto the surface by two Newton steps, normals from the field's gradient. Weights are
+painted by distance to the bones (the segment from each joint's pivot to its child's), with a
+Gaussian falloff from the nearest bone, the four largest kept. Metres, Y up, facing +Z.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+CELL = 0.013
+BLEND = 0.025  # smooth-union radius (m)
+FALLOFF = 0.035  # weight falloff from the nearest bone (m)
+
+
+# -- distance fields (points (N, 3) -> (N,)) -----------------------------------------------------------
+def round_cone(p, a, b, ra, rb):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    ab = b - a
+    t = np.clip(((p - a) @ ab) / (ab @ ab), 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[:, None] * ab), axis=1) - (ra + t * (rb - ra))
+
+
+def ellipsoid(p, c, r):
+    q = (p - np.asarray(c, float)) / np.asarray(r, float)
+    k0 = np.linalg.norm(q, axis=1)
+    k1 = np.linalg.norm(q / np.asarray(r, float), axis=1)
+    return k0 * (k0 - 1.0) / np.maximum(k1, 1e-12)
+
+
+def smin(a, b, k=BLEND):
+    h = np.clip(0.5 + 0.5 * (b - a) / k, 0.0, 1.0)
+    return b + (a - b) * h - k * h * (1.0 - h)
+
+
+def smax(a, b, k):
+    return -smin(-a, -b, k)
+
+
+def side(s, p, fn):
+    """``fn`` for the left side (+X) mirrored to the right when ``s`` is -1."""
+    q = p.copy()
+    q[:, 0] *= s
+    return fn(q)
+
+
+def arm(p):
+    d = round_cone(p, (0.2, 1.425, 0), (0.2, 1.13, 0), 0.05, 0.042)
+    d = smin(d, round_cone(p, (0.2, 1.13, 0), (0.2, 0.875, 0), 0.041, 0.031), 0.02)
+    palm = ellipsoid(p, (0.2, 0.80, 0.0), (0.019, 0.065, 0.047))
+    mitten = ellipsoid(p, (0.2, 0.725, 0.003), (0.017, 0.05, 0.042))
+    hand = smin(palm, mitten, 0.02)
+    thumb = round_cone(p, (0.197, 0.835, 0.035), (0.186, 0.775, 0.076), 0.016, 0.013)
+    hand = smin(hand, thumb, 0.02)
+    return smin(d, hand, 0.02)
+
+
+def leg(p):
+    d = round_cone(p, (0.09, 0.94, 0), (0.09, 0.5, 0), 0.072, 0.053)
+    d = smin(d, round_cone(p, (0.09, 0.5, 0), (0.09, 0.09, 0), 0.052, 0.038), 0.03)
+    foot = round_cone(p, (0.09, 0.06, -0.045), (0.09, 0.035, 0.16), 0.042, 0.036)
+    foot = smax(foot, -(p[:, 1] - 0.0), 0.01)  # flat sole at y = 0
+    return smin(d, foot, 0.03)
+
+
+def torso(p):
+    pelvis = ellipsoid(p, (0, 0.95, -0.005), (0.155, 0.11, 0.105))
+    belly = ellipsoid(p, (0, 1.12, 0), (0.135, 0.14, 0.095))
+    chest = ellipsoid(p, (0, 1.31, -0.005), (0.14, 0.16, 0.105))
+    shoulders = round_cone(p, (-0.16, 1.425, -0.01), (0.16, 1.425, -0.01), 0.055, 0.055)
+    neck = round_cone(p, (0, 1.43, -0.005), (0, 1.58, 0.0), 0.055, 0.045)
+    d = smin(smin(smin(pelvis, belly, 0.06), chest, 0.06), shoulders, 0.05)
+    return smin(d, neck, 0.04)
+
+
+def head(p):
+    skull = ellipsoid(p, (0, 1.665, -0.005), (0.083, 0.105, 0.098))
+    jaw = ellipsoid(p, (0, 1.605, 0.028), (0.063, 0.058, 0.068))
+    d = smin(skull, jaw, 0.03)
+    nose = round_cone(p, (0, 1.665, 0.09), (0, 1.632, 0.118), 0.012, 0.015)
+    d = smin(d, nose, 0.012)
+    for s in (-1.0, 1.0):
+        eye = np.linalg.norm(p - np.array([s * 0.034, 1.672, 0.102]), axis=1) - 0.02
+        d = smax(d, -eye, 0.008)
+    return d
+
+
+def body(p: np.ndarray) -> np.ndarray:
+    d = smin(torso(p), head(p), 0.03)
+    for s in (-1.0, 1.0):
+        d = smin(d, side(s, p, arm), 0.035)
+        d = smin(d, side(s, p, leg), 0.04)
+    return d
+
+
+def gradient(p: np.ndarray, h: float = 1e-4) -> np.ndarray:
+    g = np.empty_like(p)
+    for k in range(3):
+        e = np.zeros(3)
+        e[k] = h
+        g[:, k] = (body(p + e) - body(p - e)) / (2 * h)
+    return g
+
+
+# -- surface nets ----------------------------------------------------------------------------------------
+def surface_nets(lo: np.ndarray, hi: np.ndarray, cell: float):
+    """Vertices (V, 3) and triangles (T, 3) of the zero level set of :func:`body` in the box."""
+    axes = [np.arange(lo[k], hi[k] + cell, cell) for k in range(3)]
+    X, Y, Z = np.meshgrid(*axes, indexing="ij")
+    F = body(np.stack([X.ravel(), Y.ravel(), Z.ravel()], 1)).reshape(X.shape)
+    inside = F < 0
+    n = np.array(F.shape)
+    # a vertex per cell with a sign change: the mean of its edges' crossings
+    corners = [(i, j, k) for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+    cs = np.stack([inside[i:n[0] - 1 + i, j:n[1] - 1 + j, k:n[2] - 1 + k] for i, j, k in corners])
+    active = cs.any(0) & ~cs.all(0)
+    cell_id = -np.ones(active.shape, dtype=np.int64)
+    idx = np.argwhere(active)
+    cell_id[tuple(idx.T)] = np.arange(len(idx))
+    acc = np.zeros((len(idx), 3))
+    cnt = np.zeros(len(idx))
+    for a, b in [(c0, c1) for c0 in corners for c1 in corners
+                 if sum(abs(x - y) for x, y in zip(c0, c1, strict=True)) == 1 and c0 < c1]:
+        fa = F[tuple(idx[:, k] + a[k] for k in range(3))]
+        fb = F[tuple(idx[:, k] + b[k] for k in range(3))]
+        cross = (fa < 0) != (fb < 0)
+        t = np.where(cross, fa / np.where(cross, fa - fb, 1.0), 0.0)
+        pa = idx + np.array(a)
+        pb = idx + np.array(b)
+        pos = pa + t[:, None] * (pb - pa)
+        acc[cross] += pos[cross]
+        cnt[cross] += 1
+    verts = lo + acc / cnt[:, None] * cell
+    # a quad per grid edge with a sign change, joining the four cells around it
+    quads = []
+    for ax in range(3):
+        u, v = [k for k in range(3) if k != ax]
+        sl0 = [slice(1, n[k] - 1) for k in range(3)]
+        sl0[ax] = slice(0, n[ax] - 1)
+        sl1 = list(sl0)
+        sl1[ax] = slice(1, n[ax])
+        e0, e1 = inside[tuple(sl0)], inside[tuple(sl1)]
+        edges = np.argwhere(e0 != e1)
+        if not len(edges):
+            continue
+        edges[:, u] += 1
+        edges[:, v] += 1
+        flip = inside[tuple(edges.T)]  # inside at the low end: the outward normal points down the axis
+        def cid(du, dv):
+            c = edges.copy()
+            c[:, u] -= du
+            c[:, v] -= dv
+            return cell_id[tuple(c.T)]
+        q = np.stack([cid(1, 1), cid(0, 1), cid(0, 0), cid(1, 0)], 1)
+        if (ax == 1):  # (u, v) = (z, x) is the right-handed order around y
+            q = q[:, ::-1]
+        q[flip] = q[flip][:, ::-1]
+        quads.append(q)
+    Q = np.concatenate(quads)
+    assert (Q >= 0).all()
+    tris = np.concatenate([Q[:, [0, 1, 2]], Q[:, [0, 2, 3]]])
+    return verts, tris
+
+
+def project(v: np.ndarray, steps: int = 2) -> np.ndarray:
+    for _ in range(steps):
+        g = gradient(v)
+        v = v - (body(v) / np.maximum((g * g).sum(1), 1e-12))[:, None] * g
+    return v
+
+
+def orient(v: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    """Triangles wound counter-clockwise seen from outside (their normal along the gradient)."""
+    a, b, c = v[tris[:, 0]], v[tris[:, 1]], v[tris[:, 2]]
+    fn = np.cross(b - a, c - a)
+    out = (fn * gradient((a + b + c) / 3)).sum(1) > 0
+    tris = tris.copy()
+    tris[~out] = tris[~out][:, [0, 2, 1]]
+    return tris
+
+
+# -- weights -------------------------------------------------------------------------------------------
+def bones(sk) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """(joint, start, end) segments in rest world coordinates: pivot to each child's pivot; a
+    leaf runs along its body part (head up, hands down, feet forward)."""
+    W = sk.forward(sk.rest_pose())
+    P = sk.joint_positions(W)
+    out = []
+    ends = {"headJoint": (0, 0.25, 0), "L_handJoint": (0, -0.18, 0), "R_handJoint": (0, -0.18, 0),
+            "L_footJoint": (0, -0.05, 0.17), "R_footJoint": (0, -0.05, 0.17)}
+    for j, name in enumerate(sk.joint_names):
+        kids = [int(k) for k in np.flatnonzero(sk.parent == j)]
+        if name == "hipJoint":  # the pelvis: down to the hips, not to the knees
+            out.append((j, P[j] + (0, -0.05, 0), P[j] + (0, 0.06, 0)))
+            continue
+        if name == "chestJoint":
+            kids = [sk.joint_index("headJoint")]
+            out.append((j, P[j] + (-0.15, 0.2, 0), P[j] + (0.15, 0.2, 0)))
+        for k in kids:
+            out.append((j, P[j], P[k]))
+        if name in ends:
+            out.append((j, P[j], P[j] + np.asarray(ends[name])))
+    return out
+
+
+def weights(v: np.ndarray, sk) -> tuple[np.ndarray, np.ndarray]:
+    segs = bones(sk)
+    J = sk.n_joints
+    d = np.full((len(v), J), np.inf)
+    for j, a, b in segs:
+        ab = b - a
+        t = np.clip(((v - a) @ ab) / max(ab @ ab, 1e-12), 0.0, 1.0)
+        dj = np.linalg.norm(v - (a + t[:, None] * ab), axis=1)
+        d[:, j] = np.minimum(d[:, j], dj)
+    w = np.exp(-(((d - d.min(1, keepdims=True)) / FALLOFF) ** 2))
+    top = np.argsort(-w, axis=1)[:, :4]
+    wt = np.take_along_axis(w, top, 1)
+    wt[wt < 1e-3] = 0.0
+    wt /= wt.sum(1, keepdims=True)
+    return top, wt
+
+
+def main() -> None:
+    from varteng.interop.gltf import export
+    from varteng.scene import GltfMesh, Joint, Node, Scene, Transform, humanoid
+    from varteng.scene.skin import MeshData, MeshPiece
+    from varteng.scene.writer import save_scene
+
+    base = humanoid()
+    sk = base.skeleton
+    for shift in np.linspace(0.0, 0.9, 10):  # a grid offset where no thin gap pinches the surface
+        lo = np.array([-0.32, -0.02, -0.16]) + shift * CELL
+        v, tris = surface_nets(lo, np.array([0.32, 1.82, 0.24]), CELL)
+        if closed(tris):
+            break
+    else:
+        raise SystemExit("no grid offset gives a closed surface: change CELL")
+    v = project(v)
+    tris = orient(v, tris)
+    g = gradient(v)
+    nrm = g / np.linalg.norm(g, axis=1, keepdims=True)
+    joints, wts = weights(v, sk)
+    W = sk.forward(sk.rest_pose())
+    shift = np.tile(np.eye(4), (sk.n_joints, 1, 1))
+    shift[:, :3, 3] = -sk.pivot
+    bind = shift @ np.linalg.inv(W)  # world rest vertex -> each joint node's frame
+    piece = MeshPiece(v.astype(np.float32), nrm.astype(np.float32), tris.astype(np.uint32),
+                      color=(0.86, 0.70, 0.58, 1.0), joints=joints.astype(np.int32), weights=wts.astype(np.float32))
+    data = MeshData([piece], list(sk.joint_names), bind)
+
+    def strip(n: Node) -> Node | None:  # the joints and transforms, without the capsules
+        if not isinstance(n, (Joint, Transform)):
+            return None
+        n.children = [c for c in (strip(c) for c in n.children) if c is not None]
+        return None if isinstance(n, Transform) and not n.children else n
+
+    roots = [r for r in (strip(r) for r in base.roots) if r is not None]
+    skin = GltfMesh("body", filename="humanoid_skin.glb", mesh=0, skin=0, data=data)
+    sc = Scene(base.description.replace("1.75 m", "skinned, 1.75 m"), base.cameras, roots + [skin])
+    data_dir = ROOT / "varteng" / "data"
+    export(sc, [], data_dir / "humanoid_skin.glb", mode="skinned")
+    save_scene(sc, data_dir / "humanoid_skinned.xml")
+    print(f"humanoid skin: {len(v)} vertices, {len(tris)} triangles, closed: {closed(tris)}")
+
+
+def closed(tris: np.ndarray) -> bool:
+    """Every edge is shared by exactly two triangles."""
+    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    return bool((counts == 2).all())
+
+
+if __name__ == "__main__":
+    main()
