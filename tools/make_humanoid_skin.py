@@ -5,8 +5,9 @@ mesh instead of its capsules). Run from the repository's top after ``tools/make_
 The body is an implicit surface: a signed distance field made of round cones (limbs, tapering),
 ellipsoids (torso, head, palms) and capsules (nose, thumbs, feet), joined with a smooth minimum
 so there are no seams at the waist, shoulders or knees, with eye sockets carved out by a smooth
-subtraction. Its zero level set is meshed by naive surface nets on a 13 mm grid (at an offset where it comes out closed) (a vertex per
-cell the surface crosses, a quad per crossed grid edge: closed by construction), each vertex
+subtraction. Its zero level set is meshed by naive surface nets on a 13 mm grid (a vertex per
+cell the surface crosses, a quad per crossed grid edge; the grid is shifted until no thin gap
+pinches the surface, so it comes out closed), each vertex
 pulled onto the surface by two Newton steps, normals from the field's gradient. Weights are
 painted by distance to the bones (the segment from each joint's pivot to its child's), with a
 Gaussian falloff from the nearest bone, the four largest kept. Metres, Y up, facing +Z.
@@ -160,12 +161,7 @@ def surface_nets(lo: np.ndarray, hi: np.ndarray, cell: float):
         edges[:, u] += 1
         edges[:, v] += 1
         flip = inside[tuple(edges.T)]  # inside at the low end: the outward normal points down the axis
-        def cid(du, dv):
-            c = edges.copy()
-            c[:, u] -= du
-            c[:, v] -= dv
-            return cell_id[tuple(c.T)]
-        q = np.stack([cid(1, 1), cid(0, 1), cid(0, 0), cid(1, 0)], 1)
+        q = np.stack([_cells(cell_id, edges, u, v, du, dv) for du, dv in ((1, 1), (0, 1), (0, 0), (1, 0))], 1)
         if (ax == 1):  # (u, v) = (z, x) is the right-handed order around y
             q = q[:, ::-1]
         q[flip] = q[flip][:, ::-1]
@@ -174,6 +170,14 @@ def surface_nets(lo: np.ndarray, hi: np.ndarray, cell: float):
     assert (Q >= 0).all()
     tris = np.concatenate([Q[:, [0, 1, 2]], Q[:, [0, 2, 3]]])
     return verts, tris
+
+
+def _cells(cell_id: np.ndarray, edges: np.ndarray, u: int, v: int, du: int, dv: int) -> np.ndarray:
+    """Ids of the cells beside grid edges ``edges``, offset by (-du, -dv) along axes (u, v)."""
+    c = edges.copy()
+    c[:, u] -= du
+    c[:, v] -= dv
+    return cell_id[tuple(c.T)]
 
 
 def project(v: np.ndarray, steps: int = 2) -> np.ndarray:

@@ -13,7 +13,6 @@ from pathlib import Path
 from ..resources import data_dir
 from .model import Scene
 
-
 STYLES = {"parts": "humanoid.xml", "skinned": "humanoid_skinned.xml"}
 
 
