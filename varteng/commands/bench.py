@@ -23,7 +23,7 @@ def register(sub) -> None:
     p.add_argument("--json", metavar="OUT", help="write the results as JSON to OUT")
     p.add_argument("--md", metavar="OUT", help="write the results as Markdown (benchmarks/RESULTS.md) to OUT")
     p.add_argument("--only", nargs="+", metavar="SECTION",
-                   help="run only these sections (fk load tick render reload ik)")
+                   help="run only these sections (fk load tick render reload ik gltf)")
     p.add_argument("--dir", help="the benchmarks folder (default: benchmarks/ of the source checkout)")
     p.set_defaults(func=run)
 

@@ -365,3 +365,9 @@ def load_rig(path: str | os.PathLike[str]) -> Rig:
         if key is not None:
             _CACHE[key] = rig
     return rig
+
+
+def clear_cache() -> None:
+    """Forget the kept :class:`Rig` (the next load reads the file again)."""
+    with _LOCK:
+        _CACHE.clear()
