@@ -22,7 +22,6 @@ from __future__ import annotations
 import errno
 import os
 import stat
-from pathlib import Path
 
 from .errors import FileFormatError
 
@@ -103,7 +102,7 @@ def read_bytes_bounded(path: str | os.PathLike[str], limit: int, *, within: str 
             raise FileFormatError("is not a regular file (a device, FIFO or socket is never read)", name)
         if st.st_size > limit:
             raise FileFormatError(f"file is {_size_text(st.st_size)}, more than the {_size_text(limit)} "
-                                  f"allowed for a {what}", name)
+                                  f"allowed for {what}s", name)
         chunks: list[bytes] = []
         total = 0
         while total <= limit:
@@ -116,7 +115,7 @@ def read_bytes_bounded(path: str | os.PathLike[str], limit: int, *, within: str 
             chunks.append(b)
             total += len(b)
         if total > limit:
-            raise FileFormatError(f"file is more than the {_size_text(limit)} allowed for a {what}", name)
+            raise FileFormatError(f"file is more than the {_size_text(limit)} allowed for {what}s", name)
         return b"".join(chunks)
     except OSError as e:
         raise FileFormatError(f"cannot read: {e.strerror or e}", name) from None

@@ -99,7 +99,8 @@ MAX_XML_TAGS = _limit("MAX_XML_TAGS", 2_000_000, "tags", "`<` characters in one 
                       "before parsing (so 60 MB of `<x/>` is refused before a tree grows)")
 MAX_OBJ_BYTES = _limit("MAX_OBJ_BYTES", 32 * MiB, "bytes", "an OBJ mesh file")
 MAX_MTL_BYTES = _limit("MAX_MTL_BYTES", 4 * MiB, "bytes", "an MTL material file")
-MAX_GLTF_BYTES = _limit("MAX_GLTF_BYTES", 256 * MiB, "bytes", "a glTF (`.gltf` JSON or `.glb`) file or one of its buffers")
+MAX_GLTF_BYTES = _limit("MAX_GLTF_BYTES", 256 * MiB, "bytes",
+                        "a glTF (`.gltf` JSON or `.glb`) file or one of its buffers")
 MAX_BVH_BYTES = _limit("MAX_BVH_BYTES", 64 * MiB, "bytes", "a BVH motion file")
 MAX_TOML_BYTES = _limit("MAX_TOML_BYTES", 1 * MiB, "bytes", "a TOML configuration file (dataset specs)")
 MAX_JOINTS = _limit("MAX_JOINTS", 10_000, "joints", "joints of one scene")
@@ -124,7 +125,7 @@ def _kind(value: object) -> str:
 
 
 def _is_real(value: object) -> bool:
-    if isinstance(value, bool) or type(value).__name__ == "bool_":
+    if isinstance(value, bool) or type(value).__name__ in ("bool", "bool_"):
         return False
     return isinstance(value, numbers.Real)
 
