@@ -27,7 +27,8 @@ from urllib.parse import unquote
 import numpy as np
 
 from ...errors import VartengError
-from ._compat import MAX_GLTF_BYTES, MAX_MESH_VERTICES, MAX_TIME, read_bytes_bounded
+from ...files import read_bytes_bounded
+from ...limits import MAX_GLTF_BYTES, MAX_MESH_VERTICES, MAX_TIME
 
 GLB_MAGIC = 0x46546C67  # "glTF"
 CHUNK_JSON = 0x4E4F534A

@@ -79,7 +79,7 @@ class Rig:
         self.g = g
         self.warned: list[str] = []
         raw = g.array("nodes")
-        from ._compat import MAX_NODES
+        from ...limits import MAX_NODES
 
         if len(raw) > MAX_NODES:
             raise g.error("/nodes", f"{len(raw)} nodes, more than the {MAX_NODES} allowed")
@@ -216,7 +216,7 @@ class Rig:
             joints.update(js)
         for a in self.animations:
             joints.update(i for i in list(a.rotation) + list(a.translation) if i in self.in_scene)
-        from ._compat import MAX_JOINTS
+        from ...limits import MAX_JOINTS
 
         if len(joints) > MAX_JOINTS:
             raise g.error("/skins", f"{len(joints)} joints, more than the {MAX_JOINTS} allowed")

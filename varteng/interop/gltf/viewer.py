@@ -42,7 +42,8 @@ class ViewerServer:
     manager or call :meth:`close`."""
 
     def __init__(self, model: str | os.PathLike[str], port: int = 0):
-        from ._compat import MAX_GLTF_BYTES, read_bytes_bounded
+        from ...files import read_bytes_bounded
+        from ...limits import MAX_GLTF_BYTES
 
         self.model = Path(model)
         self._glb = read_bytes_bounded(self.model, MAX_GLTF_BYTES, what="glTF file")
