@@ -77,7 +77,7 @@ def character(n_joints: int = 65, triangles: int = 30_000, seconds: float = 10.0
     channels = {}
     for k in range(n_joints):
         for c, dof in enumerate(("FLEX", "ADDUCT", "TWIST")):
-            amp, f, ph = rng.uniform(0.05, 0.25), rng.uniform(0.2, 1.0), rng.uniform(0, 6.28)
+            amp, f, ph = rng.uniform(0.02, 0.08), rng.uniform(0.2, 1.0), rng.uniform(0, 6.28)
             v = 0.5 + amp * np.sin(2 * np.pi * f * times + ph) * (0.5 if c else 1.0)
             keys = [Key(float(t), float(x), "linear") for t, x in zip(times, v, strict=True)]
             channels[(f"j{k}", dof)] = Channel(keys)

@@ -45,7 +45,7 @@ def _varteng_positions(scene, action, fps, ticks):
     for k in ticks:
         if k > p.tick:
             p.step(k - p.tick)
-        out[k] = np.asarray(p.joint_positions(), dtype=np.float64).reshape(-1, 3)
+        out[k] = scene.skeleton.joint_positions(np.asarray(p.world, dtype=np.float64))
     p.close()
     return out
 
@@ -92,7 +92,8 @@ def test_robot_arm_exports_valid_and_equal(tmp_path):
     export(sc, [act], path, fps=24)
     _validate(path)
     n = int(act.length / act.speed * 24)
-    _three_matches(path, sc, act, 24, [int(k) for k in np.linspace(0, n, 10)])
+    # ten times before the end (three.js wraps a repeating clip there)
+    _three_matches(path, sc, act, 24, [int(k) for k in np.linspace(0, n - 1, 10)])
 
 
 @needs_node

@@ -19,15 +19,21 @@ from varteng.scene.skin import skin_binds, skin_vertices  # noqa: E402
 
 
 def _positions_at(scene, action, rate, ticks):
-    """Player.joint_positions() at each tick in ``ticks`` (sorted), (len, J, 3)."""
-    p = varteng.Player(scene, rate=rate)
-    p.play(action)
-    out = []
-    for k in ticks:
-        p.step(k - p.tick) if k > p.tick else None
-        out.append(np.array(p.joint_positions(), dtype=np.float64).reshape(-1, 3))
-    p.close()
-    return np.array(out)
+    """Joint positions (len, J, 3) at ``tick / rate`` for each tick: the action's DOF curves
+    through forward kinematics under its root channel (``world = R(t) @ fk``, the Root contract)."""
+    from varteng.runtime.root import RootTrack
+
+    sk = scene.skeleton
+    t = np.array(list(ticks), dtype=np.float64) / rate
+    clip = action.compile(sk)
+    vals, _ = clip.sample(t, full=True)
+    pose = np.tile(sk.rest_pose(), (len(t), 1))
+    pose[:, clip.dof_mask] = vals[:, clip.dof_mask]
+    world = sk.forward(pose)
+    root = getattr(action, "root", [])  # a KeyframeAction field once the Root contract is complete
+    if root:
+        world = RootTrack(root, action.length).matrices(clip.local_time(t))[:, None] @ world
+    return sk.joint_positions(world)
 
 
 def _ref_positions(ref, names, anim, times):
@@ -74,7 +80,7 @@ def biped(tmp_path_factory):
 
 def test_biped_cubic_spline_positions(biped):
     path, sc, act = biped
-    assert act.root, "the hips' translation becomes the root channel"
+    assert getattr(act, "root", []), "the hips' translation becomes the root channel"
     interp = {k.interpolation for ch in act.channels.values() for k in ch.keys}
     assert interp == {"hermite"}
     ref = gs.Reference(path)
@@ -108,11 +114,16 @@ def test_skinned_vertices_match_numpy_lbs(biped):
     body = ref.index("body")
     np.testing.assert_allclose(skin_vertices(data.pieces[0], idx, bind, sk.forward(sk.rest_pose())),
                                ref.skinned(body), atol=1e-5)
-    p = varteng.Player(sc, rate=32)
-    p.play(act)
+    from varteng.runtime.root import RootTrack
+
+    clip = act.compile(sk)
+    track = RootTrack(act.root, act.length)
     for k in (8, 16, 19):  # two keys and a time between keys
-        p.step(k - p.tick)
-        got = skin_vertices(data.pieces[0], idx, bind, np.asarray(p.world, dtype=np.float64))
+        vals, _ = clip.sample(np.array([k / 32]), full=True)
+        pose = sk.rest_pose()
+        pose[clip.dof_mask] = vals[0, clip.dof_mask]
+        world = track.matrices(np.array([k / 32]))[0] @ sk.forward(pose)
+        got = skin_vertices(data.pieces[0], idx, bind, world)
         tol = 1e-5 if k % 8 == 0 else 1e-3
         np.testing.assert_allclose(got, ref.skinned(body, 0, k / 32), atol=tol)
     assert data.pieces[0].color[:3] == pytest.approx((0.8, 0.4, 0.3))

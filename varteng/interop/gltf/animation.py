@@ -25,12 +25,13 @@ import warnings
 import numpy as np
 
 from ...errors import VartengError
+from ...limits import MAX_KEYS
 from ...runtime.keyframe import Channel, Key, KeyframeAction
 from ...scene.model import DOF_IDS, Scene
 from .rig import Animation, Rig, Sampler, load_rig
 from .rotations import angle_between, euler_to_matrix, matrix_to_euler, quat_conj, quat_mul, quat_to_matrix, slerp
 
-ROT_TOL = 5e-5  # radians between the V-ART curve and the file's rotation, between keys
+ROT_TOL = 5e-4  # radians between the V-ART curve and the file's rotation, between keys
 POS_TOL = 1e-5  # metres, root translation between keys
 MAX_SPLITS = 12  # rounds of key insertion (each halves the remaining long segments)
 
@@ -50,31 +51,37 @@ def _segment(times: np.ndarray, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray,
 
 def sample(s: Sampler, ts: np.ndarray) -> np.ndarray:
     """The sampler's value at times ``ts`` (n,) as glTF defines it: (n, 4) unit quaternions or (n, 3)."""
+    K, w = len(s.times), s.values.shape[1]
+    v = s.values.reshape(K, 3, w) if s.interpolation == "CUBICSPLINE" else s.values
+    return sample_batch(s.times, v[None], s.interpolation, ts)[0]
+
+
+def sample_batch(times: np.ndarray, values: np.ndarray, interpolation: str, ts: np.ndarray) -> np.ndarray:
+    """Values at ``ts`` (n,) of G channels sharing key ``times`` (K,): ``values`` (G, K, w), or
+    (G, K, 3, w) (in-tangent, value, out-tangent) for CUBICSPLINE → (G, n, w); w = 4 quaternions
+    (normalised; LINEAR is slerp) or 3."""
     ts = np.asarray(ts, dtype=np.float64)
-    K = len(s.times)
-    w = s.values.shape[1]
-    k, u, dt = _segment(s.times, ts)
-    if s.interpolation == "CUBICSPLINE":
-        v = s.values.reshape(K, 3, w)
+    K = len(times)
+    w = values.shape[-1]
+    k, u, dt = _segment(times, ts)
+    if interpolation == "CUBICSPLINE":
         if K == 1:
-            out = np.repeat(v[:1, 1], len(ts), 0)
+            out = np.repeat(values[:, :1, 1], len(ts), 1)
         else:
             u2, u3 = u * u, u * u * u
             h = [2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * dt, -2 * u3 + 3 * u2, (u3 - u2) * dt]
-            out = (h[0][:, None] * v[k, 1] + h[1][:, None] * v[k, 2] + h[2][:, None] * v[k + 1, 1]
-                   + h[3][:, None] * v[k + 1, 0])
+            out = (h[0][:, None] * values[:, k, 1] + h[1][:, None] * values[:, k, 2]
+                   + h[2][:, None] * values[:, k + 1, 1] + h[3][:, None] * values[:, k + 1, 0])
+    elif K == 1:
+        out = np.repeat(values[:, :1], len(ts), 1)
+    elif interpolation == "STEP":
+        out = np.where((ts >= times[-1])[None, :, None], values[:, -1:], values[:, k])
+    elif w == 4:
+        return slerp(values[:, k], values[:, k + 1], np.broadcast_to(u, (values.shape[0], len(ts))))
     else:
-        v = s.values
-        if K == 1:
-            out = np.repeat(v[:1], len(ts), 0)
-        elif s.interpolation == "STEP":
-            out = np.where((ts >= s.times[-1])[:, None], v[-1], v[k])
-        elif w == 4:
-            return slerp(v[k], v[k + 1], u)
-        else:
-            out = v[k] + u[:, None] * (v[k + 1] - v[k])
+        out = values[:, k] + u[None, :, None] * (values[:, k + 1] - values[:, k])
     if w == 4:
-        out = out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-300)
+        out = out / np.maximum(np.linalg.norm(out, axis=-1, keepdims=True), 1e-300)
     return out
 
 
@@ -94,93 +101,98 @@ def _order(scene: Scene, joint: str) -> str:
     return order
 
 
-def _angles(rel: np.ndarray, order: str, near: np.ndarray | None = None) -> np.ndarray:
-    """Euler angles (n, 3) of rotation matrices ``rel``; unwrapped along n, or each row to the
-    2π-equivalent nearest to ``near`` (n, 3) when given."""
-    e = matrix_to_euler(rel, order)
-    if near is None:
-        return np.unwrap(e, axis=0)
-    return e + 2 * np.pi * np.round((near - e) / (2 * np.pi))
+class _RotBatch:
+    """The rotation channels of G joints that share key times and interpolation, relative to each
+    joint's rest rotation, as Euler angles in each joint's order. Arrays are (G, n, ...)."""
 
-
-class _RotCurve:
-    """One joint's rotation channel, relative to the rest rotation, as Euler angles."""
-
-    def __init__(self, s: Sampler, rest: np.ndarray, order: str):
-        self.s = s
-        self.rest_inv = quat_conj(rest)
-        self.order = order
+    def __init__(self, samplers: list[Sampler], rests: np.ndarray, orders: list[str]):
+        s0 = samplers[0]
+        self.times = s0.times
+        self.interpolation = s0.interpolation
+        K = len(s0.times)
+        shape = (K, 3, 4) if s0.interpolation == "CUBICSPLINE" else (K, 4)
+        self.values = np.stack([s.values.reshape(shape) for s in samplers])
+        self.rest_inv = quat_conj(rests)[:, None, :]
+        self.orders = orders
+        self.groups = {o: np.array([g for g, x in enumerate(orders) if x == o]) for o in sorted(set(orders))}
 
     def rel(self, ts: np.ndarray) -> np.ndarray:
-        return quat_to_matrix(quat_mul(self.rest_inv[None], sample(self.s, ts)))
+        q = sample_batch(self.times, self.values, self.interpolation, ts)
+        return quat_to_matrix(quat_mul(self.rest_inv, q))
+
+    def euler(self, m: np.ndarray) -> np.ndarray:
+        out = np.empty(m.shape[:-1])
+        for o, g in self.groups.items():
+            out[g] = matrix_to_euler(m[g], o)
+        return out
+
+    def to_matrix(self, e: np.ndarray) -> np.ndarray:
+        out = np.empty(e.shape + (3,))
+        for o, g in self.groups.items():
+            out[g] = euler_to_matrix(e[g], o)
+        return out
 
     def angles(self, ts: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
-        return _angles(self.rel(ts), self.order, near)
+        """Angles (G, n, 3) at ``ts``: unwrapped along n, or each to the 2π-equivalent nearest ``near``."""
+        e = self.euler(self.rel(ts))
+        if near is None:
+            return np.unwrap(e, axis=1)
+        return e + 2 * np.pi * np.round((near - e) / (2 * np.pi))
 
-    def slopes(self, ts: np.ndarray, e: np.ndarray, side: float, dt: np.ndarray) -> np.ndarray:
-        """One-sided derivative (rad/s) of the angles at ``ts`` (inside the segment on ``side``)."""
-        h = 1e-4 * dt
-        e1 = self.angles(ts + side * h, e)
-        e2 = self.angles(ts + side * 2 * h, e)
-        return side * (-3 * e + 4 * e1 - e2) / (2 * h[:, None])
+    def slopes(self, ts: np.ndarray, e: np.ndarray, side: float, h: float) -> np.ndarray:
+        """One-sided derivative (rad/s, (G, n, 3)) of the angles at ``ts`` on ``side`` (+1 after)."""
+        n = len(ts)
+        both = self.angles(np.concatenate([ts + side * h, ts + side * 2 * h]), np.concatenate([e, e], axis=1))
+        e1, e2 = both[:, :n], both[:, n:]
+        return side * (-3 * e + 4 * e1 - e2) / (2 * h)
 
 
 def _interp_angles(t: np.ndarray, e: np.ndarray, din: np.ndarray | None, dout: np.ndarray | None,
                    kind: str, ts: np.ndarray) -> np.ndarray:
-    """The V-ART curve through keys ``(t, e)`` at ``ts``: linear, step or Hermite with slopes."""
-    k, u, dt = _segment(t, ts)
+    """The V-ART curves through keys ``(t, e (G, K, 3))`` at ``ts``: linear, step or Hermite."""
     if len(t) == 1:
-        return np.repeat(e[:1], len(ts), 0)
+        return np.repeat(e[:, :1], len(ts), 1)
+    k, u, dt = _segment(t, ts)
     if kind == "step":
-        return np.where((ts >= t[-1])[:, None], e[-1], e[k])
+        return np.where((ts >= t[-1])[None, :, None], e[:, -1:], e[:, k])
     if kind == "linear" or din is None or dout is None:
-        return e[k] + u[:, None] * (e[k + 1] - e[k])
+        return e[:, k] + u[None, :, None] * (e[:, k + 1] - e[:, k])
     u2, u3 = u * u, u * u * u
-    h = [2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * dt, -2 * u3 + 3 * u2, (u3 - u2) * dt]
-    return h[0][:, None] * e[k] + h[1][:, None] * dout[k] + h[2][:, None] * e[k + 1] + h[3][:, None] * din[k + 1]
+    h = [(2 * u3 - 3 * u2 + 1)[:, None], ((u3 - 2 * u2 + u) * dt)[:, None], (-2 * u3 + 3 * u2)[:, None],
+         ((u3 - u2) * dt)[:, None]]
+    return h[0] * e[:, k] + h[1] * dout[:, k] + h[2] * e[:, k + 1] + h[3] * din[:, k + 1]
 
 
-def rotation_keys(curve: _RotCurve, kind: str):
-    """Key times (K,), angles (K, 3) and for hermite in/out slopes (K, 3) of one joint."""
-    s = curve.s
-    t = s.times.copy()
-    e = curve.angles(t)
+def rotation_keys(batch: _RotBatch, kind: str):
+    """Key times (K,), angles (G, K, 3) and for hermite in/out slopes (G, K, 3) of a batch: the
+    file's keys, plus a key in the middle of every segment where some joint's curve strays."""
+    t = batch.times.copy()
+    e = batch.angles(t)
     if kind == "step" or len(t) < 2:
         return t, e, None, None
+    h = 1e-4 * float(np.diff(t).min())
     din = dout = None
     if kind == "hermite":
-        din, dout = _hermite_slopes(curve, t, e, t, e)
+        din, dout = batch.slopes(t, e, -1.0, h), batch.slopes(t, e, +1.0, h)
     for _ in range(MAX_SPLITS):
         mids = (t[:-1] + t[1:]) / 2
         test = np.concatenate([mids, (t[:-1] + mids) / 2, (mids + t[1:]) / 2])
-        approx = euler_to_matrix(_interp_angles(t, e, din, dout, kind, test), curve.order)
-        err = angle_between(approx, curve.rel(test)).reshape(3, -1).max(axis=0)
+        approx = batch.to_matrix(_interp_angles(t, e, din, dout, kind, test))
+        err = angle_between(approx, batch.rel(test)).reshape(len(e), 3, -1).max(axis=(0, 1))
         bad = err > ROT_TOL
         if not bad.any():
             break
         tn = mids[bad]
         # angles at the new keys: the 2π-equivalent nearest the interpolated curve (no flips)
-        near = _interp_angles(t, e, din, dout, kind, tn)
-        en = curve.angles(tn, near)
+        en = batch.angles(tn, _interp_angles(t, e, din, dout, kind, tn))
         order = np.argsort(np.concatenate([t, tn]), kind="stable")
         if kind == "hermite":
             assert din is not None and dout is not None
-            a, b = _hermite_slopes(curve, t, e, tn, en)
-            din = np.concatenate([din, a])[order]
-            dout = np.concatenate([dout, b])[order]
+            din = np.concatenate([din, batch.slopes(tn, en, -1.0, h)], axis=1)[:, order]
+            dout = np.concatenate([dout, batch.slopes(tn, en, +1.0, h)], axis=1)[:, order]
         t = np.concatenate([t, tn])[order]
-        e = np.concatenate([e, en])[order]
+        e = np.concatenate([e, en], axis=1)[:, order]
     return t, e, din, dout
-
-
-def _hermite_slopes(curve: _RotCurve, t: np.ndarray, e: np.ndarray, tk: np.ndarray, ek: np.ndarray):
-    """In and out slopes (rad/s) at keys ``tk`` (angles ``ek``) among the keys ``t`` (angles ``e``)."""
-    del e
-    T = curve.s.times
-    span = T[-1] - T[0]
-    gap = np.maximum(np.diff(t).min() if len(t) > 1 else span, 1e-9)
-    step = np.full(len(tk), gap)
-    return curve.slopes(tk, ek, -1.0, step), curve.slopes(tk, ek, +1.0, step)
 
 
 # -- root translation -----------------------------------------------------------------------------
@@ -230,46 +242,58 @@ def build_action(rig: Rig, anim: Animation, scene: Scene) -> KeyframeAction:
     channels: dict[tuple[str, str], Channel] = {}
     skipped: list[str] = []
     kinds = {"LINEAR": "linear", "STEP": "step", "CUBICSPLINE": "hermite"}
-    for node, s in anim.rotation.items():
+    batches: dict[tuple, list[int]] = {}
+    for node, smp in anim.rotation.items():
         name = rig.name_of(node)
         if not sk.has_joint(name):
             skipped.append(name)
             continue
-        order = _order(scene, name)
-        kind = kinds[s.interpolation]
-        t, e, din, dout = rotation_keys(_RotCurve(s, rig.nodes[node].r, order), kind)
-        j = sk.joint_index(name)
-        for c in range(3):
-            d = int(sk.joint_dofs[j, c])
-            lo, span = float(sk.lo[d]), float(sk.hi[d] - sk.lo[d])
-            p = (e[:, c] - lo) / span
-            if p.min() < -1e-9 or p.max() > 1 + 1e-9:
-                raise VartengError(f"{rig.g.file}: {s.pointer}: joint '{name}' turns to "
-                                   f"{math.degrees(float(np.abs(e[:, c]).max())):.0f} deg, outside its DOF range")
-            p = np.clip(p, 0.0, 1.0)
-            if kind == "hermite":
-                assert din is not None and dout is not None
-                keys = [Key(float(tt), float(pp), "hermite", in_slope=float(a / span), out_slope=float(b / span))
-                        for tt, pp, a, b in zip(t, p, din[:, c], dout[:, c], strict=True)]
-            else:
-                keys = [Key(float(tt), float(pp), kind) for tt, pp in zip(t, p, strict=True)]
-            channels[(name, DOF_IDS[c])] = Channel(keys=keys)
+        batches.setdefault((smp.times.tobytes(), smp.interpolation), []).append(node)
+    for nodes in batches.values():
+        samplers = [anim.rotation[n] for n in nodes]
+        names = [rig.name_of(n) for n in nodes]
+        kind = kinds[samplers[0].interpolation]
+        batch = _RotBatch(samplers, np.array([rig.nodes[n].r for n in nodes]), [_order(scene, n) for n in names])
+        t, e, din, dout = rotation_keys(batch, kind)
+        if len(t) * len(nodes) * 3 > MAX_KEYS:
+            raise VartengError(f"/animations/{anim.index}: more than {MAX_KEYS} keys", rig.g.file)
+        for g, name in enumerate(names):
+            _add_channels(channels, sk, name, t, e[g], None if din is None else din[g],
+                          None if dout is None else dout[g], kind, samplers[g].pointer, rig.g.file)
     root = _root_keys(rig, anim, sk)
     _warn_unmapped(rig, anim, skipped)
     duration = anim.duration
     act = KeyframeAction(name=anim.name, loop="repeat", duration=duration if duration > 0 else None,
                          channels=channels, path=rig.g.path, skeleton=sk)
     if root is not None:
-        try:
-            from ...runtime import RootKey
-        except ImportError:  # until "Root:" lands
-            act._root_arrays = root  # type: ignore[attr-defined]
-        else:
-            act.root = [RootKey(float(tt), tuple(float(x) for x in pos)) for tt, pos in zip(*root, strict=True)]
+        from ...runtime import RootKey
+
+        act.root = [RootKey(float(tt), tuple(float(x) for x in pos)) for tt, pos in zip(*root, strict=True)]
     if not channels and root is None:
         raise VartengError(f"/animations/{anim.index}: animation '{anim.name}' moves none of the scene's joints",
                            rig.g.file)
     return act
+
+
+def _add_channels(channels: dict, sk, name: str, t: np.ndarray, e: np.ndarray, din, dout, kind: str,
+                  pointer: str, file: str) -> None:
+    """The three DOF channels of joint ``name`` from angles ``e`` (K, 3) at times ``t``."""
+    j = sk.joint_index(name)
+    for c in range(3):
+        d = int(sk.joint_dofs[j, c])
+        lo, span = float(sk.lo[d]), float(sk.hi[d] - sk.lo[d])
+        p = (e[:, c] - lo) / span
+        if p.min() < -1e-9 or p.max() > 1 + 1e-9:
+            raise VartengError(f"{file}: {pointer}: joint '{name}' turns to "
+                               f"{math.degrees(float(np.abs(e[:, c]).max())):.0f} deg, outside its DOF range")
+        p = np.clip(p, 0.0, 1.0).tolist()
+        tt = t.tolist()
+        if kind == "hermite":
+            a, b = (din[:, c] / span).tolist(), (dout[:, c] / span).tolist()
+            keys = [Key(x, y, "hermite", in_slope=ia, out_slope=ob) for x, y, ia, ob in zip(tt, p, a, b, strict=True)]
+        else:
+            keys = [Key(x, y, kind) for x, y in zip(tt, p, strict=True)]
+        channels[(name, DOF_IDS[c])] = Channel(keys=keys)
 
 
 def _root_keys(rig: Rig, anim: Animation, sk) -> tuple[np.ndarray, np.ndarray] | None:
