@@ -10,6 +10,16 @@ from .scene import Scene, Skeleton, humanoid, load_scene, save_scene
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str):
+    """``varteng.gltf`` (glTF 2.0 import and export, :mod:`varteng.interop.gltf`) is imported on
+    first use, so ``import varteng`` stays cheap and works without the ``[gltf]`` extra."""
+    if name == "gltf":
+        import importlib
+
+        return importlib.import_module("varteng.interop.gltf")
+    raise AttributeError(f"module 'varteng' has no attribute {name!r}")
+
 __all__ = [
     "FileFormatError", "RenderError", "Scene", "Skeleton", "UnknownNameError", "VartengError",
     "humanoid", "load_scene", "save_scene",
