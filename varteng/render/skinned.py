@@ -3,7 +3,7 @@
 
 The joint matrices come from the renderer's matrix texture (all bodies, uploaded once a frame);
 the bind matrices of every skin go up once, into a second texture of the same layout. A vertex
-names four (joint slot, bind row) pairs and their weights. The renderer calls :meth:`draw` after
+names four (joint slot, bind row) pairs and their weights. The renderer runs :meth:`draw` as a pass after
 its rigid bodies, with the same visible body ids, so rigid V-ART parts and skinned meshes share a
 scene. The numpy reference of the same skinning is :func:`varteng.scene.skin.skin_vertices`.
 """
@@ -95,9 +95,11 @@ class SkinnedMeshes:
         """Vertices (V, 3) of every skinned piece in the rest pose (for framing and culling)."""
         return np.concatenate(self._rest) if self._rest else np.zeros((0, 3))
 
-    def draw(self, ids: np.ndarray, slots: int, vp_gl: bytes, set_lights: Callable) -> tuple[int, int]:
-        """Draw every piece for the bodies ``ids`` (int32; the renderer's matrix texture on unit 0,
-        ``slots`` matrices a body). Returns (draw calls, triangles)."""
+    def draw(self, frame, slots: int, set_lights: Callable) -> tuple[int, int]:
+        """A render pass (:meth:`Renderer.add_pass`): every piece for the bodies the renderer drew
+        this frame (``frame.levels``; its matrix texture on unit 0, ``slots`` matrices a body),
+        lit by ``set_lights(program)``. Returns (draw calls, triangles)."""
+        ids = np.concatenate(frame.levels) if frame.levels else np.zeros(0, np.int32)
         n_ids = len(ids)
         if n_ids == 0 or not self.pieces:
             return 0, 0
@@ -110,7 +112,7 @@ class SkinnedMeshes:
         prog["u_binds"].value = 1
         prog["u_tex"].value = 2
         prog["u_slots"].value = slots
-        prog["u_viewproj"].write(vp_gl)
+        prog["u_viewproj"].write(frame.view_proj_gl)
         set_lights(prog)
         self.bind_tex.use(1)
         calls = tris = 0
