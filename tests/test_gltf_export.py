@@ -45,7 +45,7 @@ def _varteng_positions(scene, action, fps, ticks):
     for k in ticks:
         if k > p.tick:
             p.step(k - p.tick)
-        out[k] = scene.skeleton.joint_positions(np.asarray(p.world, dtype=np.float64))
+        out[k] = np.asarray(p.joint_positions(), dtype=np.float64)
     p.close()
     return out
 

@@ -30,9 +30,8 @@ def _positions_at(scene, action, rate, ticks):
     pose = np.tile(sk.rest_pose(), (len(t), 1))
     pose[:, clip.dof_mask] = vals[:, clip.dof_mask]
     world = sk.forward(pose)
-    root = getattr(action, "root", [])  # a KeyframeAction field once the Root contract is complete
-    if root:
-        world = RootTrack(root, action.length).matrices(clip.local_time(t))[:, None] @ world
+    if action.root:
+        world = RootTrack(action.root, action.length).matrices(clip.local_time(t))[:, None] @ world
     return sk.joint_positions(world)
 
 
@@ -80,7 +79,7 @@ def biped(tmp_path_factory):
 
 def test_biped_cubic_spline_positions(biped):
     path, sc, act = biped
-    assert getattr(act, "root", []), "the hips' translation becomes the root channel"
+    assert act.root, "the hips' translation becomes the root channel"
     interp = {k.interpolation for ch in act.channels.values() for k in ch.keys}
     assert interp == {"hermite"}
     ref = gs.Reference(path)
@@ -91,6 +90,20 @@ def test_biped_cubic_spline_positions(biped):
     keys = ticks[::8]
     np.testing.assert_allclose(got[keys], want[keys], atol=1e-5)
     assert np.abs(got - want).max() < 1e-3
+
+
+def test_player_joint_positions_are_the_files_world_positions(biped):
+    """Player.joint_positions() (root channel applied) is where the glTF's own node hierarchy
+    puts each skin joint, parents above the skeleton included."""
+    path, sc, act = biped
+    ref = gs.Reference(path)
+    p = varteng.Player(sc, rate=32)
+    p.play(act)
+    for k in (0, 8, 20, 40):
+        p.step(k - p.tick) if k > p.tick else None
+        want = _ref_positions(ref, sc.skeleton.joint_names, 0, [k / 32])[0]
+        tol = 1e-5 if k % 8 == 0 else 1e-3
+        np.testing.assert_allclose(p.joint_positions(), want, atol=tol)
 
 
 def test_biped_rest_pose_and_parents_above_the_skeleton(biped):
