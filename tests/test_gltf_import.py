@@ -26,9 +26,9 @@ def _positions_at(scene, action, rate, ticks):
     sk = scene.skeleton
     t = np.array(list(ticks), dtype=np.float64) / rate
     clip = action.compile(sk)
-    vals, _ = clip.sample(t, full=True)
+    vals, _ = clip.sample(t)
     pose = np.tile(sk.rest_pose(), (len(t), 1))
-    pose[:, clip.dof_mask] = vals[:, clip.dof_mask]
+    pose[:, clip.dofs] = vals
     world = sk.forward(pose)
     if action.root:
         world = RootTrack(action.root, action.length).matrices(clip.local_time(t))[:, None] @ world
@@ -132,9 +132,9 @@ def test_skinned_vertices_match_numpy_lbs(biped):
     clip = act.compile(sk)
     track = RootTrack(act.root, act.length)
     for k in (8, 16, 19):  # two keys and a time between keys
-        vals, _ = clip.sample(np.array([k / 32]), full=True)
+        vals, _ = clip.sample(np.array([k / 32]))
         pose = sk.rest_pose()
-        pose[clip.dof_mask] = vals[0, clip.dof_mask]
+        pose[clip.dofs] = vals[0]
         world = track.matrices(np.array([k / 32]))[0] @ sk.forward(pose)
         got = skin_vertices(data.pieces[0], idx, bind, world)
         tol = 1e-5 if k % 8 == 0 else 1e-3

@@ -37,9 +37,9 @@ def biped(tmp_path_factory):
 def _world_at(sc, act, t):
     sk = sc.skeleton
     clip = act.compile(sk)
-    vals, _ = clip.sample(np.array([t]), full=True)
+    vals, _ = clip.sample(np.array([t]))
     pose = sk.rest_pose()
-    pose[clip.dof_mask] = vals[0, clip.dof_mask]
+    pose[clip.dofs] = vals[0]
     return sk.forward(pose)
 
 
