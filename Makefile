@@ -23,6 +23,7 @@ venv: $(STAMP) $(WEB_STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check varteng tests benchmarks examples
+	$(BIN)/mypy  # varteng/scene and varteng/runtime ([tool.mypy] in pyproject.toml)
 
 test: $(STAMP) $(WEB_STAMP) lint
 	$(BIN)/python -m pytest
