@@ -172,7 +172,7 @@ def biped(path: Path, seed: int = 1, keys: int = 9, duration: float = 2.0, inter
     times = np.linspace(0, duration, keys)
     chans = []
     for name in names:
-        q = np.array([_quat_mul(rest_q[name], random_quat(rng, 0.9)) for _ in times])
+        q = np.array([quat_mul(rest_q[name], random_quat(rng, 0.9)) for _ in times])
         chans.append((idx[name], "rotation", times, _with_tangents(q, rng, interp), interp))
     tr = np.array([np.asarray(BIPED[0][2]) / armature_scale + rng.normal(scale=0.1, size=3) for _ in times])
     chans.append((idx["hips"], "translation", times, _with_tangents(tr, rng, interp), interp))
@@ -180,7 +180,7 @@ def biped(path: Path, seed: int = 1, keys: int = 9, duration: float = 2.0, inter
     return b.save(path)
 
 
-def _quat_mul(a, b):
+def quat_mul(a, b):
     ax, ay, az, aw = a
     bx, by, bz, bw = b
     return np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,

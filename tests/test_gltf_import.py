@@ -152,7 +152,7 @@ def test_euler_order_avoids_gimbal_lock_and_curves_unwrap(tmp_path):
     b.doc.scenes = [gs.pg.Scene(nodes=[j, spin])]
     b.doc.scene = 0
     times = np.linspace(0, 1, 11)
-    q = np.array([gs._quat_mul(gs.axis_angle((0, 1, 0), np.pi / 2), gs.axis_angle((1, 0, 0), 0.5 * t))
+    q = np.array([gs.quat_mul(gs.axis_angle((0, 1, 0), np.pi / 2), gs.axis_angle((1, 0, 0), 0.5 * t))
                   for t in times])
     qs = np.array([gs.axis_angle((0, 0, 1), math.radians(300) * t) for t in times])
     b.animation("a", [(j, "rotation", times, q, "LINEAR"), (spin, "rotation", times, qs, "LINEAR")])

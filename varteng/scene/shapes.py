@@ -73,7 +73,9 @@ def unit_cylinder(slices: int, caps: bool) -> Shape:
 @lru_cache(maxsize=4)
 def unit_box() -> Shape:
     """Cube from -1 to 1 on each axis, flat-shaded (24 vertices, 12 triangles)."""
-    P, N, T = [], [], []
+    P: list[np.ndarray] = []
+    N: list[np.ndarray] = []
+    T: list[tuple[int, int, int]] = []
     for axis in range(3):
         for sign in (-1.0, 1.0):
             n = np.zeros(3)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UnknownNameError, VartengError
-from .model import DOF_IDS, Joint, Node, Scene, Transform
+from .model import DOF_IDS, GltfMesh, Joint, Node, Scene, Transform
 
 DOF_ALIASES = {"FLEX": 0, "FLEXION": 0, "ADDUCT": 1, "ADDUCTION": 1, "TWIST": 2}
 
@@ -83,7 +83,7 @@ class Skeleton:
                 par, acc = j, np.eye(4)
             elif isinstance(n, Transform):
                 acc = acc @ n.matrix
-            elif n.kind in ("sphere", "cylinder", "meshobject") or (n.kind == "gltfmesh" and n.skin is None):
+            elif n.kind in ("sphere", "cylinder", "meshobject") or (isinstance(n, GltfMesh) and n.skin is None):
                 self.attachments.append(Attachment(par, acc.copy(), n))
             for c in n.children:
                 visit(c, par, acc)

@@ -61,6 +61,13 @@ def _dof(parent, d: Dof):
             etree.SubElement(m, "point", x=fmt(x), y=fmt(y))
 
 
+def _gltfmesh(parent, n: GltfMesh) -> None:
+    attrs = {"filename": n.filename, "mesh": str(n.mesh)}
+    if n.skin is not None:
+        attrs["skin"] = str(n.skin)
+    etree.SubElement(parent, "gltfmesh", attrs, description=n.description)
+
+
 def _content(parent, n: Node):
     if isinstance(n, Transform):
         el = etree.SubElement(parent, "transform", description=n.description)
@@ -87,11 +94,6 @@ def _content(parent, n: Node):
         el = etree.SubElement(parent, "meshobject", filename=n.filename, type=n.type, description=n.description)
         if n.material is not None:
             _material(el, n.material)
-    elif isinstance(n, GltfMesh):
-        attrs = {"filename": n.filename, "mesh": str(n.mesh)}
-        if n.skin is not None:
-            attrs["skin"] = str(n.skin)
-        etree.SubElement(parent, "gltfmesh", attrs, description=n.description)
     elif isinstance(n, Bezier):
         el = etree.SubElement(parent, "bezier", description=n.description)
         for i, p in enumerate(n.points, 1):
@@ -114,7 +116,10 @@ def _content(parent, n: Node):
 
 def _node(parent, n: Node):
     el = etree.SubElement(parent, "node")
-    _content(el, n)
+    if isinstance(n, GltfMesh):  # varteng's extension of V-ART scenes
+        _gltfmesh(el, n)
+    else:
+        _content(el, n)
     for c in n.children:
         _node(el, c)
 
