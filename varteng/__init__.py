@@ -23,6 +23,7 @@ _LAZY = {
     "Clock": "varteng.runtime", "Player": "varteng.runtime", "RootKey": "varteng.runtime",
     "load_action": "varteng.runtime", "walk_action": "varteng.runtime",
     "ik": "varteng.runtime.ik",
+    "gltf": "varteng.interop.gltf",  # glTF 2.0 import and export (the [gltf] extra)
 }
 
 __all__ = [

@@ -12,7 +12,8 @@ import warnings
 
 from .errors import VartengError
 
-COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot", "dataset"]
+COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot",
+            "export", "view", "dataset"]
 
 
 class _Sink:

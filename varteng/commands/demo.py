@@ -1,8 +1,9 @@
-"""``varteng demo`` (``make demo``): the built-in humanoid walking across the floor for 4 s at 30
-fps, 640×480, rendered headless to ``out/walk.mp4``, with a contact sheet of 8 frames in
-``out/walk.png``. The walk's root motion carries the body forward with its feet planted
-(``play(..., plant_feet=True)``); the camera follows it (its target moves with the body's root
-through the renderer's public camera), so the floor grid slides by underneath."""
+"""``varteng demo`` (``make demo``): the built-in humanoid (its skinned look; ``--parts`` for the
+capsules) walking across the floor for 4 s at 30 fps, 640×480, rendered headless to
+``out/walk.mp4``, with a contact sheet of 8 frames in ``out/walk.png``. The walk's root motion
+carries the body forward with its feet planted (``play(..., plant_feet=True)``); the camera
+follows it (its target moves with the body's root through the renderer's public camera), so the
+floor grid slides by underneath."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ def register(sub) -> None:
     p = sub.add_parser("demo", help="render the humanoid walking to out/walk.mp4 and out/walk.png")
     p.add_argument("--out", default="out", help="folder for walk.mp4 and walk.png (default out/)")
     p.add_argument("--seconds", type=float, default=4.0, help="length in seconds (default 4)")
+    p.add_argument("--parts", action="store_true", help="the capsule humanoid instead of the skinned one")
     p.set_defaults(func=run)
 
 
@@ -27,7 +29,7 @@ def run(args) -> int:
 
     fps, size = 30.0, (640, 480)
     out = Path(args.out)
-    scene = humanoid()
+    scene = humanoid(style="parts" if args.parts else "skinned")
     player = make_player(scene, [])
     player.play(walk(scene), plant_feet=True)
     ticks = video_ticks(args.seconds, fps, float(player.rate))

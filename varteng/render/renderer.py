@@ -38,6 +38,7 @@ from . import glmath
 from .camera import MatrixCamera, OrbitCamera
 from .meshes import LODS, BodyMesh, build_body, world_points
 from .programs import load_program
+from .skinned import SkinnedMeshes, skinned_nodes
 
 TEX_WIDTH = 1024  # texels a row of the matrix texture (4 per matrix: a row never splits a matrix)
 BACKGROUND = (0.80, 0.83, 0.87)
@@ -195,6 +196,10 @@ class Renderer:
         # the rest pose (placement identity) gives the body's extent, used for framing, culling, LOD
         rest = sk.forward(sk.rest_pose()) if sk.n_joints else np.zeros((0, 4, 4))
         pts = world_points(self.meshes[0], np.concatenate([rest, np.eye(4)[None]]))
+        self._skinned = SkinnedMeshes(ctx, scene, self._keep) if skinned_nodes(scene) else None  # skinned.py
+        if self._skinned is not None:
+            pts = np.concatenate([pts, self._skinned.rest_points()])
+            self.add_pass(lambda f: self._skinned.draw(f, self.slots, self.set_light_uniforms))
         if len(pts) == 0:
             pts = np.zeros((1, 3))
         self.body_lo, self.body_hi = pts.min(0), pts.max(0)

@@ -8,7 +8,21 @@ import os
 from lxml import etree
 
 from ..xmlio import fmt, write_tree
-from .model import Bezier, Camera, Cylinder, Dof, Joint, Light, Material, MeshObject, Node, Scene, Sphere, Transform
+from .model import (
+    Bezier,
+    Camera,
+    Cylinder,
+    Dof,
+    GltfMesh,
+    Joint,
+    Light,
+    Material,
+    MeshObject,
+    Node,
+    Scene,
+    Sphere,
+    Transform,
+)
 
 
 def _xyz(parent, tag: str, v, names=("x", "y", "z")):
@@ -45,6 +59,13 @@ def _dof(parent, d: Dof):
         etree.SubElement(m, "relation", dof=d.modifier.relation)
         for x, y in d.modifier.points:
             etree.SubElement(m, "point", x=fmt(x), y=fmt(y))
+
+
+def _gltfmesh(parent, n: GltfMesh) -> None:
+    attrs = {"filename": n.filename, "mesh": str(n.mesh)}
+    if n.skin is not None:
+        attrs["skin"] = str(n.skin)
+    etree.SubElement(parent, "gltfmesh", attrs, description=n.description)
 
 
 def _content(parent, n: Node):
@@ -95,7 +116,10 @@ def _content(parent, n: Node):
 
 def _node(parent, n: Node):
     el = etree.SubElement(parent, "node")
-    _content(el, n)
+    if isinstance(n, GltfMesh):  # varteng's extension of V-ART scenes
+        _gltfmesh(el, n)
+    else:
+        _content(el, n)
     for c in n.children:
         _node(el, c)
 
