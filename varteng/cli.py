@@ -12,7 +12,8 @@ import warnings
 
 from .errors import VartengError
 
-COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot"]
+COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot",
+            "retarget", "reduce"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -15,12 +15,16 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from ..formats import scene_reader
     from ..runtime import JointMoverAction, KeyframeAction, load_action, to_joint_mover, to_keyframe
+    from ..scene import load_scene
     from .inputs import load_scene_arg
 
-    scene = load_scene_arg(args.scene)
+    # a capture (BVH) converts on its own skeleton unless --scene names one
+    scene = load_scene(args.input) if args.scene is None and scene_reader(args.input) else load_scene_arg(args.scene)
     action = load_action(args.input, scene)
-    target = args.to or ("keyframe" if isinstance(action, JointMoverAction) else "joint-mover")
+    capture = scene_reader(args.input) is not None  # a capture gives a keyframe action: keep it one
+    target = args.to or ("keyframe" if capture or isinstance(action, JointMoverAction) else "joint-mover")
     if target == "keyframe":
         out = action if isinstance(action, KeyframeAction) else to_keyframe(action, scene)
     else:

@@ -19,12 +19,18 @@ def add_scene_args(p) -> None:
 def load_inputs(scene_arg: str | None, action_args: list[str]):
     """(scene, actions) from the command line: ``actions`` are paths, or the built-in walk when
     none is given and the scene has the humanoid's joints."""
+    from ..formats import action_reader, scene_reader
+    from ..runtime import load_action
     from ..scene import humanoid, load_scene
     from ..xmlio import parse_file
 
     actions: list = list(action_args)
     if scene_arg is None:
         scene = humanoid()
+    elif scene_reader(scene_arg) is not None:  # a capture (BVH): its own skeleton, playing its motion
+        scene = load_scene(scene_arg)
+        if not actions and action_reader(scene_arg) is not None:
+            actions = [load_action(scene_arg, scene)]
     else:
         root = parse_file(scene_arg)
         if root.tag == "action":
@@ -32,7 +38,7 @@ def load_inputs(scene_arg: str | None, action_args: list[str]):
         else:
             scene = load_scene(scene_arg)
     for a in actions:
-        if not Path(a).is_file():
+        if isinstance(a, (str, Path)) and not Path(a).is_file():
             raise VartengError("action file not found", a)
     if not actions and scene.skeleton.has_joint("L_thighJoint") and scene.skeleton.has_joint("R_legJoint"):
         actions = [walk(scene)]

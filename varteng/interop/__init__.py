@@ -7,7 +7,7 @@ when a file of its suffix is first opened.
 
 from ..formats import register_action_reader, register_scene_reader
 
-# Each reader adds its lines here, e.g.:
-#   register_scene_reader(".bvh", "varteng.interop.bvh:read_scene")
-#   register_action_reader(".bvh", "varteng.interop.bvh:read_action")
+register_scene_reader(".bvh", "varteng.interop.bvh:read_scene")
+register_action_reader(".bvh", "varteng.interop.bvh:read_action")
+
 __all__ = ["register_action_reader", "register_scene_reader"]

@@ -1,0 +1,234 @@
+"""Motion as arrays, shared by the BVH reader, retargeting and keyframe reduction.
+
+A *dense* motion is ``times`` (N,) seconds, ``pose`` (N, n_dofs) normalised DOF positions and a
+root transform per time (N, 4, 4) (``world = root @ fk_world``, DESIGN.md "Root transform").
+This module turns such arrays into a :class:`~varteng.runtime.keyframe.KeyframeAction` without a
+Python object per array element more than the keys themselves, samples any keyframe action back
+into arrays, and measures a body's *points* — every joint's pivot and the far end of the geometry
+of each joint without child joints (a hand's tip, a foot's toe, the top of the head, a BVH End
+Site) — in world space, the points whose error bounds reduction and retargeting report.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..runtime.keyframe import Channel, Key, KeyframeAction, Settings
+from ..runtime.root import RootKey, RootTrack, rigid_matrix
+
+_KEY_FIELDS = {f.name: None for f in dataclasses.fields(Key)}
+
+
+def make_key(time: float, value: float, interpolation: str | None = None, **params: float) -> Key:
+    """A :class:`Key` from values already checked (finite time >= 0, value in [0, 1], a canonical
+    interpolation name): the fast path for actions of many thousand keys."""
+    k = object.__new__(Key)
+    d = dict(_KEY_FIELDS)
+    d["time"] = time
+    d["value"] = value
+    d["interpolation"] = interpolation
+    d.update(params)
+    k.__dict__.update(d)
+    return k
+
+
+def dense_action(name: str, times: np.ndarray, values: np.ndarray, dof_names: list[str],
+                 root_position: np.ndarray | None = None, root_rotation: np.ndarray | None = None,
+                 wrap: np.ndarray | None = None) -> KeyframeAction:
+    """A keyframe action keying every channel at every time, linear between keys.
+
+    ``times`` (N,) s ascending, ``values`` (N, C) normalised positions in [0, 1] for the DOFs
+    ``dof_names`` (``"joint.FLEX"``...), ``root_position`` (N, 3) m and ``root_rotation`` (N, 4)
+    quaternions x y z w (either may be None), ``wrap`` (N-1, C) bool: segments that cross an
+    angle's ±180° seam, made ``step`` so playback never sweeps the long way round."""
+    t = [float(x) for x in np.asarray(times, dtype=np.float64)]
+    v = np.asarray(values, dtype=np.float64)
+    act = KeyframeAction(name=name, loop="once", settings=Settings(interpolation="linear"))
+    for c, dn in enumerate(dof_names):
+        joint, _, dof = dn.rpartition(".")
+        col = v[:, c].tolist()
+        w = wrap[:, c] if wrap is not None else None
+        if w is not None and w.any():
+            steps = set(np.flatnonzero(w).tolist())
+            keys = [make_key(t[i], col[i], "step" if i in steps else None) for i in range(len(t))]
+        else:
+            keys = [make_key(ti, vi) for ti, vi in zip(t, col, strict=True)]
+        act.channels[(joint, dof)] = Channel(keys)
+    if root_position is not None or root_rotation is not None:
+        n = len(t)
+        pos = np.zeros((n, 3)) if root_position is None else np.asarray(root_position, dtype=np.float64)
+        rot = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1)) if root_rotation is None else np.asarray(root_rotation)
+        act.root = [RootKey(t[i], tuple(pos[i].tolist()), tuple(rot[i].tolist())) for i in range(n)]
+    return act
+
+
+@dataclass
+class Dense:
+    """An action sampled at ``times`` (N,) s: ``pose`` (N, n_dofs) normalised positions (DOFs the
+    action does not key hold their rest position) and ``root`` (N, 4, 4) root transforms."""
+
+    times: np.ndarray
+    pose: np.ndarray
+    root: np.ndarray
+
+
+def key_times(act: KeyframeAction) -> np.ndarray:
+    """Every distinct key time of the action's DOF channels and root channel, sorted."""
+    ts = {k.time for c in act.channels.values() for k in c.keys}
+    ts.update(k.time for k in getattr(act, "root", []) or [])
+    return np.array(sorted(ts), dtype=np.float64)
+
+
+def _shared_times(act: KeyframeAction) -> np.ndarray | None:
+    """The key times when every channel keys exactly the same times (a capture), else None."""
+    first = None
+    for c in act.channels.values():
+        ts = [k.time for k in c.keys]
+        if first is None:
+            first = ts
+        elif ts != first:
+            return None
+    return None if first is None else np.array(first, dtype=np.float64)
+
+
+def sample_times(act: KeyframeAction, step: float = 1.0 / 120.0) -> np.ndarray:
+    """Times to sample an action densely: every key time, and segments longer than ``step`` s
+    divided evenly (so a sparse action is checked between its keys too)."""
+    kt = key_times(act)
+    if kt.size == 0:
+        return np.zeros(1)
+    out = [kt[:1]]
+    for a, b in zip(kt[:-1], kt[1:], strict=True):
+        n = max(1, math.ceil((b - a) / step - 1e-9))
+        out.append(a + (b - a) * np.arange(1, n + 1) / n)
+    return np.concatenate(out)
+
+
+def root_matrices(act: KeyframeAction, times: np.ndarray) -> np.ndarray:
+    """The root transform (N, 4, 4) of ``act`` at ``times`` (identity without a root channel)."""
+    keys = getattr(act, "root", None) or []
+    n = np.asarray(times).shape[0]
+    if not keys:
+        return np.broadcast_to(np.eye(4), (n, 4, 4)).copy()
+    return RootTrack(keys, act.length).matrices(np.asarray(times, dtype=np.float64))
+
+
+def sample(act: KeyframeAction, skeleton, times: np.ndarray | None = None) -> Dense:
+    """``act`` sampled at ``times`` (default :func:`sample_times`) for ``skeleton``. An action
+    whose channels all key the same times, linear, sampled at those times is read straight from
+    its keys; any other goes through the compiled clip."""
+    if times is None:
+        times = sample_times(act)
+    times = np.asarray(times, dtype=np.float64)
+    pose = np.broadcast_to(skeleton.rest_pose(), (times.size, skeleton.n_dofs)).copy()
+    shared = _shared_times(act)
+    if shared is not None and shared.shape == times.shape and np.array_equal(shared, times):
+        for (j, d), c in act.channels.items():
+            pose[:, skeleton.dof_index(j, d)] = [k.value for k in c.keys]
+    elif act.channels:
+        clip = act.compile(skeleton)
+        vals, _ = clip.sample(np.clip(times, 0.0, None))
+        pose[:, clip.dofs] = vals
+    return Dense(times, pose, root_matrices(act, times))
+
+
+# -- points -------------------------------------------------------------------------------------
+def end_points(skeleton) -> tuple[np.ndarray, np.ndarray]:
+    """The far end of each leaf joint's geometry: (joint indices (E,), points (E, 3) in that
+    joint's coordinates, where its world matrix applies). A cylinder's far end or a sphere's
+    centre, whichever is farthest from the joint's pivot; a leaf without geometry has none."""
+    J = skeleton.n_joints
+    has_child = np.zeros(J, dtype=bool)
+    has_child[skeleton.parent[skeleton.parent >= 0]] = True
+    best: dict[int, tuple[float, np.ndarray]] = {}
+    for a in skeleton.attachments:
+        if a.joint < 0 or has_child[a.joint]:
+            continue
+        kind = a.node.kind
+        if kind == "cylinder":
+            p = a.local @ np.array([0.0, 0.0, float(a.node.height), 1.0])
+        elif kind == "sphere":
+            p = a.local @ np.array([0.0, 0.0, 0.0, 1.0])
+        else:
+            continue
+        d = float(np.linalg.norm(p[:3] - skeleton.pivot[a.joint]))
+        if d > best.get(a.joint, (1e-9, None))[0]:
+            best[a.joint] = (d, p[:3])
+    idx = np.array(sorted(best), dtype=np.int64)
+    pts = np.array([best[j][1] for j in idx]).reshape(-1, 3)
+    return idx, pts
+
+
+def point_names(skeleton) -> list[str]:
+    """Names of :func:`world_points`' points: the joints, then ``"<joint> end"``."""
+    idx, _ = end_points(skeleton)
+    return list(skeleton.joint_names) + [f"{skeleton.joint_names[j]} end" for j in idx]
+
+
+def world_points(skeleton, pose: np.ndarray, root: np.ndarray | None = None,
+                 ends: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """World positions (N, P, 3) of every joint pivot and end point (:func:`point_names`) for poses
+    (N, n_dofs) and root transforms (N, 4, 4); ``ends``: :func:`end_points` of the skeleton when
+    the caller has them already."""
+    world = skeleton.forward(np.asarray(pose, dtype=np.float64))
+    if root is not None:
+        world = np.asarray(root)[:, None] @ world
+    idx, pts = end_points(skeleton) if ends is None else ends
+    # point k of joint j is world[j] @ [p_k, 1]: tiny products written out (faster than matmul)
+    J = skeleton.n_joints
+    out = np.empty(world.shape[:-3] + (J + idx.size, 3))
+    out[..., :J, :] = (world[..., :3, :3] * skeleton.pivot[:, None, :]).sum(-1) + world[..., :3, 3]
+    if idx.size:
+        w = world[..., idx, :, :]
+        out[..., J:, :] = (w[..., :3, :3] * pts[:, None, :]).sum(-1) + w[..., :3, 3]
+    return out
+
+
+def point_layout(skeleton, ends: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(joint (P,), local (P, 3)): point k of :func:`world_points` is ``world[joint[k]] @ [local[k], 1]``."""
+    idx, pts = end_points(skeleton) if ends is None else ends
+    return (np.concatenate([np.arange(skeleton.n_joints), idx]).astype(np.int64),
+            np.ascontiguousarray(np.concatenate([skeleton.pivot, pts]), dtype=np.float64))
+
+
+def point_errors(world: np.ndarray, layout: tuple[np.ndarray, np.ndarray], ref: np.ndarray,
+                 root: np.ndarray, jit: bool | None = None) -> np.ndarray:
+    """Per sample, the largest squared distance (N,) (m²) of the points of FK world matrices
+    ``world`` (N, J, 4, 4) under root transforms ``root`` (N, 4, 4) (``layout`` from
+    :func:`point_layout`) from ``ref`` (N, P, 3). The numba kernel when FK uses one (``jit``
+    None), this numpy code otherwise; both give the same numbers."""
+    from ..scene.fk import jit_enabled
+
+    joint, local = layout
+    if jit is None:
+        jit = jit_enabled()
+    if jit:
+        from ._points_jit import max_sq_error
+
+        return max_sq_error(np.ascontiguousarray(world, dtype=np.float64),
+                            np.ascontiguousarray(root, dtype=np.float64), joint, local,
+                            np.ascontiguousarray(ref, dtype=np.float64))
+    w = world[:, joint]
+    p = (w[..., :3, 0] * local[:, None, 0] + w[..., :3, 1] * local[:, None, 1]
+         + w[..., :3, 2] * local[:, None, 2] + w[..., :3, 3])
+    r = root[:, None]
+    pts = r[..., :3, 0] * p[..., None, 0] + r[..., :3, 1] * p[..., None, 1] + r[..., :3, 2] * p[..., None, 2] \
+        + r[..., :3, 3]
+    return ((pts - ref) ** 2).sum(-1).max(-1)
+
+
+def root_keys_from_matrices(times: np.ndarray, root: np.ndarray) -> list[RootKey]:
+    """Root keys at ``times`` from rigid transforms (N, 4, 4)."""
+    from scipy.spatial.transform import Rotation
+
+    q = Rotation.from_matrix(root[:, :3, :3]).as_quat()  # x y z w
+    p = root[:, :3, 3]
+    return [RootKey(float(t), tuple(pi.tolist()), tuple(qi.tolist())) for t, pi, qi in zip(times, p, q, strict=True)]
+
+
+__all__ = ["Dense", "dense_action", "end_points", "key_times", "make_key", "point_names", "rigid_matrix",
+           "root_keys_from_matrices", "root_matrices", "sample", "sample_times", "world_points"]
