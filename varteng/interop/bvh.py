@@ -584,3 +584,51 @@ def read_action(path: str | os.PathLike[str], scene=None, scale: float = 1.0):
     act.model = os.path.basename(file)  # the body it is for: the capture's own skeleton
     act.skeleton = sk
     return act
+
+
+# -- writing ----------------------------------------------------------------------------------------
+def _fmt(x: float) -> str:
+    return f"{x:.9g}"
+
+
+def format_bvh(b: Bvh) -> str:
+    """BVH text of ``b``: the hierarchy depth first (children in list order), tab-indented, the
+    motion rows in that order, numbers with 9 significant digits."""
+    children: list[list[int]] = [[] for _ in b.joints]
+    for j, jt in enumerate(b.joints):
+        if jt.parent >= 0:
+            children[jt.parent].append(j)
+    out = ["HIERARCHY"]
+    order: list[int] = []
+    stack: list[tuple[int, int, bool]] = [(0, 0, False)]  # (joint, depth, closing)
+    while stack:
+        j, depth, closing = stack.pop()
+        pad = "\t" * depth
+        if closing:
+            out.append(pad + "}")
+            continue
+        jt = b.joints[j]
+        order.append(j)
+        out += [pad + ("ROOT " if jt.parent < 0 else "JOINT ") + jt.name, pad + "{",
+                pad + "\tOFFSET " + " ".join(_fmt(x) for x in jt.offset),
+                pad + f"\tCHANNELS {len(jt.channels)} " + " ".join(jt.channels)]
+        for e in jt.ends:
+            out += [pad + "\tEnd Site", pad + "\t{", pad + "\t\tOFFSET " + " ".join(_fmt(x) for x in e), pad + "\t}"]
+        stack.append((j, depth, True))
+        for c in reversed(children[j]):
+            stack.append((c, depth + 1, False))
+    cols = [b.joints[j].column + k for j in order for k in range(len(b.joints[j].channels))]
+    m = b.motion[:, cols]
+    out += ["MOTION", f"Frames: {m.shape[0]}", f"Frame Time: {_fmt(b.frame_time)}"]
+    out += [" ".join(_fmt(x) for x in row) for row in m.tolist()]
+    return "\n".join(out) + "\n"
+
+
+def write_bvh(path: str | os.PathLike[str], b: Bvh) -> None:
+    """Write ``b`` as a BVH file (:func:`format_bvh`)."""
+    p = os.fspath(path)
+    try:
+        with open(p, "w", encoding="utf-8", newline="\n") as f:
+            f.write(format_bvh(b))
+    except OSError as e:
+        raise VartengError(f"cannot write: {e.strerror}", p) from None

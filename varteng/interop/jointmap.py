@@ -43,14 +43,18 @@ class JointMap:
     source: str
 
 
+MAP_ORDER = ("cmu", "mixamo", "bvh")  # of two maps that drive as many joints, the earlier wins
+
+
 def builtin_maps() -> dict[str, dict]:
-    """The built-in maps by name (``cmu``, ``mixamo``, ``bvh``): ``{"description", "joints":
-    {target: [source candidates, preferred first]}}``."""
-    out = {}
-    for f in sorted(resources.files("varteng.interop").joinpath("maps").iterdir(), key=lambda p: p.name):
+    """The built-in maps by name, in :data:`MAP_ORDER` (``cmu``, ``mixamo``, ``bvh``): each
+    ``{"description", "joints": {target: [source candidates, preferred first]}}``."""
+    found = {}
+    for f in resources.files("varteng.interop").joinpath("maps").iterdir():
         if f.name.endswith(".json"):
-            out[f.name[:-5]] = json.loads(f.read_text(encoding="utf-8"))
-    return out
+            found[f.name[:-5]] = json.loads(f.read_text(encoding="utf-8"))
+    order = [n for n in MAP_ORDER if n in found] + sorted(set(found) - set(MAP_ORDER))
+    return {n: found[n] for n in order}
 
 
 def read_map(path: str | os.PathLike[str]) -> dict[str, str]:

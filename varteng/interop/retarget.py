@@ -22,9 +22,10 @@ a fit within the target's DOF limits, never a copy of angles (DESIGN.md "Outside
    axis joints, axes that are not perpendicular) scipy's bounded least squares on the positions of
    the joint's children (and two twist points) refines it, warm-started from the better of the
    closed form and the previous frame's solution.
-5. **Root**: the source root's translation scaled by the ratio of hip heights (above each body's
-   lowest rest point) and its rotation go on the action's root channel; the target's root DOFs
-   stay at rest.
+5. **Root**: the source root's path, scaled by the ratio of hip heights (the root's rest height
+   above each body's lowest rest point) about the world origin (each capture stands on its floor
+   ``y = 0`` once ``G`` turned it upright), and its rotation go on the action's root channel;
+   the target's root DOFs stay at rest.
 6. **Reduce** (:mod:`varteng.interop.reduce`) within ``tolerance`` metres, by default 5 mm.
 
 The report (:class:`Retargeted`) gives per target joint its fitting error — how far its children
@@ -34,6 +35,7 @@ The report (:class:`Retargeted`) gives per target joint its fitting error — ho
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -276,7 +278,9 @@ class _JointFitter:
             B[:, 2] *= -1.0
             sign = -1.0
         M = np.einsum("ji,njk,kl->nil", B, L, B)
-        e1 = Rotation.from_matrix(M).as_euler("XYZ")
+        with warnings.catch_warnings():  # gimbal lock: the decomposition picks one of the solutions
+            warnings.simplefilter("ignore")
+            e1 = Rotation.from_matrix(M).as_euler("XYZ")
         e1[:, 2] *= sign
         e2 = np.stack([e1[:, 0] + math.pi, math.pi - e1[:, 1], e1[:, 2] + math.pi], axis=1)
         e2 = np.mod(e2 + math.pi, 2 * math.pi) - math.pi
@@ -296,25 +300,34 @@ class _JointFitter:
         return np.linalg.norm(d, axis=2)
 
     def refine(self, theta: np.ndarray, L: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """Bounded least squares on the child and twist points for the frames ``rows``."""
+        """Bounded least squares on the child and twist points for the frames ``rows``: scipy's
+        ``least_squares`` (trust region reflective) over all those frames at once — independent
+        blocks of the joint's DOFs, a block-diagonal Jacobian — started from each frame's
+        closed-form angles or the previous frame's solution, whichever fits better."""
         k = len(self.dofs)
-        lo = self.lo.copy()
-        hi = np.maximum(self.hi, lo + 1e-12)
-        prev = None
+        n = rows.size
+        lo = np.tile(self.lo, n)
+        hi = np.tile(np.maximum(self.hi, self.lo + 1e-9), n)
+        target = np.einsum("nij,pj->npi", L[rows], self.all)  # (n, P, 3) wanted point positions
+
+        def res(x: np.ndarray) -> np.ndarray:
+            th = x.reshape(n, k)
+            got = np.einsum("nij,pj->npi", self.local(th), self.all)
+            return (got - target).reshape(n, -1)
+
+        x0 = np.clip(theta[rows], self.lo, hi[:k])
+        prev = np.vstack([x0[:1], x0[:-1]])  # the previous refined frame's start (warm start)
+        use_prev = (res(prev.ravel()) ** 2).sum(1) < (res(x0.ravel()) ** 2).sum(1)
+        x0 = np.where(use_prev[:, None], prev, x0)
+        m = 3 * self.all.shape[0]
+        from scipy.sparse import block_diag
+
+        sparsity = block_diag([np.ones((m, k))] * n, format="csr")
+        fit = least_squares(lambda x: res(x).ravel(), x0.ravel(), bounds=(lo, hi), method="trf",
+                            jac_sparsity=sparsity, x_scale=1.0, xtol=1e-10, ftol=1e-12, gtol=1e-12,
+                            max_nfev=100)
         out = theta.copy()
-        for r in rows.tolist():
-            target = self.all @ L[r].T  # (P, 3) wanted positions of the points
-
-            def fun(x, target=target):
-                return (self.all @ self.local(x[None, :])[0].T - target).ravel()
-
-            starts = [np.clip(out[r], lo, hi)]
-            if prev is not None:
-                starts.append(prev)
-            x0 = min(starts, key=lambda s: float(np.sum(fun(s) ** 2)))
-            res = least_squares(fun, x0, bounds=(lo, hi), method="trf", xtol=1e-10, ftol=1e-10, max_nfev=50 * k)
-            out[r] = res.x
-            prev = res.x
+        out[rows] = fit.x.reshape(n, k)
         return out
 
 
@@ -380,9 +393,8 @@ def retarget_report(source_scene, source_action: KeyframeAction, target_scene, j
     up_s = G.T @ up_t
     hs, ht = src.height(sr, up_s), tgt.height(r, up_t)
     scale = ht / hs if hs > 1e-9 else 1.0
-    o_s = src.pos[sr] - hs * up_s
-    o_t = tgt.pos[r] - ht * up_t
-    Pt = o_t + scale * (Ps[:, sr] - o_s) @ G.T  # (N, 3) wanted root pivot
+    # both worlds stand on their floor through the origin: the capture's root path scales about it
+    Pt = scale * Ps[:, sr] @ G.T  # (N, 3) wanted root pivot
     Q = want[r] @ tgt.rot[r].T  # root channel rotation
     root = np.broadcast_to(np.eye(4), (N, 4, 4)).copy()
     root[:, :3, :3] = Q

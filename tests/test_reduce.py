@@ -1,0 +1,118 @@
+"""Keyframe reduction: the error bound holds in world space (measured here with FK on the reduced
+action as the engine samples it), a 120 fps capture shrinks tenfold at 1 cm, tolerance 0 keeps
+exactly the keys that matter, and the original action is never touched."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import varteng
+from varteng import VartengError
+from varteng.cli import main
+from varteng.interop import curves
+from varteng.interop.reduce import reduce, reduce_action
+from varteng.runtime import KeyframeAction
+from varteng.runtime.keyframe import Channel, Key
+
+
+@pytest.fixture(scope="module")
+def hum():
+    return varteng.humanoid()
+
+
+def capture(scene, seconds=2.2, fps=120.0):
+    """The built-in walk sampled at ``fps``: every DOF keyed every frame, linear."""
+    sk = scene.skeleton
+    times = np.arange(round(seconds * fps) + 1) / fps
+    d = curves.sample(varteng.walk_action(scene), sk, times)
+    return curves.dense_action("walk120", times, d.pose, sk.dof_names), d
+
+
+def engine_points(scene, act, times):
+    """Joint and end points of ``act`` at ``times`` through the compiled clip (the player's sampling)."""
+    sk = scene.skeleton
+    pose = np.broadcast_to(sk.rest_pose(), (len(times), sk.n_dofs)).copy()
+    clip = act.compile(sk)
+    vals, _ = clip.sample(np.asarray(times))
+    pose[:, clip.dofs] = vals
+    root = curves.root_matrices(act, np.asarray(times))
+    return curves.world_points(sk, pose, root)
+
+
+def test_120fps_capture_reduces_tenfold_within_1cm(hum):
+    act, d = capture(hum)
+    before = act.copy()
+    r = reduce_action(hum, act, 0.01)
+    assert act == before  # untouched
+    n_before = sum(len(c.keys) for c in act.channels.values())
+    n_after = sum(len(c.keys) for c in r.action.channels.values())
+    assert r.keys_before == n_before and r.keys_after == n_after
+    assert n_before >= 10 * n_after
+    # measured independently: the reduced action sampled by the engine, at every frame and between
+    t = np.linspace(0.0, act.length, 4 * d.times.size)
+    err = np.linalg.norm(engine_points(hum, r.action, t) - engine_points(hum, act, t), axis=2)
+    assert err.max() <= 0.01 + 1e-9
+    assert r.max_error <= 0.01 + 1e-9
+    kinds = {k.interpolation for c in r.action.channels.values() for k in c.keys}
+    assert "hermite" in kinds  # fitted tangents where they save keys
+    r.action.validate()
+
+
+def test_tolerance_zero_keeps_every_key_that_matters(hum):
+    sk = hum.skeleton
+    act = KeyframeAction(name="ramps", skeleton=sk)
+    t = [i / 10 for i in range(11)]
+    # a constant channel, a straight ramp (its inner keys say nothing), a ramp with corners at 0.3, 0.7
+    act.channels[("L_armJoint", "FLEX")] = Channel([Key(x, 0.4) for x in t])
+    act.channels[("R_armJoint", "FLEX")] = Channel([Key(x, 0.2 + 0.05 * i) for i, x in enumerate(t)])
+    bent = [0.10, 0.11, 0.12, 0.13, 0.125, 0.12, 0.115, 0.11, 0.12, 0.13, 0.14]
+    act.channels[("L_legJoint", "FLEX")] = Channel([Key(x, v) for x, v in zip(t, bent, strict=True)])
+    r = reduce_action(hum, act, 0.0)
+    assert r.max_error <= 1e-9
+    assert [k.time for k in r.action.keys("L_legJoint", "FLEX")] == [0.0, 0.3, 0.7, 1.0]
+    assert len(r.action.keys("L_armJoint", "FLEX")) == 1
+    ts = np.linspace(0, 1, 201)
+    assert np.abs(engine_points(hum, r.action, ts) - engine_points(hum, act, ts)).max() <= 1e-9
+    # and with a tolerance the corners go too, within it
+    loose = reduce_action(hum, act, 0.05)
+    assert loose.keys_after < r.keys_after and loose.max_error <= 0.05
+
+
+def test_sparse_spline_action_is_checked_between_its_keys(hum):
+    walk = varteng.walk_action(hum)  # catmull-rom through 9 keys: the error lives between them
+    r = reduce_action(hum, walk, 0.002)
+    ts = np.linspace(0, walk.length, 500)
+    err = np.linalg.norm(engine_points(hum, r.action, ts) - engine_points(hum, walk, ts), axis=2)
+    assert err.max() <= 0.002 + 1e-6  # samples finer than the reduction's own 1/120 s grid
+    assert r.keys_after <= r.keys_before
+
+
+def test_root_channel_is_kept_within_the_bound(hum):
+    act, d = capture(hum, seconds=1.0)
+    n = d.times.size
+    pos = np.stack([np.linspace(0, 1.2, n), 0.02 * np.sin(d.times * 12), np.zeros(n)], axis=1)
+    yaw = np.radians(40 * d.times)
+    rot = np.stack([np.zeros(n), np.sin(yaw / 2), np.zeros(n), np.cos(yaw / 2)], axis=1)
+    act = curves.dense_action("moving", d.times, d.pose, hum.skeleton.dof_names, pos, rot)
+    r = reduce_action(hum, act, 0.005)
+    assert 1 < len(r.action.root) < n
+    t = np.linspace(0, act.length, 3 * n)
+    err = np.linalg.norm(engine_points(hum, r.action, t) - engine_points(hum, act, t), axis=2)
+    assert err.max() <= 0.005 + 1e-9
+
+
+def test_bad_tolerance_and_cli(hum, tmp_path, capsys):
+    act, _ = capture(hum, seconds=0.5)
+    with pytest.raises(VartengError, match="tolerance"):
+        reduce(hum, act, -1.0)
+    with pytest.raises(VartengError, match="tolerance"):
+        reduce(hum, act, float("nan"))
+    src = tmp_path / "walk120.xml"
+    act.save(src)
+    out = tmp_path / "small.xml"
+    assert main(["reduce", str(src), "-o", str(out), "--tolerance", "0.005"]) == 0
+    assert "keys" in capsys.readouterr().out
+    small = varteng.load_action(out, hum)
+    assert sum(len(c.keys) for c in small.channels.values()) * 5 < sum(len(c.keys) for c in act.channels.values())
+    assert main(["reduce", str(src), "-o", str(out), "--tolerance", "-2"]) == 1
