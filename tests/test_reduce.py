@@ -116,3 +116,10 @@ def test_bad_tolerance_and_cli(hum, tmp_path, capsys):
     small = varteng.load_action(out, hum)
     assert sum(len(c.keys) for c in small.channels.values()) * 5 < sum(len(c.keys) for c in act.channels.values())
     assert main(["reduce", str(src), "-o", str(out), "--tolerance", "-2"]) == 1
+
+
+def test_reduce_method_on_the_action(hum):
+    act, _ = capture(hum, seconds=1.0)
+    small = act.reduce(hum, 0.01)
+    assert isinstance(small, KeyframeAction) and small is not act
+    assert sum(len(c.keys) for c in small.channels.values()) * 10 <= sum(len(c.keys) for c in act.channels.values())

@@ -454,6 +454,14 @@ class KeyframeAction:
             [replace(m) for m in self.markers], self.path, self.skeleton)
         return a
 
+    def reduce(self, scene, tolerance: float = 0.005) -> KeyframeAction:
+        """A new action with fewer keys, every joint and end point of ``scene`` (a Scene or its
+        Skeleton) within ``tolerance`` metres of where this one puts them (measured with FK over
+        the densely sampled action); this action is untouched. See :mod:`varteng.interop.reduce`."""
+        from ...interop.reduce import reduce  # interop uses runtime, not the other way: imported here
+
+        return reduce(scene, self, tolerance)
+
     # -- files ------------------------------------------------------------------------------------
     def to_tree(self) -> etree._Element:
         from .writer import write_keyframe_tree
