@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 from .harness import Section, header
 
-SECTIONS = ["fk", "load", "tick", "render", "reload", "ik"]
+SECTIONS = ["fk", "load", "tick", "render", "reload", "ik", "capture"]
 
 
 def run_all(quick: bool = False, only: list[str] | None = None,

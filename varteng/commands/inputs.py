@@ -10,8 +10,8 @@ from ..errors import VartengError
 
 def add_scene_args(p) -> None:
     p.add_argument("scene", nargs="?", metavar="SCENE",
-                   help="V-ART scene file (default: the built-in humanoid); an action file here means "
-                        "the humanoid playing it")
+                   help="V-ART scene file, 'humanoid' (the default) or a capture (a .bvh file: its own "
+                        "skeleton playing its motion); an action file here means the humanoid playing it")
     p.add_argument("actions", nargs="*", metavar="ACTION",
                    help="action files to play at once (default: the built-in walk on the humanoid)")
 
@@ -25,7 +25,7 @@ def load_inputs(scene_arg: str | None, action_args: list[str]):
     from ..xmlio import parse_file
 
     actions: list = list(action_args)
-    if scene_arg is None:
+    if scene_arg is None or scene_arg == "humanoid":
         scene = humanoid()
     elif scene_reader(scene_arg) is not None:  # a capture (BVH): its own skeleton, playing its motion
         scene = load_scene(scene_arg)

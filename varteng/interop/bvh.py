@@ -413,6 +413,11 @@ def load_bvh(path: str | os.PathLike[str]) -> Bvh:
     return b
 
 
+def forget() -> None:
+    """Forget the remembered parse (:func:`load_bvh`): the next load reads the file again."""
+    _cache.clear()
+
+
 def _check_scale(scale: float, file: str) -> float:
     try:
         s = float(scale)

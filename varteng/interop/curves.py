@@ -11,7 +11,6 @@ Site) — in world space, the points whose error bounds reduction and retargetin
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -20,20 +19,12 @@ import numpy as np
 from ..runtime.keyframe import Channel, Key, KeyframeAction, Settings
 from ..runtime.root import RootKey, RootTrack, rigid_matrix
 
-_KEY_FIELDS = {f.name: None for f in dataclasses.fields(Key)}
-
 
 def make_key(time: float, value: float, interpolation: str | None = None, **params: float) -> Key:
     """A :class:`Key` from values already checked (finite time >= 0, value in [0, 1], a canonical
-    interpolation name): the fast path for actions of many thousand keys."""
-    k = object.__new__(Key)
-    d = dict(_KEY_FIELDS)
-    d["time"] = time
-    d["value"] = value
-    d["interpolation"] = interpolation
-    d.update(params)
-    k.__dict__.update(d)
-    return k
+    interpolation name), without :meth:`KeyframeAction.add_key`'s checks and sorting: the path
+    for actions of many thousand keys."""
+    return Key(time, value, interpolation, **params)
 
 
 def dense_action(name: str, times: np.ndarray, values: np.ndarray, dof_names: list[str],
@@ -56,7 +47,7 @@ def dense_action(name: str, times: np.ndarray, values: np.ndarray, dof_names: li
             steps = set(np.flatnonzero(w).tolist())
             keys = [make_key(t[i], col[i], "step" if i in steps else None) for i in range(len(t))]
         else:
-            keys = [make_key(ti, vi) for ti, vi in zip(t, col, strict=True)]
+            keys = list(map(Key, t, col))
         act.channels[(joint, dof)] = Channel(keys)
     if root_position is not None or root_rotation is not None:
         n = len(t)

@@ -92,39 +92,44 @@ class _Problem:
         self.tol = tol + EPS
         self.checks = 0
 
-    def segments(self, i: int, js: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Segments i..j for every end j of ``js`` as ``kind``, concatenated: the dense sample rows
-        (n,), their poses (n, n_dofs) and root transforms (n, 4, 4)."""
+    def segments(self, i: int, js: np.ndarray, kinds: tuple[str, ...]):
+        """Segments i..j for every end j of ``js``, concatenated: the dense sample rows (n,), per
+        kind their poses (n, n_dofs), and the root transforms (n, 4, 4)."""
         a = self.cand[i]
-        ends = self.cand[js]
-        lens = ends - a + 1
-        rows = np.concatenate([np.arange(a, b + 1) for b in ends.tolist()])
+        lens = self.cand[js] - a + 1
+        n = int(lens.sum())
+        starts = np.cumsum(lens) - lens
         blk = np.repeat(np.arange(js.size), lens)
+        rows = a + np.arange(n) - starts[blk]
         jr = js[blk]  # the end key of each row
         t0 = self.t[a]
         dt = (self.t[self.cand[jr]] - t0)[:, None]
         uc = (self.t[rows][:, None] - t0) / dt
         v0, v1 = self.v[i], self.v[jr]
-        if kind == "linear":
-            vals = v0 + uc * (v1 - v0)
-        else:
-            m0, m1 = (self.mid[i], self.mid[jr]) if kind == "hermite" else (self.right[i], self.left[jr])
-            u2 = uc * uc
-            u3 = u2 * uc
-            vals = (v0 * (2 * u3 - 3 * u2 + 1) + m0 * dt * (u3 - 2 * u2 + uc) + v1 * (-2 * u3 + 3 * u2)
-                    + m1 * dt * (u3 - u2))
-            if kind == "exact" and self.steps[i].any():
-                st = self.steps[i]
-                vals[:, st] = np.where(uc < 1.0, v0[st], v1[:, st])
-        pose = self.d.pose[rows]
-        pose[:, self.cols] = vals
+        base = self.d.pose[rows]
+        poses = []
+        for kind in kinds:
+            if kind == "linear":
+                vals = v0 + uc * (v1 - v0)
+            else:
+                m0, m1 = (self.mid[i], self.mid[jr]) if kind == "hermite" else (self.right[i], self.left[jr])
+                u2 = uc * uc
+                u3 = u2 * uc
+                vals = (v0 * (2 * u3 - 3 * u2 + 1) + m0 * dt * (u3 - 2 * u2 + uc) + v1 * (-2 * u3 + 3 * u2)
+                        + m1 * dt * (u3 - u2))
+                if kind == "exact" and self.steps[i].any():
+                    st = self.steps[i]
+                    vals[:, st] = np.where(uc < 1.0, v0[st], v1[:, st])
+            pose = base.copy()
+            pose[:, self.cols] = vals
+            poses.append(pose)
         root = self.d.root[rows]
         if self.with_root and (self.root_turns or self.root_moves):
             u = uc[:, 0]
             root[:, :3, 3] = self.rp[i] + u[:, None] * (self.rp[jr] - self.rp[i])
             if self.root_turns:
                 root[:, :3, :3] = quat_to_matrix(slerp(self.rq[i], self.rq[jr], u))
-        return rows, pose, root
+        return rows, poses, root, starts
 
     def check(self, i: int, js: list[int]) -> list[str | None]:
         """For each end ``j`` in ``js``: the first of ``linear``, ``hermite`` whose segment i..j keeps
@@ -135,13 +140,11 @@ class _Problem:
             return out
         self.checks += 1
         je = np.array([js[n] for n in ok], dtype=np.int64)
-        rows, pl, root = self.segments(i, je, "linear")
-        _, ph, _ = self.segments(i, je, "hermite")
+        rows, (pl, ph), root, starts = self.segments(i, je, ("linear", "hermite"))
         n = rows.size
         world = self.sk.forward(np.concatenate([pl, ph]))
-        d2 = point_errors(world, self.layout, np.concatenate([self.ref[rows]] * 2), np.concatenate([root, root]))
-        lens = self.cand[je] - self.cand[i] + 1
-        starts = np.concatenate([[0], np.cumsum(lens)[:-1]])
+        ref = self.ref[rows]
+        d2 = point_errors(world, self.layout, np.concatenate([ref, ref]), np.concatenate([root, root]))
         tol2 = self.tol * self.tol
         lin = np.maximum.reduceat(d2[:n], starts) <= tol2
         her = np.maximum.reduceat(d2[n:], starts) <= tol2
