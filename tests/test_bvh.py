@@ -231,6 +231,8 @@ MOTION
     (GOOD_HEAD + "Frames: 2\nFrame Time: 0.1\n0 0 0 0 0 0 0 0 0\n0 0 0 0 abc 0 0 0 0\n", 20, "'abc'"),
     (GOOD_HEAD + "Frames: 1\nFrame Time: 0.1\n0 0 0 0 nan 0 0 0 0\n", 19, "not finite"),
     (GOOD_HEAD + "Frames: two\nFrame Time: 0.1\n", 17, "whole number"),
+    (GOOD_HEAD + "Frames: 999999999\nFrame Time: 0.1\n0 0 0 0 0 0 0 0 0\n", 17, "at most 2000000 keys"),
+    (GOOD_HEAD.replace("OFFSET 0 -1 0\n    CH", "OFFSET 0 -1e12 0\n    CH"), 8, "OFFSET y .* not a finite"),
     (GOOD_HEAD + "Frames: 1\nFrame Time: -1\n0 0 0 0 0 0 0 0 0\n", 18, "Frame Time"),
     (GOOD_HEAD.replace("Xrotation Yrotation\n    End", "Xrotation Wobble\n    End"), 9, "unknown channel 'Wobble'"),
     (GOOD_HEAD.replace("JOINT Leg", "JOINT Hips"), 6, "duplicate joint name 'Hips'"),
@@ -265,7 +267,7 @@ def test_huge_file_is_refused_before_reading(tmp_path):
     with pytest.raises(VartengError, match="more than") as e:
         varteng.load_scene(f)
     assert e.value.file == str(f)
-    with pytest.raises(VartengError, match="not a regular file"):
+    with pytest.raises(VartengError, match="directory"):
         (tmp_path / "dir.bvh").mkdir()
         varteng.load_scene(tmp_path / "dir.bvh")
 

@@ -43,14 +43,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import limits
 from ..errors import FileFormatError, VartengError
+from ..files import read_bytes_bounded
 
-MAX_BYTES = 256 * 1024 * 1024  # ten minutes of 120 fps capture of 100 channels is about 70 MB
-MAX_JOINTS = 1024
-MAX_DEPTH = 256
-MAX_FRAMES = 10_000_000
+MAX_BYTES = limits.MAX_BVH_BYTES
+MAX_JOINTS = limits.MAX_JOINTS
+MAX_DEPTH = 256  # joints deep: a real skeleton is a few dozen
 MAX_FRAME_TIME = 60.0  # seconds between frames
-MAX_OFFSET = 1e7  # file units
+MAX_OFFSET = 1e9  # file units (after ``scale`` every length is checked against limits.MAX_COORD)
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 _CHANNEL_RE = re.compile(r"^([xyz])(position|rotation)$", re.IGNORECASE)
@@ -115,28 +116,10 @@ class Bvh:
 
 # -- reading ----------------------------------------------------------------------------------------
 def read_bytes(path: str | os.PathLike[str], limit: int = MAX_BYTES) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes (a device, a FIFO or a larger file
-    is an error before anything is read)."""
-    p = os.fspath(path)
-    try:
-        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except OSError as e:
-        raise VartengError(f"cannot open: {e.strerror}", p) from None
-    try:
-        st = os.fstat(fd)
-        import stat
-
-        if not stat.S_ISREG(st.st_mode):
-            raise VartengError("not a regular file", p)
-        if st.st_size > limit:
-            raise VartengError(f"file is {st.st_size} bytes, more than the {limit} allowed", p)
-        with os.fdopen(fd, "rb", closefd=False) as f:
-            data = f.read(limit + 1)
-    finally:
-        os.close(fd)
-    if len(data) > limit:
-        raise VartengError(f"file is more than the {limit} bytes allowed", p)
-    return data
+    """The bytes of a regular file of at most ``limit`` bytes, through varteng's bounded reader
+    (:mod:`varteng.files`: a device, FIFO, directory or larger file is an error before a byte
+    is read)."""
+    return read_bytes_bounded(path, limit, what="BVH file")
 
 
 class _Tokens:
@@ -297,8 +280,10 @@ def _motion(text: str, first_line: int, n_channels: int, file: str) -> tuple[flo
     if not f_text.isdigit():
         raise FileFormatError(f"Frames must be a whole number, not '{f_text}'", file, first_line)
     n = int(f_text)
-    if not 1 <= n <= MAX_FRAMES:
-        raise FileFormatError(f"Frames is {n}; a file has 1 to {MAX_FRAMES} frames", file, first_line)
+    most = max(1, limits.MAX_KEYS // max(1, n_channels))
+    if not 1 <= n <= most:
+        raise FileFormatError(f"Frames is {n}; this skeleton's {n_channels} channels allow 1 to {most} frames "
+                              f"(an action holds at most {limits.MAX_KEYS} keys)", file, first_line)
     if not lines[1].strip():
         raise FileFormatError("expected 'Frame Time: seconds' after Frames", file, first_line + 1)
     dt_text = _header_value(lines[1], ("Frame", "Time"), file, first_line + 1)
@@ -306,9 +291,9 @@ def _motion(text: str, first_line: int, n_channels: int, file: str) -> tuple[flo
         dt = float(dt_text)
     except ValueError:
         raise FileFormatError(f"Frame Time must be a number, not '{dt_text}'", file, first_line + 1) from None
-    if not (math.isfinite(dt) and 0.0 < dt <= MAX_FRAME_TIME):
-        raise FileFormatError(f"Frame Time {dt_text} must be in (0, {MAX_FRAME_TIME:g}] seconds", file,
-                              first_line + 1)
+    if not (math.isfinite(dt) and limits.MIN_INTERVAL <= dt <= MAX_FRAME_TIME) or dt * n > limits.MAX_TIME:
+        raise FileFormatError(f"Frame Time {dt_text} must be in [{limits.MIN_INTERVAL:g}, {MAX_FRAME_TIME:g}] "
+                              f"seconds, {n} frames at most {limits.MAX_TIME:g} s", file, first_line + 1)
     row0 = first_line + 2
     body = lines[2]
     motion = _rows(body, n, n_channels, file, row0)
@@ -420,12 +405,25 @@ def forget() -> None:
 
 def _check_scale(scale: float, file: str) -> float:
     try:
-        s = float(scale)
-    except (TypeError, ValueError):
-        raise VartengError(f"scale must be a number, not {scale!r}", file) from None
-    if not (math.isfinite(s) and 1e-9 <= s <= 1e9):
-        raise VartengError(f"scale {scale!r} must be a finite number in [1e-9, 1e9]", file)
+        s = limits.finite(scale, "scale", 1e-9, limits.MAX_SCALE)
+    except VartengError as e:
+        raise VartengError(e.message, file) from None
     return s
+
+
+def _check_lengths(b: Bvh, scale: float) -> None:
+    """Every offset and position value times ``scale`` within limits.MAX_COORD metres."""
+    for jt in b.joints:
+        big = max([float(np.abs(jt.offset).max())] + [float(np.abs(e).max()) for e in jt.ends]) * scale
+        if big > limits.MAX_COORD:
+            raise FileFormatError(f"joint '{jt.name}': an offset of {big:g} m (scale {scale:g}) is beyond "
+                                  f"{limits.MAX_COORD:g} m", b.path, jt.line)
+        for col, _ in jt.positions:
+            v = float(np.abs(b.motion[:, col]).max()) * scale
+            if v > limits.MAX_COORD:
+                row = int(np.abs(b.motion[:, col]).argmax())
+                raise FileFormatError(f"joint '{jt.name}': a position of {v:g} m (scale {scale:g}) is beyond "
+                                      f"{limits.MAX_COORD:g} m", b.path, b.motion_line + row)
 
 
 def joint_offsets(b: Bvh, scale: float = 1.0) -> np.ndarray:
@@ -526,6 +524,7 @@ def read_scene(path: str | os.PathLike[str], scale: float = 1.0):
     file = os.fspath(path)
     s = _check_scale(scale, file)
     b = load_bvh(file)
+    _check_lengths(b, s)
     scene = build_scene(b, s)
     scene.skeleton  # noqa: B018  (compiled now: a skeleton that cannot be built is a load error)
     return scene
@@ -567,6 +566,7 @@ def read_action(path: str | os.PathLike[str], scene=None, scale: float = 1.0):
     file = os.fspath(path)
     s = _check_scale(scale, file)
     b = load_bvh(file)
+    _check_lengths(b, s)
     if scene is None:
         scene = build_scene(b, s)
     _check_scene(b, scene)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from importlib import resources
 
 from ..errors import VartengError
-from .bvh import read_bytes as read_bytes_bounded
+from ..files import read_bytes_bounded
 
 MAX_MAP_BYTES = 1024 * 1024
 
@@ -60,7 +60,7 @@ def builtin_maps() -> dict[str, dict]:
 def read_map(path: str | os.PathLike[str]) -> dict[str, str]:
     """A JSON map file ``{source: target}`` (see the module doc)."""
     file = os.fspath(path)
-    data = read_bytes_bounded(file, MAX_MAP_BYTES)
+    data = read_bytes_bounded(file, MAX_MAP_BYTES, what="joint map file")
     try:
         obj = json.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
