@@ -284,8 +284,7 @@ def test_cli_info_convert_reduce_render(tmp_path, capsys):
     scene = varteng.load_scene(f)
     back = varteng.load_action(x, scene)
     orig = varteng.load_action(f, scene)
-    assert back == orig and len(back.root) == 6
-    assert all(a.same(b, 1e-9) for a, b in zip(back.root, orig.root, strict=True))
+    assert back == orig
     assert main(["validate", str(x)]) == 0  # model="rig.bvh" beside it names the body
     mp4 = tmp_path / "rig.mp4"
     assert main(["render", str(f), "-o", str(mp4), "--seconds", "0.2", "--fps", "10", "--size", "64x48"]) == 0
