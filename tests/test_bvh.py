@@ -284,7 +284,8 @@ def test_cli_info_convert_reduce_render(tmp_path, capsys):
     scene = varteng.load_scene(f)
     back = varteng.load_action(x, scene)
     orig = varteng.load_action(f, scene)
-    assert back == orig
+    assert back == orig and len(back.root) == 6
+    assert all(a.same(b, 1e-9) for a, b in zip(back.root, orig.root, strict=True))
     assert main(["validate", str(x)]) == 0  # model="rig.bvh" beside it names the body
     mp4 = tmp_path / "rig.mp4"
     assert main(["render", str(f), "-o", str(mp4), "--seconds", "0.2", "--fps", "10", "--size", "64x48"]) == 0
@@ -300,3 +301,19 @@ def test_scale_argument_is_checked(tmp_path):
     for bad in (0.0, -1.0, math.inf, "x"):
         with pytest.raises(VartengError, match="scale"):
             varteng.load_scene(f, scale=bad)
+
+
+def test_playing_it_reproduces_the_files_joint_positions(tmp_path):
+    rows, motion = random_motion(RIG, 8, seed=5)
+    f = tmp_path / "play.bvh"
+    write_bvh(f, RIG, rows, frame_time="0.0125")  # 80 frames a second: tick i is frame i
+    scene = varteng.load_scene(f)
+    player = varteng.Player(scene, rate=80)
+    player.play(varteng.load_action(f, scene))
+    ref = reference_points(RIG, motion)
+    sk = scene.skeleton
+    cols = [sk.joint_index(r[0]) for r in RIG if r[0]]
+    want = ref[:, [i for i, r in enumerate(RIG) if r[0]]]
+    for i in range(7):  # the tick that finishes the action is the player's root-motion business
+        assert np.abs(player.joint_positions()[cols] - want[i]).max() < 1e-9, i
+        player.step(1)

@@ -84,13 +84,8 @@ def test_cmu_capture_in_a_t_pose_retargets_with_the_builtin_map(hum, tmp_path, c
     ref_act = varteng.walk_action(hum)
     ref = points(hum, ref_act, times)
     ref[..., 2] += 1.2 * times[:, None]  # the capture walks forward at 1.2 m/s
-    got = points(hum, act, times)
-    hip = hum.skeleton.joint_index("hipJoint")
-    # the file's DOFs; relative to the hips (the root channel reaches the file with the Root: XML)
-    assert np.linalg.norm((got - got[:, hip:hip + 1]) - (ref - ref[:, hip:hip + 1]), axis=2).max() < 0.01
-    res = retarget_report(varteng.load_scene(bvh, scale=synth.CMU_UNIT),
-                          varteng.load_action(bvh, scale=synth.CMU_UNIT), hum)
-    assert np.linalg.norm(points(hum, res.action, times) - ref, axis=2).max() < 0.01  # with the root path
+    got = points(hum, act, times)  # the file read back: its DOFs and its root channel
+    assert np.linalg.norm(got - ref, axis=2).max() < 0.01
     # at the capture's rest (a T-pose) the humanoid lifts its arms sideways: rest alignment
     src = varteng.load_scene(bvh, scale=synth.CMU_UNIT)
     still = synth.cmu_walk(0.1, 10)

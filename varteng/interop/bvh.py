@@ -580,7 +580,9 @@ def read_action(path: str | os.PathLike[str], scene=None, scale: float = 1.0):
     # the file's own scene has -180..180 ranges; a scene with other ranges maps (and clamps) too
     lo, hi = sk.lo[dof_idx], sk.hi[dof_idx]
     pos = np.clip((ang - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
-    times = np.arange(b.frames) * b.frame_time
+    # frame i at i / rate: the tick times of a player running at the file's rate (a step segment
+    # across the ±180° seam then switches exactly on a tick, not an ulp after it)
+    times = np.arange(b.frames) / (1.0 / b.frame_time)
     from .curves import dense_action
 
     act = dense_action(os.path.splitext(os.path.basename(file))[0], times, pos, [sk.dof_names[i] for i in dof_idx],

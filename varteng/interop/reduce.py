@@ -92,15 +92,17 @@ class _Problem:
         self.tol = tol + EPS
         self.checks = 0
 
-    def segments(self, i: int, js: np.ndarray, kinds: tuple[str, ...]):
-        """Segments i..j for every end j of ``js``, concatenated: the dense sample rows (n,), per
-        kind their poses (n, n_dofs), and the root transforms (n, 4, 4)."""
+    def segments(self, i: int, js: np.ndarray, kinds: tuple[str, ...], stride: int = 1):
+        """Segments i..j for every end j of ``js``, concatenated: the dense sample rows (n,) (every
+        ``stride``-th from i, and j), per kind their poses (n, n_dofs), the root transforms
+        (n, 4, 4) and where each segment's rows start."""
         a = self.cand[i]
-        lens = self.cand[js] - a + 1
+        span = self.cand[js] - a
+        lens = span // stride + 1 + (span % stride != 0)
         n = int(lens.sum())
         starts = np.cumsum(lens) - lens
         blk = np.repeat(np.arange(js.size), lens)
-        rows = a + np.arange(n) - starts[blk]
+        rows = np.minimum(a + (np.arange(n) - starts[blk]) * stride, self.cand[js][blk])
         jr = js[blk]  # the end key of each row
         t0 = self.t[a]
         dt = (self.t[self.cand[jr]] - t0)[:, None]
@@ -140,17 +142,26 @@ class _Problem:
             return out
         self.checks += 1
         je = np.array([js[n] for n in ok], dtype=np.int64)
-        rows, (pl, ph), root, starts = self.segments(i, je, ("linear", "hermite"))
+        lin, her = self._passes(i, je, 4)  # every 4th sample first: most failing spans fail there
+        keep = lin | her
+        if keep.any():
+            lin2, her2 = self._passes(i, je[keep], 1)
+            lin[keep] &= lin2
+            her[keep] &= her2
+        lin &= keep
+        her &= keep
+        for k, nk in enumerate(ok):
+            out[nk] = "linear" if lin[k] else ("hermite" if her[k] else None)
+        return out
+
+    def _passes(self, i: int, je: np.ndarray, stride: int) -> tuple[np.ndarray, np.ndarray]:
+        rows, (pl, ph), root, starts = self.segments(i, je, ("linear", "hermite"), stride)
         n = rows.size
         world = self.sk.forward(np.concatenate([pl, ph]))
         ref = self.ref[rows]
         d2 = point_errors(world, self.layout, np.concatenate([ref, ref]), np.concatenate([root, root]))
         tol2 = self.tol * self.tol
-        lin = np.maximum.reduceat(d2[:n], starts) <= tol2
-        her = np.maximum.reduceat(d2[n:], starts) <= tol2
-        for k, nk in enumerate(ok):
-            out[nk] = "linear" if lin[k] else ("hermite" if her[k] else None)
-        return out
+        return np.maximum.reduceat(d2[:n], starts) <= tol2, np.maximum.reduceat(d2[n:], starts) <= tol2
 
 
 def _next(pb: _Problem, i: int, reach: int) -> tuple[int, str]:
