@@ -13,7 +13,7 @@ import warnings
 from .errors import VartengError
 
 COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot",
-            "export", "view", "dataset"]
+            "export", "view", "dataset", "retarget", "reduce"]
 
 
 class _Sink:

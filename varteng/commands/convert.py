@@ -20,12 +20,11 @@ def register(sub) -> None:
 def run(args) -> int:
     from ..formats import action_reader, scene_reader
     from ..runtime import JointMoverAction, KeyframeAction, load_action, to_joint_mover, to_keyframe
+    from ..scene import load_scene
     from .inputs import load_scene_arg
 
     other = action_reader(args.input) is not None
     if args.scene is None and other and scene_reader(args.input) is not None:
-        from ..scene import load_scene
-
         scene = load_scene(args.input)
     else:
         scene = load_scene_arg(args.scene)
