@@ -262,7 +262,7 @@ def test_constraints_see_the_fast_paths_pose(scene):
 
 
 def test_kernel_fmod_is_numpys():
-    from varteng.runtime._tick_jit import _fmod
+    from varteng.scene._jit_helpers import fmod_pos as _fmod
 
     rng = np.random.default_rng(2)
     for T in (1.1, 1.0 / 3.0, 0.7, 2.5, 1e-3, 12.345):

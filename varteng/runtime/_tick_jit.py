@@ -20,11 +20,12 @@ path, which :func:`varteng.scene.fk.jit_enabled` decides for both.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numba
 import numpy as np
+
+from ..scene._jit_helpers import ease, loop_time, segment, unit_clip
 
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 # the kernel lets LLVM fuse multiply-adds (as the FK kernel does); _fmod must not be fused
@@ -103,37 +104,6 @@ def sample_blend(pk: Pack, base: float, offsets: np.ndarray | None, mode: int, l
                   state, anim, pose, b0, b1)
 
 
-# cos(π u) for u in [0, 1] without a libm call, so the loop over a block vectorises: x = π u
-# reduced by the nearest multiple of π/2 to r in [-π/4, π/4], Taylor polynomials of sin and cos
-# (truncation below 1e-16), the quadrant picking one and its sign
-_S1, _S2, _S3, _S4 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
-_S5, _S6, _S7 = -1.0 / 39916800.0, 1.0 / 6227020800.0, -1.0 / 1307674368000.0
-_C1, _C2, _C3, _C4 = -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0
-_C5, _C6, _C7, _C8 = -1.0 / 3628800.0, 1.0 / 479001600.0, -1.0 / 87178291200.0, 1.0 / 20922789888000.0
-_PIO2_HI = 1.5707963267948966
-_PIO2_LO = 6.123233995736766e-17
-
-
-@_jit
-def _fmod(t, T):
-    """``np.fmod(t, T)`` for t >= 0, T > 0, exactly as it (a remainder is representable), without
-    the libm loop: q = floor(t / T); ``q T`` as an exact sum ``p + e`` (Dekker's product with
-    Veltkamp's split), ``t - p`` exact (Sterbenz), so ``(t - p) - e`` is the remainder for q;
-    a q off by one is corrected by ± T, exactly for the same reason."""
-    q = math.floor(t / T)
-    p = q * T
-    c = 134217729.0 * q
-    qh = c - (c - q)
-    ql = q - qh
-    c = 134217729.0 * T
-    th = c - (c - T)
-    tl = T - th
-    e = ((qh * th - p) + qh * tl + ql * th) + ql * tl
-    r = (t - p) - e
-    r = r + T if r < 0.0 else r
-    return r - T if r >= T else r
-
-
 #: bodies per block: the block's times, segments and bases stay in L1
 NB = 64
 
@@ -159,15 +129,7 @@ def _sample_blend(soff, start, t0, inv_dt, toff, table, coff, cols, delay, facto
         for i in range(n):
             L = base - offsets[c0 + i] if has_off else base
             live[i] = L >= 0.0 or not has_off
-            t = L if L > 0.0 else 0.0
-            if T <= 0.0:
-                t = 0.0
-            elif mode == 1:
-                t = _fmod(t, T)
-            elif mode == 2:
-                t = T - abs(_fmod(t, 2.0 * T) - T)
-            elif t > T:
-                t = T
+            t = loop_time(L, T, mode)
             tau[i] = t
         for g in range(G):
             s0 = soff[g]
@@ -181,31 +143,13 @@ def _sample_blend(soff, start, t0, inv_dt, toff, table, coff, cols, delay, facto
                     tg = (tg - dl) * fc
                     tg = 0.0 if tg < 0.0 else tg
                     tg = T if tg > T else tg
-                # searchsorted(start, tg, side="right") - 1 without branches on the data (random
-                # phases would mispredict them); a NaN time gives the last segment, as numpy's
-                lo = s0
-                m = S
-                while m > 1:
-                    half = m >> 1
-                    lo = lo if tg < start[lo + half] else lo + half
-                    m -= half
-                lo = lo - 1 if tg < start[lo] else lo
+                lo = segment(start, s0, S, tg)
                 seg[i] = lo - s0
                 u = (tg - t0[lo]) * inv_dt[lo]
-                u = 0.0 if u < 0.0 else u  # clipped as np.clip does (NaN stays NaN)
-                uu[i] = 1.0 if u > 1.0 else u
+                uu[i] = unit_clip(u)
             # E(u) = (1 - cos πu) / 2 for the block
             for i in range(n):
-                x = np.pi * uu[i]
-                k = math.floor(x / _PIO2_HI + 0.5)
-                r = (x - k * _PIO2_HI) - k * _PIO2_LO
-                z = r * r
-                sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * (_S6 + z * _S7))))))
-                cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * (_C6 + z * (_C7 + z * _C8)))))))
-                q = int(k) & 3
-                cv = sr if q & 1 else cr
-                cv = -cv if (q + 1) & 2 else cv
-                ee[i] = cv * -0.5 + 0.5
+                ee[i] = ease(uu[i])
             if G == 1 and wide.size:
                 break  # one contiguous loop per body, below
             cb = coff[g]

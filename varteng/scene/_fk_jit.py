@@ -9,8 +9,9 @@ are clipped and transposed into DOF rows, coupled limits clamp them, a branch-fr
 ``sincos`` (float64 inside) gives every DOF's cosine and sine; then for each joint (in
 topological order) and each of its DOFs one loop over the block's bodies multiplies the DOF's
 affine matrix ``[R | t]`` in. The scratch rows are ``NB`` apart with ``NB`` a compile-time
-constant, so LLVM can prove them disjoint and vectorises these loops (a helper called inside a
-loop would not be inlined, so the loop bodies are written out). A block's world matrices stay
+constant, so LLVM can prove them disjoint and vectorises these loops. The arithmetic of a DOF
+and of a product of affine matrices comes from :mod:`varteng.scene._jit_helpers`, inlined by
+numba before LLVM sees the loop (so the loops vectorise as if written out). A block's world matrices stay
 in a (J · 12 · NB) scratch that fits in L2, each joint's composed in place in its own rows
 (the parent's rows are another slice of it); the last loop writes them out as (B, J, 4, 4).
 ``fastmath={"contract"}`` only lets LLVM fuse multiply-adds.
@@ -22,10 +23,10 @@ translation of a rotation about the pivot p is ``t = p - R p = (1 - c) u - s v``
 
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
+
+from ._jit_helpers import affine_mul, axis_turn, bezier3, dof_affine, inline, pivot_uv, sincos, sincos_short, turn
 
 #: bodies per block (a compile-time constant of the kernel)
 NB = 128
@@ -180,51 +181,18 @@ def _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n):
             Q[d * NB + i] = X[m, i]
 
 
-# sin and cos of r in [-π/4, π/4]: Taylor to r^15 and r^16 (truncation below 1e-16)
-_S1, _S2, _S3, _S4 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
-_S5, _S6, _S7 = -1.0 / 39916800.0, 1.0 / 6227020800.0, -1.0 / 1307674368000.0
-_C1, _C2, _C3, _C4 = -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0
-_C5, _C6, _C7, _C8 = -1.0 / 3628800.0, 1.0 / 479001600.0, -1.0 / 87178291200.0, 1.0 / 20922789888000.0
-_TWO_OVER_PI = 0.6366197723675814
-_PIO2_HI = 1.5707963267948966          # π/2 in two parts (Cody and Waite)
-_PIO2_LO = 6.123233995736766e-17
-
-
 @_jit
 def _sincos(q, lo, span, c, s, n):
-    """``c``, ``s`` = cos and sin of ``lo + q · span`` (float64 inside), branch-free so that the
-    loop vectorises: reduction to [-π/4, π/4] by the nearest multiple of π/2, two polynomials,
-    the quadrant picking and signing them."""
+    """``c``, ``s`` = cos and sin of ``lo + q · span`` (float64 inside; :func:`.sincos`)."""
     for i in range(n):
-        x = lo + q[i] * span
-        k = math.floor(x * _TWO_OVER_PI + 0.5)
-        r = (x - k * _PIO2_HI) - k * _PIO2_LO
-        z = r * r
-        sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * (_S6 + z * _S7))))))
-        cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * (_C6 + z * (_C7 + z * _C8)))))))
-        quad = int(k) & 3
-        sv = cr if quad & 1 else sr
-        cv = sr if quad & 1 else cr
-        s[i] = -sv if quad & 2 else sv
-        c[i] = -cv if (quad + 1) & 2 else cv
+        c[i], s[i] = sincos(lo + q[i] * span)
 
 
 @_jit
 def _sincos32(q, lo, span, c, s, n):
-    """:func:`_sincos` for a float32 result: Taylor to r^9 and r^10 (truncation below 2e-9 on
-    [-π/4, π/4], far below float32's rounding), the same reduction and quadrants."""
+    """:func:`_sincos` for a float32 result (:func:`.sincos_short`)."""
     for i in range(n):
-        x = lo + q[i] * span
-        k = math.floor(x * _TWO_OVER_PI + 0.5)
-        r = (x - k * _PIO2_HI) - k * _PIO2_LO
-        z = r * r
-        sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * _S4)))
-        cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * _C5))))
-        quad = int(k) & 3
-        sv = cr if quad & 1 else sr
-        cv = sr if quad & 1 else cr
-        s[i] = -sv if quad & 2 else sv
-        c[i] = -cv if (quad + 1) & 2 else cv
+        c[i], s[i] = sincos_short(lo + q[i] * span)
 
 
 @_jit
@@ -236,128 +204,60 @@ def _identity(M, n, one):
             M[k * NB + i] = v
 
 
+@inline
+def _get(M, i):
+    """Body ``i``'s 12-tuple affine matrix from the block rows ``M`` (12 · NB)."""
+    return (M[i], M[NB + i], M[2 * NB + i], M[3 * NB + i], M[4 * NB + i], M[5 * NB + i], M[6 * NB + i],
+            M[7 * NB + i], M[8 * NB + i], M[9 * NB + i], M[10 * NB + i], M[11 * NB + i])
+
+
+@inline
+def _put(M, i, m):
+    M[i], M[NB + i], M[2 * NB + i], M[3 * NB + i] = m[0], m[1], m[2], m[3]
+    M[4 * NB + i], M[5 * NB + i], M[6 * NB + i], M[7 * NB + i] = m[4], m[5], m[6], m[7]
+    M[8 * NB + i], M[9 * NB + i], M[10 * NB + i], M[11 * NB + i] = m[8], m[9], m[10], m[11]
+
+
+@inline
+def _row9(r):
+    return (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])
+
+
 @_jit
 def _pivots(P, q, k, centre, a, n):
     """Rows u (0..2) and v (3..5) of each body's moving pivot ``centre + B(q)`` into ``P``, with
-    ``k`` (4, 3) the evoluta's control points and ``a`` the unit axis."""
+    ``k`` (4, 3) the evoluta's control points and ``a`` the unit axis (:func:`.pivot_uv`)."""
     ax, ay, az = a[0], a[1], a[2]
+    cx, cy, cz = centre[0], centre[1], centre[2]
     for i in range(n):
-        t = q[i]
-        u = 1.0 - t
-        b0, b1, b2, b3 = u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t
-        px = centre[0] + b0 * k[0, 0] + b1 * k[1, 0] + b2 * k[2, 0] + b3 * k[3, 0]
-        py = centre[1] + b0 * k[0, 1] + b1 * k[1, 1] + b2 * k[2, 1] + b3 * k[3, 1]
-        pz = centre[2] + b0 * k[0, 2] + b1 * k[1, 2] + b2 * k[2, 2] + b3 * k[3, 2]
-        ap = ax * px + ay * py + az * pz
-        P[0, i] = px - ax * ap
-        P[1, i] = py - ay * ap
-        P[2, i] = pz - az * ap
-        P[3, i] = ay * pz - az * py
-        P[4, i] = az * px - ax * pz
-        P[5, i] = ax * py - ay * px
+        bx, by, bz = bezier3(k, q[i])
+        P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i] = pivot_uv(ax, ay, az, cx + bx, cy + by, cz + bz)
 
 
 @_jit
 def _dof_fixed(M, c, s, ra, rc, rs, u, v, n, one):
     """``M = M [R | t]`` for every body of the block, a DOF with a fixed pivot."""
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = ra[0], ra[1], ra[2], ra[3], ra[4], ra[5], ra[6], ra[7], ra[8]
-    c0, c1, c2, c3, c4, c5, c6, c7, c8 = rc[0], rc[1], rc[2], rc[3], rc[4], rc[5], rc[6], rc[7], rc[8]
-    s0, s1, s2, s3, s4, s5, s6, s7, s8 = rs[0], rs[1], rs[2], rs[3], rs[4], rs[5], rs[6], rs[7], rs[8]
+    ra9, rc9, rs9 = _row9(ra), _row9(rc), _row9(rs)
     u0, u1, u2, v0, v1, v2 = u[0], u[1], u[2], v[0], v[1], v[2]
     for i in range(n):
-        cc = c[i]
-        ss = s[i]
-        t = one - cc
-        t0 = t * u0 - ss * v0
-        t1 = t * u1 - ss * v1
-        t2 = t * u2 - ss * v2
-        m00, m01, m02, m03 = M[i], M[NB + i], M[2 * NB + i], M[3 * NB + i]
-        m10, m11, m12, m13 = M[4 * NB + i], M[5 * NB + i], M[6 * NB + i], M[7 * NB + i]
-        m20, m21, m22, m23 = M[8 * NB + i], M[9 * NB + i], M[10 * NB + i], M[11 * NB + i]
-        r00 = a0 + cc * c0 + ss * s0
-        r01 = a1 + cc * c1 + ss * s1
-        r02 = a2 + cc * c2 + ss * s2
-        r10 = a3 + cc * c3 + ss * s3
-        r11 = a4 + cc * c4 + ss * s4
-        r12 = a5 + cc * c5 + ss * s5
-        r20 = a6 + cc * c6 + ss * s6
-        r21 = a7 + cc * c7 + ss * s7
-        r22 = a8 + cc * c8 + ss * s8
-        M[i] = m00 * r00 + m01 * r10 + m02 * r20
-        M[NB + i] = m00 * r01 + m01 * r11 + m02 * r21
-        M[2 * NB + i] = m00 * r02 + m01 * r12 + m02 * r22
-        M[3 * NB + i] = m00 * t0 + m01 * t1 + m02 * t2 + m03
-        M[4 * NB + i] = m10 * r00 + m11 * r10 + m12 * r20
-        M[5 * NB + i] = m10 * r01 + m11 * r11 + m12 * r21
-        M[6 * NB + i] = m10 * r02 + m11 * r12 + m12 * r22
-        M[7 * NB + i] = m10 * t0 + m11 * t1 + m12 * t2 + m13
-        M[8 * NB + i] = m20 * r00 + m21 * r10 + m22 * r20
-        M[9 * NB + i] = m20 * r01 + m21 * r11 + m22 * r21
-        M[10 * NB + i] = m20 * r02 + m21 * r12 + m22 * r22
-        M[11 * NB + i] = m20 * t0 + m21 * t1 + m22 * t2 + m23
+        _put(M, i, affine_mul(_get(M, i), dof_affine(c[i], s[i], ra9, rc9, rs9, u0, u1, u2, v0, v1, v2, one)))
 
 
 @_jit
 def _dof_moving(M, c, s, ra, rc, rs, P, n, one):
     """``M = M [R | t]`` for every body of the block, a DOF whose pivot moves (evoluta)."""
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = ra[0], ra[1], ra[2], ra[3], ra[4], ra[5], ra[6], ra[7], ra[8]
-    c0, c1, c2, c3, c4, c5, c6, c7, c8 = rc[0], rc[1], rc[2], rc[3], rc[4], rc[5], rc[6], rc[7], rc[8]
-    s0, s1, s2, s3, s4, s5, s6, s7, s8 = rs[0], rs[1], rs[2], rs[3], rs[4], rs[5], rs[6], rs[7], rs[8]
+    ra9, rc9, rs9 = _row9(ra), _row9(rc), _row9(rs)
     for i in range(n):
-        cc = c[i]
-        ss = s[i]
-        t = one - cc
-        t0 = t * P[0, i] - ss * P[3, i]
-        t1 = t * P[1, i] - ss * P[4, i]
-        t2 = t * P[2, i] - ss * P[5, i]
-        m00, m01, m02, m03 = M[i], M[NB + i], M[2 * NB + i], M[3 * NB + i]
-        m10, m11, m12, m13 = M[4 * NB + i], M[5 * NB + i], M[6 * NB + i], M[7 * NB + i]
-        m20, m21, m22, m23 = M[8 * NB + i], M[9 * NB + i], M[10 * NB + i], M[11 * NB + i]
-        r00 = a0 + cc * c0 + ss * s0
-        r01 = a1 + cc * c1 + ss * s1
-        r02 = a2 + cc * c2 + ss * s2
-        r10 = a3 + cc * c3 + ss * s3
-        r11 = a4 + cc * c4 + ss * s4
-        r12 = a5 + cc * c5 + ss * s5
-        r20 = a6 + cc * c6 + ss * s6
-        r21 = a7 + cc * c7 + ss * s7
-        r22 = a8 + cc * c8 + ss * s8
-        M[i] = m00 * r00 + m01 * r10 + m02 * r20
-        M[NB + i] = m00 * r01 + m01 * r11 + m02 * r21
-        M[2 * NB + i] = m00 * r02 + m01 * r12 + m02 * r22
-        M[3 * NB + i] = m00 * t0 + m01 * t1 + m02 * t2 + m03
-        M[4 * NB + i] = m10 * r00 + m11 * r10 + m12 * r20
-        M[5 * NB + i] = m10 * r01 + m11 * r11 + m12 * r21
-        M[6 * NB + i] = m10 * r02 + m11 * r12 + m12 * r22
-        M[7 * NB + i] = m10 * t0 + m11 * t1 + m12 * t2 + m13
-        M[8 * NB + i] = m20 * r00 + m21 * r10 + m22 * r20
-        M[9 * NB + i] = m20 * r01 + m21 * r11 + m22 * r21
-        M[10 * NB + i] = m20 * r02 + m21 * r12 + m22 * r22
-        M[11 * NB + i] = m20 * t0 + m21 * t1 + m22 * t2 + m23
+        r = dof_affine(c[i], s[i], ra9, rc9, rs9, P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], one)
+        _put(M, i, affine_mul(_get(M, i), r))
 
 
 @_jit
 def _offset(M, o, n):
     """``M = O M`` for every body, ``o`` (12,) the fixed affine O row-major."""
-    q00, q01, q02, q03 = o[0], o[1], o[2], o[3]
-    q10, q11, q12, q13 = o[4], o[5], o[6], o[7]
-    q20, q21, q22, q23 = o[8], o[9], o[10], o[11]
+    q = (o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8], o[9], o[10], o[11])
     for i in range(n):
-        m00, m01, m02, m03 = M[i], M[NB + i], M[2 * NB + i], M[3 * NB + i]
-        m10, m11, m12, m13 = M[4 * NB + i], M[5 * NB + i], M[6 * NB + i], M[7 * NB + i]
-        m20, m21, m22, m23 = M[8 * NB + i], M[9 * NB + i], M[10 * NB + i], M[11 * NB + i]
-        M[i] = q00 * m00 + q01 * m10 + q02 * m20
-        M[NB + i] = q00 * m01 + q01 * m11 + q02 * m21
-        M[2 * NB + i] = q00 * m02 + q01 * m12 + q02 * m22
-        M[3 * NB + i] = q00 * m03 + q01 * m13 + q02 * m23 + q03
-        M[4 * NB + i] = q10 * m00 + q11 * m10 + q12 * m20
-        M[5 * NB + i] = q10 * m01 + q11 * m11 + q12 * m21
-        M[6 * NB + i] = q10 * m02 + q11 * m12 + q12 * m22
-        M[7 * NB + i] = q10 * m03 + q11 * m13 + q12 * m23 + q13
-        M[8 * NB + i] = q20 * m00 + q21 * m10 + q22 * m20
-        M[9 * NB + i] = q20 * m01 + q21 * m11 + q22 * m21
-        M[10 * NB + i] = q20 * m02 + q21 * m12 + q22 * m22
-        M[11 * NB + i] = q20 * m03 + q21 * m13 + q22 * m23 + q23
+        _put(M, i, affine_mul(q, _get(M, i)))
 
 
 @_jit
@@ -365,30 +265,12 @@ def _world(Q, M, n):
     """``M = Q M`` for every body of the block, ``Q`` the parent's world rows (12 · NB): in place
     on ``M`` so that reads and writes fall in two arrays (LLVM then vectorises the loop)."""
     for i in range(n):
-        q00, q01, q02, q03 = Q[i], Q[NB + i], Q[2 * NB + i], Q[3 * NB + i]
-        q10, q11, q12, q13 = Q[4 * NB + i], Q[5 * NB + i], Q[6 * NB + i], Q[7 * NB + i]
-        q20, q21, q22, q23 = Q[8 * NB + i], Q[9 * NB + i], Q[10 * NB + i], Q[11 * NB + i]
-        m00, m01, m02, m03 = M[i], M[NB + i], M[2 * NB + i], M[3 * NB + i]
-        m10, m11, m12, m13 = M[4 * NB + i], M[5 * NB + i], M[6 * NB + i], M[7 * NB + i]
-        m20, m21, m22, m23 = M[8 * NB + i], M[9 * NB + i], M[10 * NB + i], M[11 * NB + i]
-        M[i] = q00 * m00 + q01 * m10 + q02 * m20
-        M[NB + i] = q00 * m01 + q01 * m11 + q02 * m21
-        M[2 * NB + i] = q00 * m02 + q01 * m12 + q02 * m22
-        M[3 * NB + i] = q00 * m03 + q01 * m13 + q02 * m23 + q03
-        M[4 * NB + i] = q10 * m00 + q11 * m10 + q12 * m20
-        M[5 * NB + i] = q10 * m01 + q11 * m11 + q12 * m21
-        M[6 * NB + i] = q10 * m02 + q11 * m12 + q12 * m22
-        M[7 * NB + i] = q10 * m03 + q11 * m13 + q12 * m23 + q13
-        M[8 * NB + i] = q20 * m00 + q21 * m10 + q22 * m20
-        M[9 * NB + i] = q20 * m01 + q21 * m11 + q22 * m21
-        M[10 * NB + i] = q20 * m02 + q21 * m12 + q22 * m22
-        M[11 * NB + i] = q20 * m03 + q21 * m13 + q22 * m23 + q23
+        _put(M, i, affine_mul(_get(Q, i), _get(M, i)))
 
 
-# A rotation about ±e_k turns columns i1, i2 of M (the two other axes, cyclic after k):
-# col_i1' = c col_i1 + s' col_i2, col_i2' = c col_i2 - s' col_i1 with s' = ±s, and adds M t with
-# t_i1 = (1 - c) p_i1 + s' p_i2, t_i2 = (1 - c) p_i2 - s' p_i1 (t_k = 0). One function per axis
-# so that the rows are compile-time offsets (LLVM then vectorises).
+# A rotation about ±e_k turns columns i1, i2 of M (the two other axes, cyclic after k) and adds
+# M t (:func:`.axis_turn`). One function per axis so that the rows are compile-time offsets
+# (LLVM then vectorises).
 
 
 @_jit
@@ -397,20 +279,15 @@ def _dof_x(M, c, s, sg, p1, p2, n, one):
     for i in range(n):
         cc = c[i]
         ss = sg * s[i]
-        t = one - cc
-        t1 = t * p1 + ss * p2
-        t2 = t * p2 - ss * p1
+        t1, t2 = axis_turn(cc, ss, p1, p2, one)
         a1, a2 = M[NB + i], M[2 * NB + i]
-        M[NB + i] = cc * a1 + ss * a2
-        M[2 * NB + i] = cc * a2 - ss * a1
+        M[NB + i], M[2 * NB + i] = turn(a1, a2, cc, ss)
         M[3 * NB + i] += a1 * t1 + a2 * t2
         a1, a2 = M[5 * NB + i], M[6 * NB + i]
-        M[5 * NB + i] = cc * a1 + ss * a2
-        M[6 * NB + i] = cc * a2 - ss * a1
+        M[5 * NB + i], M[6 * NB + i] = turn(a1, a2, cc, ss)
         M[7 * NB + i] += a1 * t1 + a2 * t2
         a1, a2 = M[9 * NB + i], M[10 * NB + i]
-        M[9 * NB + i] = cc * a1 + ss * a2
-        M[10 * NB + i] = cc * a2 - ss * a1
+        M[9 * NB + i], M[10 * NB + i] = turn(a1, a2, cc, ss)
         M[11 * NB + i] += a1 * t1 + a2 * t2
 
 
@@ -420,20 +297,15 @@ def _dof_y(M, c, s, sg, p1, p2, n, one):
     for i in range(n):
         cc = c[i]
         ss = sg * s[i]
-        t = one - cc
-        t1 = t * p1 + ss * p2
-        t2 = t * p2 - ss * p1
+        t1, t2 = axis_turn(cc, ss, p1, p2, one)
         a1, a2 = M[2 * NB + i], M[i]
-        M[2 * NB + i] = cc * a1 + ss * a2
-        M[i] = cc * a2 - ss * a1
+        M[2 * NB + i], M[i] = turn(a1, a2, cc, ss)
         M[3 * NB + i] += a1 * t1 + a2 * t2
         a1, a2 = M[6 * NB + i], M[4 * NB + i]
-        M[6 * NB + i] = cc * a1 + ss * a2
-        M[4 * NB + i] = cc * a2 - ss * a1
+        M[6 * NB + i], M[4 * NB + i] = turn(a1, a2, cc, ss)
         M[7 * NB + i] += a1 * t1 + a2 * t2
         a1, a2 = M[10 * NB + i], M[8 * NB + i]
-        M[10 * NB + i] = cc * a1 + ss * a2
-        M[8 * NB + i] = cc * a2 - ss * a1
+        M[10 * NB + i], M[8 * NB + i] = turn(a1, a2, cc, ss)
         M[11 * NB + i] += a1 * t1 + a2 * t2
 
 
@@ -443,20 +315,15 @@ def _dof_z(M, c, s, sg, p1, p2, n, one):
     for i in range(n):
         cc = c[i]
         ss = sg * s[i]
-        t = one - cc
-        t1 = t * p1 + ss * p2
-        t2 = t * p2 - ss * p1
+        t1, t2 = axis_turn(cc, ss, p1, p2, one)
         a1, a2 = M[i], M[NB + i]
-        M[i] = cc * a1 + ss * a2
-        M[NB + i] = cc * a2 - ss * a1
+        M[i], M[NB + i] = turn(a1, a2, cc, ss)
         M[3 * NB + i] += a1 * t1 + a2 * t2
         a1, a2 = M[4 * NB + i], M[5 * NB + i]
-        M[4 * NB + i] = cc * a1 + ss * a2
-        M[5 * NB + i] = cc * a2 - ss * a1
+        M[4 * NB + i], M[5 * NB + i] = turn(a1, a2, cc, ss)
         M[7 * NB + i] += a1 * t1 + a2 * t2
         a1, a2 = M[8 * NB + i], M[9 * NB + i]
-        M[8 * NB + i] = cc * a1 + ss * a2
-        M[9 * NB + i] = cc * a2 - ss * a1
+        M[8 * NB + i], M[9 * NB + i] = turn(a1, a2, cc, ss)
         M[11 * NB + i] += a1 * t1 + a2 * t2
 
 
@@ -471,19 +338,8 @@ def _set_x(M, c, s, sg, p1, p2, n, one):
     for i in range(n):
         cc = c[i]
         ss = sg * s[i]
-        t = one - cc
-        M[i] = one
-        M[NB + i] = zero
-        M[2 * NB + i] = zero
-        M[3 * NB + i] = zero
-        M[4 * NB + i] = zero
-        M[5 * NB + i] = cc
-        M[6 * NB + i] = -ss
-        M[7 * NB + i] = t * p1 + ss * p2
-        M[8 * NB + i] = zero
-        M[9 * NB + i] = ss
-        M[10 * NB + i] = cc
-        M[11 * NB + i] = t * p2 - ss * p1
+        t1, t2 = axis_turn(cc, ss, p1, p2, one)
+        _put(M, i, (one, zero, zero, zero, zero, cc, -ss, t1, zero, ss, cc, t2))
 
 
 @_jit
@@ -493,19 +349,8 @@ def _set_y(M, c, s, sg, p1, p2, n, one):
     for i in range(n):
         cc = c[i]
         ss = sg * s[i]
-        t = one - cc
-        M[i] = cc
-        M[NB + i] = zero
-        M[2 * NB + i] = ss
-        M[3 * NB + i] = t * p2 - ss * p1
-        M[4 * NB + i] = zero
-        M[5 * NB + i] = one
-        M[6 * NB + i] = zero
-        M[7 * NB + i] = zero
-        M[8 * NB + i] = -ss
-        M[9 * NB + i] = zero
-        M[10 * NB + i] = cc
-        M[11 * NB + i] = t * p1 + ss * p2
+        t1, t2 = axis_turn(cc, ss, p1, p2, one)
+        _put(M, i, (cc, zero, ss, t2, zero, one, zero, zero, -ss, zero, cc, t1))
 
 
 @_jit
@@ -515,16 +360,5 @@ def _set_z(M, c, s, sg, p1, p2, n, one):
     for i in range(n):
         cc = c[i]
         ss = sg * s[i]
-        t = one - cc
-        M[i] = cc
-        M[NB + i] = -ss
-        M[2 * NB + i] = zero
-        M[3 * NB + i] = t * p1 + ss * p2
-        M[4 * NB + i] = ss
-        M[5 * NB + i] = cc
-        M[6 * NB + i] = zero
-        M[7 * NB + i] = t * p2 - ss * p1
-        M[8 * NB + i] = zero
-        M[9 * NB + i] = zero
-        M[10 * NB + i] = one
-        M[11 * NB + i] = zero
+        t1, t2 = axis_turn(cc, ss, p1, p2, one)
+        _put(M, i, (cc, -ss, zero, t1, ss, cc, zero, t2, zero, zero, one, zero))

@@ -24,6 +24,8 @@ import math
 import numba
 import numpy as np
 
+from ...scene._jit_helpers import affine_mul, bezier3, dof_affine, pivot_uv, rodrigues_rows, turn
+
 TAU = 2.0 * math.pi
 
 
@@ -47,10 +49,8 @@ def _compose(A, B, out):
 def _centre(i, p, centre, evo, has_evo, c):
     c[0], c[1], c[2] = centre[i, 0], centre[i, 1], centre[i, 2]
     if has_evo[i]:
-        u = 1.0 - p
-        b0, b1, b2, b3 = u * u * u, 3.0 * u * u * p, 3.0 * u * p * p, p * p * p
-        for k in range(3):
-            c[k] = c[k] + b0 * evo[i, 0, k] + b1 * evo[i, 1, k] + b2 * evo[i, 2, k] + b3 * evo[i, 3, k]
+        bx, by, bz = bezier3(evo[i], p)
+        c[0], c[1], c[2] = c[0] + bx, c[1] + by, c[2] + bz
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -70,35 +70,33 @@ def _apply_dof(F, i, p, kind, sign, axis, centre, evo, has_evo, lo, span, out, w
         sg = sign[i]
         s = s * sg
         n0, n3, n6 = f0, f3, f6
-        n1, n4, n7 = co * f1 + s * f2, co * f4 + s * f5, co * f7 + s * f8
-        n2, n5, n8 = co * f2 - s * f1, co * f5 - s * f4, co * f8 - s * f7
+        (n1, n2), (n4, n5), (n7, n8) = turn(f1, f2, co, s), turn(f4, f5, co, s), turn(f7, f8, co, s)
         w[0], w[1], w[2] = sg * f0, sg * f3, sg * f6
     elif k == 1:
         sg = sign[i]
         s = s * sg
         n1, n4, n7 = f1, f4, f7
-        n0, n3, n6 = co * f0 - s * f2, co * f3 - s * f5, co * f6 - s * f8
-        n2, n5, n8 = s * f0 + co * f2, s * f3 + co * f5, s * f6 + co * f8
+        (n2, n0), (n5, n3), (n8, n6) = turn(f2, f0, co, s), turn(f5, f3, co, s), turn(f8, f6, co, s)
         w[0], w[1], w[2] = sg * f1, sg * f4, sg * f7
     elif k == 2:
         sg = sign[i]
         s = s * sg
         n2, n5, n8 = f2, f5, f8
-        n0, n3, n6 = co * f0 + s * f1, co * f3 + s * f4, co * f6 + s * f7
-        n1, n4, n7 = co * f1 - s * f0, co * f4 - s * f3, co * f7 - s * f6
+        (n0, n1), (n3, n4), (n6, n7) = turn(f0, f1, co, s), turn(f3, f4, co, s), turn(f6, f7, co, s)
         w[0], w[1], w[2] = sg * f2, sg * f5, sg * f8
     else:
         ax, ay, az = axis[i, 0], axis[i, 1], axis[i, 2]
-        o = 1.0 - co
-        r0, r1, r2 = co + o * ax * ax, o * ax * ay - s * az, o * ax * az + s * ay
-        r3, r4, r5 = o * ax * ay + s * az, co + o * ay * ay, o * ay * az - s * ax
-        r6, r7, r8 = o * ax * az - s * ay, o * ay * az + s * ax, co + o * az * az
-        n0, n1, n2 = f0 * r0 + f1 * r3 + f2 * r6, f0 * r1 + f1 * r4 + f2 * r7, f0 * r2 + f1 * r5 + f2 * r8
-        n3, n4, n5 = f3 * r0 + f4 * r3 + f5 * r6, f3 * r1 + f4 * r4 + f5 * r7, f3 * r2 + f4 * r5 + f5 * r8
-        n6, n7, n8 = f6 * r0 + f7 * r3 + f8 * r6, f6 * r1 + f7 * r4 + f8 * r7, f6 * r2 + f7 * r5 + f8 * r8
+        ra, rc, rs = rodrigues_rows(ax, ay, az)
+        u0, u1, u2, v0, v1, v2 = pivot_uv(ax, ay, az, cx, cy, cz)
+        Fa = (f0, f1, f2, F[9], f3, f4, f5, F[10], f6, f7, f8, F[11])
+        m = affine_mul(Fa, dof_affine(co, s, ra, rc, rs, u0, u1, u2, v0, v1, v2, 1.0))
+        out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], out[8] = (m[0], m[1], m[2], m[4], m[5],
+                                                                                  m[6], m[8], m[9], m[10])
+        out[9], out[10], out[11] = m[3], m[7], m[11]
         w[0] = f0 * ax + f1 * ay + f2 * az
         w[1] = f3 * ax + f4 * ay + f5 * az
         w[2] = f6 * ax + f7 * ay + f8 * az
+        return
     out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], out[8] = n0, n1, n2, n3, n4, n5, n6, n7, n8
     out[9] = P[0] - (n0 * cx + n1 * cy + n2 * cz)
     out[10] = P[1] - (n3 * cx + n4 * cy + n5 * cz)

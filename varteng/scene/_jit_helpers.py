@@ -1,0 +1,234 @@
+"""The numba helpers the kernels share: forward kinematics (:mod:`varteng.scene._fk_jit`), the tick
+(:mod:`varteng.runtime._tick_jit`) and CCD (:mod:`varteng.runtime.ik._ccd_jit`).
+
+Every helper is ``@njit(inline="always")``: numba inlines it into the caller's IR before LLVM
+sees it, so a loop over a block of bodies that calls one is still one straight loop body, which
+LLVM vectorises as if the code were written out (a helper compiled apart and called in the loop
+would not be). They take and return scalars and tuples of scalars (a 3×4 affine matrix is a
+12-tuple, row-major: ``r00 r01 r02 t0 r10 r11 r12 t1 r20 r21 r22 t2``), so the caller chooses
+the memory layout; arithmetic stays in the dtype of the arguments (float32 in, float32 out),
+except where a docstring says float64.
+
+The numpy code is the reference for each (``fk.forward_numpy``, ``Clip.sample``,
+``loop_time``, ``ik.common``); the kernels' tests compare them.
+
+Conventions: a DOF turns by the angle ``θ`` about the line through its pivot ``p`` along the
+unit axis ``a``: ``R = aaᵀ + cos θ (I − aaᵀ) + sin θ K`` (K the cross-product matrix of a, rows
+of 9 named ``ra``, ``rc``, ``rs``), ``t = p − R p = (1 − cos θ) u − sin θ v`` with
+``u = p − a (a·p)`` and ``v = a × p``. An evoluta moves the pivot along the cubic Bézier of
+its four control points (metres), by the DOF's normalised position.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+inline = numba.njit(inline="always", nogil=True, boundscheck=False, cache=True)
+#: a helper whose rounding matters: a call, so that the caller's ``fastmath`` never applies to it
+exact = numba.njit(nogil=True, boundscheck=False, cache=True)
+
+# sin and cos of r in [-π/4, π/4]: Taylor to r^15 and r^16 (truncation below 1e-16)
+_S1, _S2, _S3, _S4 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
+_S5, _S6, _S7 = -1.0 / 39916800.0, 1.0 / 6227020800.0, -1.0 / 1307674368000.0
+_C1, _C2, _C3, _C4 = -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0
+_C5, _C6, _C7, _C8 = -1.0 / 3628800.0, 1.0 / 479001600.0, -1.0 / 87178291200.0, 1.0 / 20922789888000.0
+_TWO_OVER_PI = 0.6366197723675814
+_PIO2_HI = 1.5707963267948966          # π/2 in two parts (Cody and Waite)
+_PIO2_LO = 6.123233995736766e-17
+
+#: loop modes as the kernels number them
+ONCE, REPEAT, PING_PONG = 0, 1, 2
+
+
+# -- trigonometry ------------------------------------------------------------------------------
+
+@inline
+def _reduce(x):
+    """``x`` (float64) → (r, quadrant): ``x = r + k π/2``, r in [-π/4, π/4], quadrant = k mod 4."""
+    k = math.floor(x * _TWO_OVER_PI + 0.5)
+    r = (x - k * _PIO2_HI) - k * _PIO2_LO
+    return r, int(k) & 3
+
+
+@inline
+def _quadrant(sr, cr, quad):
+    sv = cr if quad & 1 else sr
+    cv = sr if quad & 1 else cr
+    return (-cv if (quad + 1) & 2 else cv), (-sv if quad & 2 else sv)
+
+
+@inline
+def sincos(x):
+    """(cos x, sin x) of a float64 ``x`` without a libm call, branch-free so that a loop over
+    bodies vectorises: reduction to [-π/4, π/4] by the nearest multiple of π/2, two Taylor
+    polynomials (error below 1e-16 there), the quadrant picking and signing them. The two-part
+    reduction adds an error of about 1e-16 · |x|: negligible for joint angles and ease
+    parameters (|x| of a few radians)."""
+    r, quad = _reduce(x)
+    z = r * r
+    sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * (_S6 + z * _S7))))))
+    cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * (_C6 + z * (_C7 + z * _C8)))))))
+    return _quadrant(sr, cr, quad)
+
+
+@inline
+def sincos_short(x):
+    """:func:`sincos` for a float32 result: Taylor to r^9 and r^10 (error below 2e-9 on
+    [-π/4, π/4], far below float32's rounding), the same reduction and quadrants."""
+    r, quad = _reduce(x)
+    z = r * r
+    sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * _S4)))
+    cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * _C5))))
+    return _quadrant(sr, cr, quad)
+
+
+@inline
+def ease(u):
+    """The basis function ``E(u) = (1 − cos πu) / 2`` of the sine interpolants (float64)."""
+    c, _ = sincos(np.pi * u)
+    return c * -0.5 + 0.5
+
+
+# -- a DOF about its pivot ---------------------------------------------------------------------
+
+@inline
+def bezier3(k, t):
+    """(x, y, z) of the cubic Bézier with control points ``k`` (4, 3) at ``t`` in [0, 1]: the
+    evoluta's offset of a DOF's pivot at normalised position ``t``."""
+    u = 1.0 - t
+    b0, b1, b2, b3 = u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t
+    return (b0 * k[0, 0] + b1 * k[1, 0] + b2 * k[2, 0] + b3 * k[3, 0],
+            b0 * k[0, 1] + b1 * k[1, 1] + b2 * k[2, 1] + b3 * k[3, 1],
+            b0 * k[0, 2] + b1 * k[1, 2] + b2 * k[2, 2] + b3 * k[3, 2])
+
+
+@inline
+def pivot_uv(ax, ay, az, px, py, pz):
+    """(u0, u1, u2, v0, v1, v2): ``u = p − a (a·p)``, ``v = a × p`` of pivot p about unit axis a."""
+    ap = ax * px + ay * py + az * pz
+    return px - ax * ap, py - ay * ap, pz - az * ap, ay * pz - az * py, az * px - ax * pz, ax * py - ay * px
+
+
+@inline
+def rodrigues_rows(ax, ay, az):
+    """The rows of 9 ``ra`` = aaᵀ, ``rc`` = I − aaᵀ, ``rs`` = K of unit axis a (as FKPlan holds)."""
+    ra = (ax * ax, ax * ay, ax * az, ay * ax, ay * ay, ay * az, az * ax, az * ay, az * az)
+    rc = (1.0 - ra[0], -ra[1], -ra[2], -ra[3], 1.0 - ra[4], -ra[5], -ra[6], -ra[7], 1.0 - ra[8])
+    rs = (0.0 * ax, -az, ay, az, 0.0 * ax, -ax, -ay, ax, 0.0 * ax)
+    return ra, rc, rs
+
+
+@inline
+def dof_affine(c, s, ra, rc, rs, u0, u1, u2, v0, v1, v2, one):
+    """The DOF's rotation about its pivot as a 12-tuple ``[R | t]``: ``R = ra + c rc + s rs``,
+    ``t = (1 − c) u − s v`` (cosine ``c``, sine ``s``; u, v of :func:`pivot_uv`)."""
+    t = one - c
+    return (ra[0] + c * rc[0] + s * rs[0], ra[1] + c * rc[1] + s * rs[1], ra[2] + c * rc[2] + s * rs[2],
+            t * u0 - s * v0,
+            ra[3] + c * rc[3] + s * rs[3], ra[4] + c * rc[4] + s * rs[4], ra[5] + c * rc[5] + s * rs[5],
+            t * u1 - s * v1,
+            ra[6] + c * rc[6] + s * rs[6], ra[7] + c * rc[7] + s * rs[7], ra[8] + c * rc[8] + s * rs[8],
+            t * u2 - s * v2)
+
+
+@inline
+def axis_turn(c, s, p1, p2, one):
+    """A rotation about a coordinate axis ±e_k with a fixed pivot, as the pair it mixes: the two
+    other axes i1, i2 (cyclic after k) turn as ``col_i1' = c col_i1 + s col_i2``,
+    ``col_i2' = c col_i2 − s col_i1`` (``s`` signed by the axis' sign), and the translation is
+    ``t_i1 = (1 − c) p_i1 + s p_i2``, ``t_i2 = (1 − c) p_i2 − s p_i1`` (t_k = 0). Returns
+    (t_i1, t_i2); :func:`turn` applies the pair."""
+    t = one - c
+    return t * p1 + s * p2, t * p2 - s * p1
+
+
+@inline
+def turn(a1, a2, c, s):
+    """The pair (a1, a2) of entries of columns i1, i2 of a matrix after :func:`axis_turn`'s turn."""
+    return c * a1 + s * a2, c * a2 - s * a1
+
+
+@inline
+def affine_mul(a, b):
+    """``a ∘ b`` of two 12-tuple affine matrices (implicit last row 0 0 0 1)."""
+    return (a[0] * b[0] + a[1] * b[4] + a[2] * b[8],
+            a[0] * b[1] + a[1] * b[5] + a[2] * b[9],
+            a[0] * b[2] + a[1] * b[6] + a[2] * b[10],
+            a[0] * b[3] + a[1] * b[7] + a[2] * b[11] + a[3],
+            a[4] * b[0] + a[5] * b[4] + a[6] * b[8],
+            a[4] * b[1] + a[5] * b[5] + a[6] * b[9],
+            a[4] * b[2] + a[5] * b[6] + a[6] * b[10],
+            a[4] * b[3] + a[5] * b[7] + a[6] * b[11] + a[7],
+            a[8] * b[0] + a[9] * b[4] + a[10] * b[8],
+            a[8] * b[1] + a[9] * b[5] + a[10] * b[9],
+            a[8] * b[2] + a[9] * b[6] + a[10] * b[10],
+            a[8] * b[3] + a[9] * b[7] + a[10] * b[11] + a[11])
+
+
+@inline
+def transform_point(a, x, y, z):
+    """``a · (x, y, z, 1)`` of a 12-tuple affine matrix."""
+    return (a[0] * x + a[1] * y + a[2] * z + a[3], a[4] * x + a[5] * y + a[6] * z + a[7],
+            a[8] * x + a[9] * y + a[10] * z + a[11])
+
+
+# -- time --------------------------------------------------------------------------------------
+
+@exact
+def fmod_pos(t, T):
+    """``np.fmod(t, T)`` for t >= 0, T > 0, exactly as it (a remainder is representable), without
+    the libm loop: q = floor(t / T); ``q T`` as an exact sum ``p + e`` (Dekker's product with
+    Veltkamp's split), ``t - p`` exact (Sterbenz), so ``(t - p) - e`` is the remainder for q;
+    a q off by one is corrected by ± T, exactly for the same reason. Compiled apart, without
+    ``fastmath`` (inlined into a kernel that lets LLVM fuse multiply-adds, it would not be exact)."""
+    q = math.floor(t / T)
+    p = q * T
+    c = 134217729.0 * q
+    qh = c - (c - q)
+    ql = q - qh
+    c = 134217729.0 * T
+    th = c - (c - T)
+    tl = T - th
+    e = ((qh * th - p) + qh * tl + ql * th) + ql * tl
+    r = (t - p) - e
+    r = r + T if r < 0.0 else r
+    return r - T if r >= T else r
+
+
+@inline
+def loop_time(L, T, mode):
+    """Action time ``L`` (s) → time inside an action of length ``T`` for loop mode ``mode``
+    (:data:`ONCE` clamped at the end, :data:`REPEAT`, :data:`PING_PONG`), as
+    :func:`varteng.runtime.clip.loop_time`: a negative time counts as 0."""
+    t = L if L > 0.0 else 0.0
+    if T <= 0.0:
+        return 0.0
+    if mode == REPEAT:
+        return fmod_pos(t, T)
+    if mode == PING_PONG:
+        return T - abs(fmod_pos(t, 2.0 * T) - T)
+    return T if t > T else t
+
+
+@inline
+def segment(start, s0, S, t):
+    """``searchsorted(start[s0:s0 + S], t, side="right") - 1 + s0``: the segment holding ``t``
+    (start[s0] is -inf), without branches on the data (random phases would mispredict them);
+    a NaN time gives the last segment, as numpy's search does."""
+    lo = s0
+    m = S
+    while m > 1:
+        half = m >> 1
+        lo = lo if t < start[lo + half] else lo + half
+        m -= half
+    return lo - 1 if t < start[lo] else lo
+
+
+@inline
+def unit_clip(x):
+    """``x`` clipped to [0, 1] as ``np.clip`` does (NaN stays NaN)."""
+    x = 0.0 if x < 0.0 else x
+    return 1.0 if x > 1.0 else x
