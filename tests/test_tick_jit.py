@@ -1,21 +1,28 @@
-"""The JIT fast path of the tick (varteng.runtime._tick_jit) gives what the numpy path gives.
+"""The JIT pass of the tick (varteng.runtime._tick_jit) gives what the numpy path gives.
 
-Every test plays the same actions on two players in lockstep: one with the fast path on, one
+Every test plays the same actions on two players in lockstep: one with the JIT pass on, one
 with it switched off (the switch the player reads once, ``VARTENG_NO_JIT``'s, flipped for its
 ticks), and compares state, animated pose, pose, world matrices and events after every tick. The
-tests also check which ticks the fast path served, so that a fallback (fades, masks, weights,
-several actions, Bézier segments) is seen to happen and to give the same result.
+tests also check which ticks the JIT pass served: every mix of keyframe actions (fades, masks,
+weights, priorities, layers, several actions, Bézier segments), and not a joint-mover clip,
+whose tick takes the numpy path. A hypothesis test draws mixes of all of these with seeks,
+stops and weight changes.
 """
 
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import varteng
 from varteng.runtime import KeyframeAction, Settings
 from varteng.runtime import player as player_mod
 from varteng.runtime.walk import CYCLE
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "actions"
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("VARTENG_NO_JIT", "").strip().lower() in ("1", "true", "yes", "on"),
@@ -124,48 +131,60 @@ def test_positive_offsets_wait_then_start(scene):
     assert pr.fast.jit_ticks == 42
 
 
-def test_fade_falls_back_until_full_weight(scene):
+def test_fade_is_served(scene):
     pr = Pair(scene, rate=20, bodies=5)
     pr.each(lambda p: p.set_pose(np.full(scene.skeleton.n_dofs, 0.3)))
     pr.play(varteng.walk_action(scene), fade=0.5, offset=-phases(5))
-    pr.step(10)  # ticks 1-9 fade in (numpy path), from tick 10 on the weight is 1
-    assert pr.fast.jit_ticks == 1
-    pr.step(5)
-    assert pr.fast.jit_ticks == 6
+    pr.step(15)  # ticks 1-9 fade in, from tick 10 on the weight is 1
+    assert pr.fast.jit_ticks == 15
 
 
-def test_weight_mask_and_several_actions_fall_back(scene):
-    sk = scene.skeleton
-    w = varteng.walk_action(scene)
-    pr = Pair(scene, rate=30, bodies=4)
-    h, g = pr.play(w, weight=0.6, offset=-phases(4))
-    pr.step(5)
-    assert pr.fast.jit_ticks == 0
-    h.weight = g.weight = 1.0
-    pr.step(3)
-    assert pr.fast.jit_ticks == 3
-    # a second action: the general blend (priorities, what is left of each DOF)
+def arm_action(sk):
     arm = KeyframeAction(name="arm", loop="repeat", settings=Settings(interpolation="ease-in_ease-out"),
                          skeleton=sk)
     arm.add_key("R_armJoint", "FLEX", 0.0, 0.1)
     arm.add_key("R_armJoint", "FLEX", 0.4, 0.9)
     arm.add_key("R_armJoint", "FLEX", 0.8, 0.1)
-    a, b = pr.play(arm, priority=2)
+    return arm
+
+
+def test_weight_mask_priority_and_layers_are_served(scene):
+    sk = scene.skeleton
+    w = varteng.walk_action(scene)
+    pr = Pair(scene, rate=30, bodies=4)
+    h, g = pr.play(w, weight=0.6, offset=-phases(4))
+    pr.step(5)
+    h.weight = g.weight = 1.0
+    pr.step(3)
+    # a second action of higher priority: the general blend (what is left of each DOF)
+    a, b = pr.play(arm_action(sk), priority=2, weight=0.7)
     pr.step(6)
-    assert pr.fast.jit_ticks == 3
     a.stop()
     b.stop()
-    pr.step(4)  # alone again: the fast path
-    assert pr.fast.jit_ticks == 6
+    pr.step(4)
+    assert pr.fast.jit_ticks == 18
     pr2 = Pair(scene, rate=30, bodies=4)
-    pr2.play(w, mask=["R_armJoint", "L_thighJoint"], offset=-phases(4))
+    pr2.play(w, mask={"R_armJoint": 0.5, "L_thighJoint": 1.0, "headJoint.FLEX": 0.25}, offset=-phases(4))
     pr2.step(6)
-    assert pr2.fast.jit_ticks == 0
+    assert pr2.fast.jit_ticks == 6
     pr3 = Pair(scene, rate=30, bodies=4)
     pr3.play(w, offset=-phases(4))
-    pr3.play(arm, layer="additive", weight=0.5)
+    pr3.play(arm_action(sk), layer="additive", weight=0.5, mask=["R_armJoint"])
     pr3.step(6)
-    assert pr3.fast.jit_ticks == 0
+    assert pr3.fast.jit_ticks == 6
+
+
+def test_joint_mover_clip_takes_the_numpy_path(scene):
+    pr = Pair(scene, rate=30, bodies=3)
+    pr.play(varteng.walk_action(scene), offset=-phases(3))
+    pr.step(2)
+    h, g = pr.play(varteng.load_action(EXAMPLES / "nod.xml", scene), weight=0.5)
+    pr.step(5)
+    assert pr.fast.jit_ticks == 2  # while the joint mover plays, the numpy path serves
+    h.stop()
+    g.stop()
+    pr.step(3)
+    assert pr.fast.jit_ticks == 5
 
 
 def every_kind_action(sk, loop):
@@ -201,15 +220,24 @@ def test_every_interpolation_loop_mode_and_time_control(scene, loop):
         assert pr.fast.jit_ticks == 130
 
 
-def test_bezier_falls_back(scene):
-    sk = scene.skeleton
+def bezier_action(sk):
     a = KeyframeAction(name="bz", loop="repeat", skeleton=sk)
     a.add_key("L_armJoint", "FLEX", 0.0, 0.1, interpolation="bezier", out_dt=0.2, out_dv=0.3)
     a.add_key("L_armJoint", "FLEX", 1.0, 0.8, in_dt=-0.4, in_dv=0.1)
+    a.add_key("L_armJoint", "ADDUCT", 0.0, 0.4, interpolation="bezier", out_dt=0.5, out_dv=-0.2)
+    a.add_key("L_armJoint", "ADDUCT", 1.0, 0.6)
+    a.add_key("L_armJoint", "ADDUCT", 1.5, 0.2, interpolation="linear")
+    a.add_key("headJoint", "FLEX", 0.0, 0.2)
+    a.add_key("headJoint", "FLEX", 1.5, 0.7)
+    return a
+
+
+def test_bezier_is_served(scene):
+    sk = scene.skeleton
     pr = Pair(scene, rate=30, bodies=3)
-    pr.play(a, offset=[0.0, -0.3, -0.6])
-    pr.step(8)
-    assert pr.fast.jit_ticks == 0
+    pr.play(bezier_action(sk), offset=[0.0, -0.3, -0.6])
+    pr.step(60)
+    assert pr.fast.jit_ticks == 60
 
 
 def test_live_edit_seek_pause_and_set_pose(scene):
@@ -307,3 +335,78 @@ def test_fused_pass_times_its_stages(scene):
     assert prof["blend"] > 0 and prof["fk"] > 0
     assert prof["blend"] + prof["fk"] <= prof["total"]
     np.testing.assert_allclose(p.world, scene.skeleton.forward(p.pose), rtol=0, atol=1e-6)
+
+
+def _pool(scene):
+    sk = scene.skeleton
+    wave = varteng.load_action(EXAMPLES / "wave.xml", scene)  # several groups, TCB, a delay, once
+    return [varteng.walk_action(scene), every_kind_action(sk, "ping-pong"), bezier_action(sk), arm_action(sk),
+            wave, every_kind_action(sk, "once")]
+
+
+MASKS = [None, ["R_armJoint", "R_forearmJoint"], {"R_armJoint": 0.5, "headJoint.FLEX": 1.0, "L_thighJoint": 2.0},
+         {"chestJoint": 0.0}]
+
+_action = st.fixed_dictionaries({
+    "clip": st.integers(0, 5),
+    "weight": st.sampled_from([0.0, 0.3, 0.5, 1.0, 1.4]),
+    "priority": st.integers(0, 3),
+    "layer": st.sampled_from(["override", "override", "additive"]),
+    "fade": st.sampled_from([0.0, 0.0, 0.2, 0.7]),
+    "mask": st.integers(0, len(MASKS) - 1),
+    "offset": st.sampled_from(["none", "behind", "mixed"]),
+    "speed": st.sampled_from([1.0, 0.5, 1.7]),
+    "at": st.integers(0, 6),
+})
+_event = st.tuples(st.integers(1, 12), st.sampled_from(["seek", "stop", "fadeout", "weight", "pause"]),
+                   st.integers(0, 3), st.floats(0.0, 2.5))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(actions=st.lists(_action, min_size=1, max_size=4), events=st.lists(_event, max_size=4),
+       dtype=st.sampled_from([np.float32, np.float64]))
+def test_random_mixes_equal_the_numpy_path(scene, actions, events, dtype):
+    """Mixes of 1-4 keyframe actions (weights, priorities, layers, fades, masks, offsets, speeds,
+    starts at different ticks) with seeks, stops, fade-outs, weight changes and pauses: the JIT
+    pass serves every tick and gives the numpy path's state, pose, world and events."""
+    B = 6
+    pr = Pair(scene, rate=30, bodies=B, dtype=dtype)
+    rng = np.random.default_rng(len(actions) * 7 + len(events))
+    offsets = {"none": 0.0, "behind": -rng.uniform(0, 2, B), "mixed": rng.uniform(-1, 0.3, B)}
+    handles = []
+    for tick in range(14):
+        for spec in actions:
+            if spec["at"] == tick:
+                pool = _pool(scene)  # each player gets its own action objects
+                pool2 = _pool(scene)
+                kw = dict(weight=spec["weight"], priority=spec["priority"], layer=spec["layer"], fade=spec["fade"],
+                          mask=MASKS[spec["mask"]], offset=offsets[spec["offset"]], speed=spec["speed"])
+                h = pr.fast.play(pool[spec["clip"]], **kw)
+                with NumpyPath():
+                    g = pr.ref.play(pool2[spec["clip"]], **kw)
+                handles.append((h, g))
+                pr.check()  # the pose right after play (the tick evaluated again)
+        for at, kind, which, value in events:
+            if at != tick or not handles:
+                continue
+            h, g = handles[which % len(handles)]
+            for x in (h, g):
+                if kind == "seek":
+                    x.seek(value)
+                elif kind == "stop":
+                    x.stop()
+                elif kind == "fadeout":
+                    x.stop(fade=0.3)
+                elif kind == "weight":
+                    x.weight = value / 2.5
+                elif x.paused:
+                    x.resume()
+                else:
+                    x.pause()
+            pr.check()
+        before = pr.fast.jit_ticks
+        pr.step()
+        # a tick that sampled an action (still playing after it) is the JIT pass's: the kernel
+        # serves every mix of keyframe actions
+        assert pr.fast.jit_ticks == before + 1 or not any(h.playing for h, _ in handles)
+    assert pr.ref.jit_ticks == 0

@@ -21,13 +21,14 @@ action ends its DOFs stay where it left them. One tick (:meth:`Player.tick_once`
    animated pose back);
 5. **FK**: :attr:`Player.world` ← ``scene.skeleton.forward(pose)``.
 
-The common case of a crowd — one override action at full weight, no fade under way, no mask,
-a keyframe clip without Bézier segments — takes a numba fast path when the JIT is on
-(:mod:`varteng.runtime._tick_jit`): sampling, blending and the clamp in one pass over the
-bodies, and with no constraints FK of each chunk of bodies right after it, on the FK threads.
-It gives what the numpy path gives (``tests/test_tick_jit.py``); ``VARTENG_NO_JIT=1`` turns
-it off with the FK kernel. In that fused pass :attr:`Player.timings` shares the pass's time
-out between ``blend`` and ``fk`` in the proportion of the threads' time in each.
+Every mix of keyframe actions (any number, both layers, weights, fades, masks, priorities, offsets,
+Bézier segments) takes a numba pass when the JIT is on (:mod:`varteng.runtime._tick_jit`):
+sampling, blending and the clamps in one pass over the bodies, and with no constraints FK of
+each chunk of bodies right after it, on the FK threads. It gives what the numpy path gives
+(``tests/test_tick_jit.py``); a tick with a joint-mover clip playing takes the numpy path;
+``VARTENG_NO_JIT=1`` turns the pass off with the FK kernel. In that fused pass
+:attr:`Player.timings` shares the pass's time out between ``blend`` and ``fk`` in the
+proportion of the threads' time in each.
 
 Events (``loop``, ``finished``, ``marker``, ``stopped``, and ``reload``/``reload_failed`` posted by
 a file watcher) are collected during the tick and delivered after it: to every callable in
@@ -311,6 +312,7 @@ class Player:
         self._stale = False  # an action was started or sought since the last tick: see _refresh
         self._pose_fresh = False  # _blend's JIT fast path wrote the pose as well
         self.jit_ticks = 0  # evaluations the JIT fast path served (varteng.runtime._tick_jit)
+        self._jit_batch = None  # its kernel's cached arrays
 
     # -- time -------------------------------------------------------------------------------------
     @property
@@ -564,9 +566,12 @@ class Player:
         out = []
         base = self._anim
         keep = []
-        # the JIT fast path (varteng.runtime._tick_jit) serves a lone override action at full
-        # weight without a mask: it samples in _blend, straight into the state
-        fast = _tick_jit() if len(self._handles) == 1 else None
+        # the JIT pass (varteng.runtime._tick_jit) serves every mix of keyframe actions: it
+        # samples them in _blend, straight into the state
+        fast = _tick_jit()
+        if fast is not None and not all(fast.pack_cached(h.clip) is not None for h in self._handles
+                                        if h._stop_tick is None or h._envelope(tick) > 0.0):
+            fast = None
         for h in self._handles:
             env = h._envelope(tick)
             if h._stop_tick is not None and env <= 0.0:
@@ -579,16 +584,14 @@ class Player:
                 continue
             keep.append(h)
             L0 = h.local_time(tick)
-            if fast is not None and h.layer == "override" and env * h.weight >= 1.0 and h._mask_dofs is None:
-                pk = fast.pack(h.clip)
-                if pk is not None:
-                    out.append((h, env * h.weight, pk, None, L0, "jit"))
-                    if events:
-                        # of the per-body times the events need only the earliest, for "once"
-                        L = np.array([(L0 + h._offsets[0]) - h._offsets.max()
-                                      if h._has_offsets and h.clip.loop == "once" else L0])
-                        self._handle_events(h, tick, L0, L)
-                    continue
+            if fast is not None:
+                out.append((h, env * h.weight, fast.pack_cached(h.clip), None, L0, "jit"))
+                if events:
+                    # of the per-body times the events need only the earliest, for "once"
+                    L = np.array([(L0 + h._offsets[0]) - h._offsets.max()
+                                  if h._has_offsets and h.clip.loop == "once" else L0])
+                    self._handle_events(h, tick, L0, L)
+                continue
             L = (L0 + h._offsets[0]) - h._offsets if h._has_offsets else np.full(self.bodies, L0)
             wide = h.clip.stateless_full
             if wide:
@@ -666,41 +669,9 @@ class Player:
         ``fk=True`` lets the JIT fast path run FK into :attr:`_world` as well (no constraints to
         run in between); it then returns the share of its time spent sampling and blending,
         otherwise None."""
+        if samples and samples[0][5] == "jit":
+            return self._blend_jit(samples, fk)
         acc, rem, state = self._acc, self._rem, self._state
-        if len(samples) == 1 and samples[0][5] == "jit":
-            # the JIT fast path (see _sample): sample, blend, clamp, and copy to the pose at once
-            h, _, pk, _, L0, _ = samples[0]
-            base = L0 + h._offsets[0] if h._has_offsets else L0
-            offsets = h._offsets if h._has_offsets else None
-            clip = h.clip
-            mode = _TICK_JIT["mod"].LOOP_CODES[clip.loop]
-            kern = _TICK_JIT["mod"].sample_blend
-            anim, pose = self._anim, self._pose
-            n, T = self.bodies, clip.length
-            fkc = None
-            if fk and self._world is not None:
-                fkc = _fk.jit_chunk(self.skeleton, pose, self._world, rows_set=True)
-            self._pose_fresh = True
-            self.jit_ticks += 1
-            if fkc is None:
-                _fk.run_chunked(n, lambda b0, b1: kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1))
-                return None
-            # each chunk is sampled, then its FK runs while its poses are in cache
-            ks: list[float] = []
-            fs: list[float] = []
-            pc = _time.perf_counter
-
-            def chunk(b0: int, b1: int) -> None:
-                t0 = pc()
-                kern(pk, base, offsets, mode, T, state, anim, pose, b0, b1)
-                t1 = pc()
-                fkc(b0, b1)
-                ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
-                fs.append(pc() - t1)
-
-            _fk.run_chunked(n, chunk)
-            k, f = sum(ks), sum(fs)
-            return k / (k + f) if k + f > 0 else 0.5
         D = state.shape[1]
         over = sorted((s for s in samples if s[0].layer == "override"),
                       key=lambda s: (-s[0].priority, s[0]._seq))
@@ -785,6 +756,21 @@ class Player:
         if additive:
             np.clip(anim, 0.0, 1.0, out=anim)
         return None
+
+    def _blend_jit(self, samples: list, fk: bool) -> float | None:
+        """:meth:`_blend` through the JIT pass (samples of ``_sample``'s "jit" kind)."""
+        mod = _TICK_JIT["mod"]
+        if self._jit_batch is None:
+            self._jit_batch = mod.Batch(self.skeleton.n_dofs)
+        items = [mod.Item(pk, h.layer == "additive", h.priority, h._seq, w, h._mask_dofs,
+                          L0 + h._offsets[0] if h._has_offsets else L0, h._offsets if h._has_offsets else None)
+                 for h, w, pk, _, L0, _ in samples]
+        fkc = None
+        if fk and self._world is not None:
+            fkc = _fk.jit_chunk(self.skeleton, self._pose, self._world, rows_set=True)
+        self._pose_fresh = True
+        self.jit_ticks += 1
+        return self._jit_batch.run(items, self._state, self._anim, self._pose, fkc)
 
     def _deliver(self) -> None:
         with self._lock:
