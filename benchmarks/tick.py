@@ -1,10 +1,17 @@
 """The tick: 1 to 10,000 humanoids playing the walk at random phases (sample, blend, FK, each
-timed apart by the Player, and the total), bodies per second, and in the same run the baseline
-(:mod:`.baseline`, V-ART's classes ported line by line) with the per-body speed-up over it."""
+timed apart by the Player, and the total) on one thread, bodies per second, and in the same run
+the baseline (:mod:`.baseline`, V-ART's classes ported line by line) with the per-body speed-up
+over it (both on one thread). Then, side by side in one loop (so that the machine's load moves
+them alike), 10,000 humanoids on one thread doing what crowds do: the walk alone, the walk
+crossfading into a second action, the walk with a masked additive wave, four actions at
+different weights, with each one's ratio to the walk alone; the walk alone on two threads and
+the speed-up of the second thread; and the memory a walking crowd takes per body."""
 
 from __future__ import annotations
 
+import os
 import time
+import tracemalloc
 
 import numpy as np
 
@@ -45,7 +52,20 @@ def run(sec: Section) -> None:
         for n in (1, 100, 1_000, 10_000):
             sec.missing(f"tick.{n}.total", f"tick, {n:,} humanoids", "ms", f"runtime not available ({e})")
         return
+    from varteng.scene import fk
+
     scene = varteng.humanoid()
+    threads = fk._threads()  # noqa: SLF001 - the FK module's own setting, restored below
+    fk.set_threads(1)
+    try:
+        _headline(varteng, scene, sec)
+        _mixes(varteng, scene, sec)
+        _threads_and_memory(varteng, scene, sec, threads)
+    finally:
+        fk.set_threads(threads)
+
+
+def _headline(varteng, scene, sec: Section) -> None:
     runs = sec.runs(300, 25)
     totals = {}
     players = {}
@@ -54,8 +74,8 @@ def run(sec: Section) -> None:
         got = _ticks(players[n], 10, runs)
         for k in STAGES:
             st = summarise(got[k])
-            f = sec.add(f"tick.{n}.{k}", f"tick, {n:,} humanoid{'s' if n > 1 else ''}: {k}", "ms", st, 1e3,
-                        target="<= 8" if (n == 10_000 and k == "total") else None)
+            f = sec.add(f"tick.{n}.{k}", f"tick, {n:,} humanoid{'s' if n > 1 else ''}: {k} (one thread)", "ms",
+                        st, 1e3, target="<= 2.5" if (n == 10_000 and k == "total") else None)
             if k == "total":
                 totals[n] = st
                 f.extra["bodies_per_s"] = n / st.median
@@ -63,7 +83,7 @@ def run(sec: Section) -> None:
                 "bodies/s",
                 value=n / totals[n].median)
     got = _ticks(_player(varteng, scene, 10_000, np.float64), 5, sec.runs(30, 10))
-    sec.add("tick.10000.total.float64", "tick, 10,000 humanoids: total (float64 pose)", "ms",
+    sec.add("tick.10000.total.float64", "tick, 10,000 humanoids: total (float64 pose, one thread)", "ms",
             summarise(got["total"]), 1e3)
 
     # the baseline, one body at a time, in the same run
@@ -83,7 +103,8 @@ def run(sec: Section) -> None:
     sec.add("baseline.per_body", "baseline (V-ART objects, one body at a time): per body per tick", "µs",
             base, 1e6)
     t = totals[10_000]
-    f = sec.add("speedup.per_body", "per-body speed-up of the 10,000-body tick over the baseline", "×",
+    f = sec.add("speedup.per_body", "per-body speed-up of the 10,000-body tick over the baseline, one thread each",
+                "×",
                 value=base.median / (t.median / 10_000), target=">= 800",
                 note="medians of the steady tick and of the baseline")
     f.min, f.max = base.min / (t.max / 10_000), base.max / (t.min / 10_000)
@@ -104,3 +125,114 @@ def run(sec: Section) -> None:
         ratios.append(((t2 - t1) / n_base) / ((t1 - t0) / (3 * 10_000)))
     sec.add("speedup.paired", "the same, tick and baseline interleaved (caches cold for the tick)", "×",
             summarise(ratios), note=f"median of {len(ratios)} pairs: 3 ticks vs {n_base} baseline body-ticks")
+
+
+def _wave(varteng, scene):
+    from pathlib import Path
+
+    a = varteng.load_action(Path(__file__).resolve().parent.parent / "examples" / "actions" / "wave.xml", scene)
+    a.loop = "repeat"  # it keeps waving for the whole run
+    return a
+
+
+def _mix_players(varteng, scene, n: int) -> dict:
+    """The four crowds of the comparison, 10,000 float32 humanoids each at random phases."""
+    from varteng.runtime.walk import CYCLE
+
+    ph = np.random.default_rng(n).uniform(0.0, CYCLE, n)
+    out = {}
+
+    def crowd():
+        return varteng.Player(scene, rate=60, bodies=n, dtype=np.float32)
+
+    p = crowd()
+    p.play(varteng.walk_action(scene), offset=-ph)
+    out["walk"] = p
+    p = crowd()
+    h = p.play(varteng.walk_action(scene), offset=-ph)
+    # a crossfade that stays under way for the whole run: both actions sampled and shared out
+    p.crossfade(h, varteng.walk_action(scene), seconds=1e4, speed=1.4, offset=-ph[::-1].copy())
+    out["crossfade"] = p
+    p = crowd()
+    p.play(varteng.walk_action(scene), offset=-ph)
+    p.play(_wave(varteng, scene), layer="additive", mask=["R_armJoint", "R_forearmJoint", "R_handJoint"],
+           offset=-ph)
+    out["additive"] = p
+    p = crowd()
+    for w, spd, act in ((0.4, 1.0, varteng.walk_action(scene)), (0.5, 1.4, varteng.walk_action(scene)),
+                        (0.6, 1.0, _wave(varteng, scene)), (0.7, 0.8, varteng.walk_action(scene))):
+        p.play(act, weight=w, speed=spd, offset=-ph)
+    out["four"] = p
+    return out
+
+
+MIXES = {"walk": "the walk alone", "crossfade": "the walk crossfading into a second action",
+         "additive": "the walk + a masked additive wave", "four": "four actions at weights 0.4-0.7"}
+RATIO_TARGETS = {"crossfade": "<= 1.3", "additive": "<= 1.3", "four": "<= 1.6"}
+
+
+def _mixes(varteng, scene, sec: Section) -> None:
+    players = _mix_players(varteng, scene, 10_000)
+    for p in players.values():
+        for _ in range(5):
+            p.tick_once()
+    times: dict[str, list[float]] = {k: [] for k in players}
+    ratios: dict[str, list[float]] = {k: [] for k in players if k != "walk"}
+    pc = time.perf_counter
+    for _ in range(sec.runs(60, 8)):
+        got = {}
+        for k, p in players.items():  # one tick of each in turn: they share the machine's moment
+            t0 = pc()
+            p.tick_once()
+            got[k] = pc() - t0
+            times[k].append(got[k])
+        for k in ratios:
+            ratios[k].append(got[k] / got["walk"])
+    for k, label in MIXES.items():
+        sec.add(f"tick.mix.{k}", f"tick, 10,000 humanoids, one thread: {label}", "ms", summarise(times[k]), 1e3,
+                target="<= 2.5" if k == "walk" else None)
+    for k, r in ratios.items():
+        sec.add(f"tick.mix.{k}.ratio", f"  the same ÷ the walk alone: {MIXES[k]}", "×", summarise(r),
+                target=RATIO_TARGETS[k], note="median of per-round ratios (each round ticks every crowd once)")
+
+
+def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
+    from varteng.scene import fk
+
+    p = _mix_players(varteng, scene, 10_000)["walk"]
+    for _ in range(5):
+        p.tick_once()
+    one: list[float] = []
+    two: list[float] = []
+    pc = time.perf_counter
+    for _ in range(sec.runs(60, 8)):
+        for n, into in ((1, one), (2, two)):
+            fk.set_threads(n)
+            t0 = pc()
+            p.tick_once()
+            into.append(pc() - t0)
+    sec.add("tick.10000.total.2threads", "tick, 10,000 humanoids walking: total on two threads", "ms",
+            summarise(two), 1e3)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    sec.add("tick.threads_speedup", "  speed-up of the second thread (one-thread tick ÷ two-thread tick)", "×",
+            summarise([a / b for a, b in zip(one, two, strict=True)]), target=">= 1.6",
+            note=f"needs the second core free; {os.cpu_count()} cores, load average {load:.1f} "
+                 f"(default threads: {threads})")
+    # memory of a walking crowd per body: what the player allocates for it, traced by numpy
+    n = 10_000
+    tracemalloc.start()
+    try:
+        from varteng.runtime.walk import CYCLE
+
+        walk = varteng.walk_action(scene)
+        base = tracemalloc.get_traced_memory()[0]
+        w = varteng.Player(scene, rate=60, bodies=n, dtype=np.float32)
+        w.play(walk, offset=-np.random.default_rng(1).uniform(0.0, CYCLE, n))
+        for _ in range(3):
+            w.tick_once()
+        w.world  # noqa: B018 - the world matrices are part of what a crowd keeps
+        used = tracemalloc.get_traced_memory()[0] - base
+    finally:
+        tracemalloc.stop()
+    sec.add("tick.memory_per_body", "memory of a walking crowd per body (10,000 humanoids, float32 pose)", "KB",
+            value=used / n / 1024, target="<= 1.5", note="numpy arrays the player keeps, traced by tracemalloc")

@@ -118,7 +118,11 @@ def test_cli_bench_quick_writes_json_and_markdown(tmp_path):
     for key in ("tick.10000.sample", "tick.10000.blend", "tick.10000.fk", "tick.10000.total",
                 "baseline.per_body", "speedup.per_body", "speedup.paired"):
         assert figs[key]["status"] == "ok" and figs[key]["median"] > 0, key
-    assert figs["tick.10000.total"]["target"] == "<= 8" and figs["speedup.per_body"]["target"] == ">= 800"
+    assert figs["tick.10000.total"]["target"] == "<= 2.5" and figs["speedup.per_body"]["target"] == ">= 800"
+    # the crowds doing what crowds do, their ratios to the walk alone, the threads, the memory
+    for key in ("tick.mix.walk", "tick.mix.crossfade.ratio", "tick.mix.additive.ratio", "tick.mix.four.ratio",
+                "tick.threads_speedup", "tick.memory_per_body"):
+        assert figs[key]["status"] == "ok" and figs[key]["median"] > 0 and figs[key]["target"], key
 
 
 def test_cli_bench_unknown_section():

@@ -311,13 +311,14 @@ class Player:
         self.bodies = bodies
         self.seed = int(seed)
         self.dtype = np.dtype(dtype)
-        D = self.skeleton.n_dofs
         rest = self.skeleton.rest_pose()
         self._state = np.tile(rest, (bodies, 1))          # the pose state (override result)
         self._anim = self._state.copy()                   # last tick's animated pose
         self._pose = self._anim.astype(self.dtype)        # after constraints: what .pose shows
-        self._acc = np.zeros((bodies, D))
-        self._rem = np.ones((bodies, D))
+        # the numpy blend's scratch (what the override actions took, what is left), made when it
+        # first runs: the JIT pass keeps its own per block of bodies
+        self._acc: np.ndarray | None = None
+        self._rem: np.ndarray | None = None
         self._world: np.ndarray | None = None
         self._handles: list[Handle] = []
         self._seq = 0
@@ -808,6 +809,8 @@ class Player:
         otherwise None."""
         if samples and samples[0][5] == "jit":
             return self._blend_jit(samples, fk)
+        if self._acc is None:
+            self._acc, self._rem = np.zeros(self._state.shape), np.ones(self._state.shape)
         acc, rem, state = self._acc, self._rem, self._state
         D = state.shape[1]
         over = sorted((s for s in samples if s[0].layer == "override"),
