@@ -101,41 +101,39 @@ def _cat(xs, dtype=np.float64) -> np.ndarray:
     return np.ascontiguousarray(np.concatenate(xs) if len(xs) else np.zeros(0), dtype=dtype)
 
 
-def pack(clip) -> Pack | None:
-    """The kernel's arrays for ``clip``, or None when it is not a keyframe clip (no ``groups``:
-    a joint-mover clip, with per-body state). Built from the clip's groups; a caller keeps it
-    while the clip's groups and length stay the same (:func:`pack_cached`)."""
-    groups = getattr(clip, "groups", None)
-    if groups is None or clip.stateful:
+def pack(clip, n_dofs: int) -> Pack | None:
+    """The kernel's arrays for ``clip`` (a skeleton of ``n_dofs`` DOFs), or None when it is not a
+    keyframe clip (no ``packed`` arrays: a joint-mover clip, with per-body state). Built from the
+    clip's :class:`~varteng.runtime.keyframe.clip.Packed` layout, adding the one-group clip's
+    coefficients spread to every pose column and the Bézier channels' positions."""
+    pk = getattr(clip, "packed", None)
+    if pk is None or clip.stateful:
         return None
-    T = float(clip.length)
-    D = clip.dof_mask.shape[0]
-    timed = np.array([bool(g.delay or g.advance) for g in groups], dtype=np.bool_)
-    factor = np.array([T / (T - g.delay - g.advance) if t else 1.0 for g, t in zip(groups, timed, strict=True)])
-    bez = [np.ascontiguousarray(g.bez).ravel() if g.bez is not None else np.zeros(0) for g in groups]
-    bcol = [g.bez_cols if g.bez is not None else np.zeros(0, np.int64) for g in groups]
+    D = int(n_dofs)
+    G = pk.delay.size
+    Cg = np.diff(pk.coff)
+    # Packed keeps a group's Bézier points (S, 4, Cg) for all its channels (NaN rows: not
+    # Bézier): every channel of such a group is a Bézier candidate
+    has_bz = np.diff(pk.boff) > 0
+    bsizes = np.where(has_bz, Cg, 0)
+    bcol = [np.arange(int(c), dtype=np.int64) for c, h in zip(Cg, has_bz, strict=True) if h]
+    wide = np.zeros(0)
+    if G == 1:
+        S = int(pk.soff[1] - pk.soff[0])
+        table = np.asarray(pk.table).reshape(S, 5, int(Cg[0]))
+        w = np.zeros((S, 5, D))
+        w[:, :, pk.cols] = table
+        wide = np.ascontiguousarray(w.ravel())
+    mask = np.zeros(D, dtype=np.bool_)
+    mask[pk.cols] = True
     reference = np.zeros(D)
     reference[clip.dofs] = clip.reference
-    return Pack(_offsets([g.start.size for g in groups]), _cat([g.start for g in groups]),
-                _cat([g.t0 for g in groups]), _cat([g.inv_dt for g in groups]),
-                _offsets([g.table.size for g in groups]), _cat([g.table.ravel() for g in groups]),
-                _offsets([g.cols_full.size for g in groups]), _cat([g.cols_full for g in groups], np.int64),
-                np.array([g.delay for g in groups], dtype=np.float64), factor, timed,
-                _offsets([b.size for b in bcol]), _cat(bcol, np.int64), _offsets([b.size for b in bez]), _cat(bez),
-                np.ascontiguousarray(groups[0].table_full.ravel()) if len(groups) == 1 else np.zeros(0),
-                clip.dof_mask.copy(), reference, T, LOOP_CODES[clip.loop])
-
-
-def pack_cached(clip) -> Pack | None:
-    """:func:`pack` of ``clip``, kept on the clip until a live edit rebuilds its groups or
-    changes its length or loop mode."""
-    groups = getattr(clip, "groups", None)
-    got = getattr(clip, "_tick_pack", None)
-    if got is not None and got[0] is groups and got[1] == clip.length and got[2] == clip.loop:
-        return got[3]
-    res = pack(clip)
-    clip._tick_pack = (groups, clip.length, clip.loop, res)
-    return res
+    return Pack(np.asarray(pk.soff, np.int64), np.asarray(pk.start, np.float64), np.asarray(pk.t0, np.float64),
+                np.asarray(pk.inv_dt, np.float64), np.asarray(pk.toff, np.int64), np.asarray(pk.table, np.float64),
+                np.asarray(pk.coff, np.int64), np.asarray(pk.cols, np.int64), np.asarray(pk.delay, np.float64),
+                np.asarray(pk.factor, np.float64), np.asarray(pk.timed, np.bool_), _offsets(bsizes),
+                _cat(bcol, np.int64), np.asarray(pk.boff, np.int64), np.asarray(pk.bez, np.float64).ravel(),
+                wide, mask, reference, float(clip.length), LOOP_CODES[clip.loop])
 
 
 @dataclass(eq=False)
@@ -491,23 +489,6 @@ def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt,
                 pb[k] = ab[k]
 
 
-@dataclass(eq=False)
-class Item:
-    """One playing action as the player hands it to :meth:`Batch.run`: its :class:`Pack`,
-    ``additive`` (layer), ``priority`` and ``seq`` (the order of starts), ``weight`` (× fade
-    envelope), ``mask`` (D,) per-DOF weights or None, ``base`` (s) the action time before the
-    per-body ``offsets`` (B,) (s) are taken off (None: every body at ``base``)."""
-
-    pack: Pack
-    additive: bool
-    priority: int
-    seq: int
-    weight: float
-    mask: np.ndarray | None
-    base: float
-    offsets: np.ndarray | None
-
-
 class Batch:
     """A player's tick through the kernel: orders its actions (override by priority, then the
     order of starts; additive after them in the order of starts), keeps the :class:`Mix` and the
@@ -516,6 +497,7 @@ class Batch:
 
     def __init__(self, n_dofs: int):
         self.D = n_dofs
+        self._packs: dict[int, tuple] = {}  # id(clip) -> (clip, its Pack): clips are immutable
         self._mix: Mix | None = None
         self._offs: tuple = ()
         self._offsets = np.zeros((1, 1))
@@ -533,30 +515,47 @@ class Batch:
             self._offsets = np.ascontiguousarray(np.stack(offs)) if offs else np.zeros((1, 1))
         return self._offsets
 
-    def run(self, items: list[Item], state: np.ndarray, anim: np.ndarray, pose: np.ndarray,
+    def pack(self, clip) -> Pack | None:
+        """:func:`pack` of ``clip``, kept while the clip plays (a few dozen clips at most)."""
+        got = self._packs.get(id(clip))
+        if got is not None and got[0] is clip:
+            return got[1]
+        if len(self._packs) > 64:
+            self._packs.clear()
+        pk = pack(clip, self.D)
+        self._packs[id(clip)] = (clip, pk)
+        return pk
+
+    def run(self, tracks: list, state: np.ndarray, anim: np.ndarray, pose: np.ndarray,
             fk_chunk=None) -> float | None:
-        """Blend ``items`` into ``state``/``anim``/``pose`` (B, D) for every body; with
-        ``fk_chunk(b0, b1)`` (:func:`varteng.scene.fk.jit_chunk`) each chunk's FK runs after it,
-        and the share of the threads' time spent blending is returned (else None)."""
+        """Blend ``tracks`` (:class:`varteng.runtime.stages.Track`, keyframe clips) into
+        ``state``/``anim``/``pose`` (B, D) for every body; with ``fk_chunk(b0, b1)``
+        (:func:`varteng.scene.fk.jit_chunk`) each chunk's FK runs after it, and the share of the
+        threads' time spent blending is returned (else None)."""
         from ..scene import fk as _fk
 
-        live = [it for it in items if it.weight > 0.0]
-        over = sorted((it for it in live if not it.additive), key=lambda it: (-it.priority, it.seq))
-        order = over + [it for it in live if it.additive]
+        live = [t for t in tracks if t.weight > 0.0]
+        over = sorted((t for t in live if t.layer != "additive"), key=lambda t: (-t.priority, t.order))
+        order = over + [t for t in live if t.layer == "additive"]
         A = len(order)
-        mx = self._mix_for(tuple(it.pack for it in order), len(over))
-        offs = [it.offsets for it in order if it.offsets is not None]
+        packs = [self.pack(t.clip) for t in order]
+        mx = self._mix_for(tuple(packs), len(over))
+        offs = [t.offsets for t in order if t.offsets is not None]
         offsets = self._rows(offs)
         off_row = np.full(A, -1, dtype=np.int64)
         base = np.empty(A)
         wcol = np.empty((A, self.D))
         r = 0
-        for a, it in enumerate(order):
-            base[a] = it.base
-            if it.offsets is not None:
+        for a, t in enumerate(order):
+            base[a] = t.base
+            if t.offsets is not None:
                 off_row[a] = r
                 r += 1
-            column_weights(it.pack, it.weight, it.mask, it.additive, wcol[a])
+            mask = None
+            if t.mask is not None:  # the clip's column order → pose columns
+                mask = np.zeros(self.D)
+                mask[t.clip.dofs] = t.mask
+            column_weights(packs[a], t.weight, mask, t.layer == "additive", wcol[a])
         n = state.shape[0]
         if fk_chunk is None:
             _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, anim, pose, b0, b1))

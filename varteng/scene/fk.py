@@ -197,8 +197,8 @@ def _forward(sk: Skeleton, pose: np.ndarray, out: np.ndarray | None, jit: bool, 
     elif out.shape != batch + (J, 4, 4) or out.dtype != dtype or not out.flags.c_contiguous:
         raise ValueError(f"out must be a C-contiguous {np.dtype(dtype).name} array of shape "
                          f"{batch + (J, 4, 4)}, got {out.dtype.name} {out.shape}")
-    p = pose.reshape(-1, D)
-    B = p.shape[0]
+    B = int(np.prod(batch, dtype=np.int64))
+    p = pose.reshape(B, D)  # (not -1: a skeleton without DOFs has D = 0)
     W = out.reshape(B, J, 4, 4)
     if B == 0 or J == 0:
         return out
