@@ -385,7 +385,7 @@ def _add(ab, val, rb, wb, m):
 
 
 @_jit_fma
-def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,
+def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,  # noqa: C901
            factor, timed, boff, bcol, zoff, bez, wide, base, off_row, offsets, wcol, state, anim, pose, b0, b1):
     A = gofs.shape[0] - 1
     G = gofs[A]
@@ -538,7 +538,7 @@ class Batch:
         over = sorted((t for t in live if t.layer != "additive"), key=lambda t: (-t.priority, t.order))
         order = over + [t for t in live if t.layer == "additive"]
         A = len(order)
-        packs = [self.pack(t.clip) for t in order]
+        packs: list[Pack] = [self.pack(t.clip) for t in order]  # type: ignore[misc]  # keyframe clips (kernel_serves)
         mx = self._mix_for(tuple(packs), len(over))
         offs = [t.offsets for t in order if t.offsets is not None]
         offsets = self._rows(offs)

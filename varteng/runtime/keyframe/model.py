@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 from lxml import etree
 
+from ... import limits
 from ...errors import FileFormatError, UnknownNameError, VartengError
 from ...scene.model import DOF_IDS
 from ...scene.skeleton import DOF_ALIASES
@@ -270,7 +271,7 @@ class KeyframeAction:
         return compile_keyframe(self, skeleton, reuse)
 
     # -- checks -----------------------------------------------------------------------------------
-    def _check_target(self, joint: str, dof: str) -> tuple[str, str]:
+    def _check_target(self, joint: str, dof: str | int) -> tuple[str, str]:
         d = dof_id(dof)
         if self.skeleton is not None:
             self.skeleton.dof_index(joint, d)  # UnknownNameError naming what is missing
@@ -287,10 +288,7 @@ class KeyframeAction:
 
     @staticmethod
     def _check_time(time: float) -> float:
-        t = float(time)
-        if not math.isfinite(t) or t < 0:
-            raise VartengError(f"key time {time!r} must be a finite number of seconds >= 0")
-        return t
+        return limits.finite(time, "key time", 0.0, limits.MAX_TIME)
 
     def validate(self) -> None:
         """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
@@ -332,7 +330,7 @@ class KeyframeAction:
         # periodic tangents depend on the loop mode and the length: recompile channels using them
         self._touch(*[k for k, c in self.channels.items() if c.keys])
 
-    def _find(self, joint: str, dof: str, time: float) -> tuple[Channel, int]:
+    def _find(self, joint: str, dof: str | int, time: float) -> tuple[Channel, int]:
         key = self._check_target(joint, dof)
         ch = self.channels.get(key)
         if ch is not None:
@@ -486,8 +484,8 @@ class KeyframeAction:
                 raise VartengError(f"{n} {v} s must be >= 0 and shorter than the action ({T} s)")
 
     def set_speed(self, speed: float) -> None:
-        s = float(speed)
-        if not math.isfinite(s) or s <= 0:
+        s = limits.finite(speed, "speed", 0.0, limits.MAX_SPEED)
+        if s <= 0:
             raise VartengError(f"speed {speed!r} must be > 0")
         self.speed = s
         self._version += 1
@@ -502,9 +500,9 @@ class KeyframeAction:
 
     def set_duration(self, duration: float | None) -> None:
         if duration is not None:
-            d = float(duration)
+            d = limits.finite(duration, "duration", 0.0, limits.MAX_TIME)
             last = self._last_key_time()
-            if not math.isfinite(d) or d < last:
+            if d < last:
                 raise VartengError(f"duration {duration!r} s must be finite and >= the last key ({last} s)")
             duration = d
         self.duration = duration
