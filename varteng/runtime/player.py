@@ -29,8 +29,9 @@ Property getters (:attr:`Player.pose`, :attr:`Player.world`, :attr:`Handle.time`
 tick: they read what the last evaluation left.
 
 The tick kernel (:mod:`varteng.runtime._tick_jit`) samples and blends by itself the tracks
-:func:`varteng.runtime.stages.kernel_serves` accepts (today: one override action at full weight,
-no fade under way, no mask, a keyframe clip without Bézier segments), and with no constraints
+:func:`varteng.runtime.stages.kernel_serves` accepts (every mix of keyframe clips: weights,
+fades, masks, priorities, both layers, Bézier segments; a joint-mover clip playing sends the tick
+to the numpy stages), and with no constraints
 runs FK of each chunk of bodies right after it, on the FK threads. It gives what the numpy stages
 give (``tests/test_tick_jit.py``); ``Player(jit=False)`` or ``VARTENG_NO_JIT=1`` turns it off. In
 that fused pass :attr:`Player.timings` shares the pass's time out between ``blend`` and ``fk`` in
@@ -410,6 +411,7 @@ class Player:
         self.timings: dict[str, float] = {}
         self._watchers: list = []
         self.jit_ticks = 0  # ticks the tick kernel served (varteng.runtime._tick_jit)
+        self._kernel_batch: Any = None  # the kernel's arrays kept between ticks (_tick_jit.Batch)
         self._root = RootStage(bodies)  # per-body root transforms (varteng.runtime.root)
         self._placed: tuple | None = None  # (key, world with the roots applied)
         self._world_version = 0  # bumped by every evaluation (the key of _placed)
@@ -797,10 +799,10 @@ class Player:
             self._handles = [h for h in self._handles if not h.finished or h.hold]
         fk_done = None
         kern = _tick_kernel() if self.jit is not False else None
-        lone = stages.kernel_serves(tracks) if kern is not None else None
-        if lone is not None:
+        served = stages.kernel_serves(tracks) if kern is not None else None
+        if served is not None:
             t2 = pc()
-            fk_done = self._kernel_pass(kern, lone, fk=not self.constraints)
+            fk_done = self._kernel_pass(kern, served, fk=not self.constraints)
             self.jit_ticks += events
         else:
             samples: list[Sample] = [stages.sample(t, self.bodies, self._anim) for t in tracks]
@@ -829,37 +831,14 @@ class Player:
         return {"start": t1, "sample": t2 - t1, "blend": blend, "constraints": t4 - t3, "fk": fk,
                 "events": t6 - t5}
 
-    def _kernel_pass(self, kern, track: Track, fk: bool) -> float | None:
-        """The tick kernel samples and blends ``track`` into the state, animated pose and pose;
+    def _kernel_pass(self, kern, tracks: list[Track], fk: bool) -> float | None:
+        """The tick kernel samples and blends ``tracks`` into the state, animated pose and pose;
         with ``fk``, it runs FK too, chunk by chunk, and returns the share of its time spent
         sampling and blending (else None)."""
-        state, anim, pose = self._state, self._anim, self._pose
-        pk = track.clip.packed
-        base, offsets = track.base, track.offsets
-        mode = kern.LOOP_CODES[track.clip.loop]
-        T = track.clip.length
-        run = kern.sample_blend
-        n = self.bodies
-        fkc = _fk.jit_chunk(self.skeleton, pose, self._world, rows_set=True) if fk else None
-        if fkc is None:
-            _fk.run_chunked(n, lambda b0, b1: run(pk, base, offsets, mode, T, state, anim, pose, b0, b1))
-            return None
-        # each chunk is sampled, then its FK runs while its poses are in cache
-        ks: list[float] = []
-        fs: list[float] = []
-        pc = _time.perf_counter
-
-        def chunk(b0: int, b1: int) -> None:
-            t0 = pc()
-            run(pk, base, offsets, mode, T, state, anim, pose, b0, b1)
-            t1 = pc()
-            fkc(b0, b1)
-            ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
-            fs.append(pc() - t1)
-
-        _fk.run_chunked(n, chunk)
-        k, f = sum(ks), sum(fs)
-        return k / (k + f) if k + f > 0 else 0.5
+        if self._kernel_batch is None:
+            self._kernel_batch = kern.Batch(self.skeleton.n_dofs)
+        fkc = _fk.jit_chunk(self.skeleton, self._pose, self._world, rows_set=True) if fk else None
+        return self._kernel_batch.run(tracks, self._state, self._anim, self._pose, fkc)
 
     def _boundary(self) -> None:
         with self._lock:

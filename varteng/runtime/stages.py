@@ -213,15 +213,13 @@ def forward(skeleton: Any, pose: np.ndarray, world: np.ndarray | None) -> np.nda
     return world
 
 
-def kernel_serves(tracks: Sequence[Track]) -> Track | None:
-    """The track the tick kernel samples and blends by itself this tick, or None (then the
-    numpy stages run). Today: a lone override track at full weight, without a mask, of a
-    keyframe clip without Bézier segments."""
-    if len(tracks) != 1:
+def kernel_serves(tracks: Sequence[Track]) -> list[Track] | None:
+    """The tracks the tick kernel samples and blends by itself this tick, or None (then the
+    numpy stages run): every mix of keyframe clips (any weights, masks, layers, priorities,
+    Bézier segments); a joint-mover clip (per-body state) sends the tick to the numpy stages."""
+    if not tracks:
         return None
-    t = tracks[0]
-    pk = getattr(t.clip, "packed", None)
-    if (pk is None or pk.has_bezier or t.layer != "override" or t.weight < 1.0 or t.mask is not None
-            or t.clip.stateful):
-        return None
-    return t
+    for t in tracks:
+        if getattr(t.clip, "packed", None) is None or t.clip.stateful:
+            return None
+    return list(tracks)
