@@ -44,8 +44,6 @@ from ..scene._jit_helpers import ease, exact, loop_time, segment, unit_clip
 
 _note_compiles()  # the first compile in a fresh install says so on stderr
 
-from ..scene._jit_helpers import ease, exact, loop_time, segment, unit_clip
-
 # the kernel lets LLVM fuse multiply-adds (as the FK kernel does); fmod and the Bézier solve are
 # calls compiled without it
 _jit_fma = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})

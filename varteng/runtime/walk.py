@@ -122,6 +122,7 @@ def root_keys(act: KeyframeAction, sk) -> list[RootKey]:
     ex = Extractor(sk, Feet(sk), softness=_SOFTNESS)
     pts = ex.feet.points_in(sk.forward(pose))
     d, lift = ex.step(pts[:-1], pts[1:])
+    assert d is not None  # a previous point was given
     x = np.concatenate([[0.0], np.cumsum(d[:, 0])])
     z = np.concatenate([[0.0], np.cumsum(d[:, 1])])
     lift = np.concatenate([[-pts[0, ..., 1].min()], lift])
