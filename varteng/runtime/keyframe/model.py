@@ -288,7 +288,7 @@ class KeyframeAction:
 
     @staticmethod
     def _check_time(time: float) -> float:
-        return limits.finite(time, "key time", 0.0, limits.MAX_TIME)
+        return limits.finite(time, "key time in seconds", 0.0, limits.MAX_TIME)
 
     def validate(self) -> None:
         """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
