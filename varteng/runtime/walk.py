@@ -128,5 +128,7 @@ def root_keys(act: KeyframeAction, sk) -> list[RootKey]:
     lift = np.concatenate([[-pts[0, ..., 1].min()], lift])
     kt = np.arange(ROOT_KEYS + 1) * (CYCLE / ROOT_KEYS)
     kt[-1] = CYCLE  # exactly the cycle's end
-    xs, ys, zs = (np.interp(kt, t, v) for v in (x, lift, z))
+    # rounded to 1e-9 m: the extraction runs FK, whose last bits differ between the numpy path and
+    # the kernel (fused multiply-adds), and the walk must be the same action on both
+    xs, ys, zs = (np.round(np.interp(kt, t, v), 9) + 0.0 for v in (x, lift, z))
     return [RootKey(float(tk), (float(a), float(b), float(c))) for tk, a, b, c in zip(kt, xs, ys, zs, strict=True)]
