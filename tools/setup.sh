@@ -4,7 +4,9 @@
 # command to run and stops (exit 1), so nothing fails later for a reason that is not said.
 #
 #   tools/setup.sh demo    python3-venv (if python3 lacks venv), Mesa's EGL/GL (headless rendering)
-#   tools/setup.sh test    the same, plus Xvfb and xauth (the window tests run on a virtual display)
+#   tools/setup.sh test    the same, plus Xvfb and xauth (the window tests run on a virtual display),
+#                          Node.js and npm (three.js and the glTF validator, web/package-lock.json)
+#                          and Debian's chromium (the viewer test drives it through Playwright)
 #
 # VARTENG_SETUP_EXTRA="pkg ..." adds packages to the list; VARTENG_SETUP_NO_INSTALL=1 only reports
 # (as a user without root would see it). On a machine without dpkg/apt-get it says so and goes on.
@@ -12,7 +14,10 @@ set -eu
 what="${1:-test}"
 case "$what" in
   demo) pkgs="libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 libgl1 libgles2" ;;
-  test) pkgs="libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 libgl1 libgles2 xvfb xauth" ;;
+  test) pkgs="libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 libgl1 libgles2 xvfb xauth chromium"
+        # Node.js may come from another repository that bundles npm: ask for Debian's only when missing
+        command -v node >/dev/null 2>&1 || pkgs="$pkgs nodejs"
+        command -v npm >/dev/null 2>&1 || pkgs="$pkgs npm" ;;
   *) echo "usage: tools/setup.sh demo|test" >&2; exit 2 ;;
 esac
 pkgs="$pkgs ${VARTENG_SETUP_EXTRA:-}"
