@@ -55,7 +55,7 @@ def run(sec: Section) -> None:
     from varteng.scene import fk
 
     scene = varteng.humanoid()
-    threads = fk._threads()  # noqa: SLF001 - the FK module's own setting, restored below
+    threads = fk.threads()  # the FK module's own setting, restored below
     fk.set_threads(1)
     try:
         _headline(varteng, scene, sec)

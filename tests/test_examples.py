@@ -23,7 +23,7 @@ def run(script: str, *args: str, env: dict | None = None, cwd: Path | None = Non
 
 def test_every_example_script_is_covered():
     scripts = sorted(p.name for p in EXAMPLES.glob("*.py"))
-    assert scripts == ["dataset.py", "host_app.py", "hot_reload.py"]
+    assert scripts == ["crowd.py", "dataset.py", "host_app.py", "hot_reload.py"]
 
 
 def test_dataset_writes_a_labelled_dataset(tmp_path):
@@ -60,3 +60,20 @@ def test_hot_reload_example(tmp_path):
     before = np.asarray(Image.open(tmp_path / "before.png"))
     after = np.asarray(Image.open(tmp_path / "after.png"))
     assert before.shape == after.shape == (240, 320, 3)
+
+
+def test_crowd_walks_its_paths_to_an_mp4(tmp_path):
+    out = tmp_path / "crowd.mp4"
+    p = run("crowd.py", "--bodies", "24", "--seconds", "1.5", "--fps", "12", "--size", "160x96", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    import imageio_ffmpeg
+
+    gen = imageio_ffmpeg.read_frames(str(out))
+    meta = next(gen)
+    w, h = meta["size"]
+    frames = [np.frombuffer(b, np.uint8).reshape(h, w, 3) for b in gen]
+    assert len(frames) == 18 and frames[0].shape == (96, 160, 3)
+    assert background_mask(frames[-1]).mean() > 0.05
+    assert not np.array_equal(frames[0], frames[-1])  # they walked
+    within = float(p.stdout.rsplit("within ", 1)[1].split(" m")[0])
+    assert within < 0.5  # the circle walkers keep to their circle
