@@ -80,7 +80,7 @@ def test_tolerance_zero_keeps_every_key_that_matters(hum):
 
 
 def test_sparse_spline_action_is_checked_between_its_keys(hum):
-    walk = varteng.walk_action(hum)  # catmull-rom through 9 keys: the error lives between them
+    walk = varteng.walk_action(hum, root=False)  # catmull-rom through 9 keys: the error lives between them
     r = reduce_action(hum, walk, 0.002)
     ts = np.linspace(0, walk.length, 500)
     err = np.linalg.norm(engine_points(hum, r.action, ts) - engine_points(hum, walk, ts), axis=2)

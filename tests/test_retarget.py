@@ -59,7 +59,7 @@ def points(scene, act, times):
 def test_walk_on_a_ball_joint_copy_comes_back_within_1cm(hum):
     ball = ball_copy(hum)
     times = np.arange(265) / 120.0
-    walk = varteng.walk_action(hum)
+    walk = varteng.walk_action(hum, root=False)  # in place: the capture has no root channel
     d = curves.sample(walk, hum.skeleton, times)
     cap = curves.dense_action("ballwalk", times, ball_capture(hum, ball, d.pose), ball.skeleton.dof_names)
     res = retarget_report(ball, cap, hum)
@@ -81,7 +81,7 @@ def test_cmu_capture_in_a_t_pose_retargets_with_the_builtin_map(hum, tmp_path, c
     assert "built-in cmu" in text and "L_forearmJoint" in text and "keys" in text
     act = varteng.load_action(out, hum)
     times = np.arange(240) / 120.0
-    ref_act = varteng.walk_action(hum)
+    ref_act = varteng.walk_action(hum, root=False)  # the capture carries its own root (1.2 m/s)
     ref = points(hum, ref_act, times)
     ref[..., 2] += 1.2 * times[:, None]  # the capture walks forward at 1.2 m/s
     got = points(hum, act, times)  # the file read back: its DOFs and its root channel

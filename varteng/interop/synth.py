@@ -78,7 +78,7 @@ def cmu_walk(seconds: float = 25.0, fps: float = 120.0, speed: float = 1.2, scen
     sk = scene.skeleton
     n = max(1, round(seconds * fps))
     times = np.arange(n) / fps
-    d = sample(walk_action(scene), sk, times)
+    d = sample(walk_action(scene, root=False), sk, times)  # its DOFs; the capture walks by its own root
     W = sk.forward(d.pose)[..., :3, :3]  # (n, J, 3, 3) world rotations of the humanoid's joints
     turn = {1: _rz(-90.0), -1: _rz(90.0), 0: np.eye(3)}  # T-pose arm (±X) onto the rest arm (-Y)
     names = [r[0] for r in _RIG]
