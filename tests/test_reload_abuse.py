@@ -71,7 +71,18 @@ def test_hundreds_of_hostile_writes(tmp_path):
             assert np.isfinite(p.pose).all() and np.isfinite(p.world).all()
             events += p.poll_events()
             time.sleep(rng.choice([0.0, 0.001, 0.003]))
-        # the last word: a valid save, which must be reloaded and played
+        # a burst of writes may be coalesced into one reload by the watcher, so the two outcomes are
+        # also asked for one at a time: a broken save (reported, the playing action kept) ...
+        time.sleep(0.3)
+        path.write_text(ACTION.format(v=0.5)[:40])
+        end = time.monotonic() + 10
+        while time.monotonic() < end and not any(e.kind == "reload_failed" for e in events):
+            p.step(1)
+            events += p.poll_events()
+            time.sleep(0.002)
+        assert np.isfinite(p.pose).all()
+        # ... and the last word: a valid save, which must be reloaded and played
+        time.sleep(0.3)
         path.write_text(ACTION.format(v=0.123))
         end = time.monotonic() + 10
         while time.monotonic() < end and abs(p.pose[dof] - 0.123) > 1e-9:
