@@ -27,8 +27,7 @@ def fake_reader(tmp_path, monkeypatch):
     formats.register_scene_reader(".fakefmt", "fakefmt:read_scene")
     formats.register_action_reader(".FAKEFMT", "fakefmt:read_action")
     yield tmp_path
-    formats._SCENE_READERS.pop(".fakefmt", None)
-    formats._ACTION_READERS.pop(".fakefmt", None)
+    formats.unregister(".fakefmt")
     sys.modules.pop("fakefmt", None)
 
 
@@ -42,6 +41,12 @@ def test_registered_reader_is_lazy_and_gets_options(fake_reader):
     assert calls == [("scene", str(f), {"scale": 0.01}), ("action", str(f), {"animation": 2})]
     assert act.channels
     assert ".fakefmt" in formats.scene_suffixes() and formats.scene_suffixes()[0] == ".xml"
+
+
+def test_unregister_forgets_a_suffix(fake_reader):
+    formats.unregister(".FakeFmt")
+    assert ".fakefmt" not in formats.scene_suffixes() and ".fakefmt" not in formats.action_suffixes()
+    assert formats.scene_reader(fake_reader / "x.fakefmt") is None
 
 
 def test_xml_files_take_no_options(tmp_path):

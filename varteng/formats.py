@@ -48,6 +48,13 @@ def register_mesh_reader(suffix: str, ref: str) -> None:
     _MESH_READERS[_suffix(suffix)] = ref
 
 
+def unregister(suffix: str) -> None:
+    """Forget the scene and action readers registered for ``suffix`` (a no-op when there are none)."""
+    s = _suffix(suffix)
+    _SCENE_READERS.pop(s, None)
+    _ACTION_READERS.pop(s, None)
+
+
 def _resolve(ref: str) -> Callable[..., Any]:
     module, _, name = ref.partition(":")
     return getattr(importlib.import_module(module), name)
