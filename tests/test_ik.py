@@ -176,10 +176,10 @@ def test_targets_from_random_poses_are_reached(sk, method, limb):
 
 
 @pytest.mark.parametrize("method", ["ccd", "dls"])
-def test_default_chain_runs_up_to_the_hip(sk, method):
+def test_extent_root_runs_up_to_the_hip(sk, method):
     _, targets = random_targets(sk, ["chestJoint", *ARM], "L_handJoint", 6, seed=3)
     for t in targets:
-        r = ik.solve(sk, None, "L_handJoint", t, method=method)
+        r = ik.solve(sk, None, "L_handJoint", t, method=method, extent="root")
         assert r.reached
         moved = set(sk.dof_joint[np.flatnonzero(r.pose != sk.rest_pose())])
         assert moved <= {sk.joint_index(n) for n in ("hipJoint", "bellyJoint", "chestJoint", *ARM)}
@@ -313,12 +313,13 @@ def test_weights_trade_off_conflicting_goals(sk, method):
 
 def test_stiff_joint_does_not_move(sk):
     t = [0.3, 1.15, 0.3]
-    r = ik.solve(sk, None, "L_handJoint", t, method="ccd", stiffness={"hipJoint": 1.0, "bellyJoint": 1.0})
+    r = ik.solve(sk, None, "L_handJoint", t, method="ccd", stiffness={"hipJoint": 1.0, "bellyJoint": 1.0},
+                 extent="root")
     assert r.reached
     for j in ("hipJoint", "bellyJoint"):
         d = [x for x in sk.joint_dofs[sk.joint_index(j)] if x >= 0]
         assert np.array_equal(r.pose[d], sk.rest_pose()[d])
-    free = ik.solve(sk, None, "L_handJoint", t, method="ccd")
+    free = ik.solve(sk, None, "L_handJoint", t, method="ccd", extent="root")
     assert not np.array_equal(free.pose[[0, 1, 2, 3]], sk.rest_pose()[[0, 1, 2, 3]])
 
 

@@ -315,8 +315,9 @@ class Editor:
     def _do(self, label: str, ops: list[Op]) -> None:
         if not ops:
             return
+        state = np.array(self.player.state)  # undo restores it: IK-moved DOFs without other keys
         undo = apply_all(self.action, ops)  # raises (after rolling back) if any op is refused
-        self.history.push(label, undo)
+        self.history.push(label, undo, state)
         self.error = None
         self._prune_selection()
         self._refresh()
@@ -327,10 +328,13 @@ class Editor:
 
     def undo(self) -> str | None:
         """Undo the last edit; returns its label (None if there was nothing to undo)."""
+        state = self.history.undo_state
         label = self.history.undo(self.action)
         if label is not None:
             self._prune_selection()
             self.pose_edit.clear()
+            if state is not None:
+                self.player.set_pose(state)  # the pose before the command, keys aside
             self._refresh()
         return label
 

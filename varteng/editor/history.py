@@ -117,11 +117,13 @@ def apply_all(act: KeyframeAction, ops: list[Op]) -> list[Op]:
 
 @dataclass
 class Entry:
-    """One undoable command: its label, the operations that undo it, a unique serial."""
+    """One undoable command: its label, the operations that undo it, a unique serial, and the
+    player's pose state before it (DOFs no key drives keep their last value: undo puts it back)."""
 
     label: str
     undo: list[Op]
     serial: int
+    state: Any = None
 
 
 class History:
@@ -158,10 +160,10 @@ class History:
         self._base = next(self._serials)
         self._saved = self._base if saved else None
 
-    def push(self, label: str, undo: list[Op]) -> None:
+    def push(self, label: str, undo: list[Op], state: Any = None) -> None:
         if len(self._undo) == self._undo.maxlen:
             self._base = self._undo[0].serial  # the oldest step falls off: it is the new start
-        self._undo.append(Entry(label, undo, next(self._serials)))
+        self._undo.append(Entry(label, undo, next(self._serials), state))
         self._redo.clear()
 
     def undo(self, act: KeyframeAction) -> str | None:
@@ -171,7 +173,7 @@ class History:
         e = self._undo[-1]
         redo = apply_all(act, e.undo)
         self._undo.pop()
-        self._redo.append(Entry(e.label, redo, e.serial))
+        self._redo.append(Entry(e.label, redo, e.serial, e.state))
         return e.label
 
     def redo(self, act: KeyframeAction) -> str | None:
@@ -180,7 +182,7 @@ class History:
         e = self._redo[-1]
         undo = apply_all(act, e.undo)
         self._redo.pop()
-        self._undo.append(Entry(e.label, undo, e.serial))
+        self._undo.append(Entry(e.label, undo, e.serial, e.state))
         return e.label
 
     @property
@@ -190,6 +192,11 @@ class History:
     @property
     def can_redo(self) -> bool:
         return bool(self._redo)
+
+    @property
+    def undo_state(self) -> Any:
+        """The pose state saved before the command :meth:`undo` would undo (None if none)."""
+        return self._undo[-1].state if self._undo else None
 
     @property
     def undo_label(self) -> str | None:

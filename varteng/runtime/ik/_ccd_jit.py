@@ -140,7 +140,8 @@ def _rotate(E, w, P, cd, sd, out):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, max_turn, c, c2, tmp):
+def _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, clo, chi, soft,
+           max_turn, c, c2, tmp):
     """One CCD iteration (as ccd.sweep); E is the effector at the start, tracked to the end."""
     tx, ty, tz = Tb[0], Tb[1], Tb[2]
     for i in range(p.shape[0] - 1, -1, -1):
@@ -165,6 +166,13 @@ def _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span
         a = math.atan2(S, C)
         a = -max_turn if a < -max_turn else (max_turn if a > max_turn else a)
         g = th + a * gain[i]
+        if soft < 1.0:  # the part of the turn that leaves the comfort range counts less
+            bh = th if th > chi[i] else chi[i]
+            bl = th if th < clo[i] else clo[i]
+            if g > bh:
+                g = bh + (g - bh) * soft
+            elif g < bl:
+                g = bl + (g - bl) * soft
         l, h = lo[i], hi[i]
         g1 = g - TAU if g > h else (g + TAU if g < l else g)
         if (g1 >= l) and (g1 <= h):
@@ -202,7 +210,7 @@ def _obj(E, Tb):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _run(p, Gb, qb, Tb, limit, tol, accelerate, factors, stall, window, progress, max_turn,
-         qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, best_p,
+         qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, clo, chi, soft, best_p,
          S3, Sn3, Sn12, Sn, hist):
     """One attempt (as common.run for one body). Returns (err, iterations, obj); best_p ← pose.
     Scratch: S3 (4, 3), Sn3 (4, n, 3), Sn12 (4, n, 12), Sn (3, n), hist (>= limit + 1)."""
@@ -237,7 +245,8 @@ def _run(p, Gb, qb, Tb, limit, tol, accelerate, factors, stall, window, progress
             break
         # one step: sweep, then the pattern move
         p0[:] = p
-        _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, max_turn, c, c2,
+        _sweep(p, Tb, W, P, Fin, E, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, clo, chi, soft,
+               max_turn, c, c2,
                tmp)
         have_fk = False
         if accelerate:
@@ -261,7 +270,8 @@ def _run(p, Gb, qb, Tb, limit, tol, accelerate, factors, stall, window, progress
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def solve(G, q, T, p0, tol, max_iter, cap, accelerate, factors, seeds, stall, window, progress, max_turn,
-          qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, out_p, out_err, out_it):
+          qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, gain, clo, chi, soft, out_p, out_err,
+          out_it):
     """CCD with restarts (as common.multistart) for each body b: out_p[b], out_err[b], out_it[b]."""
     B, n = p0.shape
     p = np.empty(n)
@@ -276,7 +286,7 @@ def solve(G, q, T, p0, tol, max_iter, cap, accelerate, factors, seeds, stall, wi
         p[:] = p0[b]
         err, its, obj = _run(p, G[b], q[b], T[b], cap, tol, accelerate, factors, stall, window, progress,
                              max_turn, qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi,
-                             gain, bp, S3, Sn3, Sn12, Sn, hist)
+                             gain, clo, chi, soft, bp, S3, Sn3, Sn12, Sn, hist)
         for r in range(seeds.shape[0]):
             if err <= tol or its >= max_iter:
                 break
@@ -284,7 +294,7 @@ def solve(G, q, T, p0, tol, max_iter, cap, accelerate, factors, seeds, stall, wi
             budget = min(cap, max_iter - its)
             err2, its2, obj2 = _run(p, G[b], q[b], T[b], budget, tol, accelerate, factors, stall, window,
                                     progress, max_turn, qsrc, src, has_g, kind, sign, axis, centre, evo, has_evo,
-                                    lo, span, hi, gain, bp2, S3, Sn3, Sn12, Sn, hist)
+                                    lo, span, hi, gain, clo, chi, soft, bp2, S3, Sn3, Sn12, Sn, hist)
             its += its2
             if obj2 < obj:
                 err, obj = err2, obj2

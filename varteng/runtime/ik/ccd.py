@@ -48,11 +48,13 @@ from .chain import Chain
 from .loop import Body
 
 MAX_TURN = 3.2
+COMFORT_GAIN = 0.5  # natural solves: the share of a turn beyond the comfort range that is taken
 FACTORS = tuple(2.0 ** k - 1.0 for k in range(1, 11))  # pattern-move steps: 1, 3, 7, ..., 1023
 
 
-def sweep(body: Body, gain: list[float]):
-    """One CCD iteration on ``body`` (one body or a batch), in place. Returns the effector
+def sweep(body: Body, gain: list[float], soft: float = 1.0):
+    """One CCD iteration on ``body`` (one body or a batch), in place; ``soft`` scales the part
+    of a turn that leaves the DOF's comfort range (1: comfort plays no part). Returns the effector
     positions it tracked (exact up to rounding) or None when coupled limits were re-clamped
     afterwards (then only a new FK knows them)."""
     ch: Chain = body.chain
@@ -88,6 +90,9 @@ def sweep(body: Body, gain: list[float]):
         lo_s, span = los[i], spans[i]
         th = lo_s + p[i] * span
         g = th + bk.clip(atan2(S, C), -MAX_TURN, MAX_TURN) * gain[i]
+        if soft < 1.0:  # beyond the comfort range (or beyond where the DOF is, if already out)
+            bh, bl = bk.maximum(th, ch.comfort_hi[i]), bk.minimum(th, ch.comfort_lo[i])
+            g = where(g > bh, bh + (g - bh) * soft, where(g < bl, bl + (g - bl) * soft, g))
         lo, hi = ch.limits(i, p, bk, body.pose_cols)
         g1 = where(g > hi, g - TAU, where(g < lo, g + TAU, g))
         inside = (g1 >= lo) & (g1 <= hi)
@@ -141,14 +146,15 @@ class CCD:
     """CCD iterations with a pattern move (see the module text): ``step(body)`` is one sweep,
     then extrapolation along the sweep's change while it keeps lowering the error."""
 
-    def __init__(self, body: Body, stiffness=None, accelerate: bool = True):
+    def __init__(self, body: Body, stiffness=None, accelerate: bool = True, natural: bool = True):
         self.gain = gains(body.chain, stiffness)
         self.accelerate = accelerate
+        self.soft = COMFORT_GAIN if natural else 1.0
 
     def step(self, body: Body) -> None:
         ch, bk = body.chain, body.bk
         p0 = list(body.p)
-        E1 = sweep(body, self.gain)
+        E1 = sweep(body, self.gain, self.soft)
         if not self.accelerate:
             return
         p1 = body.p
@@ -240,7 +246,8 @@ def jit_applies(ch: Chain) -> bool:
     return not PYTHON_ONLY and ch.K == 1 and not ch.coupled and jit_kernel() is not None
 
 
-def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts: int, cap, accelerate: bool):
+def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts: int, cap, accelerate: bool,
+              soft: float = 1.0):
     """CCD with restarts through the kernel; returns (positions list, per-effector errors, its)."""
     from .loop import PROGRESS, STALL, WINDOW, halton
 
@@ -273,12 +280,12 @@ def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts
                   np.array([g.axis for g in geo]).reshape(n, 3), np.array([g.centre for g in geo]).reshape(n, 3),
                   np.array([g.evo if g.evo is not None else ((0.0,) * 3,) * 4 for g in geo]).reshape(n, 4, 3),
                   np.array([g.evo is not None for g in geo], dtype=np.bool_), np.array(ch.lo), np.array(ch.span),
-                  np.array(ch.hi), {})
+                  np.array(ch.hi), {}, np.array(ch.comfort_lo), np.array(ch.comfort_hi))
         if len(_jit) > 256:  # a bounded cache, like the chains' own
             for k in [k for k in _jit if isinstance(k, int)]:
                 del _jit[k]
         _jit[id(ch)] = consts
-    _, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, seeds_by = consts
+    _, src, has_g, kind, sign, axis, centre, evo, has_evo, lo, span, hi, seeds_by, clo, chi = consts
     cap = max_iter if cap is None else max(1, min(int(cap), max_iter))
     seeds = seeds_by.get(restarts)
     if seeds is None:
@@ -293,7 +300,7 @@ def solve_jit(body: Body, gain: list[float], tol: float, max_iter: int, restarts
     def part(a: int, b: int) -> None:
         kernel(G[a:b], q[a:b], T[a:b], p0[a:b], float(tol), int(max_iter), int(cap), bool(accelerate), _FACTORS,
                seeds, STALL, WINDOW, PROGRESS, MAX_TURN, int(qsrc), src, has_g, kind, sign, axis, centre, evo,
-               has_evo, lo, span, hi, gain_a, out_p[a:b], out_err[a:b], out_it[a:b])
+               has_evo, lo, span, hi, gain_a, clo, chi, float(soft), out_p[a:b], out_err[a:b], out_it[a:b])
 
     if B >= PARALLEL_MIN and _threads() > 1:
         # the kernel releases the GIL: the second half of the bodies runs in another thread

@@ -88,9 +88,26 @@ class Chain:
             if d in slot_of:
                 self.coupled.append((slot_of[d], slot_of.get(o, -1), o, tab))
         self.coupled_slot = {c[0]: c for c in self.coupled}
+        # comfort ranges and rest angles (radians) of the movable DOFs, for the natural solves
+        self.comfort_lo = [float(sk.comfort_lo[d]) for d in movable]
+        self.comfort_hi = [float(sk.comfort_hi[d]) for d in movable]
+        self.rest_angle = [float(sk.lo[d] + sk.rest[d] * (sk.hi[d] - sk.lo[d])) for d in movable]
+        # the middle joint of the first effector's limb (an elbow, a knee: the effector joint's
+        # parent) as (slot of its first movable DOF, slots that move its pivot), for a pole
+        self.middle = self._middle()
         self.reach = self._reach()
         # what a solver derives from the chain once and keeps with it (two-bone: its Limb)
         self.solver_data: dict[str, Any] = {}
+
+    def _middle(self) -> tuple[int, tuple[int, ...]] | None:
+        sk = self.sk
+        mid = int(sk.parent[self.effector_joints[0]])
+        slots = [i for i, d in enumerate(self.movable) if int(sk.dof_joint[d]) == mid]
+        if mid < 0 or not slots:
+            return None
+        above = set(_path(sk, mid)[:-1])
+        movers = tuple(i for i, d in enumerate(self.movable) if int(sk.dof_joint[d]) in above)
+        return (slots[0], movers) if movers else None
 
     def _reach(self) -> float:
         sk = self.sk
@@ -262,17 +279,45 @@ def local_point(sk: Skeleton, joint: int, point) -> tuple[float, float, float]:
     return (float(loc[0]), float(loc[1]), float(loc[2]))
 
 
-def default_chain(sk: Skeleton, joint: int, up_to: int | None = None) -> list[int]:
-    """Joints from ``joint``'s parent up to the root (the hip), or only the ``up_to`` nearest."""
+EXTENTS = ("limb", "spine", "root")
+
+
+def limb_root(sk: Skeleton, joint: int) -> int:
+    """The joint where ``joint``'s limb starts: going up from its parent, the first joint whose
+    parent branches (has several children) — the shoulder for a hand, the hip joint of the thigh
+    for a foot — or the root when nothing branches. ``joint`` itself when it is the root."""
+    kids = np.bincount(sk.parent[sk.parent >= 0], minlength=sk.n_joints) if sk.n_joints else np.zeros(0)
+    j = int(sk.parent[joint])
+    if j < 0:
+        return joint
+    while int(sk.parent[j]) >= 0 and kids[int(sk.parent[j])] < 2:
+        j = int(sk.parent[j])
+    return j
+
+
+def default_chain(sk: Skeleton, joint: int, up_to: int | None = None, extent: str = "limb") -> list[int]:
+    """Joints from ``joint``'s parent upward, nearest first: ``extent`` ``"limb"`` stops at the
+    limb's root (:func:`limb_root`: the shoulder for a hand, the thigh for a foot) so the rest of
+    the body holds still; ``"spine"`` goes on up to the root's child (the spine, not the hip: the
+    feet stay where they are); ``"root"`` takes everything up to the root. ``up_to``: only the
+    ``up_to`` nearest."""
+    if extent not in EXTENTS:
+        raise VartengError(f"unknown IK chain extent '{extent}' (use one of {', '.join(EXTENTS)})")
     out = _path(sk, joint)[:-1][::-1]
+    if extent == "limb" and out:
+        top = limb_root(sk, joint)
+        out = out[:out.index(top) + 1] if top in out else out
+    elif extent == "spine" and len(out) > 1:
+        out = out[:-1]
     return out if up_to is None else out[:up_to]
 
 
-def chain_ids(sk: Skeleton, chain, effector_joints: list[int], up_to: int | None = None) -> list[int]:
+def chain_ids(sk: Skeleton, chain, effector_joints: list[int], up_to: int | None = None,
+              extent: str = "limb") -> list[int]:
     if chain is None:
         ids: set[int] = set()
         for j in effector_joints:
-            ids.update(default_chain(sk, j, up_to))
+            ids.update(default_chain(sk, j, up_to, extent))
         return sorted(ids)
     if isinstance(chain, (str, int, np.integer)):
         chain = [chain]

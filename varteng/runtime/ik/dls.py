@@ -23,6 +23,7 @@ import numpy as np
 from .backends import dof_centre_rate
 from .chain import Chain
 from .loop import Body
+from .natural import Posture, null_step, weighted_step
 
 LAM0, LAM_MIN, LAM_MAX, TRIES = 0.05, 1e-6, 1e3, 8
 
@@ -56,9 +57,10 @@ class DLS:
     counts as; ``rot_tol``: radians."""
 
     def __init__(self, body: Body, orient=None, rot_weight: float = 0.1, rot_tol: float = 1e-3,
-                 tol: float = 1e-4):
+                 tol: float = 1e-4, posture: Posture | None = None):
         ch: Chain = body.chain
         self.ch = ch
+        self.posture = posture if posture is not None and posture.active else None
         B = len(body.p[0]) if body.bk.batched else 1
         self.orient = orient if orient and any(o is not None for o in orient) else None
         # the targets live on the body, so that a batch that drops finished bodies drops theirs
@@ -152,6 +154,23 @@ class DLS:
                     J[:, base + 2, i] = wz
         return J * self.row_w[:, None]
 
+    def limits_of(self, body: Body, p):
+        """(lo, hi) (B, n) angle limits of the movable DOFs at positions ``p`` (list)."""
+        return self._limits(body, p)
+
+    def p_array(self, body: Body) -> np.ndarray:
+        """``body.p`` as a (B, n) array."""
+        return self._p_array(body)
+
+    def p_list(self, body: Body, arr: np.ndarray) -> list:
+        """A (B, n) array as the positions list of ``body``'s backend."""
+        return self._p_list(body, arr)
+
+    @staticmethod
+    def p_array_from(p_list) -> np.ndarray:
+        """A positions list (floats or (B,) arrays) as a (B, n) array."""
+        return DLS._p_array_from(p_list)
+
     def _limits(self, body: Body, p):
         ch, bk, B = self.ch, body.bk, len(body.lam)
         lo = np.empty((B, ch.n))
@@ -189,6 +208,11 @@ class DLS:
         at_lo = (th <= lo + 1e-12) & self.static
         at_hi = (th >= hi - 1e-12) & self.static
         B = len(body.lam)
+        s_col = np.ones_like(th)
+        z = None
+        if self.posture is not None:  # comfort weights and the null-space posture motion
+            s_col = self.posture.column_scale(th)
+            z = self.posture.descent(p, th, fkc[0], fkc[1], contacts=False)
         new_p = p.copy()
         lam = body.lam.copy()
         keep_fk = None
@@ -199,14 +223,22 @@ class DLS:
         for attempt in range(TRIES):
             lam_s = lam[ids]
             Jm = J
+            zi = z if attempt == 0 else None  # a refused step retries as plain DLS
             for _ in range(2):  # drop DOFs pushing against a limit, recompute
-                A = Jm @ np.swapaxes(Jm, 1, 2) + (lam_s * lam_s)[:, None, None] * eye
-                y = np.linalg.solve(A, r[:, :, None])[:, :, 0]
-                d = np.einsum("bmn,bm->bn", Jm, y)
+                if self.posture is None:
+                    A = Jm @ np.swapaxes(Jm, 1, 2) + (lam_s * lam_s)[:, None, None] * eye
+                    y = np.linalg.solve(A, r[:, :, None])[:, :, 0]
+                    d = np.einsum("bmn,bm->bn", Jm, y)
+                else:
+                    d, Jp = weighted_step(Jm, r, lam_s, s_col)
+                    if zi is not None:
+                        d = d + null_step(Jm, Jp, zi)
                 blocked = (at_lo & (d < 0)) | (at_hi & (d > 0))
                 if not blocked.any():
                     break
                 Jm = Jm * ~blocked[:, None, :]
+                if zi is not None:
+                    zi = zi * ~blocked
             th_new = np.minimum(np.maximum(th + d, lo), hi)
             p_try = np.clip((th_new - lo_s) / span, 0.0, 1.0)
             p_list = self._p_list(sub, p_try)
@@ -232,6 +264,7 @@ class DLS:
                 sub.fkc = saved
                 sub = nxt
                 J, r, f0, th, lo, hi = J[keep], r[keep], f0[keep], th[keep], lo[keep], hi[keep]
+                s_col = s_col[keep]
                 at_lo, at_hi = at_lo[keep], at_hi[keep]
         body.lam = lam
         if not moved.any():

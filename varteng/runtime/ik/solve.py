@@ -3,6 +3,7 @@ for one body (pose (n_dofs,)) or a batch (pose (B, n_dofs), targets (3,) or (B, 
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -13,10 +14,12 @@ import numpy as np
 from ...errors import VartengError
 from . import twobone
 from .backends import ARRAY, SCALAR
+from .capsules import JOINED, for_chain
 from .ccd import CCD, jit_applies, objective, solve_jit
 from .chain import as_points, as_pose, chain_ids, get_chain, joint_id, local_point, skeleton_cache
 from .dls import DLS
-from .loop import Body, IKResult, multistart
+from .loop import Body, IKResult, halton, multistart, run
+from .natural import Posture, settle
 
 METHODS = ("ccd", "dls", "two-bone")
 
@@ -109,17 +112,109 @@ def _stiffness(sk, stiffness: Mapping) -> dict[int, float]:
     return out
 
 
+def _pole(pole) -> np.ndarray:
+    v = np.asarray(pole, dtype=np.float64)
+    if v.shape != (3,) or not np.isfinite(v).all() or not np.linalg.norm(v) > 0:
+        raise VartengError(f"the pole must be a world direction x, y, z (not zero), not {pole!r}")
+    return v
+
+
+def _settled(body: Body, p, posture: Posture, tol: float, restarts: int = 0):
+    """``p`` settled into the posture's comfort (:func:`.natural.settle`); (p, errors, rot).
+
+    One body still passing through another part after settling (a local minimum: the limb
+    would have to pass through it to get out) is solved again from up to ``restarts`` other
+    starts (the Halton points of :func:`.loop.multistart`), each settled; a pose that reaches
+    as well wins over one that does not, then a clear one, then the least posture cost."""
+    batched = body.bk.batched
+    b = body.take(np.ones(len(p[0]), dtype=bool)) if batched else body
+    b.p = list(p)
+    b.fkc = None
+    d = DLS(b, None, tol=tol, posture=posture)
+    settle(d, b, posture, tol)
+    score = d.score(b)
+    caps = posture.capsules
+    if not batched and caps is not None and restarts > 0:
+        best = (score[0] > tol, _clash(caps, b.p), _cost(posture, b), b.p, score)
+        for r in range(1, restarts + 1):
+            if not best[1]:
+                break
+            b2 = body.take(np.ones(1, dtype=bool)) if batched else copy.copy(body)
+            b2.p = halton(r, body.chain.n)
+            body.chain.reclamp(b2.p, body.bk, body.pose_cols)
+            b2.fkc = None
+            d2 = DLS(b2, None, tol=tol, posture=posture)
+            a2 = run(b2, d2.step, d2.score, tol, REACH_ITER)
+            b2.p, b2.fkc = list(a2.p), None
+            settle(d2, b2, posture, tol)
+            sc2 = d2.score(b2)
+            cand = (sc2[0] > max(tol, score[0]), _clash(caps, b2.p), _cost(posture, b2), b2.p, sc2)
+            if cand[:3] < best[:3]:
+                best = cand
+        b.p, score = best[3], best[4]
+    _, errs, rot, _ = score
+    return b.p, errs, rot
+
+
+REACH_ITER = 60  # DLS iterations a collision restart may take to reach the target again
+
+
+def _clash(caps, p) -> bool:
+    return bool(caps.depth(np.asarray(p, dtype=np.float64)[None, :])[0][0] > JOINED)
+
+
+def _cost(posture: Posture, b: Body) -> float:
+    P = b.fk()[1]
+    pa = np.asarray(b.p, dtype=np.float64)[None, :]
+    return float(posture.cost(pa, posture.lo + pa * posture.span, P)[0])
+
+
+def _ccd(body: Body, stiffness, accelerate: bool, posture: Posture, tol: float, max_iter: int,
+         restarts: int, cap):
+    ch = body.chain
+    c = CCD(body, stiffness, accelerate, posture.natural)
+    if jit_applies(ch):
+        p, errs, its = solve_jit(body, c.gain, tol, max_iter, restarts, cap, accelerate, c.soft)
+    else:
+        a = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
+        p, errs, its = a.p, a.errors, a.iterations
+    if posture.active:  # comfort, rest, contacts and the pole in the null space, as DLS does
+        p, errs, _ = _settled(body, p, posture, tol, restarts)
+    return p, errs, its
+
+
+def _dls(body: Body, orient, rot_weight: float, rot_tol: float, posture: Posture, tol: float,
+         max_iter: int, restarts: int, cap):
+
+    def make(b):
+        d = DLS(b, orient, rot_weight, rot_tol, tol, posture)
+        return d.step, d.score
+
+    a = multistart(body, make, tol, max_iter, restarts, cap)
+    p, errs, rot = a.p, a.errors, a.extra
+    if posture.active and not any(o is not None for o in orient):
+        p, errs, rot = _settled(body, p, posture, tol, restarts)
+    return p, errs, rot, a.iterations
+
+
 def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=None, tol: float = 1e-4,
                max_iter: int = 100, *, stiffness: Mapping | None = None, pole=None, rot_weight: float = 0.1,
                rot_tol: float = 1e-3, accelerate: bool = True, restarts: int = 8,
-               cap: int | None = None) -> IKResult:
+               cap: int | None = None, extent: str = "limb", natural: bool = True) -> IKResult:
     """Solve IK for several effectors at once.
 
     ``goals``: :class:`Goal` objects, ``(joint, target)`` or ``(joint, target, weight)`` tuples,
     dicts with those keys (plus ``point``, ``orientation``), or a mapping ``{joint: target}``.
     With weights the solvers minimise ``Σ weight_k · |effector_k − target_k|²``; ``error`` is the
     largest distance and ``errors`` each one (metres). ``chain``: joints that may move (names or
-    indices; default: every joint from each effector's parent up to the root). ``method``:
+    indices; default: each effector's limb, from its parent up to the limb's root — the shoulder
+    for a hand, the thigh for a foot — so the rest of the body holds still; ``extent="spine"``
+    takes the spine above it too, ``"root"`` every joint up to the root). ``natural`` (CCD, DLS;
+    default True): prefer comfortable poses near the rest pose (:mod:`.natural`: comfort-weighted
+    steps, and for DLS the rest pose and comfort ranges in the null space, settled after reaching;
+    False gives the plain solvers). ``pole``: a world direction the middle joint of the first
+    effector's limb (elbow, knee) turns toward (two-bone: analytic; CCD, DLS: in the null space,
+    (3,) only). ``method``:
     ``"ccd"`` or ``"dls"`` (``"two-bone"`` takes one effector). ``stiffness`` {joint: s in [0, 1]}
     (CCD): turns of that joint are scaled by ``1 - s``. ``tol`` metres, ``max_iter`` iterations
     (CCD: sweeps from effector to base; DLS: Jacobian steps). ``rot_weight`` (metres per radian)
@@ -149,8 +244,10 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
     if any(o is not None for o in orient) and method != "dls":
         raise VartengError("orientation goals need method='dls'")
     effectors = tuple((j, _local(sk, j, g.point)) for j, g in zip(joints, gl, strict=True))
-    ids = chain_ids(sk, chain, joints, up_to=2 if method == "two-bone" else None)
+    ids = chain_ids(sk, chain, joints, up_to=2 if method == "two-bone" else None, extent=extent)
     ch = get_chain(sk, effectors, ids)
+    if pole is not None and method != "two-bone":
+        pole = _pole(pole)
     if stiffness:
         stiffness = _stiffness(sk, stiffness)
     tgts = [as_points(g.target, B, f"the IK target of '{sk.joint_names[j]}'")
@@ -171,22 +268,16 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
                         np.zeros(0, dtype=bool), method)
     body = Body(ch, bk, cols, T, weights)
     rot = None
+    posture = Posture(ch, pole if method != "two-bone" else None, natural,
+                      for_chain(ch).at(P0) if natural else None)
     if method == "ccd":
-        c = CCD(body, stiffness, accelerate)
-        if jit_applies(ch):
-            p, errs, its = solve_jit(body, c.gain, tol, max_iter, restarts, cap, accelerate)
-        else:
-            a = multistart(body, lambda b: (c.step, _score), tol, max_iter, restarts, cap)
-            p, errs, its = a.p, a.errors, a.iterations
+        p, errs, its = _ccd(body, stiffness, accelerate, posture, tol, max_iter, restarts, cap)
     elif method == "dls":
-        def make(b):
-            d = DLS(b, orient, rot_weight, rot_tol, tol)
-            return d.step, d.score
-
-        a = multistart(body, make, tol, max_iter, restarts, cap)
-        p, errs, rot, its = a.p, a.errors, a.extra, a.iterations
+        p, errs, rot, its = _dls(body, orient, rot_weight, rot_tol, posture, tol, max_iter, restarts, cap)
     else:
         p, errs, its = twobone.solve(body, pole, tol, max_iter, restarts)
+        if natural and pole is None:  # clear of the body, as comfortable as the limb allows
+            p, errs, _ = _settled(body, p, posture, tol, restarts)
     out = P0.copy()
     if batched:
         out[:, ch.movable] = np.stack(p, axis=1)
@@ -206,7 +297,7 @@ def solve_many(sk, pose, goals: Iterable | Mapping, method: str = "ccd", chain=N
 def solve(sk, pose, effector: str | int, target, method: str = "ccd", chain=None, tol: float = 1e-4,
           max_iter: int = 100, *, point=None, orientation=None, stiffness: Mapping | None = None, pole=None,
           rot_weight: float = 0.1, rot_tol: float = 1e-3, accelerate: bool = True, restarts: int = 8,
-          cap: int | None = None) -> IKResult:
+          cap: int | None = None, extent: str = "limb", natural: bool = True) -> IKResult:
     """Move the joints of ``chain`` so that ``effector``'s point reaches ``target``.
 
     ``sk``: a :class:`~varteng.Skeleton` (or Scene). ``pose``: (n_dofs,) normalised start pose
@@ -225,4 +316,4 @@ def solve(sk, pose, effector: str | int, target, method: str = "ccd", chain=None
     goal = Goal(effector, target, 1.0, point, orientation)
     return solve_many(sk, pose, [goal], method, chain, tol, max_iter, stiffness=stiffness, pole=pole,
                       rot_weight=rot_weight, rot_tol=rot_tol, accelerate=accelerate, restarts=restarts,
-                      cap=cap)
+                      cap=cap, extent=extent, natural=natural)
