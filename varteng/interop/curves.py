@@ -16,45 +16,82 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import VartengError
+from ..runtime import interp
 from ..runtime.keyframe import Channel, Key, KeyframeAction, Settings
-from ..runtime.root import RootKey, RootTrack, rigid_matrix
+from ..runtime.keyframe.model import NO_INTERPOLATION
+from ..runtime.root import IDENTITY, MAX_POSITION, RootKey, RootTrack, rigid_matrix
 
 
 def make_key(time: float, value: float, interpolation: str | None = None, **params: float) -> Key:
     """A :class:`Key` from values already checked (finite time >= 0, value in [0, 1], a canonical
-    interpolation name), without :meth:`KeyframeAction.add_key`'s checks and sorting: the path
-    for actions of many thousand keys."""
+    interpolation name), without :meth:`KeyframeAction.add_key`'s checks and sorting."""
     return Key(time, value, interpolation, **params)
+
+
+STEP = interp.CODES["step"]
 
 
 def dense_action(name: str, times: np.ndarray, values: np.ndarray, dof_names: list[str],
                  root_position: np.ndarray | None = None, root_rotation: np.ndarray | None = None,
                  wrap: np.ndarray | None = None) -> KeyframeAction:
-    """A keyframe action keying every channel at every time, linear between keys.
+    """A keyframe action keying every channel at every time, linear between keys, its channels
+    array-backed (:meth:`Channel.from_arrays`: no Key object is built).
 
     ``times`` (N,) s ascending, ``values`` (N, C) normalised positions in [0, 1] for the DOFs
     ``dof_names`` (``"joint.FLEX"``...), ``root_position`` (N, 3) m and ``root_rotation`` (N, 4)
     quaternions x y z w (either may be None), ``wrap`` (N-1, C) bool: segments that cross an
     angle's ±180° seam, made ``step`` so playback never sweeps the long way round."""
-    t = [float(x) for x in np.asarray(times, dtype=np.float64)]
+    t = np.asarray(times, dtype=np.float64)
     v = np.asarray(values, dtype=np.float64)
     act = KeyframeAction(name=name, loop="once", settings=Settings(interpolation="linear"))
+    none = np.full(t.size, NO_INTERPOLATION, np.int8)
     for c, dn in enumerate(dof_names):
         joint, _, dof = dn.rpartition(".")
-        col = v[:, c].tolist()
-        w = wrap[:, c] if wrap is not None else None
-        if w is not None and w.any():
-            steps = set(np.flatnonzero(w).tolist())
-            keys = [make_key(t[i], col[i], "step" if i in steps else None) for i in range(len(t))]
-        else:
-            keys = list(map(Key, t, col))
-        act.channels[(joint, dof)] = Channel(keys)
+        codes = none
+        if wrap is not None and wrap[:, c].any():
+            codes = none.copy()
+            codes[:-1][wrap[:, c]] = STEP
+        act.channels[(joint, dof)] = Channel.from_arrays(t, v[:, c], codes)
     if root_position is not None or root_rotation is not None:
-        n = len(t)
+        n = t.size
         pos = np.zeros((n, 3)) if root_position is None else np.asarray(root_position, dtype=np.float64)
         rot = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1)) if root_rotation is None else np.asarray(root_rotation)
-        act.root = [RootKey(t[i], tuple(pos[i].tolist()), tuple(rot[i].tolist())) for i in range(n)]
+        act.root = root_keys(t, pos, rot)
     return act
+
+
+def root_keys(times: np.ndarray, position: np.ndarray, rotation: np.ndarray | None = None) -> list[RootKey]:
+    """Root keys at ``times`` (N,) s of ``position`` (N, 3) m and ``rotation`` (N, 4) quaternions
+    x y z w (None: identity), checked as :class:`RootKey` checks one key — finite, time >= 0,
+    positions within MAX_POSITION, rotations of non-zero norm, normalised — but in numpy for all
+    at once; the keys are then made without checking each again (a capture has thousands)."""
+    t = np.asarray(times, dtype=np.float64).reshape(-1)
+    n = t.size
+    p = np.asarray(position, dtype=np.float64).reshape(n, 3)
+    q = np.broadcast_to(IDENTITY, (n, 4)) if rotation is None else np.asarray(rotation, dtype=np.float64)
+    q = q.reshape(n, 4)
+    if not (np.isfinite(t).all() and (t >= 0).all()):
+        raise VartengError(f"root key time {t[~(np.isfinite(t) & (t >= 0))][0]!r} must be a finite number of "
+                           f"seconds >= 0")
+    if not (np.isfinite(p).all() and np.isfinite(q).all()):
+        raise VartengError("a root key position or rotation is not a finite number")
+    if n and np.abs(p).max() > MAX_POSITION:
+        raise VartengError(f"a root key position is more than {MAX_POSITION:g} m from the placement")
+    norm = np.linalg.norm(q, axis=1)
+    if not (norm > 1e-12).all():
+        raise VartengError("a root key rotation is not a rotation (its norm is 0)")
+    q = np.where((np.abs(norm - 1.0) > 1e-15)[:, None], q / norm[:, None], q)
+    new, put = object.__new__, object.__setattr__
+    out = []
+    for ti, pi, qi in zip(t.tolist(), map(tuple, p.tolist()), map(tuple, q.tolist()), strict=True):
+        k = new(RootKey)
+        put(k, "time", ti)
+        put(k, "position", pi)
+        put(k, "rotation", qi)
+        put(k, "line", None)
+        out.append(k)
+    return out
 
 
 @dataclass
@@ -69,21 +106,21 @@ class Dense:
 
 def key_times(act: KeyframeAction) -> np.ndarray:
     """Every distinct key time of the action's DOF channels and root channel, sorted."""
-    ts = {k.time for c in act.channels.values() for k in c.keys}
-    ts.update(k.time for k in getattr(act, "root", []) or [])
-    return np.array(sorted(ts), dtype=np.float64)
+    ts = [c.times for c in act.channels.values()]
+    ts.append(np.array([k.time for k in getattr(act, "root", []) or []], dtype=np.float64))
+    return np.unique(np.concatenate(ts))
 
 
 def _shared_times(act: KeyframeAction) -> np.ndarray | None:
     """The key times when every channel keys exactly the same times (a capture), else None."""
     first = None
     for c in act.channels.values():
-        ts = [k.time for k in c.keys]
+        ts = c.times
         if first is None:
             first = ts
-        elif ts != first:
+        elif not np.array_equal(ts, first):
             return None
-    return None if first is None else np.array(first, dtype=np.float64)
+    return first
 
 
 def sample_times(act: KeyframeAction, step: float = 1.0 / 120.0) -> np.ndarray:
@@ -119,7 +156,7 @@ def sample(act: KeyframeAction, skeleton, times: np.ndarray | None = None) -> De
     shared = _shared_times(act)
     if shared is not None and shared.shape == times.shape and np.array_equal(shared, times):
         for (j, d), c in act.channels.items():
-            pose[:, skeleton.dof_index(j, d)] = [k.value for k in c.keys]
+            pose[:, skeleton.dof_index(j, d)] = c.arrays().values
     elif act.channels:
         clip = act.compile(skeleton)
         vals, _ = clip.sample(np.clip(times, 0.0, None))
@@ -217,9 +254,8 @@ def root_keys_from_matrices(times: np.ndarray, root: np.ndarray) -> list[RootKey
     from scipy.spatial.transform import Rotation
 
     q = Rotation.from_matrix(root[:, :3, :3]).as_quat()  # x y z w
-    p = root[:, :3, 3]
-    return [RootKey(float(t), tuple(pi.tolist()), tuple(qi.tolist())) for t, pi, qi in zip(times, p, q, strict=True)]
+    return root_keys(times, root[:, :3, 3], q)
 
 
 __all__ = ["Dense", "dense_action", "end_points", "key_times", "make_key", "point_names", "rigid_matrix",
-           "root_keys_from_matrices", "root_matrices", "sample", "sample_times", "world_points"]
+           "root_keys", "root_keys_from_matrices", "root_matrices", "sample", "sample_times", "world_points"]

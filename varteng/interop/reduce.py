@@ -25,9 +25,21 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import VartengError
+from ..runtime import interp
 from ..runtime.keyframe import Channel, KeyframeAction, Settings
+from ..runtime.keyframe.model import NO_INTERPOLATION
 from ..runtime.root import RootKey, quat_to_matrix, slerp
-from .curves import Dense, end_points, make_key, point_errors, point_layout, sample, sample_times, world_points
+from .curves import (
+    Dense,
+    end_points,
+    key_times,
+    point_errors,
+    point_layout,
+    root_keys,
+    sample,
+    sample_times,
+    world_points,
+)
 
 MAX_TOLERANCE = 10.0  # metres
 EPS = 1e-9  # metres: what "no error" means in floating point
@@ -249,14 +261,19 @@ def _slopes(act: KeyframeAction | None, sk, dense: Dense, cols: np.ndarray, cand
     return left, right
 
 
-def _segment_types(act: KeyframeAction, j: str, d: str) -> list[str]:
-    """The interpolation of each segment of channel (j, d): a key's own, else the channel's."""
-    inherited = act.resolve(j, d, "interpolation") or "linear"
-    return [k.interpolation or inherited for k in act.channels[(j, d)].keys[:-1]]
+def _segment_types(act: KeyframeAction, j: str, d: str) -> np.ndarray:
+    """The interpolation code (:data:`varteng.runtime.interp.CODES`) of each segment of channel
+    (j, d), (K-1,): a key's own, else the channel's."""
+    inherited = interp.CODES[act.resolve(j, d, "interpolation") or "linear"]
+    codes = act.channels[(j, d)].arrays().interpolation[:-1]
+    return np.where(codes < 0, inherited, codes)
+
+
+_LINEAR_OR_STEP = (interp.CODES["linear"], interp.CODES["step"])
 
 
 def _all_linear(act: KeyframeAction) -> bool:
-    return all(t in ("linear", "step") for j, d in act.channels for t in _segment_types(act, j, d))
+    return all(np.isin(_segment_types(act, j, d), _LINEAR_OR_STEP).all() for j, d in act.channels)
 
 
 def _steps(act: KeyframeAction | None, sk, cols: np.ndarray, tk: np.ndarray) -> np.ndarray:
@@ -268,11 +285,10 @@ def _steps(act: KeyframeAction | None, sk, cols: np.ndarray, tk: np.ndarray) -> 
     col_of = {int(d): c for c, d in enumerate(cols)}
     for (j, d), ch in act.channels.items():
         c = col_of[sk.dof_index(j, d)]
-        for k, ty in zip(ch.keys, _segment_types(act, j, d), strict=False):
-            if ty == "step":
-                i = int(np.searchsorted(tk, k.time))
-                if i < K - 1:
-                    out[i, c] = True
+        st = _segment_types(act, j, d) == interp.CODES["step"]
+        if st.any():
+            i = np.searchsorted(tk, ch.times[:-1][st])
+            out[i[i < K - 1], c] = True
     return out
 
 
@@ -289,35 +305,42 @@ def _build(act_meta: KeyframeAction | None, sk, pb: _Problem, segs, names: list[
         new = KeyframeAction(name=name, loop="once", settings=Settings(interpolation="linear"))
     ref = pb.d.pose[:, pb.cols]
     flat = (ref.max(axis=0) - ref.min(axis=0)) <= 1e-12
+    kept_a = np.asarray(kept, dtype=np.int64)
+    n_kept = kept_a.size
+    outk = np.array([out_kind.get(k, "") for k in kept], dtype=object)
+    ink = np.array([in_kind.get(k, "") for k in kept], dtype=object)
+    o_her, o_exact = outk == "hermite", outk == "exact"
+    i_her, i_exact = ink == "hermite", ink == "exact"
+    steps_out = pb.steps[np.minimum(kept_a, pb.steps.shape[0] - 1)] if pb.steps.size else \
+        np.zeros((n_kept, len(names)), dtype=bool)
+    steps_in = np.zeros_like(steps_out)
+    steps_in[1:] = steps_out[:-1]  # the step flag of the segment arriving at each kept key
+    HERMITE, STEP = interp.CODES["hermite"], interp.CODES["step"]
     for c, (jn, dn) in enumerate(names):
         if flat[c]:
-            new.channels[(jn, dn)] = Channel([make_key(float(times[0]), float(pb.v[kept[0], c]))])
+            new.channels[(jn, dn)] = Channel.from_arrays(times[:1], pb.v[kept[:1], c])
             continue
-        keys = []
-        for n, k in enumerate(kept):
-            ok, ik = out_kind.get(k), in_kind.get(k)
-            params = {}
-            interp = None
-            if ok == "hermite":
-                interp, params["out_slope"] = "hermite", float(pb.mid[k, c])
-            elif ok == "exact":
-                if pb.steps[k, c]:
-                    interp = "step"
-                else:
-                    interp, params["out_slope"] = "hermite", float(pb.right[k, c])
-            if ik == "hermite":
-                params["in_slope"] = float(pb.mid[k, c])
-            elif ik == "exact" and n > 0 and not pb.steps[kept[n - 1], c]:
-                params["in_slope"] = float(pb.left[k, c])
-            keys.append(make_key(float(times[n]), float(pb.v[k, c]), interp, **params))
-        new.channels[(jn, dn)] = Channel(keys)
+        codes = np.full(n_kept, NO_INTERPOLATION, np.int8)
+        out_slope = np.full(n_kept, np.nan)
+        in_slope = np.full(n_kept, np.nan)
+        st = o_exact & steps_out[:, c]
+        ex = o_exact & ~steps_out[:, c]
+        codes[o_her | ex] = HERMITE
+        codes[st] = STEP
+        out_slope[o_her] = pb.mid[kept_a[o_her], c]
+        out_slope[ex] = pb.right[kept_a[ex], c]
+        in_slope[i_her] = pb.mid[kept_a[i_her], c]
+        ie = i_exact & ~steps_in[:, c]
+        ie[0] = False
+        in_slope[ie] = pb.left[kept_a[ie], c]
+        new.channels[(jn, dn)] = Channel.from_arrays(times, pb.v[kept_a, c], codes, in_slope=in_slope,
+                                                     out_slope=out_slope)
     if root:
         rp, rq = pb.rp[kept], pb.rq[kept]
         if np.abs(rp - rp[0]).max() <= 1e-12 and np.abs(rq - rq[0]).max() <= 1e-12:
             new.root = [RootKey(float(times[0]), tuple(rp[0].tolist()), tuple(rq[0].tolist()))]
         else:
-            new.root = [RootKey(float(t), tuple(p.tolist()), tuple(q.tolist())) for t, p, q in zip(times, rp, rq,
-                                                                                                 strict=True)]
+            new.root = root_keys(times, rp, rq)
     new.skeleton = sk
     return new
 
@@ -348,8 +371,8 @@ def reduce_dense(sk, dense: Dense, cols: np.ndarray, tolerance: float, *, act: K
     err = float(np.sqrt(((world_points(sk, check.pose, check.root, pb.ends) - pb.ref) ** 2).sum(-1)).max())
     before = int(cand.size * cols.size + (cand.size if root else 0))
     if act is not None:
-        before = sum(len(c.keys) for c in act.channels.values()) + len(getattr(act, "root", []) or [])
-    after = sum(len(c.keys) for c in new.channels.values()) + len(getattr(new, "root", []) or [])
+        before = sum(c.n_keys for c in act.channels.values()) + len(getattr(act, "root", []) or [])
+    after = sum(c.n_keys for c in new.channels.values()) + len(getattr(new, "root", []) or [])
     return Reduction(new, before, after, times, err)
 
 
@@ -357,7 +380,7 @@ def _build_single(act, sk, pb, names, root, name) -> KeyframeAction:
     new = act.copy() if act is not None else KeyframeAction(name=name, loop="once")
     if act is None:
         for c, (jn, dn) in enumerate(names):
-            new.channels[(jn, dn)] = Channel([make_key(float(pb.t[pb.cand[0]]), float(pb.v[0, c]))])
+            new.channels[(jn, dn)] = Channel.from_arrays(pb.t[pb.cand[:1]], pb.v[:1, c])
         if root:
             new.root = [RootKey(float(pb.t[pb.cand[0]]), tuple(pb.rp[0].tolist()), tuple(pb.rq[0].tolist()))]
     new.skeleton = sk
@@ -377,10 +400,9 @@ def reduce_action(scene, action: KeyframeAction, tolerance: float = 0.005) -> Re
             raise VartengError(f"{j}.{d} has a delay or advance; reduce the action before timing its channels")
     times = sample_times(action)
     dense = sample(action, sk, times)
-    kt = np.array(sorted({k.time for c in action.channels.values() for k in c.keys}
-                         | {k.time for k in getattr(action, "root", []) or []}))
-    cand = np.searchsorted(times, kt)
-    cols = np.array(sorted({sk.dof_index(j, d) for (j, d), c in action.channels.items() if c.keys}), dtype=np.int64)
+    cand = np.searchsorted(times, key_times(action))
+    cols = np.array(sorted({sk.dof_index(j, d) for (j, d), c in action.channels.items() if c.n_keys}),
+                    dtype=np.int64)
     return reduce_dense(sk, dense, cols, tol, act=action, cand=cand, root=bool(getattr(action, "root", None)))
 
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from ...errors import VartengError
 from ...limits import MAX_KEYS
-from ...runtime.keyframe import Channel, Key, KeyframeAction
+from ...runtime.keyframe import Channel, KeyframeAction
 from ...scene.model import DOF_IDS, Scene
 from .rig import Animation, Rig, Sampler, load_rig
 from .rotations import angle_between, euler_to_matrix, matrix_to_euler, quat_conj, quat_mul, quat_to_matrix, slerp
@@ -266,9 +266,9 @@ def build_action(rig: Rig, anim: Animation, scene: Scene) -> KeyframeAction:
     act = KeyframeAction(name=anim.name, loop="repeat", duration=duration if duration > 0 else None,
                          channels=channels, path=rig.g.path, skeleton=sk)
     if root is not None:
-        from ...runtime import RootKey
+        from ..curves import root_keys
 
-        act.root = [RootKey(float(tt), tuple(float(x) for x in pos)) for tt, pos in zip(*root, strict=True)]
+        act.root = root_keys(*root)
     if not channels and root is None:
         raise VartengError(f"/animations/{anim.index}: animation '{anim.name}' moves none of the scene's joints",
                            rig.g.file)
@@ -286,14 +286,12 @@ def _add_channels(channels: dict, sk, name: str, t: np.ndarray, e: np.ndarray, d
         if p.min() < -1e-9 or p.max() > 1 + 1e-9:
             raise VartengError(f"{file}: {pointer}: joint '{name}' turns to "
                                f"{math.degrees(float(np.abs(e[:, c]).max())):.0f} deg, outside its DOF range")
-        p = np.clip(p, 0.0, 1.0).tolist()
-        tt = t.tolist()
+        p = np.clip(p, 0.0, 1.0)
         if kind == "hermite":
-            a, b = (din[:, c] / span).tolist(), (dout[:, c] / span).tolist()
-            keys = [Key(x, y, "hermite", in_slope=ia, out_slope=ob) for x, y, ia, ob in zip(tt, p, a, b, strict=True)]
+            ch = Channel.from_arrays(t, p, kind, in_slope=din[:, c] / span, out_slope=dout[:, c] / span)
         else:
-            keys = [Key(x, y, kind) for x, y in zip(tt, p, strict=True)]
-        channels[(name, DOF_IDS[c])] = Channel(keys=keys)
+            ch = Channel.from_arrays(t, p, kind)
+        channels[(name, DOF_IDS[c])] = ch
 
 
 def _root_keys(rig: Rig, anim: Animation, sk) -> tuple[np.ndarray, np.ndarray] | None:

@@ -40,7 +40,7 @@ from ..looping import loop_time
 
 if TYPE_CHECKING:
     from ...scene.skeleton import Skeleton
-    from .model import KeyframeAction
+    from .model import KeyArrays, KeyframeAction
 
 # below this many bodies a gather of each body's coefficients is cheaper than a pass per segment
 _SMALL_BATCH = 48
@@ -64,21 +64,34 @@ class ChannelCode:
     advance: float
 
 
-def _segment_type(act: KeyframeAction, j: str, d: str, k) -> str:
-    return act.resolve(j, d, "interpolation", k) or "linear"
+def _key_param(act: KeyframeAction, j: str, d: str, ka: KeyArrays, name: str) -> np.ndarray:
+    """Setting ``name`` per key (K,): the key's own, else the DOF's, joint's or action's, else 0."""
+    inherited = act.resolve(j, d, name) or 0.0
+    own = ka.param(name)
+    if own is None:
+        return np.full(len(ka), float(inherited))
+    return np.where(np.isnan(own), inherited, own)
 
 
-def _first(*values):
-    return next(v for v in values if v is not None)
+def _first_set(*arrays: np.ndarray | None) -> np.ndarray:
+    """Per element the first of ``arrays`` that is not NaN (None: all NaN; the last must be set)."""
+    out = arrays[-1]
+    assert out is not None
+    for a in arrays[-2::-1]:
+        if a is not None:
+            out = np.where(np.isnan(a), out, a)
+    return out
 
 
 def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> ChannelCode:
-    """Compile channel ``(j, d)`` of ``act`` (keys sorted by time) for ``skeleton``."""
-    ch = act.channels[(j, d)]
-    keys = ch.keys
-    K = len(keys)
-    t = np.array([k.time for k in keys], dtype=np.float64)
-    v = np.array([k.value for k in keys], dtype=np.float64)
+    """Compile channel ``(j, d)`` of ``act`` (keys sorted by time) for ``skeleton``.
+
+    Reads the channel's :class:`~varteng.runtime.keyframe.model.KeyArrays` (an array-backed
+    channel builds no Key object) and computes every segment of one interpolation type in one
+    numpy call."""
+    ka = act.channels[(j, d)].arrays()
+    K = len(ka)
+    t, v = ka.times, ka.values
     S = K + 1
     start = np.empty(S)
     start[0] = -np.inf
@@ -93,49 +106,55 @@ def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> 
     bez = None
     T = act.length
     periodic = act.loop != "once" and K > 2 and t[0] == 0.0 and t[-1] == T and v[0] == v[-1]
-    types = [_segment_type(act, j, d, k) for k in keys[:-1]]
+    inherited = interp.CODES[act.resolve(j, d, "interpolation") or "linear"]
+    codes = ka.interpolation[:-1]
+    types = np.where(codes < 0, inherited, codes)  # (K-1,) the type of each segment
+    present = {interp.TYPES[c] for c in np.unique(types).tolist()}
+    dt = np.diff(t)
+    # a segment shorter than MIN_INTERVAL jumps (1/dt would overflow)
+    np.divide(1.0, dt, out=inv_dt[1:K], where=dt >= MIN_INTERVAL)
+    v0, v1 = v[:-1], v[1:]
     cr: Any = None
-    if any(ty in interp.TANGENT_TYPES for ty in types):
+    if present & set(interp.TANGENT_TYPES):
         cr = interp.catmull_rom.tangents(t, v, periodic)
-    tcb_in: Any = None
-    tcb_out: Any = None
-    if "tcb" in types:
-        ten, con, bia = ([act.resolve(j, d, n, k) or 0.0 for k in keys] for n in ("tension", "continuity", "bias"))
-        tcb_in, tcb_out = interp.tcb.tangents(t, v, ten, con, bia, periodic=periodic)
-    for i, ty in enumerate(types):
+    for ty in present:
+        i = np.flatnonzero(types == interp.CODES[ty])
         s = i + 1
-        dt = t[i + 1] - t[i]
-        inv_dt[s] = 1.0 / dt if dt >= MIN_INTERVAL else 0.0  # a shorter segment jumps (1/dt would overflow)
-        v0, v1 = v[i], v[i + 1]
-        ka, kb = keys[i], keys[i + 1]
         if ty == "step":
-            coef[s] = interp.step.coefficients(v0, v1)
+            coef[s] = interp.step.coefficients(v0[i], v1[i])
         elif ty == "linear":
-            coef[s] = interp.linear.coefficients(v0, v1)
+            coef[s] = interp.linear.coefficients(v0[i], v1[i])
         elif ty == "ease-in_ease-out":
-            coef[s] = interp.sine.coefficients(v0, v1)
+            coef[s] = interp.sine.coefficients(v0[i], v1[i])
         elif ty == "range_sine":
             lo = act.resolve(j, d, "min")
             hi = act.resolve(j, d, "max")
-            coef[s] = interp.range_sine.coefficients(v0, v1, 0.0 if lo is None else lo,
+            coef[s] = interp.range_sine.coefficients(v0[i], v1[i], 0.0 if lo is None else lo,
                                                      1.0 if hi is None else hi)
         elif ty == "hermite":
-            m0 = _first(ka.out_slope, ka.in_slope, cr[i])
-            m1 = _first(kb.in_slope, kb.out_slope, cr[i + 1])
-            coef[s] = interp.hermite.coefficients(v0, v1, m0 * dt, m1 * dt)
+            ins, outs = ka.param("in_slope"), ka.param("out_slope")
+            m_out = _first_set(outs, ins, cr)  # leaving a key: its out slope, else its in slope
+            m_in = _first_set(ins, outs, cr)
+            coef[s] = interp.hermite.coefficients(v0[i], v1[i], m_out[i] * dt[i], m_in[i + 1] * dt[i])
         elif ty == "catmull-rom":
-            coef[s] = interp.catmull_rom.coefficients(v0, v1, cr[i] * dt, cr[i + 1] * dt)
+            coef[s] = interp.catmull_rom.coefficients(v0[i], v1[i], cr[i] * dt[i], cr[i + 1] * dt[i])
         elif ty == "tcb":
-            coef[s] = interp.tcb.coefficients(v0, v1, tcb_out[i] * dt, tcb_in[i + 1] * dt)
+            ten, con, bia = (_key_param(act, j, d, ka, n) for n in ("tension", "continuity", "bias"))
+            tcb_in, tcb_out = interp.tcb.tangents(t, v, ten, con, bia, periodic=periodic)
+            coef[s] = interp.tcb.coefficients(v0[i], v1[i], tcb_out[i] * dt[i], tcb_in[i + 1] * dt[i])
         elif ty == "bezier":
-            if bez is None:
-                bez = np.full((S, 4), np.nan)
-            odt = ka.out_dt if ka.out_dt is not None else dt / 3.0
-            odv = ka.out_dv if ka.out_dv is not None else 0.0
-            idt = kb.in_dt if kb.in_dt is not None else -dt / 3.0
-            idv = kb.in_dv if kb.in_dv is not None else 0.0
-            bez[s] = (odt / dt, v0 + odv, 1.0 + idt / dt, v1 + idv)
-            coef[s] = interp.linear.coefficients(v0, v1)  # unused: the Bézier row replaces it
+            bez = np.full((S, 4), np.nan)
+            nan = np.full(K, np.nan)
+            odt = _first_set(ka.param("out_dt"), nan)[i]
+            odv = _first_set(ka.param("out_dv"), nan)[i]
+            idt = _first_set(ka.param("in_dt"), nan)[i + 1]
+            idv = _first_set(ka.param("in_dv"), nan)[i + 1]
+            h = dt[i]
+            odt = np.where(np.isnan(odt), h / 3.0, odt)
+            idt = np.where(np.isnan(idt), -h / 3.0, idt)
+            bez[s] = np.stack([odt / h, v0[i] + np.nan_to_num(odv), 1.0 + idt / h, v1[i] + np.nan_to_num(idv)],
+                              axis=1)
+            coef[s] = interp.linear.coefficients(v0[i], v1[i])  # unused: the Bézier row replaces it
     a = act.resolve(j, d, "delay") or 0.0
     b = act.resolve(j, d, "advance") or 0.0
     return ChannelCode(skeleton.dof_index(j, d), _frozen(t), _frozen(start), _frozen(t0), _frozen(inv_dt),
@@ -394,7 +413,7 @@ def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | N
     codes: dict[tuple[str, str], ChannelCode] = {}
     versions: dict[tuple[str, str], int] = {}
     for k, ch in action.channels.items():
-        if not ch.keys:
+        if not ch.n_keys:
             continue
         ver = action.channel_version(k)
         code = old_codes.get(k)
@@ -403,7 +422,7 @@ def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | N
                 code = compile_channel(action, k[0], k[1], skeleton)
             except UnknownNameError as e:
                 # an action loaded without a scene meets its skeleton here: keep file and line
-                line = ch.keys[0].line
+                line = ch.first_line
                 where = os.fspath(action.path) if action.path else None
                 raise FileFormatError(e.message, where, line) from None
             compiles += 1

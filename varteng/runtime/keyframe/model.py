@@ -6,10 +6,13 @@ from __future__ import annotations
 import itertools
 import math
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import TYPE_CHECKING
 
+import numpy as np
 from lxml import etree
 
 from ... import limits
@@ -99,12 +102,246 @@ class Settings:
         return all(getattr(self, f.name) is None for f in fields(self) if f.name != "line")
 
 
-@dataclass
-class Channel:
-    """The keys of one DOF, sorted by time, and that DOF's own settings."""
+NO_INTERPOLATION = -1  # the code of a key whose interpolation is inherited (None)
 
-    keys: list[Key] = field(default_factory=list)
-    settings: Settings = field(default_factory=Settings)
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class KeyArrays:
+    """The keys of a channel as read-only arrays (K keys, times strictly increasing): ``times``
+    (K,) seconds, ``values`` (K,) normalised positions in [0, 1], ``interpolation`` (K,) int8
+    codes into :data:`varteng.runtime.interp.TYPES` (:data:`NO_INTERPOLATION`, -1: inherited,
+    a :class:`Key`'s None) and ``params`` the tangent parameters that some key sets
+    (:data:`KEY_PARAMS` name → (K,) float64, NaN where a key has none)."""
+
+    times: np.ndarray
+    values: np.ndarray
+    interpolation: np.ndarray
+    params: Mapping[str, np.ndarray]
+
+    def __len__(self) -> int:
+        return int(self.times.shape[0])
+
+    def param(self, name: str) -> np.ndarray | None:
+        """Parameter ``name`` per key (K,) (NaN: not set), or None when no key sets it."""
+        return self.params.get(name)
+
+    def interpolation_names(self) -> list[str | None]:
+        """Each key's own interpolation type name (None: inherited)."""
+        return [None if c < 0 else interp.TYPES[c] for c in self.interpolation.tolist()]
+
+    def same(self, other: KeyArrays) -> bool:
+        """Equal keys (what :class:`Key` equality compares: everything but the line)."""
+        if not (np.array_equal(self.times, other.times) and np.array_equal(self.values, other.values)
+                and np.array_equal(self.interpolation, other.interpolation)):
+            return False
+        for n in set(self.params) | set(other.params):
+            a, b = self.params.get(n), other.params.get(n)
+            if a is None or b is None:  # held only when some key sets it: so some key differs
+                return False
+            if not np.array_equal(a, b, equal_nan=True):
+                return False
+        return True
+
+    def to_keys(self) -> list[Key]:
+        """The :class:`Key` objects of these arrays."""
+        names = self.interpolation_names()
+        t, v = self.times.tolist(), self.values.tolist()
+        if not self.params:
+            return list(map(Key, t, v, names))
+        cols = {n: [None if math.isnan(x) else x for x in a.tolist()] for n, a in self.params.items()}
+        return [Key(t[i], v[i], names[i], **{n: c[i] for n, c in cols.items() if c[i] is not None})
+                for i in range(len(t))]
+
+    @staticmethod
+    def from_keys(keys: Sequence[Key]) -> KeyArrays:
+        """The arrays of a list of keys (sorted by time, as a channel holds them)."""
+        t = np.fromiter((k.time for k in keys), np.float64, len(keys))
+        v = np.fromiter((k.value for k in keys), np.float64, len(keys))
+        codes = np.fromiter((NO_INTERPOLATION if k.interpolation is None else interp.CODES[k.interpolation]
+                             for k in keys), np.int8, len(keys))
+        params = {}
+        for n in KEY_PARAMS:
+            col = [getattr(k, n) for k in keys]
+            if any(x is not None for x in col):
+                params[n] = _frozen(np.array([math.nan if x is None else x for x in col], dtype=np.float64))
+        return KeyArrays(_frozen(t), _frozen(v), _frozen(codes), MappingProxyType(params))
+
+
+def _code(name: str) -> int:
+    """The interpolation code of a type name (an alias too); unknown: a VartengError."""
+    c = _interp_name(name)
+    assert c is not None
+    return interp.CODES[c]
+
+
+def _codes(interpolation, n: int) -> np.ndarray:
+    """int8 interpolation codes (n,) from None, one type name, names per key (None: inherited)
+    or codes."""
+    if interpolation is None:
+        return np.full(n, NO_INTERPOLATION, np.int8)
+    if isinstance(interpolation, str):
+        return np.full(n, _code(interpolation), np.int8)
+    a = np.asarray(interpolation)
+    if a.dtype.kind in "iu":
+        if a.shape != (n,) or (a.size and (a.min() < NO_INTERPOLATION or a.max() >= len(interp.TYPES))):
+            raise VartengError(f"interpolation codes must be {n} numbers from -1 to {len(interp.TYPES) - 1}")
+        return a.astype(np.int8)
+    names = list(interpolation)
+    if len(names) != n:
+        raise VartengError(f"{len(names)} interpolation types for {n} keys")
+    cache: dict[str, int] = {}
+    out = np.empty(n, np.int8)
+    for i, x in enumerate(names):
+        if x is None:
+            out[i] = NO_INTERPOLATION
+            continue
+        c = cache.get(x)
+        if c is None:
+            c = cache[x] = _code(x)
+        out[i] = c
+    return out
+
+
+class Channel:
+    """The keys of one DOF, sorted by time, and that DOF's own ``settings``.
+
+    A channel holds its keys one of two ways. Built from :class:`Key` objects (``Channel(keys)``,
+    a file, an edit), :attr:`keys` is that list. Built from arrays (:meth:`from_arrays`: what the
+    BVH and glTF importers, retargeting and reduction make, so a 3,000-frame capture builds no
+    Key object), it holds a :class:`KeyArrays`; the first access of :attr:`keys` builds the Key
+    list from them, and from then on the list is the channel's content (the arrays are dropped,
+    so an edit of the list is never shadowed by stale arrays). :meth:`arrays`, :attr:`times`,
+    :attr:`n_keys` and equality read either without building Key objects: compiling, writing,
+    sampling and reducing an array-backed action never makes them.
+    """
+
+    __slots__ = ("_arrays", "_keys", "settings")
+    __hash__ = None  # type: ignore[assignment]
+
+    def __init__(self, keys: list[Key] | None = None, settings: Settings | None = None):
+        self._keys: list[Key] | None = [] if keys is None else keys
+        self._arrays: KeyArrays | None = None
+        self.settings = Settings() if settings is None else settings
+
+    @classmethod
+    def from_arrays(cls, times, values, interpolation=None, settings: Settings | None = None,
+                    **params) -> Channel:
+        """A channel of ``times`` (K,) seconds, strictly increasing in [0, MAX_TIME], and
+        ``values`` (K,) normalised positions in [0, 1]; ``interpolation``: None (every key
+        inherits), one type name for all keys, a name (or None) per key, or int8 codes
+        (:class:`KeyArrays`); ``params``: tangent parameters (:data:`KEY_PARAMS`) per key, (K,)
+        arrays with NaN where a key sets none. Checked in numpy (a VartengError names the first
+        bad key); the arrays are copied."""
+        t = np.array(times, dtype=np.float64).reshape(-1)
+        v = np.array(values, dtype=np.float64).reshape(-1)
+        K = t.shape[0]
+        if K == 0 or v.shape != (K,):
+            raise VartengError(f"a channel needs as many values as times, at least one (got {K} times, "
+                               f"{v.shape[0]} values)")
+        bad = ~(np.isfinite(t) & (t >= 0.0) & (t <= limits.MAX_TIME))
+        if bad.any():
+            raise VartengError(f"key time {t[bad][0]!r} s must be finite, in [0, {limits.MAX_TIME:g}]")
+        if K > 1 and not (np.diff(t) > 0).all():
+            i = int(np.flatnonzero(np.diff(t) <= 0)[0])
+            raise VartengError(f"key times must increase: {t[i + 1]!r} s follows {t[i]!r} s")
+        bad = ~(np.isfinite(v) & (v >= 0.0) & (v <= 1.0))
+        if bad.any():
+            raise VartengError(f"position {v[bad][0]!r} is outside [0, 1] (normalised DOF positions)")
+        unknown = set(params) - set(KEY_PARAMS)
+        if unknown:
+            raise VartengError(f"unknown key parameter(s): {', '.join(sorted(unknown))}")
+        ps = {}
+        for n in KEY_PARAMS:
+            if params.get(n) is None:
+                continue
+            a = np.array(params[n], dtype=np.float64).reshape(-1)
+            if a.shape != (K,):
+                raise VartengError(f"key parameter {n}: {a.shape[0]} values for {K} keys")
+            if np.isinf(a).any():
+                raise VartengError(f"key parameter {n} is not finite")
+            if not np.isnan(a).all():
+                ps[n] = _frozen(a)
+        ch = cls(None, settings)
+        ch._keys = None
+        ch._arrays = KeyArrays(_frozen(t), _frozen(v), _frozen(_codes(interpolation, K)), MappingProxyType(ps))
+        return ch
+
+    @property
+    def keys(self) -> list[Key]:
+        """The keys, a list of :class:`Key` (built from the arrays on first access; see the class doc)."""
+        if self._keys is None:
+            assert self._arrays is not None
+            self._keys = self._arrays.to_keys()
+            self._arrays = None
+        return self._keys
+
+    @keys.setter
+    def keys(self, keys: list[Key]) -> None:
+        self._keys = keys if isinstance(keys, list) else list(keys)
+        self._arrays = None
+
+    @property
+    def packed(self) -> bool:
+        """True while the keys are held as arrays (no Key object built)."""
+        return self._arrays is not None
+
+    def arrays(self) -> KeyArrays:
+        """The keys as :class:`KeyArrays` (the held arrays, or made from the Key list at each call)."""
+        if self._arrays is not None:
+            return self._arrays
+        assert self._keys is not None
+        return KeyArrays.from_keys(self._keys)
+
+    @property
+    def n_keys(self) -> int:
+        """How many keys."""
+        return len(self._arrays) if self._arrays is not None else len(self._keys or ())
+
+    @property
+    def times(self) -> np.ndarray:
+        """Key times (K,) s, a read-only array."""
+        if self._arrays is not None:
+            return self._arrays.times
+        return _frozen(np.fromiter((k.time for k in self._keys or ()), np.float64))
+
+    @property
+    def first_line(self) -> int | None:
+        """The file line of the first key (None: not from a file)."""
+        return self._keys[0].line if self._keys else None
+
+    def last_time(self) -> float:
+        """Time (s) of the last key (the channel has one)."""
+        if self._arrays is not None:
+            return float(self._arrays.times[-1])
+        assert self._keys
+        return self._keys[-1].time
+
+    def copy(self) -> Channel:
+        """A copy (its own keys and settings)."""
+        ch = Channel(None if self._keys is None else [replace(k) for k in self._keys], replace(self.settings))
+        if self._arrays is not None:
+            ch._keys, ch._arrays = None, self._arrays  # read-only: shared
+        return ch
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Channel):
+            return NotImplemented
+        if self.settings != other.settings:
+            return False
+        if self._keys is not None and other._keys is not None:
+            return self._keys == other._keys
+        return self.n_keys == other.n_keys and self.arrays().same(other.arrays())
+
+    def __repr__(self) -> str:
+        if self._arrays is not None:
+            return f"Channel(<{len(self._arrays)} keys as arrays>, settings={self.settings!r})"
+        return f"Channel(keys={self._keys!r}, settings={self.settings!r})"
 
 
 @dataclass
@@ -179,13 +416,14 @@ class KeyframeAction:
         return self._last_key_time()
 
     def _last_key_time(self) -> float:
-        last = max((c.keys[-1].time for c in self.channels.values() if c.keys), default=0.0)
+        last = max((c.last_time() for c in self.channels.values() if c.n_keys), default=0.0)
         return max(last, self.root[-1].time) if self.root else last
 
     @property
     def numframes(self) -> int:
         """Number of distinct key times (the frames the file is written as)."""
-        return len({k.time for c in self.channels.values() for k in c.keys} | {k.time for k in self.root})
+        ts = [c.times for c in self.channels.values()] + [np.array([k.time for k in self.root])]
+        return int(np.unique(np.concatenate(ts)).size)
 
     @property
     def version(self) -> int:
@@ -236,7 +474,7 @@ class KeyframeAction:
         keys = [x for x in self.root if x.time != t]
         if len(keys) == len(self.root):
             raise VartengError(f"the root channel has no key at {time} s")
-        if not keys and not any(c.keys for c in self.channels.values()):
+        if not keys and not any(c.n_keys for c in self.channels.values()):
             raise VartengError("cannot delete the action's last key (an action needs at least one)")
         self.root = keys
         self._touch_root()
@@ -293,7 +531,7 @@ class KeyframeAction:
     def validate(self) -> None:
         """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
         where = os.fspath(self.path) if self.path else None
-        if not any(c.keys for c in self.channels.values()) and not self.root:
+        if not any(c.n_keys for c in self.channels.values()) and not self.root:
             raise FileFormatError(f"action '{self.name}' has no keys", where, 1 if where else None)
         if not math.isfinite(self.speed) or self.speed <= 0:
             raise FileFormatError(f"action speed {self.speed} must be > 0", where, 1 if where else None)
@@ -328,7 +566,7 @@ class KeyframeAction:
         self._root_version += 1
         self._version += 1
         # periodic tangents depend on the loop mode and the length: recompile channels using them
-        self._touch(*[k for k, c in self.channels.items() if c.keys])
+        self._touch(*[k for k, c in self.channels.items() if c.n_keys])
 
     def _find(self, joint: str, dof: str | int, time: float) -> tuple[Channel, int]:
         key = self._check_target(joint, dof)
@@ -413,7 +651,7 @@ class KeyframeAction:
         not animated by this action). The last key of the whole action cannot be removed."""
         ch, i = self._find(joint, dof, float(time))
         key = (joint, dof_id(dof))
-        if len(ch.keys) == 1 and sum(len(c.keys) for c in self.channels.values()) == 1:
+        if ch.n_keys == 1 and sum(c.n_keys for c in self.channels.values()) == 1:
             raise VartengError("cannot delete the action's last key (an action needs at least one)")
         del ch.keys[i]
         if not ch.keys:
@@ -453,7 +691,7 @@ class KeyframeAction:
                 raise VartengError(f"{n}={v!r} is not finite")
         if joint is None:
             target = self.settings
-            touched = [k for k, c in self.channels.items() if c.keys]
+            touched = [k for k, c in self.channels.items() if c.n_keys]
         elif dof is None:
             if self.skeleton is not None:
                 self.skeleton.joint_index(joint)
@@ -530,7 +768,7 @@ class KeyframeAction:
         a = KeyframeAction(
             self.name, self.speed, self.loop, self.model, self.duration, replace(self.settings),
             {j: replace(s) for j, s in self.joint_settings.items()},
-            {k: Channel([replace(x) for x in c.keys], replace(c.settings)) for k, c in self.channels.items()},
+            {k: c.copy() for k, c in self.channels.items()},
             [replace(m) for m in self.markers], self.path, self.skeleton, list(self.root))
         return a
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
+import numpy as np
 from lxml import etree
 
 from ...scene.model import DOF_IDS
@@ -11,7 +13,7 @@ from ...xmlio import fmt
 from .model import KEY_PARAMS, SETTING_PARAMS
 
 if TYPE_CHECKING:
-    from .model import Key, KeyframeAction, Settings
+    from .model import KeyframeAction, Settings
 
 
 def _put(el, name: str, v) -> None:
@@ -69,27 +71,41 @@ def _put_tracks(root: etree._Element, act: KeyframeAction) -> None:
 
 
 def _put_frames(root: etree._Element, act: KeyframeAction) -> None:
-    """The frames: every distinct key time (root keys included)."""
-    # frames: every distinct key time, joints in their first appearance order, DOFs in slot order
-    joint_order: dict[str, None] = {}
-    for j, _ in act.channels:
-        joint_order.setdefault(j, None)
-    by_time: dict[float, dict[str, list[tuple[str, Key]]]] = {}
+    """The frames: every distinct key time (root keys included), joints in their first appearance
+    order, DOFs in slot order. Reads each channel's arrays (an array-backed channel builds no Key
+    object)."""
+    joint_order: dict[str, list[tuple[str, tuple]]] = {}
+    chans = []
     for (j, d), ch in act.channels.items():
-        for k in ch.keys:
-            by_time.setdefault(k.time, {}).setdefault(j, []).append((d, k))
+        ka = ch.arrays()
+        if not len(ka):
+            continue
+        joint_order.setdefault(j, [])
+        names = ka.interpolation_names()
+        params = [(n, [None if math.isnan(x) else fmt(x) for x in a.tolist()]) for n in KEY_PARAMS
+                  if (a := ka.param(n)) is not None]
+        chans.append((j, d, ka.times, [fmt(x) for x in ka.values.tolist()], names, params))
     roots = {k.time: k for k in act.root}
-    for t in sorted(set(by_time) | set(roots)):
+    times = np.unique(np.concatenate([c[2] for c in chans] + [np.array(sorted(roots), dtype=np.float64)]))
+    # per frame, per joint: (dof, key index in its channel's lists)
+    at: list[dict[str, list[tuple[int, int]]]] = [{} for _ in range(times.size)]
+    for c, (j, _d, t, *_rest) in enumerate(chans):
+        for i, f in enumerate(np.searchsorted(times, t).tolist()):
+            at[f].setdefault(j, []).append((c, i))
+    for f, t in enumerate(times.tolist()):
         fr = etree.SubElement(root, "frame", time=fmt(t))
         if t in roots:
             _put_root(fr, roots[t])
-        joints = by_time.get(t, {})
+        joints = at[f]
         for j in joint_order:
             if j not in joints:
                 continue
             jel = etree.SubElement(fr, "joint", joint_name=j)
-            for d, k in sorted(joints[j], key=lambda x: DOF_IDS.index(x[0])):
-                kel = etree.SubElement(jel, "dof", dofID=d, position=fmt(k.value))
-                _put(kel, "interpolation", k.interpolation)
-                for n in KEY_PARAMS:
-                    _put(kel, n, getattr(k, n))
+            for c, i in sorted(joints[j], key=lambda x: DOF_IDS.index(chans[x[0]][1])):
+                _, d, _, vals, names, params = chans[c]
+                kel = etree.SubElement(jel, "dof", dofID=d, position=vals[i])
+                if names[i] is not None:
+                    kel.set("interpolation", names[i])
+                for n, col in params:
+                    if col[i] is not None:
+                        kel.set(n, col[i])
