@@ -4,7 +4,9 @@ a loop of waypoints — turning smoothly, rendered headless to an MP4 with the p
     python examples/crowd.py --bodies 100 --seconds 6 --out crowd.mp4
 
 Every body plays the built-in walk, whose root channel carries it forward (root motion), at its
-own phase; each tick the script steers every body by turning its heading towards its path
+own phase and its own pace (``play(..., speed=one_per_body)``, factors in 1 ± ``--spread``: a
+slower body plays the same steps over a longer time, so it covers proportionally less ground);
+each tick the script steers every body by turning its heading towards its path
 (``Player.set_root`` with the body's current position and a new yaw), at most ``--turn`` degrees
 a second, so corners are rounded, never snapped. The renderer takes the bodies' root transforms
 as its placement and ``Player.local_world`` as its matrices, so its culling and floor follow them.
@@ -54,6 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--size", default="640x360")
     ap.add_argument("--turn", type=float, default=90.0, help="largest turn rate, degrees a second")
     ap.add_argument("--out", default="crowd.mp4")
+    ap.add_argument("--spread", type=float, default=0.15, help="per-body speed factors in 1 ± spread")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     size = parse_size(args.size)
@@ -74,7 +77,8 @@ def main(argv: list[str] | None = None) -> int:
     goal = (k + 1) % len(WAYPOINTS)
     want, goal = steer(start, circle, goal)
     player.set_root(start, yaw=np.degrees(want))
-    player.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n))
+    speeds = rng.uniform(1.0 - args.spread, 1.0 + args.spread, n)
+    player.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n), speed=speeds)
 
     max_turn = math.radians(args.turn) / player.rate  # radians a tick
     frames_n = max(1, int(round(args.seconds * args.fps)))
@@ -103,8 +107,8 @@ def main(argv: list[str] | None = None) -> int:
     count = write_video(args.out, frames(), args.fps, total=frames_n, progress=False)
     pos = player.root_parts()[0]
     on_circle = np.abs(np.hypot(pos[circle, 0], pos[circle, 2]) - RADIUS)
-    print(f"wrote {args.out}: {count} frames of {size[0]}x{size[1]}, {n} bodies; circle walkers within "
-          f"{on_circle.max():.2f} m of the circle")
+    print(f"wrote {args.out}: {count} frames of {size[0]}x{size[1]}, {n} bodies at {speeds.min():.2f}-"
+          f"{speeds.max():.2f}x speed; circle walkers within {on_circle.max():.2f} m of the circle")
     return 0
 
 

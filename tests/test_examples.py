@@ -75,5 +75,7 @@ def test_crowd_walks_its_paths_to_an_mp4(tmp_path):
     assert len(frames) == 18 and frames[0].shape == (96, 160, 3)
     assert background_mask(frames[-1]).mean() > 0.05
     assert not np.array_equal(frames[0], frames[-1])  # they walked
+    lo, hi = (float(x) for x in p.stdout.split(" bodies at ", 1)[1].split("x speed")[0].split("-"))
+    assert 0.8 <= lo < hi <= 1.2  # each body at its own pace
     within = float(p.stdout.rsplit("within ", 1)[1].split(" m")[0])
     assert within < 0.5  # the circle walkers keep to their circle

@@ -72,6 +72,22 @@ def test_crowd_camera_and_skeleton(tmp_path):
     assert yellow.sum() > 50  # 9 skeletons' pivots
 
 
+def test_a_crowd_walks_at_its_own_speeds_not_in_lockstep():
+    import varteng
+    from varteng.commands.render import CROWD_SPEEDS, make_player
+
+    scene = varteng.humanoid()
+    p = make_player(scene, [varteng.walk_action(scene)], bodies=9)
+    speeds = p.handles[0].speed
+    assert speeds.shape == (9,) and np.unique(speeds).size == 9
+    assert CROWD_SPEEDS[0] <= speeds.min() and speeds.max() <= CROWD_SPEEDS[1]
+    start = p.root[:, :3, 3].copy()
+    p.step(792)  # 12 loops at speed 1: each body covers ground in proportion to its speed
+    travel = np.linalg.norm(p.root[:, :3, 3] - start, axis=1)
+    np.testing.assert_allclose(travel / speeds, travel.sum() / speeds.sum(), rtol=0.03)
+    assert travel.max() - travel.min() > 1.0  # metres: not in lockstep
+
+
 def test_an_action_file_alone_plays_on_the_humanoid(tmp_path):
     out = tmp_path / "wave.png"
     assert main(["render", str(ROOT / "examples/actions/wave.xml"), "-o", str(out), "--at", "0.6",

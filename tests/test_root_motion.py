@@ -164,3 +164,100 @@ def test_world_is_root_times_local_world_and_joint_positions_follow(scene):
         p.set_root((0, 0, 0), body=5)
     with pytest.raises(VartengError, match="position"):
         p.set_root((0, np.nan, 0))
+
+
+# -- per-body speeds ------------------------------------------------------------------------------
+
+SPEEDS = np.array([0.5, 1.0, 2.0])  # one loop (66 ticks at speed 1) every 132, 66 and 33 ticks
+
+
+def test_per_body_speeds_advance_phase_and_travel_proportionally(scene):
+    p = varteng.Player(scene, rate=60, bodies=3)
+    h = p.play(travelling(scene), speed=SPEEDS)
+    np.testing.assert_array_equal(h.speed, SPEEDS)
+    start = p.root[:, 2, 3].copy()
+    p.step(132)  # 1, 2 and 4 loops
+    np.testing.assert_allclose(h.body_times(), SPEEDS * 132 / 60, rtol=0, atol=1e-12)
+    travel = p.root[:, 2, 3] - start
+    np.testing.assert_allclose(travel, 1.3 * 1.1 * np.array([1.0, 2.0, 4.0]), rtol=0, atol=1e-9)
+    # the pose follows each body's own time: body 1 at 2 loops, body 2 at 4 show the start pose
+    q = varteng.Player(scene, rate=60, bodies=3)
+    q.play(travelling(scene))
+    np.testing.assert_allclose(p.pose[1], q.pose[0], atol=1e-9)
+    np.testing.assert_allclose(p.pose[2], q.pose[0], atol=1e-9)
+
+
+def test_per_body_root_motion_accumulates_exactly_across_100_loops(scene):
+    p = varteng.Player(scene, rate=60, bodies=3)
+    p.play(travelling(scene), speed=SPEEDS)
+    z = [p.root[:, 2, 3].copy()]
+    for _ in range(100):
+        p.step(132)
+        z.append(p.root[:, 2, 3].copy())
+    z = np.array(z) - z[0]
+    loops = np.arange(101)[:, None] * np.array([1.0, 2.0, 4.0])
+    np.testing.assert_allclose(z, 1.3 * 1.1 * loops, rtol=0, atol=1e-9)
+
+
+def test_per_body_speeds_in_a_crowd_kernel_equal_the_numpy_stages(scene):
+    rng = np.random.default_rng(4)
+    n = 70  # the root and contact kernels run from 64 bodies
+    speeds = rng.uniform(0.6, 1.4, n)
+    off = -rng.uniform(0, 1.1, n)
+    runs = []
+    for jit in (None, False):
+        p = varteng.Player(scene, rate=60, bodies=n, jit=jit)
+        h = p.play(varteng.walk_action(scene), speed=speeds, offset=off)
+        p.track_contacts()
+        p.step(50)
+        h.set_speed(speeds[::-1].copy())  # a change of per-body speeds keeps each body's time continuous
+        before = h.body_times()
+        p.step(1)
+        np.testing.assert_allclose(h.body_times() - before, speeds[::-1] / 60, rtol=0, atol=1e-12)
+        p.step(49)
+        runs.append((p.pose.copy(), p.root.copy(), p.contacts.down.copy()))
+    (pa, ra, da), (pb, rb, db) = runs
+    np.testing.assert_allclose(pa, pb, atol=1e-9)
+    np.testing.assert_allclose(ra, rb, atol=1e-9)
+    np.testing.assert_array_equal(da, db)
+
+
+def test_per_body_speeds_seek_pause_and_a_scalar_speed(scene):
+    p = varteng.Player(scene, rate=60, bodies=3)
+    h = p.play(travelling(scene), speed=SPEEDS, offset=[0.0, -0.2, -0.4])
+    p.step(30)
+    lag = h.body_times()[0] - h.body_times()
+    h.seek(0.3)  # body 0 jumps; the others keep their lag behind it
+    np.testing.assert_allclose(h.body_times(), 0.3 - lag, atol=1e-12)
+    h.pause()
+    t = h.body_times()
+    root = p.root.copy()
+    p.step(10)
+    np.testing.assert_array_equal(h.body_times(), t)
+    np.testing.assert_array_equal(p.root, root)
+    h.resume()
+    h.set_speed(1.0)  # a scalar: every body at one speed again
+    assert h.speed == 1.0
+    p.step(6)
+    np.testing.assert_allclose(h.body_times() - t, 0.1, atol=1e-12)
+
+
+@pytest.mark.parametrize("bad, message", [
+    ([1.0, np.nan, 1.0], "finite"),
+    ([1.0, -0.5, 1.0], "between 0 and"),
+    ([1.0, 1.0], r"one value per body \(3\)"),
+    ([[1.0, 1.0, 1.0]], r"one value per body \(3\)"),
+    (["a", "b", "c"], "real numbers"),
+    (None, "number"),
+    (float("inf"), "speed"),
+])
+def test_bad_per_body_speeds_name_the_argument(scene, bad, message):
+    p = varteng.Player(scene, bodies=3)
+    with pytest.raises(VartengError, match="speed") as e:
+        p.play(travelling(scene), speed=bad)
+    assert e.match(message)
+    assert not p.handles  # nothing started
+    h = p.play(travelling(scene), speed=SPEEDS)
+    with pytest.raises(VartengError, match="speed"):
+        h.set_speed(bad)
+    np.testing.assert_array_equal(h.speed, SPEEDS)  # unchanged

@@ -23,8 +23,8 @@ def register(sub) -> None:
                    help="time of a PNG's frame in seconds (default 0)")
     p.add_argument("--size", default="640x480", metavar="WxH", help="image size in pixels (default 640x480)")
     p.add_argument("--bodies", type=int, default=1, metavar="N",
-                   help="a crowd of N bodies starting on a grid one metre apart, at random phases and "
-                        "headings (default 1)")
+                   help="a crowd of N bodies starting on a grid one metre apart, at random phases, "
+                        "headings and speeds (0.85-1.15x; default 1)")
     p.add_argument("--camera", metavar="AZ,EL,DIST",
                    help="azimuth and elevation in degrees, distance in metres (default: frame the bodies)")
     p.add_argument("--skeleton", action="store_true", help="draw the skeleton overlay (pivots and bones)")
@@ -32,9 +32,14 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+#: the range of a crowd's per-body speed factors (``--bodies N``)
+CROWD_SPEEDS = (0.85, 1.15)
+
+
 def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool = False, seed: int = 0):
     """A player with every action playing from time 0; a crowd starts on a grid one metre apart
-    (:func:`varteng.render.grid_placement`), each body at its own phase and heading."""
+    (:func:`varteng.render.grid_placement`), each body at its own phase, heading and speed
+    (:data:`CROWD_SPEEDS` × the action's)."""
     import numpy as np
 
     from ..render import grid_placement
@@ -43,20 +48,22 @@ def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool
     if bodies < 1:
         raise VartengError(f"--bodies must be at least 1 (got {bodies})")
     p = Player(scene, rate=rate, bodies=bodies, seed=seed)
-    offsets = 0.0
+    offsets: float | np.ndarray = 0.0
+    speeds: float | np.ndarray = 1.0
     if bodies > 1:  # a crowd walking in step looks mechanical: start each part-way in, up to 1 s
         rng = np.random.default_rng(seed)
         offsets = -rng.uniform(0.0, 1.0, bodies)
         p.set_root(grid_placement(bodies)[:, :3, 3], yaw=rng.uniform(-180.0, 180.0, bodies))
+        speeds = rng.uniform(*CROWD_SPEEDS, bodies)  # and at its own pace (its root motion with it)
     if watch and not any(isinstance(a, (str, Path)) for a in actions):
         import warnings
 
         warnings.warn("--watch: no action file to watch (the built-in walk is not a file)", stacklevel=2)
     for a in actions:
         if watch and isinstance(a, (str, Path)):
-            p.play(a, offset=offsets, watch=True)
+            p.play(a, offset=offsets, speed=speeds, watch=True)
         else:
-            p.play(a, offset=offsets)
+            p.play(a, offset=offsets, speed=speeds)
     return p
 
 

@@ -109,7 +109,7 @@ class Handle:
     :attr:`envelope` (an :class:`Envelope`); both are immutable values the handle replaces.
     """
 
-    def __init__(self, player: Player, action, clip, *, weight: float, speed: float, priority: int,
+    def __init__(self, player: Player, action, clip, *, weight: float, speed: float | np.ndarray, priority: int,
                  fade: float, offsets: np.ndarray, layer: str, mask: np.ndarray | None, ttl: float | None,
                  seq: int, hold: bool):
         self.player = player
@@ -121,11 +121,13 @@ class Handle:
         self.path: Path | None = None
         self.hold = bool(hold)
         self._seq = seq
-        self._speed = float(speed)
+        self._speed: float | np.ndarray = speed
         tick = player.clock.tick
-        # offsets: seconds of player time → action time at the speed of the start
-        rate = self._speed * clip.speed
-        self.action_time = ActionTime(tick, 0.0, rate, player.rate, np.asarray(offsets * rate, dtype=np.float64))
+        # offsets: seconds of player time → action time at the speed of the start (each body's)
+        rate, scales = self._rates(clip)
+        per_body = rate if scales is None else rate * scales
+        self.action_time = ActionTime(tick, 0.0, rate, player.rate,
+                                      np.asarray(offsets * per_body, dtype=np.float64), scales=scales)
         self.envelope = Envelope.starting(tick, player.rate, fade, ttl)
         self.finished = False
         self.stopped = False
@@ -192,15 +194,24 @@ class Handle:
         return float(self.clip.local_time(np.array([max(self.local_time(), 0.0)]))[0])
 
     @property
-    def speed(self) -> float:
+    def speed(self) -> float | np.ndarray:
+        """The playback speed factor as given to :meth:`Player.play` or :meth:`set_speed`: a
+        float, or (bodies,) one per body (a read-only array)."""
         return self._speed
 
-    def set_speed(self, speed: float) -> None:
-        """Play at ``speed`` × the action's own speed from now on (time stays continuous);
-        ``speed`` in [0, ``MAX_SPEED``]."""
-        s = _number(speed, "speed", 0.0, limits.MAX_SPEED)
-        self._speed = s
-        self.action_time = self.action_time.reanchored(self.player.clock.tick, s * self.clip.speed)
+    def _rates(self, clip) -> tuple[float, np.ndarray | None]:
+        """(rate, per-body scales or None) of the action clock for ``clip`` at this speed."""
+        if isinstance(self._speed, np.ndarray):
+            return float(clip.speed), self._speed
+        return self._speed * clip.speed, None
+
+    def set_speed(self, speed: float | Iterable[float]) -> None:
+        """Play at ``speed`` × the action's own speed from now on (time stays continuous for
+        every body); ``speed`` in [0, ``MAX_SPEED``], a scalar or one per body
+        (:meth:`Player.play`'s ``speed``)."""
+        self._speed = self.player.speeds(speed)
+        rate, scales = self._rates(self.clip)
+        self.action_time = self.action_time.reanchored(self.player.clock.tick, rate, scales)
 
     def pause(self) -> None:
         self.action_time = self.action_time.pausing(self.player.clock.tick)
@@ -271,7 +282,7 @@ class Handle:
         if crossfade > 0 and self.playing:
             p.adopt(self.fork_for_fadeout(crossfade))
         restart = self.finished and not self.hold
-        rate = self._speed * clip.speed
+        rate, _ = self._rates(clip)
         if rate != self.action_time.rate:
             # the clock stays continuous at this boundary, then runs at the new clip's speed
             self.action_time = self.action_time.reanchored(tick, rate)
@@ -307,7 +318,7 @@ class Handle:
         if self.envelope.stopping and env <= 0.0:
             return None
         at = self.action_time
-        return Track(self.clip, at.base(tick), at.offsets if at.has_offsets else None, env * self._weight,
+        return Track(self.clip, at.base(tick), at.track_offsets(tick), env * self._weight,
                      self._layer, self._priority, self._seq, self._column_mask(), self.state)
 
     def _column_mask(self) -> np.ndarray | None:
@@ -341,7 +352,7 @@ class Handle:
             if got.unlisted:
                 out.append(Event("skipped", self, tick, time, name, got.unlisted))
             # the last body to finish is the one furthest behind
-            if clip.loop == "once" and at.base(tick) - float(at.offsets.max()) >= clip.length:
+            if clip.loop == "once" and float(at.times(tick).min()) >= clip.length:
                 self.finished = True
                 out.append(Event("finished", self, tick, time, name))
         return out
@@ -590,7 +601,21 @@ class Player:
                                f"not shape {off.shape}")
         return np.broadcast_to(off, (self.bodies,)).astype(np.float64)
 
-    def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
+    def speeds(self, speed) -> float | np.ndarray:
+        """``speed`` checked: a float in [0, ``MAX_SPEED``], or one per body, (bodies,) (a
+        read-only float64 array); a VartengError naming ``speed`` otherwise."""
+        if isinstance(speed, (str, bytes)) or speed is None:
+            raise VartengError(f"speed must be a number or one number per body, not {speed!r}")
+        if np.ndim(speed) == 0:
+            return _number(speed, "speed", 0.0, limits.MAX_SPEED)
+        s = limits.finite_array(speed, "speed", 0.0, limits.MAX_SPEED)
+        if s.ndim != 1 or s.shape[0] != self.bodies:
+            raise VartengError(f"speed must be a scalar or one value per body ({self.bodies}), "
+                               f"not shape {s.shape}")
+        s.flags.writeable = False
+        return s
+
+    def play(self, action_or_path, weight: float = 1.0, speed: float | Iterable[float] = 1.0, priority: int = 1,
              fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
              layer: str = "override", mask=None, ttl: float | None = None,
              reload_fade: float = 0.1, hold: bool = False, root_motion: str | None = None,
@@ -600,7 +625,9 @@ class Player:
         action's start at once.
 
         ``weight`` in [0, ``MAX_WEIGHT``]; ``speed`` in [0, ``MAX_SPEED``] multiplies the action's
-        own speed; ``priority``: V-ART's rule (see the module doc); ``fade``: seconds of fade-in
+        own speed, a scalar or one per body ((bodies,): a crowd whose bodies walk at their own
+        pace; each body's root motion scales with it, the distance per loop staying the same);
+        ``priority``: V-ART's rule (see the module doc); ``fade``: seconds of fade-in
         (and of fade-out when ``ttl`` ends it); ``layer``: ``override`` or ``additive``; ``mask``:
         joints it may move (names, or a dict name → weight; "joint.DOF" names a single DOF);
         ``ttl``: stop after this many seconds (V-ART's time-to-live); ``hold``: a once-action
@@ -622,7 +649,7 @@ class Player:
         if layer not in LAYERS:
             raise VartengError(f"unknown layer {layer!r} (expected override or additive)")
         weight = _number(weight, "weight", 0.0, limits.MAX_WEIGHT)
-        speed = _number(speed, "speed", 0.0, limits.MAX_SPEED)
+        speeds = self.speeds(speed)
         fade = _number(fade, "fade", 0.0, limits.MAX_TIME)
         reload_fade = _number(reload_fade, "reload_fade", 0.0, limits.MAX_TIME)
         priority = limits.integer(priority, "priority", -limits.MAX_PRIORITY, limits.MAX_PRIORITY)
@@ -643,7 +670,7 @@ class Player:
                                "'extract' for one without)")
         clip = action.compile(self.skeleton)
         self._seq += 1
-        h = Handle(self, action, clip, weight=weight, speed=speed, priority=priority, fade=fade, offsets=offsets,
+        h = Handle(self, action, clip, weight=weight, speed=speeds, priority=priority, fade=fade, offsets=offsets,
                    layer=layer, mask=dof_mask, ttl=ttl, seq=self._seq, hold=hold)
         h.root_motion = mode
         if mode == "extract" and self._root.extractor is None:

@@ -21,9 +21,11 @@ class ActionTime:
     ``anchor_tick`` (tick) and ``anchor`` (s of action time at that tick, before the per-body
     offsets), ``rate`` (s of action time per s of player time: the handle's speed × the action's
     own), ``paused``, ``offsets`` (bodies,) s of action time each body lags behind (a negative
-    offset: ahead). Body ``b``'s action time at tick ``k`` is
-    ``anchor + (k - anchor_tick) / tick_rate × rate - offsets[b]`` (frozen at ``anchor`` while
-    paused)."""
+    offset: ahead), ``scales`` (bodies,) each body's factor on ``rate`` (per-body speeds), or
+    None (all 1). Body ``b``'s action time at tick ``k`` is
+    ``anchor + (k - anchor_tick) / tick_rate × rate × scales[b] - offsets[b]`` (frozen at
+    ``anchor - offsets[b]`` while paused); :meth:`base` is that time for a scale of 1 and no
+    offset."""
 
     anchor_tick: int
     anchor: float
@@ -31,9 +33,12 @@ class ActionTime:
     tick_rate: float
     offsets: np.ndarray
     paused: bool = False
+    scales: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.offsets.flags.writeable = False
+        if self.scales is not None:
+            self.scales.flags.writeable = False
 
     @property
     def has_offsets(self) -> bool:
@@ -45,17 +50,38 @@ class ActionTime:
             return self.anchor
         return self.anchor + (tick - self.anchor_tick) / self.tick_rate * self.rate
 
+    def _elapsed(self, tick: int) -> float:
+        """Seconds of action time at a scale of 1 since the anchor (0 while paused)."""
+        return 0.0 if self.paused else (tick - self.anchor_tick) / self.tick_rate * self.rate
+
     def body0(self, tick: int) -> float:
         """Body 0's action time (s) at ``tick``."""
-        return self.base(tick) - float(self.offsets[0])
+        if self.scales is None:
+            return self.base(tick) - float(self.offsets[0])
+        return self.anchor + self._elapsed(tick) * float(self.scales[0]) - float(self.offsets[0])
 
     def times(self, tick: int) -> np.ndarray:
         """Every body's action time (bodies,) in seconds at ``tick``."""
-        return self.base(tick) - self.offsets
+        if self.scales is None:
+            return self.base(tick) - self.offsets
+        return (self.anchor - self.offsets) + self._elapsed(tick) * self.scales
 
-    def reanchored(self, tick: int, rate: float | None = None) -> ActionTime:
-        """The same clock anchored at ``tick`` (continuous there), running at ``rate`` from then."""
-        return replace(self, anchor_tick=tick, anchor=self.base(tick), rate=self.rate if rate is None else rate)
+    def track_offsets(self, tick: int) -> np.ndarray | None:
+        """What each body's time at ``tick`` lags behind :meth:`base` (bodies,) s, or None when
+        every body plays at the base time (the :class:`~varteng.runtime.stages.Track` offsets)."""
+        if self.scales is None:
+            return self.offsets if self.has_offsets else None
+        return self.base(tick) - self.times(tick)
+
+    def reanchored(self, tick: int, rate: float | None = None, scales: np.ndarray | None | bool = False) -> ActionTime:
+        """The same clock anchored at ``tick`` (continuous there for every body), running at
+        ``rate`` from then, with per-body ``scales`` (an array, None for all 1; False keeps them)."""
+        offsets = self.offsets
+        if self.scales is not None:  # the bodies' drift from the base time so far joins their offsets
+            offsets = np.asarray(self.offsets - self._elapsed(tick) * (self.scales - 1.0))
+        new_scales = self.scales if scales is False else scales
+        return replace(self, anchor_tick=tick, anchor=self.base(tick), rate=self.rate if rate is None else rate,
+                       offsets=offsets, scales=new_scales)  # type: ignore[arg-type]
 
     def pausing(self, tick: int) -> ActionTime:
         return self if self.paused else replace(self.reanchored(tick), paused=True)
@@ -64,8 +90,9 @@ class ActionTime:
         return replace(self, anchor_tick=tick, paused=False) if self.paused else self
 
     def sought(self, tick: int, seconds: float) -> ActionTime:
-        """Body 0 at ``seconds`` of action time at ``tick`` (the others keep their offsets)."""
-        return replace(self, anchor_tick=tick, anchor=seconds + float(self.offsets[0]))
+        """Body 0 at ``seconds`` of action time at ``tick`` (the others keep their lag behind it)."""
+        at = self.reanchored(tick)
+        return replace(at, anchor=seconds + float(at.offsets[0]))
 
 
 @dataclass(frozen=True)
