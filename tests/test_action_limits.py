@@ -89,5 +89,7 @@ def test_keyframe_numbers(tmp_path, capsys, old, new, pattern):
 def test_keys_5e_324_apart_are_refused(tmp_path, capsys):
     text = WAVE.replace('<frame time="0">', '<frame time="0"><joint joint_name="R_armJoint">'
                         '<dof dofID="FLEX" position="0.5"/></joint></frame>\n  <frame time="5e-324">', 1)
-    needle = '<dof dofID="FLEX" position="0.2273"/>'  # now the second key of R_armJoint.FLEX
-    refused(tmp_path, text, needle, r"R_armJoint.FLEX at 5e-324 s is only 4.94e-324 s after", capsys)
+    # frame times are snapped to the microsecond grid (limits.TIME_GRID): 5e-324 s is 0 s, the
+    # time of the frame before
+    needle = '<frame time="5e-324">'
+    refused(tmp_path, text, needle, r"duplicated frame at time 0.0 s \(frame times are snapped", capsys)

@@ -121,6 +121,25 @@ MAX_FPS = _limit("MAX_FPS", 1000.0, "Hz", "frames per second of `render` and `ba
 MAX_FRAMES = _limit("MAX_FRAMES", 1_000_000, "frames", "frames of one `render` or `bake` run")
 
 
+# -- the time grid ---------------------------------------------------------------------------------
+#: key times (keyframe keys, root keys, markers) are snapped to this grid, in seconds, on load, on
+#: every edit and so on save: a key is found by its time, and 0.1 * 3 is 0.30000000000000004, so
+#: times carry no float noise (written in shortest form: ``0.4125``, not ``0.41250000000000003``)
+TIME_GRID = 1e-6
+_GRID_STEPS = 1_000_000  # 1 / TIME_GRID, exact
+
+
+def snap_time(t: float) -> float:
+    """``t`` seconds on the :data:`TIME_GRID` (the nearest microsecond; ``-0.0`` becomes ``0.0``):
+    ``round(t * 1e6) / 1e6``, the float whose shortest text has at most six decimals. A value that
+    is not finite, or too large to have microseconds (beyond 1e15 s), is returned as it is (the
+    range checks reject it elsewhere)."""
+    t = float(t)
+    if not abs(t) < 1e15:
+        return t
+    return round(t * _GRID_STEPS) / _GRID_STEPS + 0.0
+
+
 # -- checking helpers -----------------------------------------------------------------------------
 def _kind(value: object) -> str:
     if value is None:

@@ -58,7 +58,7 @@
   <frame time="0.05">
     <root y="-0.059507246" z="0.08469006"/>
   </frame>
-  <frame time="0.07500000000000001">
+  <frame time="0.075">
     <root y="-0.050189651" z="0.128299844"/>
   </frame>
   <frame time="0.1">
@@ -111,10 +111,10 @@
       <dof dofID="TWIST" position="0.5151522881682832"/>
     </joint>
   </frame>
-  <frame time="0.15000000000000002">
+  <frame time="0.15">
     <root y="-0.025050878" z="0.259803982"/>
   </frame>
-  <frame time="0.17500000000000002">
+  <frame time="0.175">
     <root y="-0.018157281" z="0.292376838"/>
   </frame>
   <frame time="0.2">
@@ -171,13 +171,13 @@
       <dof dofID="TWIST" position="0.5"/>
     </joint>
   </frame>
-  <frame time="0.30000000000000004">
+  <frame time="0.3">
     <root y="0.003996699" z="0.455431401"/>
   </frame>
   <frame time="0.325">
     <root y="0.00463509" z="0.480747503"/>
   </frame>
-  <frame time="0.35000000000000003">
+  <frame time="0.35">
     <root y="0.010494195" z="0.414204618"/>
   </frame>
   <frame time="0.375">
@@ -186,7 +186,7 @@
   <frame time="0.4">
     <root y="0.000445082" z="0.329692873"/>
   </frame>
-  <frame time="0.41250000000000003">
+  <frame time="0.4125">
     <joint joint_name="R_thighJoint">
       <dof dofID="FLEX" position="0.1543383839672167"/>
     </joint>
@@ -230,13 +230,13 @@
       <dof dofID="TWIST" position="0.4848477118317168"/>
     </joint>
   </frame>
-  <frame time="0.42500000000000004">
+  <frame time="0.425">
     <root y="0.005704602" z="0.378667846"/>
   </frame>
   <frame time="0.45">
     <root y="0.011528758" z="0.440587089"/>
   </frame>
-  <frame time="0.47500000000000003">
+  <frame time="0.475">
     <root y="0.013383847" z="0.511074814"/>
   </frame>
   <frame time="0.5">
@@ -290,10 +290,10 @@
       <dof dofID="TWIST" position="0.47857142857142854"/>
     </joint>
   </frame>
-  <frame time="0.5750000000000001">
+  <frame time="0.575">
     <root y="-0.037960769" z="0.749875877"/>
   </frame>
-  <frame time="0.6000000000000001">
+  <frame time="0.6">
     <root y="-0.059507246" z="0.789858014"/>
   </frame>
   <frame time="0.625">
@@ -349,10 +349,10 @@
       <dof dofID="TWIST" position="0.4848477118317168"/>
     </joint>
   </frame>
-  <frame time="0.7000000000000001">
+  <frame time="0.7">
     <root y="-0.025050878" z="0.964971936"/>
   </frame>
-  <frame time="0.7250000000000001">
+  <frame time="0.725">
     <root y="-0.018157281" z="0.997544791"/>
   </frame>
   <frame time="0.75">
@@ -364,7 +364,7 @@
   <frame time="0.8">
     <root y="-0.000308156" z="1.09390066"/>
   </frame>
-  <frame time="0.8250000000000001">
+  <frame time="0.825">
     <root y="0.002512151" z="1.12757705"/>
     <joint joint_name="R_thighJoint">
       <dof dofID="FLEX" position="0.25333333333333335"/>
@@ -409,7 +409,7 @@
       <dof dofID="TWIST" position="0.5"/>
     </joint>
   </frame>
-  <frame time="0.8500000000000001">
+  <frame time="0.85">
     <root y="0.003996699" z="1.160599354"/>
   </frame>
   <frame time="0.875">
@@ -421,10 +421,10 @@
   <frame time="0.925">
     <root y="0.004353671" z="1.028361407"/>
   </frame>
-  <frame time="0.9500000000000001">
+  <frame time="0.95">
     <root y="0.000445082" z="1.034860826"/>
   </frame>
-  <frame time="0.9625000000000001">
+  <frame time="0.9625">
     <joint joint_name="R_thighJoint">
       <dof dofID="FLEX" position="0.35232828269945"/>
     </joint>
@@ -468,13 +468,13 @@
       <dof dofID="TWIST" position="0.5151522881682832"/>
     </joint>
   </frame>
-  <frame time="0.9750000000000001">
+  <frame time="0.975">
     <root y="0.005704602" z="1.083835799"/>
   </frame>
   <frame time="1">
     <root y="0.011528758" z="1.145755043"/>
   </frame>
-  <frame time="1.0250000000000001">
+  <frame time="1.025">
     <root y="0.013383847" z="1.216242767"/>
   </frame>
   <frame time="1.05">

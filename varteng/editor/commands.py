@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import UnknownNameError, VartengError
+from ..limits import snap_time
 from ..runtime import KeyframeAction, Player, load_action, to_joint_mover, to_keyframe, walk_action
 from ..runtime.keyframe import KEY_PARAMS, Key, dof_id
 from ..scene.model import DOF_IDS, Scene
@@ -40,13 +41,12 @@ from .history import History, Op, apply_all, current_settings
 from .recent import RecentFiles
 
 FORMATS = ("keyframe", "joint-mover")
-TIME_DIGITS = 6  # key times are rounded to the microsecond
+TIME_DIGITS = 6  # key times are on the microsecond grid (varteng.limits.TIME_GRID)
 
 
 def key_time(t: float) -> float:
-    """``t`` seconds rounded as the editor stores key times."""
-    v = round(float(t), TIME_DIGITS)
-    return 0.0 if v == 0 else v
+    """``t`` seconds on the grid every key time is snapped to (:func:`varteng.limits.snap_time`)."""
+    return snap_time(t)
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import VartengError
+from ..limits import snap_time
 
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 
@@ -64,7 +65,7 @@ class RootKey:
     line: int | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        t = float(self.time)
+        t = snap_time(self.time)  # on the keys' time grid (varteng.limits.TIME_GRID)
         if not math.isfinite(t) or t < 0:
             raise VartengError(f"root key time {self.time!r} must be a finite number of seconds >= 0")
         p = _finite_tuple(self.position, 3, "root key position")

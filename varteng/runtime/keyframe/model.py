@@ -78,6 +78,9 @@ class Key:
     out_dv: float | None = None
     line: int | None = field(default=None, compare=False, repr=False)
 
+    def __post_init__(self) -> None:
+        self.time = limits.snap_time(self.time)  # on the time grid (limits.TIME_GRID)
+
 
 @dataclass
 class Settings:
@@ -114,6 +117,9 @@ class Marker:
     name: str
     time: float
     line: int | None = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.time = limits.snap_time(self.time)
 
 
 @dataclass(eq=False)
@@ -231,8 +237,9 @@ class KeyframeAction:
         return k
 
     def delete_root_key(self, time: float) -> None:
-        """Remove the root key at ``time`` (s); the last key of the whole action cannot go."""
-        t = float(time)
+        """Remove the root key at ``time`` (s, snapped to the time grid); the last key of the whole
+        action cannot go."""
+        t = limits.snap_time(time)
         keys = [x for x in self.root if x.time != t]
         if len(keys) == len(self.root):
             raise VartengError(f"the root channel has no key at {time} s")
@@ -288,7 +295,8 @@ class KeyframeAction:
 
     @staticmethod
     def _check_time(time: float) -> float:
-        return limits.finite(time, "key time in seconds", 0.0, limits.MAX_TIME)
+        """A key time argument: finite, in [0, MAX_TIME] s, snapped to the time grid."""
+        return limits.snap_time(limits.finite(time, "key time in seconds", 0.0, limits.MAX_TIME))
 
     def validate(self) -> None:
         """Meaning checks of the whole action (raises :class:`VartengError` on the first problem)."""
@@ -333,6 +341,7 @@ class KeyframeAction:
     def _find(self, joint: str, dof: str | int, time: float) -> tuple[Channel, int]:
         key = self._check_target(joint, dof)
         ch = self.channels.get(key)
+        time = limits.snap_time(time)  # key times are on the grid: a key is found by its grid time
         if ch is not None:
             for i, k in enumerate(ch.keys):
                 if k.time == time:

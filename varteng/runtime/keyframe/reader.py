@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 from lxml import etree
 
 from ...errors import FileFormatError, UnknownNameError, VartengError
-from ...limits import MAX_MARKERS, MAX_SHAPE, MAX_SLOPE, MAX_SPEED, MAX_TIME, MIN_INTERVAL
+from ...limits import MAX_MARKERS, MAX_SHAPE, MAX_SLOPE, MAX_SPEED, MAX_TIME, MIN_INTERVAL, TIME_GRID, snap_time
 from ...xmlio import Attrs, elements
 from .. import interp
 from ..root import MAX_ANGLE_DEG, MAX_POSITION, RootKey, quat_from_euler
@@ -84,7 +84,9 @@ def read_keyframe(root: etree._Element, file: str, skeleton: Skeleton | None) ->
         if not ch.keys:
             raise FileFormatError(f"track {j}.{d} has settings but no keys", file, ch.settings.line)
         for k0, k1 in zip(ch.keys, ch.keys[1:], strict=False):
-            if k1.time - k0.time < MIN_INTERVAL:  # an interpolant divides by this gap
+            # an interpolant divides by this gap; times are on the grid, so neighbours one grid
+            # step apart (whose float difference may be a hair under it) are accepted
+            if k1.time - k0.time < 0.5 * MIN_INTERVAL:
                 raise FileFormatError(f"the key of {j}.{d} at {k1.time!r} s is only {k1.time - k0.time:.3g} s "
                                       f"after its key at {k0.time!r} s (a DOF's keys are at least "
                                       f"{MIN_INTERVAL:g} s apart: varteng.limits.MIN_INTERVAL)", file, k1.line)
@@ -143,11 +145,12 @@ class _Reader:
         """Read one ``<frame>`` (after one at ``last_t`` s); returns its time."""
         file, skeleton = self.file, self.skeleton
         fa = Attrs(fr, file)
-        t = fa.float("time", hi=MAX_TIME)
+        t = snap_time(fa.float("time", hi=MAX_TIME))  # on the time grid (limits.TIME_GRID)
         if t < 0:
             raise fa.error(f"frame time {t} s is negative")
         if t == last_t:
-            raise fa.error(f"duplicated frame at time {t} s")
+            raise fa.error(f"duplicated frame at time {t} s (frame times are snapped to "
+                           f"{TIME_GRID:g} s: varteng.limits.TIME_GRID)")
         if t < last_t:
             raise fa.error(f"frame at {t} s comes after the frame at {last_t} s "
                            "(frames must be in time order)")
