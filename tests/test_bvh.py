@@ -14,6 +14,7 @@ from scipy.spatial.transform import Rotation
 import varteng
 from varteng import VartengError
 from varteng.cli import main
+from varteng.limits import snap_time
 from varteng.runtime.root import RootTrack
 
 # name, parent, offset, channels (None: an End Site below the parent)
@@ -152,7 +153,8 @@ def test_joint_positions_equal_scipy(tmp_path, crlf):
     assert sk.joint_of("RLeg").type == "uniaxial" and sk.has_joint("RShin.2")  # 4 rotations: 3 + 1
     assert [d.description for d in sk.joint_of("LFore").dofs] == ["Zrotation", "Yrotation", "Xrotation"]
     assert np.allclose(np.degrees(sk.lo), -180) and np.allclose(np.degrees(sk.hi), 180)
-    times = np.arange(12) * 0.0083333
+    # the frames' key times, on the microsecond grid every key time is snapped to (limits.TIME_GRID)
+    times = np.array([snap_time(k * 0.0083333) for k in range(12)])
     world, got = played_points(scene, act, times)
     ref = reference_points(RIG, motion)
     for i, (name, parent, off, _) in enumerate(RIG):

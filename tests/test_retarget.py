@@ -16,6 +16,7 @@ from scipy.spatial.transform import Rotation
 import varteng
 from varteng import VartengError
 from varteng.cli import main
+from varteng.limits import snap_time
 from varteng.interop import curves, synth
 from varteng.interop.retarget import retarget, retarget_report
 from varteng.scene.model import Dof
@@ -58,7 +59,7 @@ def points(scene, act, times):
 
 def test_walk_on_a_ball_joint_copy_comes_back_within_1cm(hum):
     ball = ball_copy(hum)
-    times = np.arange(265) / 120.0
+    times = np.array([snap_time(k / 120.0) for k in range(265)])  # key times are on the 1e-6 s grid
     walk = varteng.walk_action(hum, root=False)  # in place: the capture has no root channel
     d = curves.sample(walk, hum.skeleton, times)
     cap = curves.dense_action("ballwalk", times, ball_capture(hum, ball, d.pose), ball.skeleton.dof_names)
