@@ -2,8 +2,8 @@
 (RGB, id + depth pass, keypoints with visibility, three PNGs and the JSON record a frame).
 
 - one worker: frames/s of the whole frame (render + labels + files), in this process, and the
-  cost of each stage (pose, RGB draw + read-back, label pass + read-back, keypoints and record,
-  PNG encoding and writing);
+  cost of each stage (pose, the one draw of image and labels + the image's read-back, the
+  labels' read-back, keypoints and record, PNG encoding and writing);
 - local processes: steady frames/s with 1 and 2 workers (the start-up of the workers, a spawn
   and an EGL context each, left out: the rate from a quarter of the frames done to the end);
 - Ray: the same with 2 actors on a local ``ray.init(num_cpus=2)``, as the per-frame overhead
@@ -78,8 +78,8 @@ def _inline(sec: Section, frames: int) -> None:
     seq = summarise([1.0 / t for t in total])
     f = sec.add("dataset.sequential.fps", "one worker, stages one after another: frames/s", "fps", value=seq.median)
     f.min, f.max, f.runs = seq.min, seq.max, seq.runs
-    labels = {"pose": "pose (players + FK)", "rgb": "RGB pass: draw + read-back", "labels":
-              "label pass (ids + depth): draw + read-back", "keypoints": "keypoints, visibility, record",
+    labels = {"pose": "pose (players + FK)", "rgb": "one draw, image + labels (2 targets); image read-back",
+              "labels": "labels (ids + depth) read-back", "keypoints": "keypoints, visibility, record",
               "png_rgb": "PNG: RGB", "png_depth": "PNG: depth (16-bit)", "png_mask": "PNG: mask (16-bit)",
               "json": "JSON record"}
     for k, v in stages.items():

@@ -4,7 +4,8 @@
 // pixels on the CPU: a cheap fragment stage is most of the frame rate). Compiled with N_SUNS
 // defined when every light is directional (the default lights are): then u_light_pos holds unit
 // directions and the loop has a constant count (unrolled; no normalisation per light), about a
-// tenth of a crowd's frame on llvmpipe.
+// tenth of a crowd's frame on llvmpipe. Compiled with LABELS defined (datasets), it also passes
+// each vertex's mask id and camera depth on, for a second render target (see body.frag.glsl).
 
 in vec3 in_pos;      // in the joint's coordinates (metres)
 in vec3 in_norm;
@@ -25,6 +26,11 @@ uniform int u_sel_body;        // the body it belongs to, -1 for every body
 uniform vec3 u_sel_color;
 
 out vec3 v_color;
+#ifdef LABELS
+flat out int v_id;   // body * u_slots + slot + 1 (0 is the background)
+out float v_depth;   // along the viewing direction (clip w of a perspective projection), in units
+uniform float u_depth_unit;  // of this many metres
+#endif
 
 mat4 fetch(int m) {
     int t = m * 4;
@@ -38,6 +44,10 @@ void main() {
     vec4 wp = M * vec4(in_pos, 1.0);
     vec3 n = normalize(mat3(M) * in_norm);
     gl_Position = u_viewproj * wp;
+#ifdef LABELS
+    v_id = in_body * u_slots + in_joint + 1;
+    v_depth = gl_Position.w / u_depth_unit;
+#endif
 
     vec3 albedo = in_color * in_color;  // to linear
     vec3 glow = vec3(0.0);

@@ -353,6 +353,46 @@ def test_draws_into_a_host_framebuffer_and_viewport(surf, human):
         o.release()
 
 
+
+def test_a_labels_renderer_draws_the_same_image_and_each_pixels_body_part_and_depth(surf, human):
+    """Renderer(labels=True): one draw into two targets; the image is the plain renderer's, the
+    label target names a joint slot and a depth exactly where a body covers the image, and the
+    depth is the camera distance of the surface (in depth_unit metres)."""
+    ctx, w, h = surf.ctx, *SMALL
+    world = rest_world(human)
+    plain = Renderer(ctx, human)
+    cam = plain.set_view(30.0, 10.0)
+    plain.draw(world, surf.fbo)
+    want = surf.read()
+    plain.floor = False
+    plain.shadows = False
+    surf.fbo.clear(1.0, 0.0, 1.0, 1.0)
+    plain.draw(world, surf.fbo, clear=False)
+    bodies = ~(surf.read() == [255, 0, 255]).all(axis=2)  # what the bodies alone cover
+    objs = [ctx.renderbuffer(SMALL, 4), ctx.renderbuffer(SMALL, 2, dtype="f4"), ctx.depth_renderbuffer(SMALL)]
+    fbo = ctx.framebuffer(objs[:2], objs[2])
+    r = Renderer(ctx, human, labels=True)
+    r.camera = cam
+    r.depth_unit = 0.01
+    for _ in range(2):  # the second frame clears what the first left in the label target
+        r.draw(world, fbo)
+    img = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
+    lab = np.frombuffer(fbo.read(components=2, dtype="f4", attachment=1), np.float32).reshape(h, w, 2)[::-1]
+    np.testing.assert_array_equal(img, want)
+    ids, depth = lab[..., 0], lab[..., 1]
+    np.testing.assert_array_equal(ids > 0, bodies)
+    assert ((depth > 0) == (ids > 0)).all() and (ids == np.round(ids)).all() and (depth == np.round(depth)).all()
+    assert set(np.unique(ids[ids > 0]).astype(int)) <= set(range(1, r.slots + 1))
+    # the nearest and farthest body pixels are about the body's depth extent around the target
+    d = depth[ids > 0] * r.depth_unit
+    assert cam.distance - r.body_radius - 0.05 < d.min() < cam.distance < d.max() < cam.distance + r.body_radius
+    with pytest.raises(RenderError, match="two colour attachments"):
+        r.draw(world, surf.fbo)
+    r.release()
+    plain.release()
+    for o in (fbo, *objs):
+        o.release()
+
 # -- lights ----------------------------------------------------------------------------------------
 def test_the_scene_files_lights_replace_the_default_ones(surf, tmp_path, human):
     from varteng.scene import humanoid_path

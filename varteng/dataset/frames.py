@@ -1,5 +1,6 @@
-"""Rendering one labelled frame: the bodies posed by their actions, the RGB image, the id + depth
-label pass, keypoints with visibility, and the label record of ``labels.jsonl``.
+"""Rendering one labelled frame: the bodies posed by their actions, the RGB image and the id + depth
+labels (one draw into two render targets), keypoints with visibility, and the label record of
+``labels.jsonl``.
 
 :class:`Library` loads what a spec names (scenes, actions compiled once per scene) and checks
 that it fits together — every action on every scene, the camera never inside a body — naming the
@@ -142,7 +143,8 @@ class Library:
 class Frame:
     """One rendered frame: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) uint16 (units of
     ``depth_scale`` metres, 0 where no body is), ``mask`` (H, W) uint16 ids, ``label`` the JSON
-    record of ``labels.jsonl``."""
+    record of ``labels.jsonl``. The images are read-only views of what was read back (top row
+    first); copy one to change it."""
 
     rgb: np.ndarray
     depth: np.ndarray
@@ -150,11 +152,13 @@ class Frame:
     label: dict[str, Any]
 
 
-def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
+def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray,
+              depth_scale: float = 1.0) -> np.ndarray:
     """(n, J, 3) ``[u, v, visibility]``: pixel coordinates (OpenCV, pixel centres at integers) of
     camera-space joints (n, J, 3), visibility 2 where the joint is in the image and no surface of
-    ``depth`` (H, W) metres lies more than its ``tolerance`` (J,) metres in front of it, 1 in the
-    image but hidden, 0 outside the image or behind the camera (COCO's convention)."""
+    ``depth`` (H, W) (units of ``depth_scale`` metres, 0: none) lies more than its ``tolerance``
+    (J,) metres in front of it, 1 in the image but hidden, 0 outside the image or behind the
+    camera (COCO's convention)."""
     from ..render.labels import project
 
     h, w = depth.shape
@@ -162,7 +166,7 @@ def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, toler
     z = joints_camera[..., 2]
     ui, vi = np.rint(uv[..., 0]), np.rint(uv[..., 1])
     inside = (z > 0) & (ui >= 0) & (ui < w) & (vi >= 0) & (vi < h)
-    d = depth[np.where(inside, vi, 0).astype(np.intp), np.where(inside, ui, 0).astype(np.intp)]
+    d = depth[np.where(inside, vi, 0).astype(np.intp), np.where(inside, ui, 0).astype(np.intp)] * depth_scale
     seen = (d == 0) | (d >= z - tolerance)
     vis = np.where(inside, np.where(seen, 2, 1), 0)
     return np.concatenate([uv, vis[..., None].astype(np.float64)], axis=-1)
@@ -177,8 +181,7 @@ class FrameRenderer:
     def __init__(self, spec: Spec, device: int | None = None, library: Library | None = None):
         import moderngl
 
-        from ..render import Offscreen
-        from ..render.context import create_egl_context
+        from ..render.context import check_size, create_egl_context
 
         self.spec = spec
         self.library = library or Library(spec)
@@ -191,7 +194,13 @@ class FrameRenderer:
             except Exception as e:
                 raise VartengError(f"cannot open EGL device {device} ({e})") from None
         self.ctx = ctx
-        self.surface = Offscreen(self.size, ctx=ctx)
+        ctx.__enter__()
+        # one framebuffer, two colour targets: the image (RGBA8) and the labels (RG32F: mask id,
+        # camera depth in metres), filled by one draw of the bodies (Renderer(labels=True))
+        size = check_size(self.size)
+        self._objs = [ctx.renderbuffer(size, 4), ctx.renderbuffer(size, 2, dtype="f4"), ctx.depth_renderbuffer(size)]
+        self.fbo = ctx.framebuffer(self._objs[:2], self._objs[2])
+        self._objs.append(self.fbo)
         self._views: dict[int, tuple] = {}
         self.timings: dict[str, float] = {}
 
@@ -199,7 +208,6 @@ class FrameRenderer:
         got = self._views.get(i)
         if got is None:
             from ..render import Renderer
-            from ..render.labels import LabelPass
             from ..scene.model import Light
 
             scene = self.library.scenes[i].scene
@@ -208,8 +216,9 @@ class FrameRenderer:
                     n.enabled = False
             key, fill = Light(description="dataset key"), Light(description="dataset fill")
             scene.roots += [key, fill]
-            r = Renderer(self.ctx, scene, lod=False)
-            got = (r, LabelPass(self.ctx, r.meshes[0], scene.skeleton.n_joints), key, fill)
+            r = Renderer(self.ctx, scene, lod=False, labels=True)
+            r.depth_unit = self.spec.depth_scale
+            got = (r, key, fill)
             self._views[i] = got
         return got
 
@@ -246,15 +255,16 @@ class FrameRenderer:
 
     def render(self, setup: FrameSetup) -> Frame:
         """Draw ``setup`` and compute its labels. :attr:`timings` then holds the seconds of each
-        stage of this frame: ``pose`` (players, FK), ``rgb`` (draw + read-back), ``labels`` (id
-        and depth pass + read-back), ``keypoints`` (projection, visibility, the label record)."""
+        stage of this frame: ``pose`` (players, FK), ``rgb`` (the one draw of image and labels,
+        and the image's read-back), ``labels`` (the id + depth target's read-back), ``keypoints``
+        (projection, visibility, the label record)."""
         from ..render import OrbitCamera
         from ..render.labels import fovy_for_focal
 
         pc = time.perf_counter
         t0 = pc()
         spec, info = self.spec, self.library.scenes[setup.scene]
-        r, labels, key, fill = self._view(setup.scene)
+        r, key, fill = self._view(setup.scene)
         sk = info.scene.skeleton
         P, world, records = self._pose(setup, info)
         cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
@@ -262,19 +272,22 @@ class FrameRenderer:
                           fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
         t1 = pc()
         self._light(setup, key, fill)
-        r.refresh_lights()
+        r.lights_changed()  # the same two lights, new values
         r.background = setup.background
         r.set_placement(P)
         r.camera = cam
-        r.draw(world, self.surface.fbo)
-        rgb = self.surface.read()
+        r.draw(world, self.fbo)
+        w, h = self.size
+        fbo = self.fbo
+        rgb = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
         t2 = pc()
+        # whole numbers already (ids, depth in units of depth_scale): one conversion, top row first
+        lab = np.frombuffer(fbo.read(components=2, dtype="f4", attachment=1), np.float32).reshape(h, w, 2)
+        lab16 = lab[::-1].astype(np.uint16)
+        ids, depth = lab16[..., 0], lab16[..., 1]
         placed = np.matmul(P[:, None], world)
-        ids, depth_m = labels.draw(placed, P, cam.view(), r.view_proj, self.size)
         t3 = pc()
-        label = self._label(setup, sk, info, cam, P, placed, ids, depth_m, records)
-        # metres -> units of depth_scale; the background clears to depth 0 already
-        depth = np.rint(np.minimum(depth_m, 65535 * spec.depth_scale) * (1.0 / spec.depth_scale)).astype(np.uint16)
+        label = self._label(setup, sk, info, cam, P, placed, ids, depth, records)
         frame = Frame(rgb, depth, ids, label)
         t4 = pc()
         self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
@@ -291,14 +304,14 @@ class FrameRenderer:
         fill.intensity = 0.35 * setup.light_intensity
         fill.ambient_intensity = 0.0
 
-    def _label(self, setup, sk, info, cam, P, placed, ids, depth_m, records) -> dict[str, Any]:
+    def _label(self, setup, sk, info, cam, P, placed, ids, depth, records) -> dict[str, Any]:
         from ..render.labels import intrinsics, world_to_camera
 
         K = intrinsics(cam, self.size)
         w2c = world_to_camera(cam)
         jw = sk.joint_positions(placed)
         jc = jw @ w2c[:3, :3].T + w2c[:3, 3]
-        kp = keypoints(K, jc, depth_m, info.part_radius)
+        kp = keypoints(K, jc, depth, info.part_radius, self.spec.depth_scale)
         slots = sk.n_joints + 1
         n = len(placed)
         names = list(sk.joint_names) + [None]
@@ -324,11 +337,13 @@ class FrameRenderer:
         }
 
     def release(self) -> None:
-        for r, labels, _, _ in self._views.values():
-            labels.release()
+        self.ctx.__enter__()
+        for r, _, _ in self._views.values():
             r.release()
         self._views = {}
-        self.surface.release()
+        for o in self._objs:
+            o.release()
+        self._objs = []
         self.ctx.release()
 
 

@@ -10,8 +10,9 @@ this order (:meth:`Renderer.draw`):
    shaded pass);
 2. **shadows**: a soft blob under every body (instanced), blended over the floor;
 3. **bodies**: one instanced draw per level of detail, nearest bodies first; all joint matrices
-   of all bodies go up as one RGBA32F texture per frame;
-4. **extra passes** added with :meth:`Renderer.add_pass` (skinned meshes, label passes), each a
+   of all bodies go up as one RGBA32F texture per frame (with ``labels=True``, the same draw
+   writes each pixel's mask id and depth into a second render target);
+4. **extra passes** added with :meth:`Renderer.add_pass` (skinned meshes, say), each a
    callable given the :class:`FrameInfo` of the frame;
 5. the **skeleton overlay** (bones and pivots) when it is on.
 
@@ -145,11 +146,19 @@ class Renderer:
     level: per vertex 3f position, 3f normal, 3f colour, 1i matrix slot; uint32 indices),
     ``matrices`` (the RGBA32F texture of every body's placed joint matrices, 4 texels a matrix,
     1024 texels a row) and ``slots`` (matrices per body: joints + the fixed root frame).
+
+    ``labels=True`` (datasets) draws into a framebuffer with two colour attachments: the image, and
+    a two-channel float target that the same draw of the bodies fills with, per pixel, the mask id
+    (``body * slots + slot + 1``, slot ``n_joints`` the body's fixed root frame) and the camera
+    depth (clip w) in whole units of :attr:`depth_unit` metres (rounded half to even, at most
+    65535: a 16-bit depth image's values), 0 and 0 where no body is (the floor, the shadows and extra passes
+    leave it alone). One rasterisation gives the pixels and their labels: a separate label pass
+    costs a second draw, clear and flush of the frame.
     """
 
     def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True,
                  lod_pixels: tuple[float, float] = (200.0, 70.0), skeleton: bool = False,
-                 floor: bool = True, shadows: bool = True):
+                 floor: bool = True, shadows: bool = True, labels: bool = False):
         self.ctx = ctx
         ctx.__enter__()  # create every GL object in this context, whichever was current
         self.scene = scene
@@ -161,6 +170,10 @@ class Renderer:
         self.skeleton = bool(skeleton)
         self.floor = bool(floor)
         self.shadows = bool(shadows)
+        #: draw the bodies' label target too (see the class doc); fixed for the renderer's life
+        self.labels = bool(labels)
+        #: metres per unit of the label target's depth (``labels=True``)
+        self.depth_unit = 1e-3
         #: keep the finished floor in a layer of its own while the camera stays still (off: draw it
         #: every frame)
         self.cache_floor = True
@@ -436,6 +449,12 @@ class Renderer:
             n, self.n_bodies = self.n_bodies, 0
             self._allocate(n)
 
+    def lights_changed(self) -> None:
+        """The lights :meth:`refresh_lights` found changed their values (direction, colour,
+        intensity), not the scene graph: write their uniforms again at the next frame (cheaper
+        than walking the graph again)."""
+        self._light_key = None
+
     def _suns(self) -> int | None:
         """The number of lights when all are directional (the default ones are two), else None."""
         lights = self._scene_lights
@@ -445,7 +464,9 @@ class Renderer:
 
     def _body_program(self) -> moderngl.Program:
         self._body_suns = self._suns()
-        defines = {"N_SUNS": self._body_suns} if self._body_suns else None
+        defines: dict[str, object] = {"N_SUNS": self._body_suns} if self._body_suns else {}
+        if self.labels:
+            defines["LABELS"] = 1
         return load_program(self.ctx, "body", defines=defines)
 
     def _light_values(self, azimuth: float) -> tuple:
@@ -565,6 +586,8 @@ class Renderer:
         # draw into the wrong one. moderngl's context entry does it; it stays current after.
         ctx.__enter__()
         fbo = framebuffer if framebuffer is not None else ctx.fbo
+        if self.labels:
+            self._clear_labels(fbo)
         fbo.use()
         w, h = (viewport[2], viewport[3]) if viewport else fbo.size
         vp_rect = tuple(viewport) if viewport else (0, 0, w, h)
@@ -598,8 +621,13 @@ class Renderer:
         if draw_shadows and not cached:
             calls, tris = calls + 1, tris + self._draw_shadows(draw_floor or clear)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        if self.labels:
+            self._mask(fbo, True)
+            self._progs["body"]["u_depth_unit"].value = float(self.depth_unit)
         c, t = self._draw_bodies(levels)
         calls, tris = calls + c, tris + t
+        if self.labels:
+            self._mask(fbo, False)
         if self.passes:
             info = FrameInfo(fbo, vp_rect, self._view, self._proj, self.view_proj, self._vp_gl,
                              self._eye, world, levels)
@@ -613,6 +641,24 @@ class Renderer:
         ctx.enable(moderngl.CULL_FACE)
         self.stats = FrameStats(calls, tris, tuple(len(ids) for ids in levels), culled, cached)
         return self.stats
+
+    @staticmethod
+    def _mask(fbo, labels: bool) -> None:
+        """Let draws write the label target (``labels``) or the image only."""
+        on, off = (True,) * 4, (False,) * 4
+        fbo.color_mask = (on, on if labels else off)
+        fbo.use()  # moderngl applies the colour mask when the framebuffer is bound
+
+    def _clear_labels(self, fbo) -> None:
+        """Clear the label target to 0 (no body); the image is cleared by the floor pass."""
+        if len(fbo.color_attachments or ()) != 2:
+            raise RenderError("a labels renderer draws into a framebuffer with two colour attachments "
+                              "(the image and an RG32F label target)")
+        on, off = (True,) * 4, (False,) * 4
+        fbo.color_mask = (off, on)
+        fbo.use()
+        fbo.clear(0.0, 0.0, 0.0, 0.0)
+        self._mask(fbo, False)
 
     def _check_world(self, world) -> np.ndarray:
         world = np.asarray(world)
