@@ -19,7 +19,7 @@ import pytest
 from varteng.cli import main
 from varteng.dataset import load_spec, parse_spec, render
 from varteng.dataset.draws import frame_setup, permute
-from varteng.dataset.png import read
+from varteng.dataset.png import encode, read
 from varteng.errors import VartengError
 
 SPEC = """\
@@ -96,6 +96,25 @@ def records(out: Path) -> list[dict]:
             rec["dir"] = shard
             recs.append(rec)
     return recs
+
+
+# -- the PNG encoder ---------------------------------------------------------------------------------
+def test_png_encoder_round_trips_through_pillow(tmp_path):
+    """Both kinds of image, flat runs and noise, odd sizes, and the flipped read-only views a frame
+    holds come back from Pillow as written; the bytes depend on the pixels only."""
+    rng = np.random.default_rng(5)
+    rgb = rng.integers(0, 256, (37, 51, 3), dtype=np.uint8)
+    rgb[:20] = (200, 210, 220)  # a flat background
+    grey = rng.integers(0, 65536, (29, 13), dtype=np.uint16)
+    grey[5:] = 0
+    flipped = np.frombuffer(rgb.tobytes(), np.uint8).reshape(rgb.shape)[::-1]
+    for k, image in enumerate((rgb, grey, flipped, grey[::-1], grey.T)):
+        path = tmp_path / f"{k}.png"
+        path.write_bytes(encode(image))
+        np.testing.assert_array_equal(read(path), image)
+        assert encode(np.ascontiguousarray(image)) == path.read_bytes()
+    with pytest.raises(ValueError):
+        encode(np.zeros((4, 4), np.float32))
 
 
 # -- labels against pixels --------------------------------------------------------------------------

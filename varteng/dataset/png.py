@@ -1,10 +1,18 @@
-"""A small PNG encoder for label images: 8-bit RGB and 16-bit grey, every row with the "Up"
-filter (one numpy subtraction) and zlib at a low level.
+"""A small PNG encoder for dataset images: 8-bit RGB and 16-bit grey, one filter for every row
+and zlib at level 1.
 
 Pillow's encoder tries every filter on every row, which costs several times more than the frame
-takes to render; the labels compress well with "Up" alone. The bytes are a function of the pixels
-only (zlib is deterministic), so the same frame gives the same file on any worker. Any PNG
-reader opens the result (a dataset's images are read back with Pillow in the tests).
+takes to render. Measured on the dataset benchmark's frames (640×480, one humanoid; zlib level 1,
+CPU time per image, 2026-12-15 under load ~7): the RGB image with no filter ("None") and zlib's
+default strategy takes 6.7 ms for 67 KiB, where "Up" took 11.7 ms for 79 KiB (a rendered image's
+flat floor and background repeat byte for byte, which deflate's matches find without a filter);
+the 16-bit depth and mask with "Up" (one numpy subtraction) and the run-length strategy take
+3.4 ms for 14 KiB and 3.0 ms for 3 KiB (Up with the default strategy: 3.8 ms, 16 KiB and
+2.6 ms, 6 KiB). Level 6 would make the RGB file ~15 % smaller for several times the time.
+
+The bytes are a function of the pixels only (zlib is deterministic), so the same frame gives the
+same file on any worker. Any PNG reader opens the result (a dataset's images are read back with
+Pillow in the tests).
 """
 
 from __future__ import annotations
@@ -16,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 LEVEL = 1  # zlib level: 1 is several times faster than 6 and within ~15 % of its size here
+NONE, UP = 0, 2  # PNG row filters
 
 
 def _chunk(kind: bytes, data: bytes) -> bytes:
@@ -26,21 +35,25 @@ def encode(image: np.ndarray, level: int = LEVEL) -> bytes:
     """PNG bytes of ``image``: (H, W, 3) uint8 (RGB) or (H, W) uint16 (grey, stored big-endian)."""
     a = np.asarray(image)
     if a.ndim == 3 and a.shape[2] == 3 and a.dtype == np.uint8:
-        depth, colour = 8, 2
+        depth, colour, row_filter, strategy = 8, 2, NONE, zlib.Z_DEFAULT_STRATEGY
         rows = a.reshape(a.shape[0], -1)
     elif a.ndim == 2 and a.dtype == np.uint16:
-        depth, colour = 16, 0
-        rows = a.astype(">u2").view(np.uint8).reshape(a.shape[0], -1)
+        depth, colour, row_filter, strategy = 16, 0, UP, zlib.Z_RLE
+        rows = np.ascontiguousarray(a, dtype=">u2").view(np.uint8).reshape(a.shape[0], -1)
     else:
         raise ValueError(f"cannot encode an image of shape {a.shape} and type {a.dtype}")
     h, w = a.shape[:2]
     filtered = np.empty((h, rows.shape[1] + 1), np.uint8)
-    filtered[:, 0] = 2  # Up: each byte minus the byte above it (the first row: minus 0)
-    filtered[0, 1:] = rows[0]
-    np.subtract(rows[1:], rows[:-1], out=filtered[1:, 1:], dtype=np.uint8)
+    filtered[:, 0] = row_filter
+    if row_filter == UP:  # each byte minus the byte above it (the first row: minus 0)
+        filtered[0, 1:] = rows[0]
+        np.subtract(rows[1:], rows[:-1], out=filtered[1:, 1:], dtype=np.uint8)
+    else:
+        filtered[:, 1:] = rows
+    z = zlib.compressobj(level, zlib.DEFLATED, 15, 8, strategy)
+    data = z.compress(filtered) + z.flush()
     ihdr = struct.pack(">IIBBBBB", w, h, depth, colour, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", zlib.compress(filtered.tobytes(), level))
-            + _chunk(b"IEND", b""))
+    return b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", data) + _chunk(b"IEND", b"")
 
 
 def write(path: str | Path, image: np.ndarray) -> None:
