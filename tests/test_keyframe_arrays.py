@@ -142,3 +142,12 @@ def test_bulk_root_keys_equal_one_by_one():
         curves.root_keys(t, p, np.zeros((3, 4)))
     with pytest.raises(VartengError, match="finite"):
         curves.root_keys(t, np.full((3, 3), math.inf))
+
+
+def test_array_times_are_snapped_to_the_grid_as_keys_are():
+    t = [0.0, 1.0 / 120.0, 0.1 * 3, 2.0000004]
+    ch = Channel.from_arrays(t, [0.5] * 4)
+    assert ch.times.tolist() == [Key(x, 0.5).time for x in t] == [0.0, 0.008333, 0.3, 2.0]
+    assert [k.time for k in curves.root_keys(np.array(t), np.zeros((4, 3)))] == ch.times.tolist()
+    with pytest.raises(VartengError, match="increase"):  # two times on one grid point
+        Channel.from_arrays([0.0, 1.0, 1.0000004], [0.5] * 3)

@@ -580,8 +580,8 @@ def read_action(path: str | os.PathLike[str], scene=None, scale: float = 1.0):
     # the file's own scene has -180..180 ranges; a scene with other ranges maps (and clamps) too
     lo, hi = sk.lo[dof_idx], sk.hi[dof_idx]
     pos = np.clip((ang - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
-    # frame i at i / rate: the tick times of a player running at the file's rate (a step segment
-    # across the ±180° seam then switches exactly on a tick, not an ulp after it)
+    # frame i at i / rate, the tick times of a player running at the file's rate, then snapped to
+    # the 1e-6 s grid of every key time (limits.TIME_GRID; the channel does it)
     times = np.arange(b.frames) / (1.0 / b.frame_time)
     from .curves import dense_action
 

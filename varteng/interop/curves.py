@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import VartengError
 from ..runtime import interp
 from ..runtime.keyframe import Channel, Key, KeyframeAction, Settings
-from ..runtime.keyframe.model import NO_INTERPOLATION
+from ..runtime.keyframe.model import NO_INTERPOLATION, snap_times
 from ..runtime.root import IDENTITY, MAX_POSITION, RootKey, RootTrack, rigid_matrix
 
 
@@ -63,10 +63,11 @@ def dense_action(name: str, times: np.ndarray, values: np.ndarray, dof_names: li
 
 def root_keys(times: np.ndarray, position: np.ndarray, rotation: np.ndarray | None = None) -> list[RootKey]:
     """Root keys at ``times`` (N,) s of ``position`` (N, 3) m and ``rotation`` (N, 4) quaternions
-    x y z w (None: identity), checked as :class:`RootKey` checks one key — finite, time >= 0,
+    x y z w (None: identity), checked as :class:`RootKey` checks one key — finite, time >= 0 (and
+    snapped to the time grid),
     positions within MAX_POSITION, rotations of non-zero norm, normalised — but in numpy for all
     at once; the keys are then made without checking each again (a capture has thousands)."""
-    t = np.asarray(times, dtype=np.float64).reshape(-1)
+    t = snap_times(np.asarray(times, dtype=np.float64).reshape(-1))  # on the grid, as RootKey's
     n = t.size
     p = np.asarray(position, dtype=np.float64).reshape(n, 3)
     q = np.broadcast_to(IDENTITY, (n, 4)) if rotation is None else np.asarray(rotation, dtype=np.float64)

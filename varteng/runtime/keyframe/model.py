@@ -108,6 +108,17 @@ class Settings:
 NO_INTERPOLATION = -1  # the code of a key whose interpolation is inherited (None)
 
 
+_GRID_STEPS = round(1.0 / limits.TIME_GRID)
+
+
+def snap_times(t: np.ndarray) -> np.ndarray:
+    """:func:`varteng.limits.snap_time` of every element of ``t`` (seconds; a new array): the
+    nearest point of the :data:`~varteng.limits.TIME_GRID`, the same floats as the scalar
+    function gives (both round half to even)."""
+    t = np.asarray(t, dtype=np.float64)
+    return np.where(np.abs(t) < 1e15, np.round(t * _GRID_STEPS) / _GRID_STEPS + 0.0, t)
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     a = np.ascontiguousarray(a)
     a.flags.writeable = False
@@ -235,13 +246,14 @@ class Channel:
     @classmethod
     def from_arrays(cls, times, values, interpolation=None, settings: Settings | None = None,
                     **params) -> Channel:
-        """A channel of ``times`` (K,) seconds, strictly increasing in [0, MAX_TIME], and
+        """A channel of ``times`` (K,) seconds (snapped to the time grid, as :class:`Key` snaps its
+        time), strictly increasing in [0, MAX_TIME], and
         ``values`` (K,) normalised positions in [0, 1]; ``interpolation``: None (every key
         inherits), one type name for all keys, a name (or None) per key, or int8 codes
         (:class:`KeyArrays`); ``params``: tangent parameters (:data:`KEY_PARAMS`) per key, (K,)
         arrays with NaN where a key sets none. Checked in numpy (a VartengError names the first
         bad key); the arrays are copied."""
-        t = np.array(times, dtype=np.float64).reshape(-1)
+        t = snap_times(np.asarray(times, dtype=np.float64).reshape(-1))  # on the time grid, as a Key's
         v = np.array(values, dtype=np.float64).reshape(-1)
         K = t.shape[0]
         if K == 0 or v.shape != (K,):
