@@ -326,7 +326,8 @@ def test_dragging_a_key_in_the_curve_editor_moves_it_in_time_and_value(ui):
     assert len(keys) == len(times) and len(moved) == 1
     k1 = moved[0]
     assert k1.time > k0.time and k1.value > k0.value + 0.01
-    assert k1.time * 60 == pytest.approx(round(k1.time * 60), abs=1e-4)     # snapped to a tick
+    ticks = (k1.time - k0.time) * 60                                     # moved by whole ticks
+    assert ticks == pytest.approx(round(ticks), abs=1e-4)
     assert KeyRef("L_armJoint", "FLEX", k1.time) in ed.selected_keys
     ed.seek(k1.time)                                     # and the player plays it there
     assert ed.pose[ed.skeleton.dof_index("L_armJoint", "FLEX")] == pytest.approx(k1.value, abs=1e-9)

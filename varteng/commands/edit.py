@@ -23,6 +23,12 @@ def register(sub) -> None:
     p.add_argument("--select", metavar="JOINT", help="select this joint")
     p.add_argument("--watch", action="store_true", help="reload the action file when it changes on disk")
     p.add_argument("--frames", type=int, default=0, metavar="N", help="close the window after N frames")
+    p.add_argument("--replay", metavar="EVENTS.json",
+                   help="feed recorded mouse and keyboard events (window pixels, times; see "
+                        "varteng.editor.replay) to the editor, then exit; in a window when a display "
+                        "is set ($DISPLAY), else headless")
+    p.add_argument("--headless", action="store_true", help="with --replay: use the headless frame even with a display")
+    p.add_argument("--save", metavar="OUT.xml", help="after --replay (or --screenshot): save the action to OUT.xml")
     p.set_defaults(func=run)
 
 
@@ -52,27 +58,37 @@ def run(args) -> int:
     size = parse_size(args.size)
     if not math.isfinite(args.at) or args.at < 0:
         raise VartengError(f"--at must be a time >= 0 in seconds (got {args.at})")
+    if args.screenshot and Path(args.screenshot).suffix.lower() != ".png":
+        raise VartengError(f"cannot write '{Path(args.screenshot).name}': the screenshot must be a .png")
+    if args.headless and not args.replay:
+        raise VartengError("--headless goes with --replay")
+    events = None
+    if args.replay:
+        from ..editor.replay import load_events
+
+        events = load_events(args.replay, size)  # checked whole before the editor starts
     scene, action = inputs(args.scene, args.action)
     if action is not None and not Path(action).is_file():
         raise VartengError("action file not found", action)
     from ..editor.recent import default_path
 
     # the window keeps the recent-files list in the user's config folder; a screenshot touches nothing
-    recent = None if args.screenshot else default_path()
-    editor = Editor(scene, action, watch=args.watch and not args.screenshot, recent=recent)
+    scripted = bool(args.screenshot or args.replay)
+    recent = None if scripted else default_path()
+    editor = Editor(scene, action, watch=args.watch and not scripted, recent=recent)
     try:
         if args.select:
             editor.select(args.select)
         editor.seek(args.at)
+        if events is not None:
+            return _replay(editor, events, size, args)
         if args.screenshot:
             from ..editor.app import screenshot
 
             out = Path(args.screenshot)
-            if out.suffix.lower() != ".png":
-                raise VartengError(f"cannot write '{out.name}': the screenshot must be a .png")
             screenshot(editor, out, size)
             print(f"wrote {out} ({size[0]}x{size[1]}, t = {editor.time:g} s)")
-            return 0
+            return _save(editor, args.save)
         from ..editor.app import run_window
 
         n = run_window(editor, size, args.frames)
@@ -80,3 +96,28 @@ def run(args) -> int:
         return 0
     finally:
         editor.close()
+
+
+def _replay(editor, events, size, args) -> int:
+    import os
+
+    from ..editor.app import run_replay
+
+    window = bool(os.environ.get("DISPLAY")) and not args.headless
+    n = run_replay(editor, events, size, window=window, screenshot=args.screenshot)
+    where = "window" if window else "headless frame"
+    print(f"replayed {len(events)} events in {n} frames ({where}); t = {editor.time:g} s")
+    if editor.error:
+        print(f"status: {editor.error}")
+    if args.screenshot:
+        print(f"wrote {args.screenshot}")
+    return _save(editor, args.save)
+
+
+def _save(editor, out: str | None) -> int:
+    if out is None:
+        return 0
+    if not editor.save(out, "keyframe"):
+        raise VartengError(editor.error or "not saved", out)
+    print(f"saved {out}")
+    return 0

@@ -7,13 +7,18 @@ a status line and the file dialogs. Every widget calls the command layer
 it a GLFW window (input fed to ImGui from GLFW callbacks), :func:`screenshot` an EGL framebuffer
 for one frame written to a PNG.
 
-Keys (when no text field has the keyboard): Space play/pause, Left/Right one tick back/forward,
+Keys (when no text field has the keyboard): Space play/pause, Left/Right one tick back/forward
+(with keys selected: Left/Right nudge them one tick, Up/Down 0.01 in value; Shift: ten times),
 Home start, K key the selected joint, Shift+K key the whole body, Delete delete the selected keys,
 Ctrl+C/Ctrl+V copy/paste keys, Ctrl+Z undo, Ctrl+Y or Ctrl+Shift+Z redo, Ctrl+S save, Ctrl+O open,
 I toggle IK mode, S toggle the skeleton overlay, F frame the curves, Esc clear the key selection.
 Mouse in the 3D view: click a body part to select its joint; drag the selected joint to turn its
 DOFs (horizontal: FLEX, vertical: ADDUCT, with Shift: TWIST) or, in IK mode, to pull it; drag
-elsewhere to orbit, right/middle drag to pan, wheel to zoom.
+elsewhere to orbit, right/middle drag to pan, wheel to zoom. Timeline and curve editor: a click
+picks the nearest key (or key column) within a few pixels, and pressing on it drags it (and every
+other selected key) at once; Shift+click adds or removes keys; a drag from empty space selects
+the keys inside its box; the curves follow a drag as it happens. In the curve editor the middle
+button pans, the right one zooms to a box, the wheel zooms.
 """
 
 from __future__ import annotations
@@ -48,6 +53,9 @@ class App:
         self.size = (int(size[0]), int(size[1]))
         self._imgui_ctx = imgui.create_context()
         self._implot_ctx = implot.create_context()
+        # the left button picks, drags and box-selects keys in the curve editor: ImPlot pans with
+        # the middle button (the right one still zooms to a box, the wheel zooms)
+        implot.get_input_map().pan = imgui.MouseButton_.middle
         io = imgui.get_io()
         io.set_ini_filename("")  # the layout is built in code: the same every start, and headless
         io.config_flags |= imgui.ConfigFlags_.docking_enable
@@ -113,12 +121,18 @@ class App:
         self.frames += 1
 
     def run_safely(self, fn, *args, **kw):
-        """Call a command; a refused one leaves its message in the status line."""
+        """Call a command; a refused one leaves its message in the status line, and one that
+        succeeds clears the message of an earlier failure."""
+        ed = self.editor
+        before = ed.error
         try:
-            return fn(*args, **kw)
+            out = fn(*args, **kw)
         except VartengError as e:
-            self.editor.error = str(e)
+            ed.error = str(e)
             return None
+        if ed.error is before:  # (open and save report a failure in error instead of raising)
+            ed.error = None
+        return out
 
     def _dockspace(self) -> None:
         imgui = self.imgui
@@ -242,15 +256,13 @@ class App:
             self.ask_open()
 
     def _plain_shortcut(self, pressed, K, shift: bool) -> None:
-        ed = self.editor
+        ed, run = self.editor, self.run_safely
         if pressed(K.space):
-            ed.toggle_play()
-        elif pressed(K.right_arrow, True):
-            ed.step(1)
-        elif pressed(K.left_arrow, True):
-            ed.step(-1)
+            run(ed.toggle_play)
+        elif self._arrows(pressed, K, shift):
+            pass
         elif pressed(K.home):
-            ed.seek(0.0)
+            run(ed.seek, 0.0)
         elif pressed(K.k):
             self.run_safely(ed.key, whole_body=shift)
         elif pressed(K.delete) and ed.selected_keys:
@@ -263,6 +275,24 @@ class App:
             self.curves.frame_all()
         elif pressed(K.escape):
             ed.selected_keys.clear()
+
+    def _arrows(self, pressed, K, shift: bool) -> bool:
+        """Arrow keys: with keys selected, nudge them (Left/Right one tick in time, Up/Down 0.01
+        in value; Shift: ten times as far); else Left/Right step one tick. True if one was used."""
+        ed, run = self.editor, self.run_safely
+        n = 10 if shift else 1
+        if ed.selected_keys:
+            for k, ticks, dv in ((K.right_arrow, n, 0.0), (K.left_arrow, -n, 0.0),
+                                 (K.up_arrow, 0, 0.01 * n), (K.down_arrow, 0, -0.01 * n)):
+                if pressed(k, True):
+                    run(ed.nudge, ticks, dv)
+                    return True
+            return False
+        for k, ticks in ((K.right_arrow, n), (K.left_arrow, -n)):
+            if pressed(k, True):
+                run(ed.step, ticks)
+                return True
+        return False
 
     def ask_open(self) -> None:
         self._open_dialog = True
@@ -407,3 +437,50 @@ def run_window(editor: Editor, size: tuple[int, int] = (1280, 800), frames: int 
         finally:
             app.release()
     return app.frames
+
+
+def run_replay(editor: Editor, events: list, size: tuple[int, int], window: bool = False,
+               screenshot: Path | str | None = None) -> int:
+    """Feed recorded ``events`` (:func:`varteng.editor.replay.load_events`) to the editor's
+    interface of ``size`` pixels, in a real GLFW window (``window``: through its input callbacks;
+    needs an X server, e.g. Xvfb) or the headless EGL frame, then write the last frame to
+    ``screenshot`` (PNG) if given. Returns the number of frames drawn."""
+    from ..render import save_image
+    from .replay import GlfwSink, ImGuiSink, replay
+
+    if window:
+        from ..render import Window
+        from ..render.context import read_pixels
+        from .glfw_input import ImGuiInput
+
+        with Window(size, title="varteng edit (replay)") as win:
+            app = App(editor, win.ctx, win.size)
+            shot: list = []
+            try:
+                inp = ImGuiInput(win, app)
+
+                def draw(dt: float) -> None:
+                    app.size = tuple(win.size)
+                    app.frame(dt, win.begin())
+                    if screenshot is not None:
+                        shot[:] = [read_pixels(win.ctx, win.fbo)]
+                    win.swap()
+
+                n = replay(events, GlfwSink(inp), draw, lambda: app.quit)
+            finally:
+                app.release()
+        if screenshot is not None and shot:
+            save_image(Path(screenshot), shot[0])
+        return n
+    from ..render import Offscreen
+
+    with Offscreen(size) as surf:
+        app = App(editor, surf.ctx, size)
+        try:
+            n = replay(events, ImGuiSink(app.imgui), lambda dt: app.frame(dt, surf.fbo), lambda: app.quit)
+            img = surf.read()
+        finally:
+            app.release()
+    if screenshot is not None:
+        save_image(Path(screenshot), img)
+    return n

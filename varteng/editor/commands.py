@@ -278,11 +278,22 @@ class Editor:
             self.selected_keys.clear()
         self.selected_keys.add(ref)
 
-    def select_keys(self, refs: Iterable[KeyRef]) -> None:
+    def select_keys(self, refs: Iterable[KeyRef], add: bool = False) -> None:
+        """Select ``refs`` (``add``: to the keys already selected, as Shift does)."""
         refs = list(refs)
         for r in refs:
             self.key_at(r)
-        self.selected_keys = set(refs)
+        self.selected_keys = (self.selected_keys if add else set()) | set(refs)
+
+    def toggle_keys(self, refs: Iterable[KeyRef]) -> None:
+        """Shift+click on keys: select them, or deselect them if all were selected."""
+        refs = set(refs)
+        for r in refs:
+            self.key_at(r)
+        if refs and refs <= self.selected_keys:
+            self.selected_keys -= refs
+        else:
+            self.selected_keys |= refs
 
     def keys_at(self, joint: str | int, time: float) -> list[KeyRef]:
         """The keys of ``joint``'s DOFs at ``time`` (a mark on its timeline track)."""
@@ -472,6 +483,58 @@ class Editor:
         if refs is None or set(rs) <= self.selected_keys | set(new):
             self.selected_keys = (self.selected_keys - set(rs)) | set(new)
         return new
+
+    def drag_keys(self, refs: Iterable[KeyRef] | None, dt: float = 0.0, dv: float = 0.0,
+                  label: str = "move") -> list[KeyRef]:
+        """Move keys (default: the selected ones) together by ``dt`` seconds (snapped to the
+        grid) and ``dv`` in value (each clamped to [0, 1]): a drag in the curve editor or an arrow
+        key. One undo step (``label`` names it); refused as a whole (nothing changes) if a key
+        would land on another key of its DOF, before 0 s or after the duration. The selection
+        follows."""
+        rs = self._refs(refs)
+        ops = self.drag_ops(rs, dt, dv)
+        was = set(rs) & self.selected_keys
+        self._do(f"{label} {len(rs)} key{'s' * (len(rs) != 1)}", ops)
+        new = [KeyRef(r.joint, r.dof, key_time(r.time + float(dt))) for r in rs]
+        self.selected_keys = (self.selected_keys - set(rs)) | {n for r, n in zip(rs, new, strict=True)
+                                                                if r in was or refs is None}
+        return new
+
+    def drag_ops(self, refs: Iterable[KeyRef], dt: float, dv: float) -> list[Op]:
+        """The edit operations of :meth:`drag_keys` (for a preview; nothing is applied)."""
+        rs = list(refs)
+        dt, dv = float(dt), float(dv)
+        if not (math.isfinite(dt) and math.isfinite(dv)):
+            raise VartengError(f"cannot move keys by {dt!r} s and {dv!r}")
+        moved = [(r, key_time(r.time + dt)) for r in rs]
+        for r, nt in moved:
+            if nt < 0:
+                raise VartengError(f"{r.joint}.{r.dof}: the key at {r.time} s would move before 0 s")
+        moved.sort(key=lambda m: m[0].time, reverse=dt > 0)  # as in move_keys: never onto each other
+        ops: list[Op] = [("move", r.joint, r.dof, r.time, nt) for r, nt in moved if nt != r.time]
+        if dv:
+            for r, nt in moved:
+                k = self.key_at(r)
+                v = min(max(k.value + dv, 0.0), 1.0)
+                if v != k.value:
+                    ops.append(("set", r.joint, r.dof, nt, replace(k, time=nt, value=v)))
+        return ops
+
+    def nudge(self, ticks: int = 0, dv: float = 0.0) -> list[KeyRef]:
+        """The arrow keys on selected keys: move them ``ticks`` ticks of the player's clock in
+        time and ``dv`` in value (one undo step)."""
+        return self.drag_keys(None, ticks / self.player.rate, dv)
+
+    def preview(self, ops: list[Op]):
+        """``(action, clip)``: a copy of the action with ``ops`` applied, compiled (what the
+        action would play if the drag under way were released now), or None if the edit would be
+        refused. The action itself does not change."""
+        act = self.action.copy()
+        try:
+            apply_all(act, ops)
+            return act, act.compile(self.skeleton)
+        except VartengError:
+            return None
 
     def move_key(self, ref: KeyRef, time: float | None = None, value: float | None = None) -> KeyRef:
         """Drag one key to ``time`` and/or ``value`` (the curve editor); one undo step."""

@@ -12,6 +12,7 @@ NAME_W = 118.0
 ROW = 17.0
 RULER = 20.0
 MARK = 5.0
+CLICK_PIXELS = 3.0  # a press and release closer than this is a click, not a drag
 
 
 class Timeline:
@@ -19,12 +20,14 @@ class Timeline:
         self.app = app
         self.ed = app.editor
         self.only_selected = False
-        self._drag: tuple | None = None   # ("scrub",) | ("keys", t0) | ("delay"|"advance", joint, dof, t0)
+        # ("scrub",) | ("keys", grabbed refs, shift) | ("delay"|"advance", joint, dof, v0) | ("box", x, y, shift)
+        self._drag: tuple | None = None
         self._press_x = 0.0
         self._speed: float | None = None
         self._scrolled_for: int | None = None  # the selection the track list last scrolled to
         self.geom = (0.0, 0.0, 1.0)      # x of time 0, pixels per second, top y
         self.hits: list[tuple[float, float, tuple]] = []  # (x, y, what) of the marks drawn last frame
+        self.box_rect: tuple[float, float, float, float] | None = None  # the box being dragged (pixels)
         self._top = 0.0                   # screen y of the ruler (the visible top of the tracks)
         self._marks: dict[str, list] = {}  # joint -> [(time, keys there)], for the action version below
         self._marks_for: tuple | None = None
@@ -162,7 +165,7 @@ class Timeline:
                     chosen = any(r in sel for r in refs)
                     x = self.x_of(t + (drag_dt if chosen else 0.0))
                     _diamond(dl, V2, x, y, MARK + (1 if chosen else 0), c_sel if chosen else c_mark)
-                    self.hits.append((self.x_of(t), y, ("mark", joint, t)))
+                    self.hits.append((self.x_of(t), y, ("mark", joint, t, refs)))
             else:
                 a = ed.action.resolve(joint, dof, "delay") or 0.0
                 b = ed.action.resolve(joint, dof, "advance") or 0.0
@@ -189,6 +192,9 @@ class Timeline:
         # playhead
         xh = self.x_of(ed.time)
         dl.add_line(V2(xh, origin.y), V2(xh, origin.y + height), c_head, 2.0)
+        if self.box_rect is not None:
+            x0, y0, x1, y1 = self.box_rect
+            dl.add_rect(V2(x0, y0), V2(x1, y1), c_text)
         self._mouse(imgui, hovered, origin)
 
     def _joint_marks(self, joint: str) -> list:
@@ -228,8 +234,11 @@ class Timeline:
             return
         if self._drag[0] == "scrub" and imgui.is_mouse_down(0):
             ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+        if self._drag[0] == "box":
+            x0, y0 = self._drag[1:3]
+            self.box_rect = (min(x0, m.x), min(y0, m.y), max(x0, m.x), max(y0, m.y))
         if not imgui.is_mouse_down(0):
-            self._release(imgui)
+            self._release(imgui, origin)
 
     def _press(self, io, m, origin) -> None:
         """A click at mouse position ``m``: scrub, pick marks or a delay handle, or select a row."""
@@ -239,35 +248,57 @@ class Timeline:
         if m.y < self._top + RULER:
             self._drag = ("scrub",)
         elif hit is not None and hit[0] == "mark":
-            _, joint, t = hit
-            refs = ed.keys_at(joint, t)
-            if not io.key_shift and not any(r in ed.selected_keys for r in refs):
-                ed.selected_keys.clear()
-            ed.selected_keys.update(refs)
+            # the nearest mark within a few pixels (see _hit): its keys, found by identity
+            _, joint, _, refs = hit
+            if io.key_shift:
+                ed.toggle_keys(refs)      # Shift+click adds the mark's keys, or takes them out
+            elif not any(r in ed.selected_keys for r in refs):
+                ed.select_keys(refs)
             ed.select(joint)
-            self._drag = ("keys",)
+            # pressed on a selected mark: the drag moves every selected key, at once
+            self._drag = ("keys", refs, io.key_shift) if set(refs) <= ed.selected_keys else None
         elif hit is not None:
             kind, joint, dof = hit
             v0 = ed.action.resolve(joint, dof, kind) or 0.0
             self._drag = (kind, joint, dof, v0)
+        elif m.x >= self.geom[0]:
+            self._drag = ("box", m.x, m.y, io.key_shift)  # a click here, or a box selection
         else:
-            if not io.key_shift:
-                ed.selected_keys.clear()
-            row = int((m.y - origin.y - RULER) // ROW)
-            rows = self.rows()
-            if 0 <= row < len(rows):
-                ed.select(rows[row][0])
-            if m.x >= self.geom[0]:
-                ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+            self._click_row(m, origin, io.key_shift)
 
-    def _release(self, imgui) -> None:
+    def _click_row(self, m, origin, shift: bool) -> None:
+        """A click (no drag) off the marks: select the row's joint and move the playhead there."""
+        ed = self.ed
+        if not shift:
+            ed.selected_keys.clear()
+        row = int((m.y - origin.y - RULER) // ROW)
+        rows = self.rows()
+        if 0 <= row < len(rows):
+            ed.select(rows[row][0])
+        if m.x >= self.geom[0]:
+            ed.seek(self.snap(max(self.t_of(m.x), 0.0)))
+
+    def _release(self, imgui, origin) -> None:
         """The button went up: finish the drag under way."""
         ed, app = self.ed, self.app
         kind = self._drag[0]
+        m = imgui.get_io().mouse_pos
         if kind == "keys":
             dt = self._drag_dt(imgui)
             if dt and ed.selected_keys:
                 app.run_safely(ed.move_keys, None, dt)
+            elif abs(m.x - self._press_x) < CLICK_PIXELS and not self._drag[2]:
+                ed.select_keys(self._drag[1])  # a click on a selected mark: only its keys
+        elif kind == "box":
+            _, x0, y0, shift = self._drag
+            self.box_rect = None
+            if abs(m.x - x0) + abs(m.y - y0) < CLICK_PIXELS:
+                self._click_row(m, origin, shift)
+            else:
+                bx0, bx1, by0, by1 = min(x0, m.x), max(x0, m.x), min(y0, m.y), max(y0, m.y)
+                refs = [r for hx, hy, what in self.hits if what[0] == "mark"
+                        and bx0 <= hx <= bx1 and by0 - MARK <= hy <= by1 + MARK for r in what[3]]
+                ed.select_keys(refs, add=shift)
         elif kind in ("delay", "advance"):
             v = self._handle_value(imgui)
             if v != self._drag[3]:
