@@ -2,6 +2,10 @@
 as ``benchmarks/RESULTS.md``, each figure beside its target with a met/missed mark.
 
     python benchmarks/format.py results.json > benchmarks/RESULTS.md
+
+``varteng bench --md benchmarks/RESULTS.md --only tick`` rewrites only the sections it ran
+(:func:`merge`): the others, and sections written by hand (``## ...`` headings no benchmark
+writes), stay as they were. Each section says when and under what load it was measured.
 """
 
 from __future__ import annotations
@@ -94,8 +98,8 @@ def markdown(res: dict) -> str:
     out += [f"- {line}" for line in header_lines(res)]
     misses = []
     for s in res["sections"]:
-        out += ["", f"## {s['title']}", "", "| figure | median | min – max | target | |",
-                "|---|---:|---:|---|---|"]
+        out += ["", f"## {s['title']}", "", _provenance(res), "",
+                "| figure | median | min – max | target | |", "|---|---:|---:|---|---|"]
         for f in s["figures"]:
             if f["status"] != "ok":
                 out.append(f"| {f['label']} | — | — | {_target(f)} | {f['status']}: {f['note']} |")
@@ -108,12 +112,64 @@ def markdown(res: dict) -> str:
             rng = f"{num(f['min'])} – {num(f['max'])}"
             med = f"{num(f['median'])} {f['unit']}"
             out.append(f"| {f['label']} | {med} | {rng} | {_target(f)} | {verdict} |")
-    out += ["", "## Targets", ""]
-    targeted = [f for s in res["sections"] for f in s["figures"] if f.get("target")]
-    met = sum(1 for f in targeted if f.get("met"))
-    out.append(f"{met} of {len(targeted)} targeted figures met"
-               + (f"; missed: {', '.join(f['label'] for f in misses)}." if misses else "."))
+    out += ["", TARGETS, "", _targets_line(misses, [f for s in res["sections"] for f in s["figures"]
+                                                   if f.get("target")])]
     return "\n".join(out) + "\n"
+
+
+TARGETS = "## Targets"
+
+
+def _provenance(res: dict) -> str:
+    h = res["header"]
+    load = f", load average {', '.join(map(str, h['load_average']))}" if h.get("load_average") else ""
+    return f"_Measured {h['date']}{load}._"
+
+
+def _targets_line(misses: list, targeted: list) -> str:
+    met = sum(1 for f in targeted if f.get("met"))
+    return (f"{met} of {len(targeted)} targeted figures met"
+            + (f"; missed: {', '.join(f['label'] for f in misses)}." if misses else "."))
+
+
+def _split(md: str) -> tuple[str, list[tuple[str, str]]]:
+    """The text before the first ``## `` heading, and (heading, text) per section in order."""
+    parts = md.split("\n## ")
+    return parts[0], [("## " + p.split("\n", 1)[0], p) for p in parts[1:]]
+
+
+def _targets_in(sections: list[tuple[str, str]]) -> str:
+    """The Targets line recounted over every table row with a target in ``sections``."""
+    met, missed = 0, []
+    for _, text in sections:
+        for row in text.splitlines():
+            cells = [c.strip() for c in row.strip().strip("|").split("|")]
+            if len(cells) != 5 or not cells[3] or cells[3] == "target" or set(cells[3]) <= set("-:"):
+                continue
+            if cells[4].startswith("**missed**"):
+                missed.append(cells[0])
+            elif cells[4].startswith("met"):
+                met += 1
+    total = met + len(missed)
+    return (f"{met} of {total} targeted figures met"
+            + (f"; missed: {', '.join(missed)}." if missed else "."))
+
+
+def merge(old: str, res: dict) -> str:
+    """``old`` (a RESULTS.md) with the sections of ``res`` replaced or appended; every other
+    section kept as it was; the Targets line recounted over the whole file."""
+    head, old_sections = _split(old)
+    _, new_sections = _split(markdown(res))
+    fresh = {h: t for h, t in new_sections if h != TARGETS}
+    merged: list[tuple[str, str]] = []
+    for h, t in old_sections:
+        if h == TARGETS:
+            continue
+        merged.append((h, fresh.pop(h, t)))
+    merged += list(fresh.items())
+    body = [t.rstrip("\n") for _, t in merged]
+    out = head.rstrip("\n") + "\n\n## " + "\n\n## ".join(body)
+    return out + f"\n\n{TARGETS}\n\n{_targets_in(merged)}\n"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -102,6 +102,22 @@ def test_markdown_marks_met_missed_and_missing():
     assert "MISSED" in text and "not available" in text and "cpu:" in text
 
 
+def test_merge_rewrites_only_the_sections_that_ran():
+    """``--md`` into an existing RESULTS.md replaces the sections of this run and keeps the rest:
+    other benchmark sections and sections written by hand."""
+    old = ("# varteng benchmark results\n\nintro\n\n## Forward kinematics\n\nold fk table\n\n"
+           "## Loading\n\n| figure | median | min – max | target | |\n|---|---:|---:|---|---|\n"
+           "| load | 9 ms | 8 – 10 | ≤ 20 ms | met |\n\n"
+           "## Front door (by hand)\n\nkept as written\n\n## Targets\n\n9 of 9 targeted figures met.\n")
+    md = fmt.merge(old, _results())
+    assert "old fk table" not in md and "FK alone, 10,000" in md  # the section that ran: replaced
+    assert "| load | 9 ms" in md and "kept as written" in md and md.startswith("# varteng benchmark results\n\nintro")
+    assert md.index("## Forward kinematics") < md.index("## Loading") < md.index("## Front door")
+    assert md.count("## Targets") == 1 and md.rstrip().endswith("targeted figures met; missed: tick, 10,000.")
+    assert "2 of 3 targeted figures met" in md  # recounted over the whole file: load + FK met, tick missed
+    assert "_Measured " in md.split("## Forward kinematics")[1].split("## Loading")[0]
+
+
 def test_cli_bench_quick_writes_json_and_markdown(tmp_path):
     js, md = tmp_path / "r.json", tmp_path / "RESULTS.md"
     r = subprocess.run([sys.executable, "-m", "varteng", "bench", "--quick", "--only", "load", "tick",

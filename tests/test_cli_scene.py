@@ -15,10 +15,16 @@ def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
 
 
 def test_help_lists_commands():
+    from varteng.commands import SUMMARY
+
     r = run("--help")
     assert r.returncode == 0
-    for c in ("info", "validate", "demo"):
-        assert c in r.stdout
+    listed = {ln.split(None, 1)[0]: ln.split(None, 1)[1] for ln in r.stdout.split("commands:")[1].splitlines()
+              if ln.startswith("  ")}
+    assert listed == SUMMARY  # every command, each with its one-line help
+    for name in SUMMARY:  # and each one answers its own --help with its arguments
+        sub = run(name, "--help")
+        assert sub.returncode == 0 and f"usage: varteng {name}" in sub.stdout, sub.stderr
 
 
 def test_info_prints_the_tree_with_dofs():

@@ -58,7 +58,8 @@ def test_import_varteng_loads_nothing_heavy():
 
 def test_help_loads_no_heavy_module():
     code = ("import sys\nfrom varteng.cli import main\ntry:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
-            "print([m for m in ('numpy', 'lxml', 'numba', 'varteng.runtime', 'varteng.scene') if m in sys.modules])")
+            "print([m for m in sys.modules if m in ('numpy', 'lxml', 'numba', 'varteng.runtime', 'varteng.scene')"
+            " or m.startswith('varteng.commands.')])")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.stdout.strip().splitlines()[-1] == "[]", r.stdout + r.stderr
 

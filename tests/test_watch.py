@@ -64,3 +64,52 @@ def test_unchanged_content_is_not_reloaded_and_other_files_are_ignored(target):
         (target.parent / "other.xml").write_text('<a v="9"/>')
         time.sleep(0.2)
         assert w.poll() == []
+
+
+def test_the_watcher_never_dies_of_a_loader_bug(target):
+    """A loader that fails with something other than VartengError (a bug, an overflow deep in
+    a compile) is reported as a failed reload naming the file and the exception; the thread lives
+    on and the next valid save is loaded."""
+
+    def load(path):
+        v = load_root_attr(path)
+        if v == "overflow":
+            raise OverflowError("math range error")
+        if v == "bug":
+            return {}["missing"]
+        return v
+
+    with FileWatcher(target, load) as w:
+        for bad, name in (("overflow", "OverflowError"), ("bug", "KeyError")):
+            target.write_text(f'<a v="{bad}"/>')
+            r = w.wait()
+            assert len(r) == 1 and not r[0].ok
+            assert isinstance(r[0].error, VartengError)
+            assert name in str(r[0].error) and str(target) in str(r[0].error)
+        target.write_text('<a v="6"/>')
+        assert [x.value for x in w.wait()] == ["6"]
+
+
+def test_the_watcher_never_dies_of_its_callback(target):
+    """An ``on_reload`` callback that raises (the owner's swap failing) does not end watching:
+    the failure is queued as an outcome and later saves still arrive."""
+    calls = []
+
+    def on_reload(r):
+        calls.append(r.value)
+        if len(calls) == 1:
+            raise RuntimeError("swap failed")
+
+    with FileWatcher(target, load_root_attr, on_reload=on_reload) as w:
+        target.write_text('<a v="7"/>')
+        seen = []
+        deadline = time.monotonic() + 5
+        while not any(not x.ok for x in seen) and time.monotonic() < deadline:
+            seen += w.wait(0.2)
+        failed = [x for x in seen if not x.ok]
+        assert failed and "RuntimeError" in str(failed[0].error) and "swap failed" in str(failed[0].error)
+        target.write_text('<a v="8"/>')
+        deadline = time.monotonic() + 5
+        while "8" not in calls and time.monotonic() < deadline:
+            w.wait(0.2)
+        assert calls[-1] == "8"

@@ -6,63 +6,37 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import importlib.util
 import sys
 import warnings
 
+from .commands import SUMMARY
 from .errors import VartengError
 
-COMMANDS = ["info", "validate", "convert", "bake", "render", "play", "demo", "ik", "bench", "edit", "plot",
-            "export", "view", "dataset", "retarget", "reduce"]
 
-
-class _Sink:
-    """A parser that builds nothing (see :class:`_Names`)."""
-
-    def __getattr__(self, name: str):
-        return lambda *a, **k: self
-
-
-class _Names:
-    """Stands in for argparse's subparsers when the command line names no command: keeps each
-    command's one-line help for ``varteng --help`` and builds none of their arguments."""
-
-    def __init__(self) -> None:
-        self.helps: dict[str, str] = {}
-
-    def add_parser(self, name: str, **kw) -> _Sink:
-        self.helps[name] = kw.get("help") or ""
-        return _Sink()
+def _command_list() -> str:
+    width = max(map(len, SUMMARY)) + 2
+    lines = [f"  {name:<{width}}{text}" for name, text in SUMMARY.items()]
+    return "commands:\n" + "\n".join(lines) + "\n\n`varteng COMMAND --help` gives a command's arguments."
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
-    """The parser for ``argv``: every command's full arguments are built only when that command
-    is named (``varteng --help`` builds one line per command, so it answers at once)."""
-    ap = argparse.ArgumentParser(prog="varteng", description="Animate articulated bodies from V-ART files.")
+    """The parser for ``argv``: only the command it names is imported and gets its full arguments.
+    With no command (or an unknown one) the parser lists every command by its one-line help from
+    :data:`varteng.commands.SUMMARY` and builds none of them, so ``varteng --help`` answers at once."""
     from . import __version__
 
-    ap.add_argument("--version", action="version", version=f"varteng {__version__}")
-    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
-    sub.required = True
     args = sys.argv[1:] if argv is None else argv
     chosen = next((a for a in args if not a.startswith("-")), None)
-    modules = {}
-    for name in COMMANDS:
-        mod_name = f"varteng.commands.{name}"
-        if importlib.util.find_spec(mod_name) is not None:
-            modules[name] = importlib.import_module(mod_name)
-    names = _Names()
-    if chosen in modules:
-        modules[chosen].register(sub)
-    else:
-        for mod in modules.values():
-            mod.register(names)
-    if chosen not in modules and chosen in names.helps:  # registered by a module of another name
-        for mod in modules.values():
-            mod.register(sub)
-    elif chosen not in modules:  # no command (or an unknown one): names and one-line helps only
-        for name, text in names.helps.items():
-            sub.add_parser(name, help=text, add_help=False)
+    ap = argparse.ArgumentParser(prog="varteng", description="Animate articulated bodies from V-ART files.",
+                                 epilog=None if chosen in SUMMARY else _command_list(),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--version", action="version", version=f"varteng {__version__}")
+    if chosen not in SUMMARY:  # names only: an unknown command is refused with the list of choices
+        ap.add_argument("command", metavar="COMMAND", choices=list(SUMMARY), help="one of the commands below")
+        return ap
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    importlib.import_module(f"varteng.commands.{chosen}").register(sub)
     for p in sub.choices.values():  # every command reads files a scene names: the same opt-out
         p.add_argument("--allow-outside", action="store_true",
                        help="read mesh and material files outside the scene's folder (trusted scenes only)")

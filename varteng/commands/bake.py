@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("bake", help="bake an action to per-frame poses (.npz)")
+    p = sub.add_parser("bake", help=SUMMARY["bake"])
     p.add_argument("scene", help="V-ART scene file, or 'humanoid' for the built-in one")
     p.add_argument("action", help="action file (either format), or 'walk' for the built-in walk")
     p.add_argument("-o", "--output", required=True, help="output .npz (frames, times, fps, dof_names)")

@@ -13,12 +13,13 @@ from pathlib import Path
 from types import ModuleType
 
 from ..errors import VartengError
+from . import SUMMARY
 
 PACKAGE = "varteng_benchmarks"
 
 
 def register(sub) -> None:
-    p = sub.add_parser("bench", help="run the benchmark suite (benchmarks/) and print its table")
+    p = sub.add_parser("bench", help=SUMMARY["bench"])
     p.add_argument("--quick", action="store_true", help="fewer repeats (under 2 minutes)")
     p.add_argument("--json", metavar="OUT", help="write the results as JSON to OUT")
     p.add_argument("--md", metavar="OUT", help="write the results as Markdown (benchmarks/RESULTS.md) to OUT")
@@ -64,5 +65,7 @@ def run(args) -> int:
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=1, default=float) + "\n", encoding="utf-8")
     if args.md:
-        Path(args.md).write_text(fmt.markdown(res), encoding="utf-8")
+        md = Path(args.md)  # sections not run this time (and hand-written ones) are kept
+        text = fmt.merge(md.read_text(encoding="utf-8"), res) if md.is_file() else fmt.markdown(res)
+        md.write_text(text, encoding="utf-8")
     return 0

@@ -4,9 +4,11 @@ and the thesis' keyframe files; IN may also be an animation of another format (`
 
 from __future__ import annotations
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("convert", help="convert an action between the joint-mover and keyframe formats")
+    p = sub.add_parser("convert", help=SUMMARY["convert"])
     p.add_argument("input", help="action file (either format)")
     p.add_argument("-o", "--output", required=True, help="file to write")
     p.add_argument("--to", choices=("keyframe", "joint-mover"), default=None,

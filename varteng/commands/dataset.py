@@ -10,10 +10,11 @@ import sys
 from pathlib import Path
 
 from ..errors import VartengError
+from . import SUMMARY
 
 
 def register(sub) -> None:
-    p = sub.add_parser("dataset", help="render a labelled dataset from a TOML spec (or: dataset preview OUT -o PNG)",
+    p = sub.add_parser("dataset", help=SUMMARY["dataset"],
                        description=__doc__.split("\n\n")[0] + " Format and spec: README, section Datasets.")
     p.add_argument("target", nargs="+", metavar="SPEC.toml | preview OUT",
                    help="the spec to render, or 'preview' and a dataset folder")

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("demo", help="render the humanoid walking to out/walk.mp4 and out/walk.png")
+    p = sub.add_parser("demo", help=SUMMARY["demo"])
     p.add_argument("--out", default="out", help="folder for walk.mp4 and walk.png (default out/)")
     p.add_argument("--seconds", type=float, default=4.0, help="length in seconds (default 4)")
     p.add_argument("--parts", action="store_true", help="the capsule humanoid instead of the skinned one")

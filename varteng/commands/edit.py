@@ -8,10 +8,11 @@ import math
 from pathlib import Path
 
 from ..errors import VartengError
+from . import SUMMARY
 
 
 def register(sub) -> None:
-    p = sub.add_parser("edit", help="edit an action in a window (3D view, joint panel, timeline, curves)")
+    p = sub.add_parser("edit", help=SUMMARY["edit"])
     p.add_argument("scene", nargs="?", metavar="SCENE",
                    help="V-ART scene file (default: the built-in humanoid); an action file here means "
                         "the humanoid with that action")

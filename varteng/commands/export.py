@@ -7,11 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import VartengError
+from . import SUMMARY
 from .inputs import add_scene_args, load_inputs
 
 
 def register(sub) -> None:
-    p = sub.add_parser("export", help="write a scene and its actions as a glTF 2.0 binary (.glb)")
+    p = sub.add_parser("export", help=SUMMARY["export"])
     add_scene_args(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT.glb", help="the .glb file to write")
     p.add_argument("--fps", type=float, default=30.0, help="animation samples per second (default 30)")

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import math
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("ik", help="move a joint chain so an effector reaches a point; write the pose")
+    p = sub.add_parser("ik", help=SUMMARY["ik"])
     p.add_argument("scene", nargs="?", help="V-ART scene file (default: the built-in humanoid)")
     p.add_argument("--effector", required=True, metavar="JOINT",
                    help="joint whose point should reach the target")

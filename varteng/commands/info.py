@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("info", help="print a scene's graph as a tree (joints with their DOFs)")
+    p = sub.add_parser("info", help=SUMMARY["info"])
     p.add_argument("file", nargs="?", help="V-ART scene file (default: the built-in humanoid)")
     p.set_defaults(func=run)
 

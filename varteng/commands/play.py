@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import time
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
     from .inputs import add_scene_args
 
-    p = sub.add_parser("play", help="play a scene's actions in a window (space, arrows, R, K, mouse)")
+    p = sub.add_parser("play", help=SUMMARY["play"])
     add_scene_args(p)
     p.add_argument("--watch", action="store_true", help="reload action files when they change")
     p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")

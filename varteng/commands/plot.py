@@ -8,12 +8,13 @@ import math
 from pathlib import Path
 
 from ..errors import VartengError
+from . import SUMMARY
 
 
 def register(sub) -> None:
     from .inputs import add_scene_args
 
-    p = sub.add_parser("plot", help="plot an action's DOF curves to a PNG (one panel per joint)")
+    p = sub.add_parser("plot", help=SUMMARY["plot"])
     add_scene_args(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT.png", help="the image to write")
     p.add_argument("--joint", metavar="JOINT", help="only this joint (default: every animated joint)")

@@ -3,9 +3,11 @@ end point within the tolerance (metres) of the original."""
 
 from __future__ import annotations
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("reduce", help="remove keys of a keyframe action within a world-space error bound")
+    p = sub.add_parser("reduce", help=SUMMARY["reduce"])
     p.add_argument("action", metavar="ACTION", help="keyframe action file (or a .bvh capture)")
     p.add_argument("-o", "--output", required=True, help="the reduced keyframe action file to write")
     p.add_argument("--tolerance", type=float, default=0.005, metavar="M",

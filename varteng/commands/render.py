@@ -9,11 +9,12 @@ import sys
 from pathlib import Path
 
 from ..errors import VartengError
+from . import SUMMARY
 from .inputs import add_scene_args, load_inputs
 
 
 def register(sub) -> None:
-    p = sub.add_parser("render", help="render a scene playing actions to a PNG, MP4 or GIF (headless)")
+    p = sub.add_parser("render", help=SUMMARY["render"])
     add_scene_args(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT",
                    help="OUT.png (the frame at --at), OUT.mp4 or OUT.gif (--seconds at --fps)")

@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import os
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("retarget", help="put a capture (BVH, glTF) on a V-ART body: a keyframe action within "
-                                        "its joint limits")
+    p = sub.add_parser("retarget", help=SUMMARY["retarget"])
     p.add_argument("source", metavar="SOURCE", help="the capture: a .bvh file, or a .glb/.gltf with an animation")
     p.add_argument("--to", nargs="?", const="humanoid", default="humanoid", metavar="SCENE",
                    help="the V-ART scene to put it on (default: the built-in humanoid)")

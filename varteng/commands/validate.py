@@ -7,9 +7,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("validate", help="check scene and action files (schema and meaning)")
+    p = sub.add_parser("validate", help=SUMMARY["validate"])
     p.add_argument("files", nargs="+", help="V-ART scene or action files")
     p.add_argument("--scene", help="scene the action files refer to (default: the file their model attribute "
                                   "names, if it is beside them, else the built-in humanoid)")

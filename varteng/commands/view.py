@@ -3,9 +3,11 @@
 
 from __future__ import annotations
 
+from . import SUMMARY
+
 
 def register(sub) -> None:
-    p = sub.add_parser("view", help="play a .glb in the browser (three.js page on 127.0.0.1)")
+    p = sub.add_parser("view", help=SUMMARY["view"])
     p.add_argument("file", help="a binary glTF file (what `varteng export` writes)")
     p.add_argument("--port", type=int, default=8765, help="port on 127.0.0.1 (default 8765; 0: any free one)")
     p.add_argument("--open", action="store_true", help="open the page in the default browser")
