@@ -16,9 +16,9 @@ from scipy.spatial.transform import Rotation
 import varteng
 from varteng import VartengError
 from varteng.cli import main
-from varteng.limits import snap_time
 from varteng.interop import curves, synth
 from varteng.interop.retarget import retarget, retarget_report
+from varteng.limits import snap_time
 from varteng.scene.model import Dof
 
 
