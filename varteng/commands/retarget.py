@@ -1,5 +1,6 @@
 """``varteng retarget SOURCE.bvh|.glb [--anim N] [--to SCENE] -o action.xml [--map MAP.json]
-[--tolerance M]``: a capture's motion on a V-ART body, fitted within its DOF limits and reduced."""
+[--tolerance M] [--plant-feet]``: a capture's motion on a V-ART body, fitted within its DOF limits
+(feet optionally kept planted during the capture's stance) and reduced."""
 
 from __future__ import annotations
 
@@ -22,6 +23,8 @@ def register(sub) -> None:
     p.add_argument("--no-reduce", action="store_true", help="keep a key at every frame of the capture")
     p.add_argument("--anim", type=int, default=None, metavar="N", help="which animation of a glTF file (default 0)")
     p.add_argument("--scale", type=float, default=None, help="BVH units to metres (default 1)")
+    p.add_argument("--plant-feet", action="store_true",
+                   help="keep the target's feet planted while the source's are on the floor")
     p.set_defaults(func=run)
 
 
@@ -54,7 +57,8 @@ def run(args) -> int:
     src_action = load_action(args.source, src_scene, **opts)
     target = load_scene_arg(args.to)
     jm = read_map(args.map) if args.map else None
-    res = retarget_report(src_scene, src_action, target, jm, None if args.no_reduce else args.tolerance)
+    res = retarget_report(src_scene, src_action, target, jm, None if args.no_reduce else args.tolerance,
+                          plant_feet=args.plant_feet)
     res.action.save(args.output)
     print(f"joint map: {res.joint_map.source} ({len(res.joint_map.pairs)} joints)")
     print(res.table())
@@ -64,4 +68,9 @@ def run(args) -> int:
         line += (f"; keys {r.keys_before} -> {r.keys_after} ({r.ratio:.1f}x) within {args.tolerance:g} m "
                  f"(max error {r.max_error:.4g} m)")
     print(line)
+    if res.planting is not None:
+        pl = res.planting
+        print("planted feet: largest slide per stance " + ", ".join(
+            f"{n} {a * 1e3:.1f} -> {b * 1e3:.1f} mm" for n, a, b in zip(pl.feet, pl.slide_before, pl.slide_after,
+                                                                       strict=True)))
     return 0

@@ -46,6 +46,7 @@ from ..errors import VartengError
 from ..runtime.keyframe import KeyframeAction
 from .curves import Dense, dense_action, end_points, key_times, sample
 from .jointmap import JointMap, check_map, choose_map
+from .plant import Planting
 from .reduce import Reduction, check_tolerance, reduce_dense
 
 MAX_FRAMES = 200_000
@@ -71,7 +72,8 @@ class JointFit:
 class Retargeted:
     """What :func:`retarget_report` gives: the ``action`` on the target, the ``joint_map`` used,
     per-joint ``fits``, the ``frames`` retargeted, the hip-height ``scale`` of the root's
-    translation and the ``reduction`` (None when not reduced)."""
+    translation, the ``reduction`` (None when not reduced) and ``planting`` (None unless the feet
+    were planted: :class:`~varteng.interop.plant.Planting`)."""
 
     action: KeyframeAction
     joint_map: JointMap
@@ -80,6 +82,7 @@ class Retargeted:
     scale: float
     reduction: Reduction | None = None
     dense: Dense | None = field(default=None, repr=False)
+    planting: Planting | None = None
 
     def table(self) -> str:
         """The per-joint report as text."""
@@ -356,9 +359,11 @@ def _source_motion(source_scene, source_action: KeyframeAction) -> tuple[Dense, 
 
 
 def retarget_report(source_scene, source_action: KeyframeAction, target_scene, joint_map=None,
-                    tolerance: float | None = 0.005) -> Retargeted:
+                    tolerance: float | None = 0.005, plant_feet: bool = False) -> Retargeted:
     """Retarget and report (see the module doc). ``joint_map``: ``{source joint: target joint}``, a
-    :class:`JointMap`, or None to choose one; ``tolerance`` (m) of the reduction, None for none."""
+    :class:`JointMap`, or None to choose one; ``tolerance`` (m) of the reduction, None for none;
+    ``plant_feet``: keep the target's feet planted while the source's are
+    (:mod:`varteng.interop.plant`; the report's ``planting`` says how far they slid)."""
     if tolerance is not None:
         tolerance = check_tolerance(tolerance)
     ssk = getattr(source_scene, "skeleton", source_scene)
@@ -426,6 +431,9 @@ def retarget_report(source_scene, source_action: KeyframeAction, target_scene, j
         e = f.residual(theta, L).max(axis=1) if f.dofs else np.zeros(N)
         fits_raw[j] = (float(e.max()), float(e.mean()), clamped, refined)
 
+    planting = None
+    if plant_feet:
+        pose, planting = _plant(ssk, tsk, jm, Ws, dense_s.times, G, scale, pose, root)
     dense_t = Dense(dense_s.times.copy(), pose, root)
     fits = {name: JointFit(jm.pairs.get(name), *fits_raw.get(j, (0.0, 0.0, 0, 0)))
             for j, name in enumerate(tsk.joint_names)}
@@ -444,7 +452,22 @@ def retarget_report(source_scene, source_action: KeyframeAction, target_scene, j
         act = red.action
     act.name = _safe_name(name)
     act.skeleton = tsk
-    return Retargeted(act, jm, fits, N, scale, red, dense_t)
+    return Retargeted(act, jm, fits, N, scale, red, dense_t, planting)
+
+
+def _plant(ssk, tsk, jm: JointMap, Ws: np.ndarray, times: np.ndarray, G: np.ndarray, scale: float,
+           pose: np.ndarray, root: np.ndarray):
+    """The target's feet planted during the source's stance (:mod:`varteng.interop.plant`)."""
+    from ..runtime.contacts import Feet
+    from .plant import plant, source_stance
+
+    tfeet = Feet(tsk)
+    missing = [n for n in tfeet.names if n not in jm.pairs]
+    if missing:
+        raise VartengError(f"plant_feet: no source joint drives the target's foot joint(s) {', '.join(missing)}")
+    sfeet = Feet(ssk, [jm.pairs[n] for n in tfeet.names])
+    stance = source_stance(sfeet, Ws, times, G, scale)
+    return plant(tsk, pose, root, stance, times, tfeet)
 
 
 def _positions(sk, dofs: list[int], theta: np.ndarray) -> np.ndarray:
@@ -475,7 +498,7 @@ def _safe_name(name: str) -> str:
 
 
 def retarget(source_scene, source_action: KeyframeAction, target_scene, joint_map=None,
-             tolerance: float | None = 0.005) -> KeyframeAction:
+             tolerance: float | None = 0.005, plant_feet: bool = False) -> KeyframeAction:
     """A keyframe action on ``target_scene`` that moves it as ``source_action`` moves
     ``source_scene`` (see the module doc and :func:`retarget_report`)."""
-    return retarget_report(source_scene, source_action, target_scene, joint_map, tolerance).action
+    return retarget_report(source_scene, source_action, target_scene, joint_map, tolerance, plant_feet).action

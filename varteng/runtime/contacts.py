@@ -83,7 +83,13 @@ class Feet:
             if box is None:
                 model = np.array([pivot_model, pivot_model])
             else:
-                lo, hi = box
+                lo, hi = box  # in the foot joint's coordinates (where its world matrix applies)
+                if not np.allclose(zero[j], np.eye(4), rtol=0.0, atol=1e-12):
+                    # a joint whose frame is not the model's at zero pose (BVH, glTF: the joint's
+                    # offset is in its matrix): the box's corners into the model's frame
+                    c = np.array(np.meshgrid(*zip(lo, hi, strict=True), indexing="ij")).reshape(3, -1)
+                    m = zero[j][:3, :3] @ c + zero[j][:3, 3:4]
+                    lo, hi = m.min(axis=1), m.max(axis=1)
                 model = np.array([[pivot_model[0], lo[1], lo[2]], [pivot_model[0], lo[1], hi[2]]])
             inv = np.linalg.inv(zero[j])
             pts[f] = (inv[:3, :3] @ model.T).T + inv[:3, 3]
