@@ -261,3 +261,39 @@ def test_bad_per_body_speeds_name_the_argument(scene, bad, message):
     with pytest.raises(VartengError, match="speed"):
         h.set_speed(bad)
     np.testing.assert_array_equal(h.speed, SPEEDS)  # unchanged
+
+
+def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene, monkeypatch):
+    """The fused pass (root stage and contact update on each chunk of bodies right after its FK,
+    on two threads) gives the numpy stages' roots, contacts and foot events."""
+    from varteng.runtime import contacts as ct
+    from varteng.scene import fk
+
+    def crowd(jit):
+        monkeypatch.setattr(fk, "PARALLEL_MIN", 16 if jit else 10**9)  # many chunks
+        monkeypatch.setattr(ct, "JIT_MIN_BODIES", 1 if jit else 10**9)
+        monkeypatch.setattr(rt, "JIT_MIN_BODIES", 1 if jit else 10**9)
+        n = 150
+        rng = np.random.default_rng(8)
+        p = varteng.Player(scene, rate=60, bodies=n, jit=None if jit else False)
+        p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+        p.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n), speed=rng.uniform(0.8, 1.2, n))
+        c = p.track_contacts()
+        roots, downs, events = [], [], []
+        for _ in range(80):
+            p.step()
+            roots.append(p.root.copy())
+            downs.append(c.down.copy())
+            events += [(e.tick, e.kind, e.name, tuple(e.detail.bodies)) for e in p.poll_events()
+                       if e.kind.startswith("foot")]
+        return np.array(roots), np.array(downs), events, c, p.jit_ticks
+
+    ra, da, ea, ca, ja = crowd(True)
+    rb, db, eb, cb, jb = crowd(False)
+    assert ja == 80 and jb == 0
+    np.testing.assert_allclose(ra, rb, atol=1e-9)
+    np.testing.assert_array_equal(da, db)
+    assert ea == eb and len(ea) > 20
+    np.testing.assert_allclose(ca.slip, cb.slip, atol=1e-6)
+    np.testing.assert_allclose(ca.anchor, cb.anchor, atol=1e-6)
+    np.testing.assert_allclose(ca.lowest, cb.lowest, atol=1e-6)

@@ -191,85 +191,98 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
 
 @_jit
 def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,
-                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, b0, b1):
+                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, b0, b1):  # noqa: C901 - a flat numba loop
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
     ``prev`` (B, F, 2, 3) holds the last points (read, then overwritten), ``change`` (B, F) int8
-    gets +1 (came down), -1 (lifted) or 0."""
+    gets +1 (came down), -1 (lifted) or 0. Scalars only in the loop (no views, no scratch)."""
     F = joints.shape[0]
-    q = np.empty((2, 3))
-    R = np.empty((3, 4))
     tilted = rtilt.shape[0] > 0
+    inv_dt = 1.0 / dt if dt > 0.0 else 0.0
+    measure = has_prev and dt > 0.0
     for b in range(b0, b1):
-        # the root matrix: T(x, y + lift, z) Ry(heading) tilt
         h = rhead[b]
-        hs, hc = math.sin(0.5 * h), math.cos(0.5 * h)
         if tilted:
+            hs, hc = math.sin(0.5 * h), math.cos(0.5 * h)
             tx, ty, tz, tw = rtilt[b, 0], rtilt[b, 1], rtilt[b, 2], rtilt[b, 3]
             qx, qy, qz, qw = hc * tx + hs * tz, hc * ty + hs * tw, hc * tz - hs * tx, hc * tw - hs * ty
+            r00, r01, r02 = 1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)
+            r10, r11, r12 = 2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)
+            r20, r21, r22 = 2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)
         else:
-            qx, qy, qz, qw = 0.0, hs, 0.0, hc
-        R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
-        R[0, 1] = 2 * (qx * qy - qz * qw)
-        R[0, 2] = 2 * (qx * qz + qy * qw)
-        R[1, 0] = 2 * (qx * qy + qz * qw)
-        R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
-        R[1, 2] = 2 * (qy * qz - qx * qw)
-        R[2, 0] = 2 * (qx * qz - qy * qw)
-        R[2, 1] = 2 * (qy * qz + qx * qw)
-        R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
-        R[0, 3] = rpos[b, 0]
-        R[1, 3] = rpos[b, 1] + rlift[b]
-        R[2, 3] = rpos[b, 2]
+            c, s = math.cos(h), math.sin(h)
+            r00, r01, r02 = c, 0.0, s
+            r10, r11, r12 = 0.0, 1.0, 0.0
+            r20, r21, r22 = -s, 0.0, c
+        r03 = rpos[b, 0]
+        r13 = rpos[b, 1] + rlift[b]
+        r23 = rpos[b, 2]
         for f in range(F):
-            W = world[b, joints[f]]
-            for k in range(2):
-                x, y, z = pts[f, k, 0], pts[f, k, 1], pts[f, k, 2]
-                wx = W[0, 0] * x + W[0, 1] * y + W[0, 2] * z + W[0, 3]
-                wy = W[1, 0] * x + W[1, 1] * y + W[1, 2] * z + W[1, 3]
-                wz = W[2, 0] * x + W[2, 1] * y + W[2, 2] * z + W[2, 3]
-                q[k, 0] = R[0, 0] * wx + R[0, 1] * wy + R[0, 2] * wz + R[0, 3]
-                q[k, 1] = R[1, 0] * wx + R[1, 1] * wy + R[1, 2] * wz + R[1, 3]
-                q[k, 2] = R[2, 0] * wx + R[2, 1] * wy + R[2, 2] * wz + R[2, 3]
-            low = 1 if q[1, 1] - floor < q[0, 1] - floor else 0
-            h = q[low, 1] - floor
+            j = joints[f]
+            w00, w01, w02, w03 = world[b, j, 0, 0], world[b, j, 0, 1], world[b, j, 0, 2], world[b, j, 0, 3]
+            w10, w11, w12, w13 = world[b, j, 1, 0], world[b, j, 1, 1], world[b, j, 1, 2], world[b, j, 1, 3]
+            w20, w21, w22, w23 = world[b, j, 2, 0], world[b, j, 2, 1], world[b, j, 2, 2], world[b, j, 2, 3]
+            # heel (k=0) and toe (k=1)
+            x, y, z = pts[f, 0, 0], pts[f, 0, 1], pts[f, 0, 2]
+            wx = w00 * x + w01 * y + w02 * z + w03
+            wy = w10 * x + w11 * y + w12 * z + w13
+            wz = w20 * x + w21 * y + w22 * z + w23
+            ax = r00 * wx + r01 * wy + r02 * wz + r03
+            ay = r10 * wx + r11 * wy + r12 * wz + r13
+            az = r20 * wx + r21 * wy + r22 * wz + r23
+            x, y, z = pts[f, 1, 0], pts[f, 1, 1], pts[f, 1, 2]
+            wx = w00 * x + w01 * y + w02 * z + w03
+            wy = w10 * x + w11 * y + w12 * z + w13
+            wz = w20 * x + w21 * y + w22 * z + w23
+            bx = r00 * wx + r01 * wy + r02 * wz + r03
+            by = r10 * wx + r11 * wy + r12 * wz + r13
+            bz = r20 * wx + r21 * wy + r22 * wz + r23
+            if by - floor < ay - floor:
+                low = 1
+                lx, ly, lz = bx, by, bz
+            else:
+                low = 0
+                lx, ly, lz = ax, ay, az
+            hgt = ly - floor
             mx = 0.0
             mz = 0.0
             v = 0.0
-            if has_prev and dt > 0.0:
-                mx = q[low, 0] - prev[b, f, low, 0]
-                mz = q[low, 2] - prev[b, f, low, 2]
-                v = math.hypot(mx, mz) / dt
-            for k in range(2):
-                prev[b, f, k, 0] = q[k, 0]
-                prev[b, f, k, 1] = q[k, 1]
-                prev[b, f, k, 2] = q[k, 2]
-            lowest[b, f, 0] = q[low, 0]
-            lowest[b, f, 1] = q[low, 1]
-            lowest[b, f, 2] = q[low, 2]
+            if measure:
+                mx = lx - prev[b, f, low, 0]
+                mz = lz - prev[b, f, low, 2]
+                v = math.sqrt(mx * mx + mz * mz) * inv_dt
+            prev[b, f, 0, 0] = ax
+            prev[b, f, 0, 1] = ay
+            prev[b, f, 0, 2] = az
+            prev[b, f, 1, 0] = bx
+            prev[b, f, 1, 1] = by
+            prev[b, f, 1, 2] = bz
+            lowest[b, f, 0] = lx
+            lowest[b, f, 1] = ly
+            lowest[b, f, 2] = lz
             was = down[b, f]
             if was:
-                now = h <= up_h and v <= up_v
+                now = hgt <= up_h and v <= up_v
             else:
-                now = h <= down_h and v <= down_v
-            c = 0
+                now = hgt <= down_h and v <= down_v
+            cc = 0
             if now and not was:
-                c = 1
-                anchor[b, f, 0] = q[low, 0]
-                anchor[b, f, 1] = q[low, 1]
-                anchor[b, f, 2] = q[low, 2]
+                cc = 1
+                anchor[b, f, 0] = lx
+                anchor[b, f, 1] = ly
+                anchor[b, f, 2] = lz
                 slip[b, f, 0] = 0.0
                 slip[b, f, 2] = 0.0
             elif was and not now:
-                c = -1
-            elif now and was:
+                cc = -1
+            elif now:
                 slip[b, f, 0] += mx
                 slip[b, f, 2] += mz
-            change[b, f] = c
+            change[b, f] = cc
             low_out[b, f] = low
             down[b, f] = now
-            height[b, f] = h
+            height[b, f] = hgt
             speed[b, f] = v
 
 

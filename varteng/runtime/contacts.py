@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -171,42 +172,62 @@ class FootContacts:
         4) and root transforms ``roots``: the root stage's parts (pos, heading, lift, tilt) (see
         :meth:`varteng.runtime.root.RootStage.parts`); once per tick (a second call in the same
         tick does nothing). Posts the ``foot_down`` / ``foot_up`` events."""
-        tick = player.tick
-        if tick == self.tick:
+        if player.tick == self.tick:
             return
+        job = self.job(player, world, roots)
+        if job is not None:
+            from ..scene import fk
+
+            fk.run_chunked(self.bodies, job.run)  # on the FK threads from fk.PARALLEL_MIN bodies
+            job.finish(player)
+            return
+        from .root import root_matrices
+
         w = np.asarray(world).reshape(-1, *np.shape(world)[-3:])
-        if self.bodies >= JIT_MIN_BODIES and _jit_on():
-            self._update_jit(w, roots, player.dt, tick)
-        else:
-            from .root import root_matrices
+        self.update(self.feet.points_in(w, root_matrices(*roots)), player.dt, player.tick)
+        self.post(player)
 
-            self.update(self.feet.points_in(w, root_matrices(*roots)), player.dt, tick)
-        F = self.feet.count
-        for f in range(F):
-            col = self.change[:, f]
-            if not col.any():
-                continue
-            for kind, code in (("foot_down", 1), ("foot_up", -1)):
-                bodies = np.flatnonzero(col == code)
-                if bodies.size:
-                    player.post_event(kind, None, self.feet.names[f], Contact(f, bodies, self.lowest[bodies, f]))
-
-    def _update_jit(self, world: np.ndarray, roots, dt: float, tick: int) -> None:
-        from . import _root_jit
-
-        self.tick = tick
+    def job(self, player, world: np.ndarray, roots) -> ContactJob | None:
+        """This tick's update in the numba kernel as a :class:`ContactJob` to run chunk by chunk
+        (the player's fused pass runs it right after each chunk's FK), or None when the numpy
+        reference serves (fewer than ``JIT_MIN_BODIES`` bodies, the JIT off, already updated this
+        tick). ``world`` is read when the job runs: it may still be being computed now."""
+        if player.tick == self.tick or self.bodies < JIT_MIN_BODIES or not _jit_on():
+            return None
+        w = np.asarray(world)
+        if w.ndim != 4 or w.shape[0] != self.bodies or not w.flags.c_contiguous:
+            return None
         if self._prev_points is None:
             self._prev_points = np.zeros((self.bodies, self.feet.count, 2, 3))
             self._has_prev = False
         pos, heading, lift, tilt = roots
-        args = (world, self.feet.joints, self.feet.points, pos, heading, lift,
-                np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
-                self._prev_points, float(dt), self.floor, self.down_height, self.up_height, self.down_speed,
-                self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest,
-                self.change, self.low)
-        kern = _root_jit.sole_contacts
-        kern(*args, 0, self.bodies)  # cheap: one thread (a hand-off to the FK threads costs more)
+        return ContactJob(self, (
+            w, self.feet.joints, self.feet.points, pos, heading, lift,
+            np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
+            self._prev_points, float(player.dt), self.floor, self.down_height, self.up_height, self.down_speed,
+            self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest, self.change,
+            self.low))
+
+    def finished(self, player) -> None:
+        """After a :class:`ContactJob` has run on every body: post the events."""
+        self.tick = player.tick
         self._has_prev = True
+        self.post(player)
+
+    def post(self, player) -> None:
+        """Post this tick's ``foot_down`` / ``foot_up`` events from :attr:`change`: one per foot
+        and kind, for all its bodies at once."""
+        flat = np.flatnonzero(self.change.reshape(-1))  # the few (body, foot) that changed
+        if not flat.size:
+            return
+        F = self.feet.count
+        body, foot = np.divmod(flat, F)
+        code = self.change.reshape(-1)[flat]
+        for f in range(F):
+            for kind, c in (("foot_down", 1), ("foot_up", -1)):
+                bodies = body[(foot == f) & (code == c)]
+                if bodies.size:
+                    player.post_event(kind, None, self.feet.names[f], Contact(f, bodies, self.lowest[bodies, f]))
 
     def reset(self) -> None:
         """Forget the previous points (after a jump: the next update measures no speed)."""
@@ -248,6 +269,27 @@ class FootContacts:
         self.speed[:] = speed
         self.change[:] = came.astype(np.int8) - left.astype(np.int8)
         self.low[:] = low
+
+
+class ContactJob:
+    """One tick's contact update in the numba kernel, for bodies in chunks
+    (:meth:`FootContacts.job`): :meth:`run` ``(b0, b1)`` from any thread (it releases the GIL;
+    chunks must not overlap), then :meth:`finish` once, in the player's thread."""
+
+    __slots__ = ("contacts", "args", "kernel")
+
+    def __init__(self, contacts: FootContacts, args: tuple):
+        from . import _root_jit
+
+        self.contacts = contacts
+        self.args = args
+        self.kernel: Any = _root_jit.sole_contacts
+
+    def run(self, b0: int, b1: int) -> None:
+        self.kernel(*self.args, b0, b1)
+
+    def finish(self, player) -> None:
+        self.contacts.finished(player)
 
 
 def _jit_on() -> bool:

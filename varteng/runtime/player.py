@@ -827,9 +827,15 @@ class Player:
         fk_done = None
         kern = _tick_kernel() if self.jit is not False else None
         served = stages.kernel_serves(tracks) if kern is not None else None
+        loco = None  # the root stage and the contacts, fused into the kernel's chunks after their FK
         if served is not None:
             t2 = pc()
-            fk_done = self._kernel_pass(kern, served, fk=not self.constraints)
+            if events and not self.constraints:
+                loco = self._locomotion_jobs(tick)
+            fk_done = self._kernel_pass(kern, served, fk=not self.constraints,
+                                        after=loco[0] if loco is not None else None)
+            if fk_done is None:
+                loco = None  # the FK did not run in the kernel's chunks: neither did they
             self.jit_ticks += events
         else:
             samples: list[Sample] = [stages.sample(t, self.bodies, self._anim) for t in tracks]
@@ -840,7 +846,10 @@ class Player:
             else:
                 self._pose[:] = self._anim
         # the root stage: each body's root transform from the actions' root channels (root.py)
-        self._root.step(self._handles, tick, move=events)
+        if loco is None:
+            self._root.step(self._handles, tick, move=events)
+        else:
+            loco[1].finish()
         t3 = pc()
         stages.apply_constraints(self.constraints, self, self._pose)
         t4 = pc()
@@ -848,7 +857,10 @@ class Player:
             self._world = stages.forward(self.skeleton, self._pose, self._world)
         self._world_version += 1
         if events and self._contacts is not None:  # once a tick (a FootLock may have done it from the motion)
-            self._contacts.update_world(self, self._world, self._root.parts())
+            if loco is not None and loco[2] is not None:
+                loco[2].finish(self)
+            else:
+                self._contacts.update_world(self, self._world, self._root.parts())
         t5 = pc()
         t6 = pc()
         if fk_done is None:
@@ -858,14 +870,41 @@ class Player:
         return {"start": t1, "sample": t2 - t1, "blend": blend, "constraints": t4 - t3, "fk": fk,
                 "events": t6 - t5}
 
-    def _kernel_pass(self, kern, tracks: list[Track], fk: bool) -> float | None:
+    def _kernel_pass(self, kern, tracks: list[Track], fk: bool, after: Callable[[int, int], None] | None = None
+                     ) -> float | None:
         """The tick kernel samples and blends ``tracks`` into the state, animated pose and pose;
-        with ``fk``, it runs FK too, chunk by chunk, and returns the share of its time spent
-        sampling and blending (else None)."""
+        with ``fk``, it runs FK too, chunk by chunk (then ``after(b0, b1)`` on the chunk, its
+        share of the time counted as FK's), and returns the share of its time spent sampling and
+        blending (else None: neither FK nor ``after`` ran)."""
         if self._kernel_batch is None:
             self._kernel_batch = kern.Batch(self.skeleton.n_dofs)
         fkc = _fk.jit_chunk(self.skeleton, self._pose, self._world, rows_set=True) if fk else None
+        if fkc is not None and after is not None:
+            fk_chunk = fkc
+
+            def fkc(b0: int, b1: int) -> None:
+                fk_chunk(b0, b1)
+                after(b0, b1)
         return self._kernel_batch.run(tracks, self._state, self._anim, self._pose, fkc)
+
+    def _locomotion_jobs(self, tick: int) -> tuple | None:
+        """(chunk function, root job, contact job or None): this tick's root stage and contact
+        update (:meth:`RootStage.job <varteng.runtime.root.RootStage.job>`,
+        :meth:`FootContacts.job <varteng.runtime.contacts.FootContacts.job>`) to run on each
+        chunk of bodies right after its FK (bodies are independent, the chunk's matrices are in
+        cache), or None when the root stage is not the kernel's case."""
+        root = self._root.job(self._handles, tick)
+        if root is None or (root.kernel is None and self._contacts is None):
+            return None
+        cont = self._contacts.job(self, self._world, self._root.parts()) if self._contacts is not None else None
+        if cont is None:
+            return root.run, root, None
+        run_root, run_cont = root.run, cont.run
+
+        def chunk(b0: int, b1: int) -> None:
+            run_root(b0, b1)
+            run_cont(b0, b1)
+        return chunk, root, cont
 
     def _boundary(self) -> None:
         with self._lock:

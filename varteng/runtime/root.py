@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -574,20 +575,49 @@ class RootStage:
         self._states.pop(id(handle), None)
 
     # -- the stage ------------------------------------------------------------------------------
-    def step(self, handles, tick: int, move: bool = True, anim_world=None) -> None:
-        """Move every body's root for ``tick`` from the playing ``handles`` (the player's, in
-        start order). ``move=False`` (re-evaluating the current tick) only starts new actions."""
+    @staticmethod
+    def _writers(handles) -> list:
+        """The handles that move the root, in blend order (priority, then start)."""
+        writers = [h for h in handles if h.layer == "override" and h.root_motion != "in_place" and h.playing]
+        writers.sort(key=lambda h: (-h.priority, h.sequence))
+        return writers
+
+    def _begin(self, handles) -> None:
+        """Every step's start: forget the actions that left, count the evaluation."""
         live = {id(h) for h in handles}
         for k in [k for k in self._states if k not in live]:
             del self._states[k]
         self.evaluations += 1
-        writers = [h for h in handles if h.layer == "override" and h.root_motion != "in_place" and h.playing]
+
+    def job(self, handles, tick: int) -> RootJob | None:
+        """This tick's root stage (``move=True``) as a :class:`RootJob` to run chunk by chunk on
+        the caller's threads (the player's fused pass: bodies are independent), or None when it
+        is not the kernel's case (then :meth:`step` runs it). Nothing changes until the job runs."""
+        writers = self._writers(handles)
+        if not writers:
+            return RootJob(self, handles, None)
+        if len(writers) > 1:
+            return None
+        args = self._jit_args(writers[0], tick)
+        return None if args is None else RootJob(self, handles, args)
+
+    def step(self, handles, tick: int, move: bool = True, anim_world=None) -> None:
+        """Move every body's root for ``tick`` from the playing ``handles`` (the player's, in
+        start order). ``move=False`` (re-evaluating the current tick) only starts new actions."""
+        if move:
+            job = self.job(handles, tick)
+            if job is not None:
+                from ..scene import fk
+
+                if job.kernel is not None:  # on the FK threads from fk.PARALLEL_MIN bodies
+                    fk.run_chunked(self.bodies, job.run)
+                job.finish()
+                return
+        self._begin(handles)
+        writers = self._writers(handles)
         if not writers:
             return
-        writers.sort(key=lambda h: (-h.priority, h.sequence))
         B = self.bodies
-        if len(writers) == 1 and move and self._step_jit(writers[0], tick):
-            return
         parts = []
         for h in writers:
             st = self._states.get(id(h))
@@ -621,23 +651,23 @@ class RootStage:
             rem = rem - take
         self._apply(acc, rem, lift_acc, tilt_acc)
 
-    def _step_jit(self, h, tick: int) -> bool:
-        """The common case of a crowd — one action applying its root channel at full weight on
-        every body, already running — in the numba kernel (:mod:`varteng.runtime._root_jit`).
-        False (nothing done) when it does not apply."""
+    def _jit_args(self, h, tick: int) -> tuple | None:
+        """The kernel's arguments for the common case of a crowd — one action applying its root
+        channel at full weight on every body, already running (:mod:`varteng.runtime._root_jit`)
+        — or None when it does not apply."""
         if self.bodies < JIT_MIN_BODIES or h.root_motion != "apply" or h.blend_weight(tick) < 1.0:
-            return False
+            return None
         st = self._states.get(id(h))
         track = track_of(h.action)
         if st is None or track is None or st.key != (id(track), h.epoch) or st.prev_L is None:
-            return False
+            return None
         L = h.body_times(tick)
         if not (L >= 0.0).all():
-            return False
+            return None
         from ..scene import fk
 
         if not fk.jit_enabled():
-            return False
+            return None
         from . import _root_jit
 
         tr = track.track
@@ -645,19 +675,19 @@ class RootStage:
             self.tilt = _identity_quats(self.bodies)
             self.tilt_state = self.tilt.copy()
         tilt = self.tilt if self.tilt is not None else np.zeros((0, 4))
-        args = (tr.times, tr.position, tr.rotation, tr.inv_dt, tr.inv_step, track.rotates,
-                _root_jit.LOOP_CODES[track.loop],
-                track.length, np.asarray(track.loop_step, dtype=np.float64), np.ascontiguousarray(L),
-                st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt)
-        kern = _root_jit.step_track
-        kern(*args, 0, self.bodies)  # cheap: one thread (a hand-off to the FK threads costs more)
+        return (st, (tr.times, tr.position, tr.rotation, tr.inv_dt, tr.inv_step, track.rotates,
+                     _root_jit.LOOP_CODES[track.loop], track.length,
+                     np.asarray(track.loop_step, dtype=np.float64), np.ascontiguousarray(L),
+                     st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt))
+
+    def _finish_jit(self, st: _HandleRoot) -> None:
+        """What the kernel leaves to do once every chunk has run."""
         st.lift = st.tilt = None  # the bodies' own lift and tilt are this tick's
         self.lift_state[:] = self.lift
         if self.tilt is not None and self.tilt_state is not None:
             self.tilt_state[:] = self.tilt
         self.fresh[:] = False
         self._changed()
-        return True
 
     def _handle_delta(self, h, st: _HandleRoot, L: np.ndarray, move: bool):
         """(trajectory delta (B, 3) or None, lift (B,), tilt (B, 4) or None) of one action."""
@@ -740,6 +770,33 @@ class RootStage:
                 self.tilt = q
                 self.tilt_state = np.where((rem <= 0.0)[:, None], q, base)
         self._changed()
+
+
+class RootJob:
+    """One tick's root stage in the numba kernel, for bodies in chunks (:meth:`RootStage.job`):
+    :meth:`run` ``(b0, b1)`` from any thread (it releases the GIL; chunks must not overlap), then
+    :meth:`finish` once, in the player's thread."""
+
+    __slots__ = ("stage", "handles", "st", "args", "kernel")
+
+    def __init__(self, stage: RootStage, handles, jit: tuple | None):
+        self.stage = stage
+        self.handles = handles
+        self.st, self.args = jit if jit is not None else (None, None)
+        self.kernel: Any = None
+        if jit is not None:
+            from . import _root_jit
+
+            self.kernel = _root_jit.step_track
+
+    def run(self, b0: int, b1: int) -> None:
+        if self.kernel is not None:
+            self.kernel(*self.args, b0, b1)
+
+    def finish(self) -> None:
+        self.stage._begin(self.handles)  # noqa: SLF001 - the stage's own job
+        if self.st is not None:
+            self.stage._finish_jit(self.st)  # noqa: SLF001
 
 
 def _identity_quats(n: int) -> np.ndarray:
