@@ -53,7 +53,8 @@ def run(args) -> int:
     from .inputs import load_scene_arg
 
     opts = source_options(args.source, args.scale, args.anim)
-    src_scene = load_scene(args.source, **opts)
+    # the animation picks the action; the scene is the file's one skeleton (only scale applies)
+    src_scene = load_scene(args.source, **{k: v for k, v in opts.items() if k != "animation"})
     src_action = load_action(args.source, src_scene, **opts)
     target = load_scene_arg(args.to)
     jm = read_map(args.map) if args.map else None
