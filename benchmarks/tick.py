@@ -1,11 +1,16 @@
-"""The tick: 1 to 10,000 humanoids playing the walk at random phases (sample, blend, FK, each
-timed apart by the Player, and the total) on one thread, bodies per second, and in the same run
-the baseline (:mod:`.baseline`, V-ART's classes ported line by line) with the per-body speed-up
-over it (both on one thread). Then, side by side in one loop (so that the machine's load moves
-them alike), 10,000 humanoids on one thread doing what crowds do: the walk alone, the walk
-crossfading into a second action, the walk with a masked additive wave, four actions at
-different weights, with each one's ratio to the walk alone; the walk alone on two threads and
-the speed-up of the second thread; and the memory a walking crowd takes per body."""
+"""The tick: 1 to 10,000 humanoids playing the walk in place at random phases (sample, blend, FK,
+each timed apart by the Player, and the total) on one thread, bodies per second, and in the same
+run the baseline (:mod:`.baseline`, V-ART's classes ported line by line) with the per-body
+speed-up over it (both on one thread). Then, side by side in one loop (so that the machine's
+load moves them alike), 10,000 humanoids on one thread doing what crowds do: the walk alone, the
+walk crossfading into a second action, the walk with a masked additive wave, four actions at
+different weights, with each one's ratio to the walk alone (and, apart from those, the walk and
+the crossfade with root motion applied: the root stage's cost); the walk alone on two threads
+and the speed-up of the second thread; and the memory a walking crowd takes per body.
+
+Every crowd of the headline and of the ratios walks in place (``root_motion="in_place"``): the
+built-in walk travels, and with root motion applied a tick also runs the root stage
+(:mod:`varteng.runtime.root`), which is the locomotion section's to measure."""
 
 from __future__ import annotations
 
@@ -20,6 +25,10 @@ from .harness import Section, measure, summarise
 NAME = "tick"
 TITLE = "Tick (walk at random phases)"
 STAGES = ("sample", "blend", "fk", "total")
+#: every crowd here walks in place: the tick's sample, blend and FK are what this section
+#: measures (the root motion stage and its cost are the locomotion section's), and the mix
+#: section's walk alone is then the same crowd as the headline's 10,000 humanoids
+IN_PLACE = "in_place"
 
 
 def _player(varteng, scene, n: int, dtype):
@@ -27,7 +36,7 @@ def _player(varteng, scene, n: int, dtype):
 
     p = varteng.Player(scene, rate=60, bodies=n, dtype=dtype)
     phase = np.random.default_rng(n).uniform(0.0, CYCLE, n)
-    p.play(varteng.walk_action(scene), offset=-phase if n > 1 else -float(phase[0]), root_motion="in_place")
+    p.play(varteng.walk_action(scene), offset=-phase if n > 1 else -float(phase[0]), root_motion=IN_PLACE)
     return p
 
 
@@ -136,7 +145,7 @@ def _wave(varteng, scene):
 
 
 def _mix_players(varteng, scene, n: int) -> dict:
-    """The four crowds of the comparison, 10,000 float32 humanoids each at random phases."""
+    """The crowds of the comparison, 10,000 float32 humanoids each at random phases."""
     from varteng.runtime.walk import CYCLE
 
     ph = np.random.default_rng(n).uniform(0.0, CYCLE, n)
@@ -146,29 +155,43 @@ def _mix_players(varteng, scene, n: int) -> dict:
         return varteng.Player(scene, rate=60, bodies=n, dtype=np.float32)
 
     p = crowd()
-    p.play(varteng.walk_action(scene), offset=-ph)
+    p.play(varteng.walk_action(scene), offset=-ph, root_motion=IN_PLACE)
     out["walk"] = p
     p = crowd()
-    h = p.play(varteng.walk_action(scene), offset=-ph)
+    h = p.play(varteng.walk_action(scene), offset=-ph, root_motion=IN_PLACE)
     # a crossfade that stays under way for the whole run: both actions sampled and shared out
-    p.crossfade(h, varteng.walk_action(scene), seconds=1e4, speed=1.4, offset=-ph[::-1].copy())
+    p.crossfade(h, varteng.walk_action(scene), seconds=1e4, speed=1.4, offset=-ph[::-1].copy(),
+                root_motion=IN_PLACE)
     out["crossfade"] = p
     p = crowd()
-    p.play(varteng.walk_action(scene), offset=-ph)
+    p.play(varteng.walk_action(scene), offset=-ph, root_motion=IN_PLACE)
     p.play(_wave(varteng, scene), layer="additive", mask=["R_armJoint", "R_forearmJoint", "R_handJoint"],
            offset=-ph)
     out["additive"] = p
     p = crowd()
     for w, spd, act in ((0.4, 1.0, varteng.walk_action(scene)), (0.5, 1.4, varteng.walk_action(scene)),
                         (0.6, 1.0, _wave(varteng, scene)), (0.7, 0.8, varteng.walk_action(scene))):
-        p.play(act, weight=w, speed=spd, offset=-ph)
+        p.play(act, weight=w, speed=spd, offset=-ph, root_motion=IN_PLACE)
     out["four"] = p
+    # the same walk and crossfade with root motion applied (the walk travels): the root stage's
+    # share, measured here beside the others but not part of the ratios' targets
+    p = crowd()
+    p.play(varteng.walk_action(scene), offset=-ph)
+    out["walk.root"] = p
+    p = crowd()
+    h = p.play(varteng.walk_action(scene), offset=-ph)
+    p.crossfade(h, varteng.walk_action(scene), seconds=1e4, speed=1.4, offset=-ph[::-1].copy())
+    out["crossfade.root"] = p
     return out
 
 
 MIXES = {"walk": "the walk alone", "crossfade": "the walk crossfading into a second action",
-         "additive": "the walk + a masked additive wave", "four": "four actions at weights 0.4-0.7"}
+         "additive": "the walk + a masked additive wave", "four": "four actions at weights 0.4-0.7",
+         "walk.root": "the walk alone, root motion applied",
+         "crossfade.root": "the walk crossfading into a second action, root motion applied"}
 RATIO_TARGETS = {"crossfade": "<= 1.3", "additive": "<= 1.3", "four": "<= 1.6"}
+#: what each ratio divides by: the walk alone (in place), or with root motion for the root rows
+RATIO_BASE = {"walk.root": "walk", "crossfade.root": "walk.root"}
 
 
 def _mixes(varteng, scene, sec: Section) -> None:
@@ -178,28 +201,37 @@ def _mixes(varteng, scene, sec: Section) -> None:
             p.tick_once()
     times: dict[str, list[float]] = {k: [] for k in players}
     ratios: dict[str, list[float]] = {k: [] for k in players if k != "walk"}
+    base = {k: RATIO_BASE.get(k, "walk") for k in ratios}
     pc = time.perf_counter
+    cpu = time.thread_time
     for _ in range(sec.runs(60, 8)):
         got = {}
         for k, p in players.items():  # one tick of each in turn: they share the machine's moment
+            c0 = cpu()
             t0 = pc()
             p.tick_once()
-            got[k] = pc() - t0
-            times[k].append(got[k])
+            times[k].append(pc() - t0)
+            got[k] = cpu() - c0
         for k in ratios:
-            ratios[k].append(got[k] / got["walk"])
+            ratios[k].append(got[k] / got[base[k]])
     for k, label in MIXES.items():
         sec.add(f"tick.mix.{k}", f"tick, 10,000 humanoids, one thread: {label}", "ms", summarise(times[k]), 1e3,
-                target="<= 2.5" if k == "walk" else None)
+                target="<= 2.5" if k == "walk" else None,
+                note="the headline's crowd and code path, but ticked in turn with the others: its arrays are "
+                     "out of the caches (the headline ticks one crowd over and over)" if k == "walk" else "")
     for k, r in ratios.items():
-        sec.add(f"tick.mix.{k}.ratio", f"  the same ÷ the walk alone: {MIXES[k]}", "×", summarise(r),
-                target=RATIO_TARGETS[k], note="median of per-round ratios (each round ticks every crowd once)")
+        sec.add(f"tick.mix.{k}.ratio", f"  the same ÷ {MIXES[base[k]]}: {MIXES[k]}", "×", summarise(r),
+                target=RATIO_TARGETS.get(k),
+                note="median of per-round ratios of the ticking thread's CPU time (one thread: all of the "
+                     "tick's work; time the OS gives other processes does not count); each round ticks every "
+                     "crowd once"
+                + ("" if k in RATIO_TARGETS else "; the root stage (locomotion), no target here"))
 
 
 def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
     from varteng.scene import fk
 
-    p = _mix_players(varteng, scene, 10_000)["walk"]
+    p = _player(varteng, scene, 10_000, np.float32)
     for _ in range(5):
         p.tick_once()
     one: list[float] = []
@@ -220,19 +252,30 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
                  f"(default threads: {threads})")
     # memory of a walking crowd per body: what the player allocates for it, traced by numpy
     n = 10_000
+    used = _crowd_memory(varteng, scene, n, IN_PLACE)
+    sec.add("tick.memory_per_body", "memory of a walking crowd per body (10,000 humanoids, float32 pose)", "KB",
+            value=used / n / 1024, target="<= 1.5",
+            note="numpy arrays the player keeps, traced by tracemalloc; walking in place")
+    used = _crowd_memory(varteng, scene, n, "apply")
+    sec.add("tick.memory_per_body.root", "the same with root motion applied (the walk travels)", "KB",
+            value=used / n / 1024,
+            note="adds each body's root transform and the world matrices composed with it (Player.world)")
+
+
+def _crowd_memory(varteng, scene, n: int, root_motion: str) -> int:
+    """Bytes a walking crowd of ``n`` float32 humanoids keeps after a few ticks and a read of
+    its world matrices (tracemalloc)."""
+    from varteng.runtime.walk import CYCLE
+
+    walk = varteng.walk_action(scene)
     tracemalloc.start()
     try:
-        from varteng.runtime.walk import CYCLE
-
-        walk = varteng.walk_action(scene)
         base = tracemalloc.get_traced_memory()[0]
         w = varteng.Player(scene, rate=60, bodies=n, dtype=np.float32)
-        w.play(walk, offset=-np.random.default_rng(1).uniform(0.0, CYCLE, n))
+        w.play(walk, offset=-np.random.default_rng(1).uniform(0.0, CYCLE, n), root_motion=root_motion)
         for _ in range(3):
             w.tick_once()
         w.world  # noqa: B018 - the world matrices are part of what a crowd keeps
-        used = tracemalloc.get_traced_memory()[0] - base
+        return tracemalloc.get_traced_memory()[0] - base
     finally:
         tracemalloc.stop()
-    sec.add("tick.memory_per_body", "memory of a walking crowd per body (10,000 humanoids, float32 pose)", "KB",
-            value=used / n / 1024, target="<= 1.5", note="numpy arrays the player keeps, traced by tracemalloc")

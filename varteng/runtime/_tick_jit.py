@@ -11,21 +11,26 @@ action time is still negative (a positive offset) left out of that action; every
 including Bézier segments; delay and advance; the three loop modes. Joint-mover clips (per-body
 state and noise) are not keyframe clips: a tick with one of them takes the numpy path.
 
-Data: :func:`pack` turns a clip into flat arrays once (:class:`Pack`); :class:`Mix` concatenates
-the packs of a tick's actions in blend order (override by priority, then additive), cached while
-the set of clips stays the same; per tick the caller gives per action its action time ``base``
-(s, body 0's time plus its offset), a row of ``offsets`` (s, per body; -1: none), and its column
-weights ``wcol`` (A, n_dofs): for an override action ``min(weight × fade × mask, 1)``, for an
-additive one ``weight × fade × mask``, zero outside the clip's columns (:func:`column_weights`).
+Data: the kernel reads each clip's :class:`~varteng.runtime.keyframe.clip.Packed` arrays, the
+one stored layout of its coefficients, built when the clip is compiled; :class:`Mix`
+concatenates those of a tick's clips in blend order (override by priority, then additive),
+kept while the set of clips stays the same. Per tick the caller gives per action its action
+time ``base`` (s, body 0's time plus its offset), a row of ``offsets`` (s, per body; -1: none),
+and its column weights ``wcol`` (A, n_dofs): for an override action ``min(weight × fade × mask,
+1)``, for an additive one ``weight × fade × mask``, zero outside the clip's columns
+(:func:`column_weights`).
 
 The kernel, per block of :data:`NB` bodies: for every action the block's times inside the
 action (loop mode, then each group's time control), each group's segment by a branch-free
 binary search and its basis ``[1, u, u², u³, E(u)]``, all vectorised across the block; then
-per body, per action, the channel values of the whole pose row (one contiguous loop when the
-clip is a single group: its coefficients are spread to every pose column, zero elsewhere),
-blended into that body's row of ``acc``/``rem`` (what the override actions took, what is left),
-the state, animated pose and pose written once. Bodies are independent: a large crowd is cut
-into chunks run on the FK threads (:func:`varteng.scene.fk.run_chunked`) without the GIL.
+per body, per action, each group's channels in one contiguous loop over its coefficients,
+scattered into the body's row of the block (a one-group clip: one loop over the whole row, its
+table spread to the pose columns in the :class:`Mix`; Bézier segments solved after them), and the block's
+rows blended in loops over the whole block into ``acc``/``rem`` (what the override actions
+took, what is left); the state, animated pose and pose are written once. When every weight is
+0 or 1 and no action is additive, the animated pose equals the state and is not kept apart (a
+walking crowd's memory). Bodies are independent: a large crowd is cut into chunks run on the
+FK threads (:func:`varteng.scene.fk.run_chunked`) without the GIL.
 
 ``VARTENG_NO_JIT=1`` (or numba missing) turns this path off with the FK kernel
 (:func:`varteng.scene.fk.jit_enabled` decides for both).
@@ -34,6 +39,7 @@ into chunks run on the FK threads (:func:`varteng.scene.fk.run_chunked`) without
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numba
@@ -61,96 +67,25 @@ NB = 64
 
 
 @dataclass(eq=False)
-class Pack:
-    """A keyframe clip's groups as flat arrays for the kernel. Group g owns segments
-    ``soff[g]:soff[g + 1]`` of ``start``/``t0``/``inv_dt`` (s, s, 1/s), coefficients
-    ``table[toff[g]:toff[g + 1]]`` laid out (S, 5, Cg), pose columns ``cols[coff[g]:coff[g + 1]]``;
-    ``delay`` (s), ``factor`` = T / (T - delay - advance) and ``timed`` (delay or advance set).
-    Bézier channels of group g: their positions in the group ``bcol[boff[g]:boff[g + 1]]`` and
-    their inner control points ``bez[zoff[g]:zoff[g + 1]]`` laid out (S, 4, Cb) (x1, y1, x2, y2;
-    a NaN x1: that segment is not Bézier). A clip of one group also has ``wide``, its
-    coefficients spread to every pose column (S, 5, D), zero outside the clip's (empty for
-    several groups). ``mask`` (D,) the clip's columns, ``reference`` (D,) its values at time 0
-    (an additive layer's reference) in pose order, ``length`` (s), ``loop`` a :data:`LOOP_CODES`
-    code."""
-
-    soff: np.ndarray
-    start: np.ndarray
-    t0: np.ndarray
-    inv_dt: np.ndarray
-    toff: np.ndarray
-    table: np.ndarray
-    coff: np.ndarray
-    cols: np.ndarray
-    delay: np.ndarray
-    factor: np.ndarray
-    timed: np.ndarray
-    boff: np.ndarray
-    bcol: np.ndarray
-    zoff: np.ndarray
-    bez: np.ndarray
-    wide: np.ndarray
-    mask: np.ndarray
-    reference: np.ndarray
-    length: float
-    loop: int
-
-
-def _offsets(sizes) -> np.ndarray:
-    return np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)]).astype(np.int64)
-
-
-def _cat(xs, dtype=np.float64) -> np.ndarray:
-    return np.ascontiguousarray(np.concatenate(xs) if len(xs) else np.zeros(0), dtype=dtype)
-
-
-def pack(clip, n_dofs: int) -> Pack | None:
-    """The kernel's arrays for ``clip`` (a skeleton of ``n_dofs`` DOFs), or None when it is not a
-    keyframe clip (no ``packed`` arrays: a joint-mover clip, with per-body state). Built from the
-    clip's :class:`~varteng.runtime.keyframe.clip.Packed` layout, adding the one-group clip's
-    coefficients spread to every pose column and the Bézier channels' positions."""
-    pk = getattr(clip, "packed", None)
-    if pk is None or clip.stateful:
-        return None
-    D = int(n_dofs)
-    G = pk.delay.size
-    Cg = np.diff(pk.coff)
-    # Packed keeps a group's Bézier points (S, 4, Cg) for all its channels (NaN rows: not
-    # Bézier): every channel of such a group is a Bézier candidate
-    has_bz = np.diff(pk.boff) > 0
-    bsizes = np.where(has_bz, Cg, 0)
-    bcol = [np.arange(int(c), dtype=np.int64) for c, h in zip(Cg, has_bz, strict=True) if h]
-    wide = np.zeros(0)
-    if G == 1:
-        S = int(pk.soff[1] - pk.soff[0])
-        table = np.asarray(pk.table).reshape(S, 5, int(Cg[0]))
-        w = np.zeros((S, 5, D))
-        w[:, :, pk.cols] = table
-        wide = np.ascontiguousarray(w.ravel())
-    mask = np.zeros(D, dtype=np.bool_)
-    mask[pk.cols] = True
-    reference = np.zeros(D)
-    reference[clip.dofs] = clip.reference
-    return Pack(np.asarray(pk.soff, np.int64), np.asarray(pk.start, np.float64), np.asarray(pk.t0, np.float64),
-                np.asarray(pk.inv_dt, np.float64), np.asarray(pk.toff, np.int64), np.asarray(pk.table, np.float64),
-                np.asarray(pk.coff, np.int64), np.asarray(pk.cols, np.int64), np.asarray(pk.delay, np.float64),
-                np.asarray(pk.factor, np.float64), np.asarray(pk.timed, np.bool_), _offsets(bsizes),
-                _cat(bcol, np.int64), np.asarray(pk.boff, np.int64), np.asarray(pk.bez, np.float64).ravel(),
-                wide, mask, reference, float(clip.length), LOOP_CODES[clip.loop])
-
-
-@dataclass(eq=False)
 class Mix:
-    """The packs of one tick's actions concatenated, in blend order: ``A`` actions, ``n_over`` of
-    them override actions first (priority order), then additive ones. Per action ``a``: its
-    groups ``gofs[a]:gofs[a + 1]``, its wide table at ``wofs[a]`` of ``wide`` (-1: none),
-    ``length``, ``mode``, ``reference`` (A, D). Per group (all actions' groups in a row): the
-    :class:`Pack` offsets, shifted into the concatenated arrays."""
+    """The :class:`~varteng.runtime.keyframe.clip.Packed` arrays of one tick's clips concatenated,
+    in blend order: ``A`` actions, ``n_over`` of them override actions first (priority order),
+    then additive ones. Per action ``a``: its groups ``gofs[a]:gofs[a + 1]``, ``length`` (s),
+    ``mode`` (a :data:`LOOP_CODES` code), ``reference`` (A, D) its values at time 0 in pose
+    columns (an additive layer's reference), ``wofs[a]`` where its table spread to every pose
+    column starts in ``wide`` (-1: none). Per group (every action's groups in a row): the
+    ``Packed`` fields, their offsets shifted into the concatenated arrays.
 
-    packs: tuple
+    ``wide`` is the kernel's working form of a one-group clip (the walk): its table (S, 5, Cg)
+    spread to (S, 5, D), zero outside its columns, so that its values for a body are one
+    contiguous loop over the pose row (the scatter of a group's channels costs about twice as
+    much). It lives as long as this mix (the set of clips playing), not in the clip."""
+
+    clips: tuple
     n_over: int
     gofs: np.ndarray
     wofs: np.ndarray
+    wide: np.ndarray
     length: np.ndarray
     mode: np.ndarray
     reference: np.ndarray
@@ -166,59 +101,67 @@ class Mix:
     factor: np.ndarray
     timed: np.ndarray
     boff: np.ndarray
-    bcol: np.ndarray
-    zoff: np.ndarray
     bez: np.ndarray
-    wide: np.ndarray
+
+
+def _offsets(sizes) -> np.ndarray:
+    return np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)]).astype(np.int64)
+
+
+def _cat(xs, dtype=np.float64) -> np.ndarray:
+    return np.ascontiguousarray(np.concatenate(xs) if len(xs) else np.zeros(0), dtype=dtype)
 
 
 def _shifted(offs: list[np.ndarray], sizes: list[int]) -> np.ndarray:
-    """Concatenate per-pack offset arrays (each starting at 0) into one over the concatenation."""
+    """Concatenate per-clip offset arrays (each starting at 0) into one over the concatenation."""
     out = [np.zeros(1, np.int64)]
     base = 0
     for o, n in zip(offs, sizes, strict=True):
-        out.append(o[1:] + base)
+        out.append(np.asarray(o[1:], np.int64) + base)
         base += n
     return np.concatenate(out)
 
 
-def mix(packs: tuple, n_over: int, D: int) -> Mix:
-    """The :class:`Mix` of ``packs`` (override actions' first, ``n_over`` of them) for a skeleton
-    of ``D`` DOFs."""
-    G = [p.delay.size for p in packs]
-    wofs = []
-    w = 0
-    for p in packs:
-        wofs.append(w if p.wide.size else -1)
-        w += p.wide.size
-    return Mix(packs, n_over, _offsets(G), np.array(wofs, dtype=np.int64),
-               np.array([p.length for p in packs], dtype=np.float64),
-               np.array([p.loop for p in packs], dtype=np.int64),
-               np.ascontiguousarray(np.stack([p.reference for p in packs]) if packs else np.zeros((0, D))),
-               _shifted([p.soff for p in packs], [p.start.size for p in packs]),
-               _cat([p.start for p in packs]), _cat([p.t0 for p in packs]), _cat([p.inv_dt for p in packs]),
-               _shifted([p.toff for p in packs], [p.table.size for p in packs]), _cat([p.table for p in packs]),
-               _shifted([p.coff for p in packs], [p.cols.size for p in packs]), _cat([p.cols for p in packs], np.int64),
-               _cat([p.delay for p in packs]), _cat([p.factor for p in packs]),
-               _cat([p.timed for p in packs], np.bool_),
-               _shifted([p.boff for p in packs], [p.bcol.size for p in packs]), _cat([p.bcol for p in packs], np.int64),
-               _shifted([p.zoff for p in packs], [p.bez.size for p in packs]), _cat([p.bez for p in packs]),
-               _cat([p.wide for p in packs]))
+def mix(clips: tuple, n_over: int, D: int) -> Mix:
+    """The :class:`Mix` of keyframe ``clips`` (override actions' first, ``n_over`` of them) for a
+    skeleton of ``D`` DOFs."""
+    pks = [c.packed for c in clips]
+    reference = np.zeros((len(clips), D))
+    wofs = np.full(len(clips), -1, dtype=np.int64)
+    wide = []
+    at = 0
+    for a, (c, p) in enumerate(zip(clips, pks, strict=True)):
+        reference[a, c.dofs] = c.reference
+        if p.delay.size == 1:
+            S = int(p.soff[1])
+            w = np.zeros((S, 5, D))
+            w[:, :, p.cols] = p.table.reshape(S, 5, -1)
+            wofs[a] = at
+            wide.append(w.ravel())
+            at += w.size
+    return Mix(clips, n_over, _offsets([p.delay.size for p in pks]), wofs, _cat(wide),
+               np.array([c.length for c in clips], dtype=np.float64),
+               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference,
+               _shifted([p.soff for p in pks], [p.start.size for p in pks]),
+               _cat([p.start for p in pks]), _cat([p.t0 for p in pks]), _cat([p.inv_dt for p in pks]),
+               _shifted([p.toff for p in pks], [p.table.size for p in pks]), _cat([p.table for p in pks]),
+               _shifted([p.coff for p in pks], [p.cols.size for p in pks]), _cat([p.cols for p in pks], np.int64),
+               _cat([p.delay for p in pks]), _cat([p.factor for p in pks]), _cat([p.timed for p in pks], np.bool_),
+               _shifted([p.boff for p in pks], [p.bez.size for p in pks]), _cat([p.bez for p in pks]))
 
 
-def column_weights(pk: Pack, weight: float, mask: np.ndarray | None, additive: bool,
-                   out: np.ndarray) -> None:
+def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool, out: np.ndarray) -> None:
     """One action's row of ``wcol`` (D,) into ``out``: ``weight`` (× envelope) times the
     per-DOF ``mask`` (or 1), capped at 1 for an override action, zero outside the clip's columns."""
     if mask is None:
         v = weight if additive else min(weight, 1.0)
         out[:] = 0.0
-        out[pk.mask] = v
+        out[clip.dof_mask] = v
     else:
         np.multiply(mask, weight, out=out)
         if not additive:
             np.minimum(out, 1.0, out=out)
-        out[~pk.mask] = 0.0
+        out[~clip.dof_mask] = 0.0
 
 
 def blend(mx: Mix, base: np.ndarray, off_row: np.ndarray, offsets: np.ndarray, wcol: np.ndarray,
@@ -226,11 +169,12 @@ def blend(mx: Mix, base: np.ndarray, off_row: np.ndarray, offsets: np.ndarray, w
     """Bodies ``b0:b1``: sample every action of ``mx`` at its time ``base[a] - offsets[off_row[a], b]``
     (``base[a]`` for every body when ``off_row[a]`` is -1; (A,) float64, (R, B) float64, (A,)
     int64), blend them with the column weights ``wcol`` (A, D) float64 into ``state`` (B, D)
-    float64 (the pose state), ``anim`` (B, D) float64 (the animated pose) and ``pose`` (B, D)
-    (float32 or float64). Runs without the GIL."""
-    _blend(mx.n_over, mx.gofs, mx.wofs, mx.length, mx.mode, mx.reference, mx.soff, mx.start, mx.t0, mx.inv_dt,
-           mx.toff, mx.table, mx.coff, mx.cols, mx.delay, mx.factor, mx.timed, mx.boff, mx.bcol, mx.zoff, mx.bez,
-           mx.wide, base, off_row, offsets, wcol, state, anim, pose, b0, b1)
+    float64 (the pose state), ``anim`` (B, D) float64 (the animated pose: the state array
+    itself when every weight is 0 or 1 and no action is additive, as the two are then equal)
+    and ``pose`` (B, D) (float32 or float64). Runs without the GIL."""
+    _blend(mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, mx.soff, mx.start, mx.t0, mx.inv_dt,
+           mx.toff, mx.table, mx.coff, mx.cols, mx.delay, mx.factor, mx.timed, mx.boff, mx.bez,
+           base, off_row, offsets, wcol, state, anim, pose, b0, b1)
 
 
 @exact
@@ -267,68 +211,6 @@ def bezier_value(u, v0, v1, x1, y1, x2, y2):
 
 
 @_part
-def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
-    """A one-group clip: every pose column in one contiguous loop (zero coefficients outside)."""
-    u = UU[g, i]
-    u2 = u * u
-    u3 = u2 * u
-    e = EE[g, i]
-    k0 = w0 + SEG[g, i] * 5 * D
-    # slices first: an index computed in the loop would be checked for wrap-around per element
-    # (and the loop would not vectorise); a range index is known non-negative
-    w_0 = wide[k0:k0 + D]
-    w_1 = wide[k0 + D:k0 + 2 * D]
-    w_2 = wide[k0 + 2 * D:k0 + 3 * D]
-    w_3 = wide[k0 + 3 * D:k0 + 4 * D]
-    w_4 = wide[k0 + 4 * D:k0 + 5 * D]
-    for d in range(D):
-        val[d] = w_0[d] + u * w_1[d] + u2 * w_2[d] + u3 * w_3[d] + e * w_4[d]
-
-
-@_part
-def _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, val):
-    """Group ``g``'s channels, scattered to their pose columns."""
-    cb = coff[g]
-    Cg = coff[g + 1] - cb
-    u = UU[g, i]
-    u2 = u * u
-    u3 = u2 * u
-    e = EE[g, i]
-    k0 = toff[g] + SEG[g, i] * 5 * Cg
-    t_0 = table[k0:k0 + Cg]
-    t_1 = table[k0 + Cg:k0 + 2 * Cg]
-    t_2 = table[k0 + 2 * Cg:k0 + 3 * Cg]
-    t_3 = table[k0 + 3 * Cg:k0 + 4 * Cg]
-    t_4 = table[k0 + 4 * Cg:k0 + 5 * Cg]
-    cc = cols[cb:cb + Cg]
-    for c in range(Cg):
-        val[cc[c]] = t_0[c] + u * t_1[c] + u2 * t_2[c] + u3 * t_3[c] + e * t_4[c]
-
-
-@_part
-def _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bcol, zoff, bez, SEG, UU, val):
-    """The Bézier segments of groups ``g0:g1`` replace their channels' values."""
-    for g in range(g0, g1):
-        nb = boff[g + 1] - boff[g]
-        if nb == 0:
-            continue
-        cb = coff[g]
-        Cg = coff[g + 1] - cb
-        seg = SEG[g, i]
-        u = UU[g, i]
-        z0 = zoff[g] + seg * 4 * nb
-        for j in range(nb):
-            x1 = bez[z0 + j]
-            if x1 != x1:  # NaN: this segment of the channel is not Bézier
-                continue
-            c = bcol[boff[g] + j]
-            k = toff[g] + seg * 5 * Cg + c
-            c0 = table[k]
-            val[cols[cb + c]] = bezier_value(u, c0, c0 + table[k + Cg], x1, bez[z0 + nb + j],
-                                             bez[z0 + 2 * nb + j], bez[z0 + 3 * nb + j])
-
-
-@_part
 def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, base, off_row,
            offsets, tau, LIVE, SEG, UU, EE):
     """The block's times inside action ``a``, its groups' segments and bases (SEG, UU, EE rows)."""
@@ -360,6 +242,69 @@ def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor,
 
 
 @_part
+def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
+    """A one-group clip: every pose column in one contiguous loop (zero coefficients outside)."""
+    u = UU[g, i]
+    u2 = u * u
+    u3 = u2 * u
+    e = EE[g, i]
+    k0 = w0 + SEG[g, i] * 5 * D
+    w_0 = wide[k0:k0 + D]
+    w_1 = wide[k0 + D:k0 + 2 * D]
+    w_2 = wide[k0 + 2 * D:k0 + 3 * D]
+    w_3 = wide[k0 + 3 * D:k0 + 4 * D]
+    w_4 = wide[k0 + 4 * D:k0 + 5 * D]
+    for d in range(D):
+        val[d] = w_0[d] + u * w_1[d] + u2 * w_2[d] + u3 * w_3[d] + e * w_4[d]
+
+
+@_part
+def _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, val):
+    """Group ``g``'s channels for body ``i`` of the block (one contiguous loop over them),
+    scattered to their pose columns of ``val`` (D,)."""
+    cb = coff[g]
+    Cg = coff[g + 1] - cb
+    u = UU[g, i]
+    u2 = u * u
+    u3 = u2 * u
+    e = EE[g, i]
+    k0 = toff[g] + SEG[g, i] * 5 * Cg
+    # slices first: an index computed in the loop would be checked for wrap-around per element
+    # (and the loop would not vectorise); a range index is known non-negative
+    t_0 = table[k0:k0 + Cg]
+    t_1 = table[k0 + Cg:k0 + 2 * Cg]
+    t_2 = table[k0 + 2 * Cg:k0 + 3 * Cg]
+    t_3 = table[k0 + 3 * Cg:k0 + 4 * Cg]
+    t_4 = table[k0 + 4 * Cg:k0 + 5 * Cg]
+    cc = cols[cb:cb + Cg]
+    for c in range(Cg):
+        val[cc[c]] = t_0[c] + u * t_1[c] + u2 * t_2[c] + u3 * t_3[c] + e * t_4[c]
+
+
+@_part
+def _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, val):
+    """The Bézier segments of groups ``g0:g1`` replace their channels' values (a group with any
+    keeps inner control points (S, 4, Cg) for all its channels, NaN rows where a segment is not
+    Bézier)."""
+    for g in range(g0, g1):
+        if boff[g + 1] == boff[g]:
+            continue
+        cb = coff[g]
+        Cg = coff[g + 1] - cb
+        seg = SEG[g, i]
+        u = UU[g, i]
+        z0 = boff[g] + seg * 4 * Cg
+        for c in range(Cg):
+            x1 = bez[z0 + c]
+            if x1 != x1:  # NaN: this segment of the channel is not Bézier
+                continue
+            k = toff[g] + seg * 5 * Cg + c
+            c0 = table[k]
+            val[cols[cb + c]] = bezier_value(u, c0, c0 + table[k + Cg], x1, bez[z0 + Cg + c],
+                                             bez[z0 + 2 * Cg + c], bez[z0 + 3 * Cg + c])
+
+
+@_part
 def _take_first(acc, rem, wb, val, m):
     """The first override action: ``acc = w v``, ``rem = 1 − w`` (w = 0 outside its columns)."""
     for k in range(m):
@@ -388,8 +333,8 @@ def _add(ab, val, rb, wb, m):
 
 
 @_jit_fma
-def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,  # noqa: C901
-           factor, timed, boff, bcol, zoff, bez, wide, base, off_row, offsets, wcol, state, anim, pose, b0, b1):
+def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,  # noqa: C901
+           factor, timed, boff, bez, base, off_row, offsets, wcol, state, anim, pose, b0, b1):
     A = gofs.shape[0] - 1
     G = gofs[A]
     D = state.shape[1]
@@ -399,7 +344,8 @@ def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt,
     UU = np.empty((max(G, 1), NB))
     EE = np.empty((max(G, 1), NB))
     # the block's rows (NB · D, body-major): values of one action, what the override actions took
-    # and what is left; every blend loop runs over a whole block (one long loop, not one per body)
+    # and what is left; every blend loop runs over a whole block (one long loop, not one per body).
+    # A column outside an action's channels keeps a value of another action, taken with weight 0
     VAL = np.zeros(NB * D)
     ACC = np.empty(NB * D)
     REM = np.empty(NB * D)
@@ -425,7 +371,8 @@ def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt,
         for a in range(A + 1):
             if a == n_over:
                 # what is left of a DOF comes from the state; the state keeps a DOF's new value
-                # where the override actions covered it completely
+                # where the override actions covered it completely (``anim`` may be the state
+                # itself: the caller passes it when every DOF is taken in full or not at all)
                 if n_over:
                     for k in range(m):
                         s = sb[k]
@@ -454,7 +401,7 @@ def _blend(n_over, gofs, wofs, length, mode, reference, soff, start, t0, inv_dt,
                     for g in range(g0, g1):
                         _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, vrow)
                 if bz:
-                    _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bcol, zoff, bez, SEG, UU, vrow)
+                    _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
                 allive = allive and LIVE[a, i]
             if a < n_over:
                 # override actions, in priority order: each takes its weight of what is left
@@ -500,51 +447,45 @@ class Batch:
 
     def __init__(self, n_dofs: int):
         self.D = n_dofs
-        self._packs: dict[int, tuple] = {}  # id(clip) -> (clip, its Pack): clips are immutable
         self._mix: Mix | None = None
         self._offs: tuple = ()
         self._offsets = np.zeros((1, 1))
 
-    def _mix_for(self, packs: tuple, n_over: int) -> Mix:
+    def _mix_for(self, clips: tuple, n_over: int) -> Mix:
         mx = self._mix
-        if mx is None or mx.n_over != n_over or len(mx.packs) != len(packs) or any(
-                a is not b for a, b in zip(mx.packs, packs, strict=True)):
-            mx = self._mix = mix(packs, n_over, self.D)
+        if mx is None or mx.n_over != n_over or len(mx.clips) != len(clips) or any(
+                a is not b for a, b in zip(mx.clips, clips, strict=True)):
+            mx = self._mix = mix(clips, n_over, self.D)  # clips are immutable: same clips, same Mix
         return mx
 
     def _rows(self, offs: list) -> np.ndarray:
+        """The offsets (R, B) of the actions that have some: the one array itself as a row (no
+        copy), several stacked (kept while they are the same arrays)."""
         if len(offs) != len(self._offs) or any(a is not b for a, b in zip(offs, self._offs, strict=True)):
             self._offs = tuple(offs)
-            self._offsets = np.ascontiguousarray(np.stack(offs)) if offs else np.zeros((1, 1))
+            if len(offs) == 1 and offs[0].flags.c_contiguous and offs[0].dtype == np.float64:
+                self._offsets = offs[0][None, :]
+            else:
+                self._offsets = np.ascontiguousarray(np.stack(offs)) if offs else np.zeros((1, 1))
         return self._offsets
 
-    def pack(self, clip) -> Pack | None:
-        """:func:`pack` of ``clip``, kept while the clip plays (a few dozen clips at most)."""
-        got = self._packs.get(id(clip))
-        if got is not None and got[0] is clip:
-            return got[1]
-        if len(self._packs) > 64:
-            self._packs.clear()
-        pk = pack(clip, self.D)
-        self._packs[id(clip)] = (clip, pk)
-        return pk
-
-    def run(self, tracks: list, state: np.ndarray, anim: np.ndarray, pose: np.ndarray,
-            fk_chunk=None) -> float | None:
+    def run(self, tracks: list, state: np.ndarray, pose: np.ndarray, anim: Callable[[], np.ndarray],
+            fk_chunk=None) -> tuple[float | None, bool]:
         """Blend ``tracks`` (:class:`varteng.runtime.stages.Track`, keyframe clips) into
-        ``state``/``anim``/``pose`` (B, D) for every body; with ``fk_chunk(b0, b1)``
-        (:func:`varteng.scene.fk.jit_chunk`) each chunk's FK runs after it, and the share of the
-        threads' time spent blending is returned (else None)."""
+        ``state``/``pose`` (B, D) for every body, and into the animated pose ``anim()`` (B, D)
+        float64 when it differs from the state (an additive action, or a weight or mask that
+        takes part of a DOF); with ``fk_chunk(b0, b1)`` (:func:`varteng.scene.fk.jit_chunk`)
+        each chunk's FK runs after it. Returns the share of the threads' time spent blending
+        (None without ``fk_chunk``) and whether the animated pose was written (else it equals
+        the state)."""
         from ..scene import fk as _fk
 
         live = [t for t in tracks if t.weight > 0.0]
         over = sorted((t for t in live if t.layer != "additive"), key=lambda t: (-t.priority, t.order))
         order = over + [t for t in live if t.layer == "additive"]
         A = len(order)
-        packs: list[Pack] = [self.pack(t.clip) for t in order]  # type: ignore[misc]  # keyframe clips (kernel_serves)
-        mx = self._mix_for(tuple(packs), len(over))
-        offs = [t.offsets for t in order if t.offsets is not None]
-        offsets = self._rows(offs)
+        mx = self._mix_for(tuple(t.clip for t in order), len(over))
+        offsets = self._rows([t.offsets for t in order if t.offsets is not None])
         off_row = np.full(A, -1, dtype=np.int64)
         base = np.empty(A)
         wcol = np.empty((A, self.D))
@@ -558,18 +499,23 @@ class Batch:
             if t.mask is not None:  # the clip's column order → pose columns
                 mask = np.zeros(self.D)
                 mask[t.clip.dofs] = t.mask
-            column_weights(packs[a], t.weight, mask, t.layer == "additive", wcol[a])
+            column_weights(t.clip, t.weight, mask, t.layer == "additive", wcol[a])
+        # the animated pose is the state unless some DOF is shared out (a weight strictly
+        # between 0 and 1: what is left comes from the state, which keeps its old value) or an
+        # additive action adds to it (state values are always in [0, 1])
+        split = A > len(over) or not bool(np.all((wcol == 0.0) | (wcol == 1.0)))
+        an = anim() if split else state
         n = state.shape[0]
         if fk_chunk is None:
-            _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, anim, pose, b0, b1))
-            return None
+            _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1))
+            return None, split
         ks: list[float] = []
         fs: list[float] = []
         pc = time.perf_counter
 
         def chunk(b0: int, b1: int) -> None:
             t0 = pc()
-            blend(mx, base, off_row, offsets, wcol, state, anim, pose, b0, b1)
+            blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1)
             t1 = pc()
             fk_chunk(b0, b1)
             ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
@@ -577,4 +523,4 @@ class Batch:
 
         _fk.run_chunked(n, chunk)
         k, f = sum(ks), sum(fs)
-        return k / (k + f) if k + f > 0 else 0.5
+        return (k / (k + f) if k + f > 0 else 0.5), split

@@ -395,8 +395,11 @@ class Player:
         self.jit = jit
         rest = self.skeleton.rest_pose()
         self._state = np.tile(rest, (bodies, 1))          # the pose state (override result)
-        self._anim = self._state.copy()                   # last tick's animated pose
-        self._pose = self._anim.astype(self.dtype)        # after constraints: what .pose shows
+        # the animated pose of the last tick: the state itself unless a blend shared a DOF out or
+        # an additive action added to it (then its own array, allocated at the first such tick)
+        self._anim: np.ndarray | None = None
+        self._anim_is_state = True
+        self._pose = self._state.astype(self.dtype)       # after constraints: what .pose shows
         self._scratch = Scratch()
         self._world: np.ndarray = self.skeleton.forward(self._pose)
         self._handles: list[Handle] = []
@@ -447,7 +450,17 @@ class Player:
     @property
     def animated(self) -> np.ndarray:
         """The animated pose of this tick before constraints, float64, shaped as :attr:`pose`."""
-        return self._view(self._anim, self.bodies == 1)
+        return self._view(self._animated(), self.bodies == 1)
+
+    def _animated(self) -> np.ndarray:
+        """The animated pose of the last evaluation (bodies, n_dofs) float64."""
+        return self._state if self._anim_is_state or self._anim is None else self._anim
+
+    def _anim_array(self) -> np.ndarray:
+        """The animated pose's own array (bodies, n_dofs) float64, allocated when first needed."""
+        if self._anim is None:
+            self._anim = np.empty_like(self._state)
+        return self._anim
 
     @property
     def state(self) -> np.ndarray:
@@ -534,7 +547,7 @@ class Player:
         if p.shape not in ((D,), (self.bodies, D)):
             raise VartengError(f"pose must have shape ({D},) or ({self.bodies}, {D}), not {p.shape}")
         self._state[:] = np.clip(p, 0.0, 1.0)
-        self._anim[:] = self._state
+        self._anim_is_state = True
         self._pose[:] = self._state
         self._world = stages.forward(self.skeleton, self._pose, self._world)
         self._world_version += 1
@@ -649,7 +662,7 @@ class Player:
         if mode == "extract" and self._root.extractor is None:
             from .contacts import Extractor
 
-            self._root.use_extractor(Extractor(self.skeleton), lambda: self._anim)
+            self._root.use_extractor(Extractor(self.skeleton), self._animated)
         if plant_feet:
             from .ik.footlock import FootLock
 
@@ -805,13 +818,15 @@ class Player:
             fk_done = self._kernel_pass(kern, served, fk=not self.constraints)
             self.jit_ticks += events
         else:
-            samples: list[Sample] = [stages.sample(t, self.bodies, self._anim) for t in tracks]
+            samples: list[Sample] = [stages.sample(t, self.bodies, self._animated()) for t in tracks]
             t2 = pc()
-            stages.blend(samples, self._state, self._anim, self._scratch)
+            anim = self._anim_array()
+            stages.blend(samples, self._state, anim, self._scratch)
+            self._anim_is_state = False
             if self._pose.dtype == np.float64:
-                np.copyto(self._pose, self._anim)
+                np.copyto(self._pose, anim)
             else:
-                self._pose[:] = self._anim
+                self._pose[:] = anim
         # the root stage: each body's root transform from the actions' root channels (root.py)
         self._root.step(self._handles, tick, move=events)
         t3 = pc()
@@ -838,7 +853,9 @@ class Player:
         if self._kernel_batch is None:
             self._kernel_batch = kern.Batch(self.skeleton.n_dofs)
         fkc = _fk.jit_chunk(self.skeleton, self._pose, self._world, rows_set=True) if fk else None
-        return self._kernel_batch.run(tracks, self._state, self._anim, self._pose, fkc)
+        share, split = self._kernel_batch.run(tracks, self._state, self._pose, self._anim_array, fkc)
+        self._anim_is_state = not split
+        return share
 
     def _boundary(self) -> None:
         with self._lock:

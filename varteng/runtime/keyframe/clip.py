@@ -154,8 +154,8 @@ class Packed:
     T / (T - delay - advance) and ``timed`` (delay or advance set) per group. Bézier segments:
     ``bez[boff[g]:boff[g + 1]]`` laid out (S, 4, Cg) (inner control points ``x1, y1, x2, y2``,
     x in units of the segment; NaN rows: not Bézier), empty for a group without any;
-    ``has_bezier`` is True when any group has some. ``wide``/``mask``: empty (kept for the
-    kernel's signature; the coefficients are not stored a second time)."""
+    ``has_bezier`` is True when any group has some. The tick kernel
+    (:mod:`varteng.runtime._tick_jit`) reads these arrays as they are."""
 
     soff: np.ndarray
     start: np.ndarray
@@ -171,8 +171,6 @@ class Packed:
     boff: np.ndarray
     bez: np.ndarray
     has_bezier: bool
-    wide: np.ndarray
-    mask: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -242,8 +240,7 @@ def _pack(codes: list[ChannelCode], T: float) -> tuple[Packed, list[Group]]:
     pk = Packed(offs([x.size for x in starts]), cat(starts), cat(t0s), cat(invs), offs([x.size for x in tables]),
                 cat(tables), offs([x.size for x in colss]), cat([dof_of[c] for c in colss], np.int64),
                 _frozen(np.array(delays, dtype=np.float64)), _frozen(factor), _frozen(timed),
-                offs([0 if b is None else b.size for b in bezs]), cat(bez_present), bool(bez_present),
-                _frozen(np.zeros(0)), _frozen(np.zeros(0, np.bool_)))
+                offs([0 if b is None else b.size for b in bezs]), cat(bez_present), bool(bez_present))
     groups = []
     for g, gcols in enumerate(colss):
         S = starts[g].size
