@@ -177,7 +177,9 @@ def test_action_edits_are_bounded(scene):
 def test_subnormal_fades_and_key_spacing_stay_finite(scene):
     sk = scene.skeleton
     a = ramp(sk)
-    a.add_key("R_armJoint", "FLEX", 5e-324, 0.5)  # two keys 5e-324 s apart
+    with pytest.raises(VartengError, match="already has a key at 0.0 s"):
+        a.add_key("R_armJoint", "FLEX", 5e-324, 0.5)  # key times snap to the 1e-6 s grid: onto the key at 0
+    a.add_key("R_armJoint", "FLEX", 1e-6, 0.5)  # the closest two keys can be: one grid step apart
     p = varteng.Player(scene, rate=60)
     h = p.play(a, fade=5e-324)
     p.step(2)
