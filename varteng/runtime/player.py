@@ -109,7 +109,7 @@ class Handle:
     :attr:`envelope` (an :class:`Envelope`); both are immutable values the handle replaces.
     """
 
-    def __init__(self, player: Player, action, clip, *, weight: float, speed: float, priority: int,
+    def __init__(self, player: Player, action, clip, *, weight: float, speed: float | np.ndarray, priority: int,
                  fade: float, offsets: np.ndarray, layer: str, mask: np.ndarray | None, ttl: float | None,
                  seq: int, hold: bool):
         self.player = player
@@ -121,11 +121,13 @@ class Handle:
         self.path: Path | None = None
         self.hold = bool(hold)
         self._seq = seq
-        self._speed = float(speed)
+        self._speed: float | np.ndarray = speed
         tick = player.clock.tick
-        # offsets: seconds of player time → action time at the speed of the start
-        rate = self._speed * clip.speed
-        self.action_time = ActionTime(tick, 0.0, rate, player.rate, np.asarray(offsets * rate, dtype=np.float64))
+        # offsets: seconds of player time → action time at the speed of the start (each body's)
+        rate, scales = self._rates(clip)
+        per_body = rate if scales is None else rate * scales
+        self.action_time = ActionTime(tick, 0.0, rate, player.rate,
+                                      np.asarray(offsets * per_body, dtype=np.float64), scales=scales)
         self.envelope = Envelope.starting(tick, player.rate, fade, ttl)
         self.finished = False
         self.stopped = False
@@ -192,15 +194,24 @@ class Handle:
         return float(self.clip.local_time(np.array([max(self.local_time(), 0.0)]))[0])
 
     @property
-    def speed(self) -> float:
+    def speed(self) -> float | np.ndarray:
+        """The playback speed factor as given to :meth:`Player.play` or :meth:`set_speed`: a
+        float, or (bodies,) one per body (a read-only array)."""
         return self._speed
 
-    def set_speed(self, speed: float) -> None:
-        """Play at ``speed`` × the action's own speed from now on (time stays continuous);
-        ``speed`` in [0, ``MAX_SPEED``]."""
-        s = _number(speed, "speed", 0.0, limits.MAX_SPEED)
-        self._speed = s
-        self.action_time = self.action_time.reanchored(self.player.clock.tick, s * self.clip.speed)
+    def _rates(self, clip) -> tuple[float, np.ndarray | None]:
+        """(rate, per-body scales or None) of the action clock for ``clip`` at this speed."""
+        if isinstance(self._speed, np.ndarray):
+            return float(clip.speed), self._speed
+        return self._speed * clip.speed, None
+
+    def set_speed(self, speed: float | Iterable[float]) -> None:
+        """Play at ``speed`` × the action's own speed from now on (time stays continuous for
+        every body); ``speed`` in [0, ``MAX_SPEED``], a scalar or one per body
+        (:meth:`Player.play`'s ``speed``)."""
+        self._speed = self.player.speeds(speed)
+        rate, scales = self._rates(self.clip)
+        self.action_time = self.action_time.reanchored(self.player.clock.tick, rate, scales)
 
     def pause(self) -> None:
         self.action_time = self.action_time.pausing(self.player.clock.tick)
@@ -271,7 +282,7 @@ class Handle:
         if crossfade > 0 and self.playing:
             p.adopt(self.fork_for_fadeout(crossfade))
         restart = self.finished and not self.hold
-        rate = self._speed * clip.speed
+        rate, _ = self._rates(clip)
         if rate != self.action_time.rate:
             # the clock stays continuous at this boundary, then runs at the new clip's speed
             self.action_time = self.action_time.reanchored(tick, rate)
@@ -307,7 +318,7 @@ class Handle:
         if self.envelope.stopping and env <= 0.0:
             return None
         at = self.action_time
-        return Track(self.clip, at.base(tick), at.offsets if at.has_offsets else None, env * self._weight,
+        return Track(self.clip, at.base(tick), at.track_offsets(tick), env * self._weight,
                      self._layer, self._priority, self._seq, self._column_mask(), self.state)
 
     def _column_mask(self) -> np.ndarray | None:
@@ -341,7 +352,7 @@ class Handle:
             if got.unlisted:
                 out.append(Event("skipped", self, tick, time, name, got.unlisted))
             # the last body to finish is the one furthest behind
-            if clip.loop == "once" and at.base(tick) - float(at.offsets.max()) >= clip.length:
+            if clip.loop == "once" and float(at.times(tick).min()) >= clip.length:
                 self.finished = True
                 out.append(Event("finished", self, tick, time, name))
         return out
@@ -395,8 +406,11 @@ class Player:
         self.jit = jit
         rest = self.skeleton.rest_pose()
         self._state = np.tile(rest, (bodies, 1))          # the pose state (override result)
-        self._anim = self._state.copy()                   # last tick's animated pose
-        self._pose = self._anim.astype(self.dtype)        # after constraints: what .pose shows
+        # the animated pose of the last tick: the state itself unless a blend shared a DOF out or
+        # an additive action added to it (then its own array, allocated at the first such tick)
+        self._anim: np.ndarray | None = None
+        self._anim_is_state = True
+        self._pose = self._state.astype(self.dtype)       # after constraints: what .pose shows
         self._scratch = Scratch()
         self._world: np.ndarray = self.skeleton.forward(self._pose)
         self._handles: list[Handle] = []
@@ -447,7 +461,17 @@ class Player:
     @property
     def animated(self) -> np.ndarray:
         """The animated pose of this tick before constraints, float64, shaped as :attr:`pose`."""
-        return self._view(self._anim, self.bodies == 1)
+        return self._view(self._animated(), self.bodies == 1)
+
+    def _animated(self) -> np.ndarray:
+        """The animated pose of the last evaluation (bodies, n_dofs) float64."""
+        return self._state if self._anim_is_state or self._anim is None else self._anim
+
+    def _anim_array(self) -> np.ndarray:
+        """The animated pose's own array (bodies, n_dofs) float64, allocated when first needed."""
+        if self._anim is None:
+            self._anim = np.empty_like(self._state)
+        return self._anim
 
     @property
     def state(self) -> np.ndarray:
@@ -534,7 +558,7 @@ class Player:
         if p.shape not in ((D,), (self.bodies, D)):
             raise VartengError(f"pose must have shape ({D},) or ({self.bodies}, {D}), not {p.shape}")
         self._state[:] = np.clip(p, 0.0, 1.0)
-        self._anim[:] = self._state
+        self._anim_is_state = True
         self._pose[:] = self._state
         self._world = stages.forward(self.skeleton, self._pose, self._world)
         self._world_version += 1
@@ -590,7 +614,21 @@ class Player:
                                f"not shape {off.shape}")
         return np.broadcast_to(off, (self.bodies,)).astype(np.float64)
 
-    def play(self, action_or_path, weight: float = 1.0, speed: float = 1.0, priority: int = 1,
+    def speeds(self, speed) -> float | np.ndarray:
+        """``speed`` checked: a float in [0, ``MAX_SPEED``], or one per body, (bodies,) (a
+        read-only float64 array); a VartengError naming ``speed`` otherwise."""
+        if isinstance(speed, (str, bytes)) or speed is None:
+            raise VartengError(f"speed must be a number or one number per body, not {speed!r}")
+        if np.ndim(speed) == 0:
+            return _number(speed, "speed", 0.0, limits.MAX_SPEED)
+        s = limits.finite_array(speed, "speed", 0.0, limits.MAX_SPEED)
+        if s.ndim != 1 or s.shape[0] != self.bodies:
+            raise VartengError(f"speed must be a scalar or one value per body ({self.bodies}), "
+                               f"not shape {s.shape}")
+        s.flags.writeable = False
+        return s
+
+    def play(self, action_or_path, weight: float = 1.0, speed: float | Iterable[float] = 1.0, priority: int = 1,
              fade: float = 0.0, offset: float | Iterable[float] = 0.0, watch: bool = False,
              layer: str = "override", mask=None, ttl: float | None = None,
              reload_fade: float = 0.1, hold: bool = False, root_motion: str | None = None,
@@ -600,7 +638,9 @@ class Player:
         action's start at once.
 
         ``weight`` in [0, ``MAX_WEIGHT``]; ``speed`` in [0, ``MAX_SPEED``] multiplies the action's
-        own speed; ``priority``: V-ART's rule (see the module doc); ``fade``: seconds of fade-in
+        own speed, a scalar or one per body ((bodies,): a crowd whose bodies walk at their own
+        pace; each body's root motion scales with it, the distance per loop staying the same);
+        ``priority``: V-ART's rule (see the module doc); ``fade``: seconds of fade-in
         (and of fade-out when ``ttl`` ends it); ``layer``: ``override`` or ``additive``; ``mask``:
         joints it may move (names, or a dict name → weight; "joint.DOF" names a single DOF);
         ``ttl``: stop after this many seconds (V-ART's time-to-live); ``hold``: a once-action
@@ -622,7 +662,7 @@ class Player:
         if layer not in LAYERS:
             raise VartengError(f"unknown layer {layer!r} (expected override or additive)")
         weight = _number(weight, "weight", 0.0, limits.MAX_WEIGHT)
-        speed = _number(speed, "speed", 0.0, limits.MAX_SPEED)
+        speeds = self.speeds(speed)
         fade = _number(fade, "fade", 0.0, limits.MAX_TIME)
         reload_fade = _number(reload_fade, "reload_fade", 0.0, limits.MAX_TIME)
         priority = limits.integer(priority, "priority", -limits.MAX_PRIORITY, limits.MAX_PRIORITY)
@@ -643,13 +683,13 @@ class Player:
                                "'extract' for one without)")
         clip = action.compile(self.skeleton)
         self._seq += 1
-        h = Handle(self, action, clip, weight=weight, speed=speed, priority=priority, fade=fade, offsets=offsets,
+        h = Handle(self, action, clip, weight=weight, speed=speeds, priority=priority, fade=fade, offsets=offsets,
                    layer=layer, mask=dof_mask, ttl=ttl, seq=self._seq, hold=hold)
         h.root_motion = mode
         if mode == "extract" and self._root.extractor is None:
             from .contacts import Extractor
 
-            self._root.use_extractor(Extractor(self.skeleton), lambda: self._anim)
+            self._root.use_extractor(Extractor(self.skeleton), self._animated)
         if plant_feet:
             from .ik.footlock import FootLock
 
@@ -800,20 +840,31 @@ class Player:
         fk_done = None
         kern = _tick_kernel() if self.jit is not False else None
         served = stages.kernel_serves(tracks) if kern is not None else None
+        loco = None  # the root stage and the contacts, fused into the kernel's chunks after their FK
         if served is not None:
             t2 = pc()
-            fk_done = self._kernel_pass(kern, served, fk=not self.constraints)
+            if events and not self.constraints:
+                loco = self._locomotion_jobs(tick)
+            fk_done = self._kernel_pass(kern, served, fk=not self.constraints,
+                                        after=loco[0] if loco is not None else None)
+            if fk_done is None:
+                loco = None  # the FK did not run in the kernel's chunks: neither did they
             self.jit_ticks += events
         else:
-            samples: list[Sample] = [stages.sample(t, self.bodies, self._anim) for t in tracks]
+            samples: list[Sample] = [stages.sample(t, self.bodies, self._animated()) for t in tracks]
             t2 = pc()
-            stages.blend(samples, self._state, self._anim, self._scratch)
+            anim = self._anim_array()
+            stages.blend(samples, self._state, anim, self._scratch)
+            self._anim_is_state = False
             if self._pose.dtype == np.float64:
-                np.copyto(self._pose, self._anim)
+                np.copyto(self._pose, anim)
             else:
-                self._pose[:] = self._anim
+                self._pose[:] = anim
         # the root stage: each body's root transform from the actions' root channels (root.py)
-        self._root.step(self._handles, tick, move=events)
+        if loco is None:
+            self._root.step(self._handles, tick, move=events)
+        else:
+            loco[1].finish()
         t3 = pc()
         stages.apply_constraints(self.constraints, self, self._pose)
         t4 = pc()
@@ -821,7 +872,10 @@ class Player:
             self._world = stages.forward(self.skeleton, self._pose, self._world)
         self._world_version += 1
         if events and self._contacts is not None:  # once a tick (a FootLock may have done it from the motion)
-            self._contacts.update_world(self, self._world, self._root.parts())
+            if loco is not None and loco[2] is not None:
+                loco[2].finish(self)
+            else:
+                self._contacts.update_world(self, self._world, self._root.parts())
         t5 = pc()
         t6 = pc()
         if fk_done is None:
@@ -831,14 +885,43 @@ class Player:
         return {"start": t1, "sample": t2 - t1, "blend": blend, "constraints": t4 - t3, "fk": fk,
                 "events": t6 - t5}
 
-    def _kernel_pass(self, kern, tracks: list[Track], fk: bool) -> float | None:
+    def _kernel_pass(self, kern, tracks: list[Track], fk: bool, after: Callable[[int, int], None] | None = None
+                     ) -> float | None:
         """The tick kernel samples and blends ``tracks`` into the state, animated pose and pose;
-        with ``fk``, it runs FK too, chunk by chunk, and returns the share of its time spent
-        sampling and blending (else None)."""
+        with ``fk``, it runs FK too, chunk by chunk (then ``after(b0, b1)`` on the chunk, its
+        share of the time counted as FK's), and returns the share of its time spent sampling and
+        blending (else None: neither FK nor ``after`` ran)."""
         if self._kernel_batch is None:
             self._kernel_batch = kern.Batch(self.skeleton.n_dofs)
         fkc = _fk.jit_chunk(self.skeleton, self._pose, self._world, rows_set=True) if fk else None
-        return self._kernel_batch.run(tracks, self._state, self._anim, self._pose, fkc)
+        if fkc is not None and after is not None:
+            fk_chunk = fkc
+
+            def fkc(b0: int, b1: int) -> None:
+                fk_chunk(b0, b1)
+                after(b0, b1)
+        share, split = self._kernel_batch.run(tracks, self._state, self._pose, self._anim_array, fkc)
+        self._anim_is_state = not split
+        return share
+
+    def _locomotion_jobs(self, tick: int) -> tuple | None:
+        """(chunk function, root job, contact job or None): this tick's root stage and contact
+        update (:meth:`RootStage.job <varteng.runtime.root.RootStage.job>`,
+        :meth:`FootContacts.job <varteng.runtime.contacts.FootContacts.job>`) to run on each
+        chunk of bodies right after its FK (bodies are independent, the chunk's matrices are in
+        cache), or None when the root stage is not the kernel's case."""
+        root = self._root.job(self._handles, tick)
+        if root is None or (root.kernel is None and self._contacts is None):
+            return None
+        cont = self._contacts.job(self, self._world, self._root.parts()) if self._contacts is not None else None
+        if cont is None:
+            return root.run, root, None
+        run_root, run_cont = root.run, cont.run
+
+        def chunk(b0: int, b1: int) -> None:
+            run_root(b0, b1)
+            run_cont(b0, b1)
+        return chunk, root, cont
 
     def _boundary(self) -> None:
         with self._lock:
