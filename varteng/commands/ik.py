@@ -15,11 +15,15 @@ def register(sub) -> None:
                    help="joint whose point should reach the target")
     p.add_argument("--target", required=True, metavar="X,Y,Z", help="world point in metres")
     p.add_argument("--method", default="ccd", choices=["ccd", "dls", "two-bone"])
-    p.add_argument("--chain", metavar="J1,J2", help="joints that may move (default: the effector's parent "
-                   "up to the root; two-bone: the two joints above the effector)")
+    p.add_argument("--chain", metavar="J1,J2", help="joints that may move (default: the effector's limb, "
+                   "up to the shoulder or thigh; two-bone: the two joints above the effector)")
+    p.add_argument("--extent", default="limb", choices=["limb", "spine", "root"],
+                   help="without --chain: the limb only (default), the limb and the spine, or up to the root")
+    p.add_argument("--plain", action="store_true",
+                   help="the plain solver: no comfort weights, rest pose or body-part avoidance")
     p.add_argument("--point", metavar="X,Y,Z", help="effector point in rest coordinates (default: the "
                    "pivot of the joint's first DOF)")
-    p.add_argument("--pole", metavar="X,Y,Z", help="two-bone: world direction the middle joint bends toward")
+    p.add_argument("--pole", metavar="X,Y,Z", help="world direction the elbow or knee bends toward")
     p.add_argument("--tol", type=float, default=1e-4, help="metres (default 1e-4)")
     p.add_argument("--max-iter", type=int, default=100)
     p.add_argument("-o", "--output", metavar="POSE.xml",
@@ -51,7 +55,7 @@ def run(args) -> int:
     point = _xyz(args.point, "--point") if args.point else None
     pole = _xyz(args.pole, "--pole") if args.pole else None
     r = ik.solve(sk, sk.rest_pose(), args.effector, target, method=args.method, chain=chain, tol=args.tol,
-                 max_iter=args.max_iter, point=point, pole=pole)
+                 max_iter=args.max_iter, point=point, pole=pole, extent=args.extent, natural=not args.plain)
     state = "reached" if r.reached else "not reached: this is the closest pose found"
     print(f"{args.method}: error {r.error:.3g} m after {r.iterations} iterations ({state})")
     rest = sk.rest_pose()

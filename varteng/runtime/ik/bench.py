@@ -74,3 +74,99 @@ def compare(sk=None, n: int = 100, batch: int = 1000, seed: int = 0, lo: float =
             row["batch_iter_mean"] = float(np.mean(rb.iterations))
         out[m] = row
     return out
+
+
+# -- natural poses: the figures of tests/test_ik_natural.py, on a set made the same way --------------
+EFFECTORS = ("L_handJoint", "R_handJoint", "L_footJoint", "R_footJoint")
+
+
+def _limb(sk, effector: str):
+    from .capsules import for_chain
+    from .chain import default_chain, get_chain, local_point
+
+    j = sk.joint_index(effector)
+    ch = get_chain(sk, ((j, local_point(sk, j, None)),), tuple(default_chain(sk, j)))
+    return ch, for_chain(ch)
+
+
+def _point(sk, pose: np.ndarray, joint: str) -> np.ndarray:
+    j = sk.joint_index(joint)
+    local = np.linalg.solve(sk.rest_world()[j], np.append(effector_point(sk, joint), 1.0))
+    return (sk.forward(pose)[..., j, :, :] @ local)[..., :3]
+
+
+def reach_set(sk, effector: str, n_reach: int = 40, n_far: int = 10, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(targets (n_reach + n_far, 3), reachable (…,) bool): the effector's point in random limb poses
+    inside the comfort ranges whose capsules overlap no other part (:mod:`.capsules`), then points
+    1.2–1.8 limb lengths from the limb's root along directions away from the body."""
+    from .capsules import JOINED
+    from .chain import limb_root
+
+    ch, caps = _limb(sk, effector)
+    rng = np.random.default_rng(seed)
+    rest = sk.rest_pose()
+    dofs = [int(d) for d in ch.movable]
+    out: list[np.ndarray] = []
+    while len(out) < n_reach:
+        p = rest.copy()
+        for d in dofs:
+            p[d] = (rng.uniform(sk.comfort_lo[d], sk.comfort_hi[d]) - sk.lo[d]) / (sk.hi[d] - sk.lo[d])
+        p = sk.clamp(p)
+        if caps.depth(p[None, ch.movable])[0][0] <= min(JOINED, 0.0):
+            out.append(_point(sk, p, effector))
+    root = limb_root(sk, sk.joint_index(effector))
+    base = sk.forward(rest)[root] @ np.append(sk.centre[sk.joint_dofs[root, 0]], 1.0)
+    length = float(np.linalg.norm(_point(sk, rest, effector) - base[:3]))
+    side = float(np.sign(base[0]))
+    while len(out) < n_reach + n_far:
+        v = rng.normal(size=3)
+        v /= np.linalg.norm(v)
+        if "hand" in effector.lower():
+            ok = side * v[0] + v[2] >= 0.5
+        else:
+            ok = abs(v[2]) - v[1] >= 0.5 and abs(v[0]) <= 0.15
+        if ok:
+            out.append(base[:3] + v * length * rng.uniform(1.2, 1.8))
+    return np.array(out), np.r_[np.ones(n_reach, bool), np.zeros(n_far, bool)]
+
+
+def natural_figures(sk=None, method: str = "dls", n_reach: int = 40, n_far: int = 10, **options) -> dict:
+    """Per method over :func:`reach_set` of each hand and foot, solved from rest with the
+    defaults (``options`` go to :func:`solve`): ``reached`` (share of the reachable targets within
+    1e-4 m), ``comfort`` (share of the limb DOFs inside their comfort range at the end),
+    ``foot_mm`` (largest motion of either foot or the hips while a hand is solved, mm),
+    ``overlaps`` (solves ending with a limb more than 1 cm into another part) and ``ms`` (mean
+    milliseconds per solve)."""
+    from .capsules import JOINED
+
+    if sk is None:
+        from ...scene import humanoid
+
+        sk = humanoid().skeleton
+    rest = sk.rest_pose()
+    hip = sk.joint_index(sk.joint_names[0])
+    still = np.r_[_point(sk, rest, "L_footJoint"), _point(sk, rest, "R_footJoint"), sk.forward(rest)[hip, :3, 3]]
+    ok = n = inside = dofs_n = over = 0
+    foot = 0.0
+    ms = []
+    for e_i, eff in enumerate(EFFECTORS):
+        T, reachable = reach_set(sk, eff, n_reach, n_far, seed=e_i)
+        ch, caps = _limb(sk, eff)
+        for t, reach in zip(T, reachable, strict=True):
+            t0 = time.perf_counter()
+            r = solve(sk, rest, eff, t, method, **options)
+            ms.append((time.perf_counter() - t0) * 1e3)
+            if reach:
+                n += 1
+                ok += bool(r.error <= 1e-4)
+            ang = sk.angles(r.pose)[ch.movable]
+            inside += int(np.count_nonzero((ang >= sk.comfort_lo[ch.movable] - 1e-9)
+                                           & (ang <= sk.comfort_hi[ch.movable] + 1e-9)))
+            dofs_n += len(ang)
+            over += bool(caps.at(rest).depth(r.pose[None, ch.movable])[0][0] > JOINED)
+            if "hand" in eff.lower():
+                now = np.r_[_point(sk, r.pose, "L_footJoint"), _point(sk, r.pose, "R_footJoint"),
+                            sk.forward(r.pose)[hip, :3, 3]]
+                foot = max(foot, float(np.abs(now - still).max()) * 1e3)
+    return {"reached": ok / max(n, 1), "comfort": inside / max(dofs_n, 1), "foot_mm": foot, "overlaps": over,
+            "solves": len(ms), "ms": float(np.mean(ms))}

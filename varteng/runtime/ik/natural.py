@@ -56,6 +56,8 @@ class Posture:
             v = np.asarray(pole, dtype=np.float64)
             self.pole = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-300)
         self.active = self.natural or self.pole is not None
+        # per DOF 1 − stiffness (CCD's stiffness option): a stiff joint's DOFs do not settle either
+        self.gain = np.ones(ch.n)
 
     def outside(self, th: np.ndarray) -> np.ndarray:
         """Radians each angle of ``th`` (B, n) lies outside its comfort range (0 inside)."""
@@ -64,9 +66,9 @@ class Posture:
     def column_scale(self, th: np.ndarray) -> np.ndarray:
         """``1/√c_i`` (B, n): the comfort weights' column scaling of the Jacobian."""
         if not self.natural:
-            return np.ones_like(th)
+            return np.broadcast_to(self.gain, th.shape).copy()
         e = self.outside(th) / COMFORT_SCALE
-        return 1.0 / np.sqrt(1.0 + e * e)
+        return self.gain / np.sqrt(1.0 + e * e)
 
     def cost(self, p: np.ndarray, th: np.ndarray, P) -> np.ndarray:
         """h (B,) at positions ``p`` and angles ``th`` (B, n); ``P`` the DOFs' world pivots of the
@@ -106,7 +108,7 @@ class Posture:
             for i in movers:
                 u = mid - self._pivot(P, i, B)
                 z[:, i] += POLE_G * np.einsum("bi,bi->b", pole, np.cross(self._pivot(W, i, B), u)) / self.ch.reach
-        return z
+        return z * self.gain
 
 
 def weighted_step(J: np.ndarray, r: np.ndarray, lam: np.ndarray, s: np.ndarray):
@@ -151,12 +153,12 @@ def settle(dls: Any, body: Body, posture: Posture, tol: float, iters: int = SETT
         for _ in range(CORRECT):
             fk_try = _fk(dls, body, p_try)
             r_try = dls.measure(body, fk_try)[0] * dls.row_w
-            err_try = _errors(dls, r_try)
-            if (err_try <= np.minimum(0.5 * tol, err)).all():
+            need = _errors(dls, r_try) > np.minimum(0.5 * tol, err)  # per body, as one alone
+            if not need.any():
                 break
             th_try = posture.lo + p_try * posture.span
             dq, _ = weighted_step(dls.jacobian(body, fk_try), r_try, lam, posture.column_scale(th_try))
-            p_try = _moved(dls, body, posture, p_try, dq)
+            p_try = np.where(need[:, None], _moved(dls, body, posture, p_try, dq), p_try)
         fk_try = _fk(dls, body, p_try)
         err_try = _errors(dls, dls.measure(body, fk_try)[0] * dls.row_w)
         h_try = posture.cost(p_try, posture.lo + p_try * posture.span, fk_try[1])

@@ -122,10 +122,11 @@ def _pole(pole) -> np.ndarray:
 def _settled(body: Body, p, posture: Posture, tol: float, restarts: int = 0):
     """``p`` settled into the posture's comfort (:func:`.natural.settle`); (p, errors, rot).
 
-    One body still passing through another part after settling (a local minimum: the limb
-    would have to pass through it to get out) is solved again from up to ``restarts`` other
-    starts (the Halton points of :func:`.loop.multistart`), each settled; a pose that reaches
-    as well wins over one that does not, then a clear one, then the least posture cost."""
+    A body still passing through another part after settling (a local minimum: the limb would
+    have to pass through it to get out) is solved again from up to ``restarts`` other starts
+    (the Halton points of :func:`.loop.multistart`), each settled; a pose that reaches as well
+    wins over one that does not, then a clear one, then the least posture cost. A batch does
+    this per body, with the same numbers as one body alone."""
     batched = body.bk.batched
     b = body.take(np.ones(len(p[0]), dtype=bool)) if batched else body
     b.p = list(p)
@@ -134,24 +135,25 @@ def _settled(body: Body, p, posture: Posture, tol: float, restarts: int = 0):
     settle(d, b, posture, tol)
     score = d.score(b)
     caps = posture.capsules
-    if not batched and caps is not None and restarts > 0:
-        best = (score[0] > tol, _clash(caps, b.p), _cost(posture, b), b.p, score)
-        for r in range(1, restarts + 1):
-            if not best[1]:
-                break
-            b2 = body.take(np.ones(1, dtype=bool)) if batched else copy.copy(body)
-            b2.p = halton(r, body.chain.n)
-            body.chain.reclamp(b2.p, body.bk, body.pose_cols)
-            b2.fkc = None
-            d2 = DLS(b2, None, tol=tol, posture=posture)
-            a2 = run(b2, d2.step, d2.score, tol, REACH_ITER)
-            b2.p, b2.fkc = list(a2.p), None
-            settle(d2, b2, posture, tol)
-            sc2 = d2.score(b2)
-            cand = (sc2[0] > max(tol, score[0]), _clash(caps, b2.p), _cost(posture, b2), b2.p, sc2)
-            if cand[:3] < best[:3]:
-                best = cand
-        b.p, score = best[3], best[4]
+    if caps is not None and restarts > 0 and not (posture.gain < 1.0).any():  # stiff joints stay put
+        pa = d.p_array(b)
+        clash = caps.depth(pa)[0] > JOINED
+        if not batched and clash[0]:
+            b.p, score = _unclash(body, b.p, score, posture, tol, restarts)
+        elif batched and clash.any():
+            errs = [np.array(e, dtype=np.float64) for e in score[1]]
+            for i in np.flatnonzero(clash):
+                m = np.arange(len(clash)) == i
+                one = body.take(m)
+                pi = [v[m] for v in b.p]
+                pos = copy.copy(posture)
+                pos.capsules = caps.at(caps.start[i] if len(caps.start) > 1 else caps.start[0])
+                pi, sc = _unclash(one, pi, (score[0][m], [e[m] for e in errs], None, None), pos, tol, restarts)
+                for k in range(len(b.p)):
+                    b.p[k][i] = pi[k][0]
+                for k, e in enumerate(errs):
+                    e[i] = sc[1][k][0]
+            score = (None, errs, score[2], None)
     _, errs, rot, _ = score
     return b.p, errs, rot
 
@@ -159,20 +161,47 @@ def _settled(body: Body, p, posture: Posture, tol: float, restarts: int = 0):
 REACH_ITER = 60  # DLS iterations a collision restart may take to reach the target again
 
 
-def _clash(caps, p) -> bool:
-    return bool(caps.depth(np.asarray(p, dtype=np.float64)[None, :])[0][0] > JOINED)
+def _unclash(one: Body, p, score, posture: Posture, tol: float, restarts: int):
+    """The restarts of :func:`_settled` for one body (scalar, or a batch of one); (p, score)."""
+    ch, bk = one.chain, one.bk
+    caps = posture.capsules
+    assert caps is not None
 
+    def key(b: Body, d: DLS, err) -> tuple:
+        pa = d.p_array(b)
+        P = b.fk()[1]
+        h = float(posture.cost(pa, posture.lo + pa * posture.span, P)[0])
+        return bool(np.max(err) > tol), bool(caps.depth(pa)[0][0] > JOINED), h
 
-def _cost(posture: Posture, b: Body) -> float:
-    P = b.fk()[1]
-    pa = np.asarray(b.p, dtype=np.float64)[None, :]
-    return float(posture.cost(pa, posture.lo + pa * posture.span, P)[0])
+    b0 = copy.copy(one)
+    b0.p, b0.fkc = list(p), None
+    d0 = DLS(b0, None, tol=tol, posture=posture)
+    best = (key(b0, d0, score[0]), list(p), score)
+    for r in range(1, restarts + 1):
+        if not best[0][1]:
+            break
+        b2 = copy.copy(one)
+        seed = halton(r, ch.n)
+        b2.p = [np.full(1, v) for v in seed] if bk.batched else seed
+        ch.reclamp(b2.p, bk, one.pose_cols)
+        b2.fkc = None
+        d2 = DLS(b2, None, tol=tol, posture=posture)
+        a2 = run(b2, d2.step, d2.score, tol, REACH_ITER)
+        b2.p, b2.fkc = list(a2.p), None
+        settle(d2, b2, posture, tol)
+        sc2 = d2.score(b2)
+        k2 = key(b2, d2, sc2[0])
+        k2 = (bool(np.max(sc2[0]) > max(tol, float(np.max(score[0])))), *k2[1:])
+        if k2 < best[0]:
+            best = (k2, list(b2.p), sc2)
+    return best[1], best[2]
 
 
 def _ccd(body: Body, stiffness, accelerate: bool, posture: Posture, tol: float, max_iter: int,
          restarts: int, cap):
     ch = body.chain
     c = CCD(body, stiffness, accelerate, posture.natural)
+    posture.gain = np.asarray(c.gain, dtype=np.float64)
     if jit_applies(ch):
         p, errs, its = solve_jit(body, c.gain, tol, max_iter, restarts, cap, accelerate, c.soft)
     else:
