@@ -13,6 +13,22 @@ from .commands import SUMMARY
 from .errors import VartengError
 
 
+class UsageError(VartengError):
+    """A command line argparse refused (a missing argument, an unknown option, a bad number): a
+    user error like any other, exit code 1 (argparse's own would be 2)."""
+
+    def __init__(self, message: str, usage: str):
+        super().__init__(message)
+        self.usage = usage
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, whose errors are :class:`UsageError` instead of ``exit(2)``."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise UsageError(f"{self.prog}: {message}", self.format_usage())
+
+
 def _command_list() -> str:
     width = max(map(len, SUMMARY)) + 2
     lines = [f"  {name:<{width}}{text}" for name, text in SUMMARY.items()]
@@ -27,7 +43,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 
     args = sys.argv[1:] if argv is None else argv
     chosen = next((a for a in args if not a.startswith("-")), None)
-    ap = argparse.ArgumentParser(prog="varteng", description="Animate articulated bodies from V-ART files.",
+    ap = _Parser(prog="varteng", description="Animate articulated bodies from V-ART files.",
                                  epilog=None if chosen in SUMMARY else _command_list(),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--version", action="version", version=f"varteng {__version__}")
@@ -44,8 +60,15 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = build_parser(argv)
-    args = ap.parse_args(argv)
+    """Run ``varteng`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit code: 0, or 1
+    for every user error (a bad argument as much as a bad file), 130 on Ctrl+C."""
+    try:
+        ap = build_parser(argv)
+        args = ap.parse_args(argv)
+    except UsageError as e:
+        print(e.usage.rstrip(), file=sys.stderr)
+        print(f"varteng: error: {e}", file=sys.stderr)
+        return 1
     if getattr(args, "allow_outside", False):
         from .files import set_allow_outside
 

@@ -37,11 +37,18 @@ def inputs(scene_arg: str | None, action_arg: str | None):
     """(scene, action path or None) from the command line."""
     from ..scene import humanoid, load_scene
     from ..xmlio import parse_file
+    from .inputs import BUILTIN_ACTIONS, BUILTIN_SCENES, load_scene_arg
 
-    if scene_arg is None:
+    if action_arg in BUILTIN_ACTIONS:
+        action_arg = None  # the editor's default action is the built-in walk
+    if scene_arg in BUILTIN_ACTIONS:
+        if action_arg is not None:
+            raise VartengError(f"two actions given ({scene_arg}, {action_arg}); the editor edits one")
+        return humanoid(), None
+    if scene_arg is None or scene_arg in BUILTIN_SCENES:
         return humanoid(), action_arg
     if not Path(scene_arg).is_file():
-        raise VartengError("file not found", scene_arg)
+        load_scene_arg(scene_arg)  # the error naming it and the built-in names
     if parse_file(scene_arg).tag == "action":
         if action_arg is not None:
             raise VartengError(f"two actions given ({scene_arg}, {action_arg}); the editor edits one")

@@ -42,9 +42,9 @@ def _xyz(text: str, what: str) -> tuple[float, float, float]:
 
 def run(args) -> int:
     from ..runtime import ik
-    from ..scene import humanoid, load_scene
+    from .inputs import load_scene_arg
 
-    scene = load_scene(args.scene) if args.scene else humanoid()
+    scene = load_scene_arg(args.scene)
     sk = scene.skeleton
     target = _xyz(args.target, "--target")
     chain = [c.strip() for c in args.chain.split(",") if c.strip()] if args.chain else None

@@ -54,9 +54,10 @@ def scene_tree(scene) -> str:
 
 
 def run(args) -> int:
-    from ..scene import humanoid, load_scene
 
-    scene = load_scene(args.file) if args.file else humanoid()
+    from .inputs import load_scene_arg
+
+    scene = load_scene_arg(args.file)
     print(scene_tree(scene))
     sk = scene.skeleton
     print(f"{sk.n_joints} joints, {sk.n_dofs} dofs, {len(sk.attachments)} shapes")

@@ -13,10 +13,11 @@ from . import SUMMARY
 
 
 def register(sub) -> None:
-    from .inputs import add_scene_args
+    from .inputs import add_play_args, add_scene_args
 
     p = sub.add_parser("play", help=SUMMARY["play"])
     add_scene_args(p)
+    add_play_args(p)
     p.add_argument("--watch", action="store_true", help="reload action files when they change")
     p.add_argument("--size", default="960x720", metavar="WxH", help="window size (default 960x720)")
     p.add_argument("--bodies", type=int, default=1, metavar="N", help="a crowd of N bodies")
@@ -30,8 +31,9 @@ def register(sub) -> None:
 class Session:
     """The player behind the window: pause, step, restart (a new player from tick 0)."""
 
-    def __init__(self, scene, actions, bodies: int, watch: bool):
+    def __init__(self, scene, actions, bodies: int, watch: bool, options: list[dict] | None = None):
         self.scene, self.actions, self.bodies, self.watch = scene, actions, bodies, watch
+        self.options = options
         self.paused = False
         self.restart()
 
@@ -41,7 +43,7 @@ class Session:
         old = getattr(self, "player", None)
         if old is not None and hasattr(old, "close"):
             old.close()
-        self.player = make_player(self.scene, self.actions, self.bodies, watch=self.watch)
+        self.player = make_player(self.scene, self.actions, self.bodies, watch=self.watch, options=self.options)
 
     def toggle_pause(self) -> None:
         self.paused = not self.paused
@@ -63,12 +65,12 @@ class Session:
 def run(args) -> int:
     from ..render import Renderer, Window, parse_size
     from ..render.viewer import Controls
-    from .inputs import load_inputs
+    from .inputs import load_inputs, play_options
     from .render import apply_camera, draw_player
 
     size = parse_size(args.size)
-    scene, actions = load_inputs(args.scene, args.actions)
-    session = Session(scene, actions, args.bodies, args.watch)
+    scene, actions = load_inputs(args.scene, [*args.actions, *args.play])
+    session = Session(scene, actions, args.bodies, args.watch, play_options(args, actions, scene))
     with Window(size, title=f"varteng play — {scene.description or 'scene'}") as win:
         r = Renderer(win.ctx, scene, skeleton=args.skeleton)
         r.set_placement(session.player.root_matrices())

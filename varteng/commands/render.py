@@ -4,13 +4,14 @@ SCENE / ACTION arguments is :mod:`varteng.commands.inputs`."""
 
 from __future__ import annotations
 
+import argparse
 import math
 import sys
 from pathlib import Path
 
 from ..errors import VartengError
 from . import SUMMARY
-from .inputs import add_scene_args, load_inputs
+from .inputs import add_play_args, add_scene_args, load_inputs, play_options
 
 
 def register(sub) -> None:
@@ -30,6 +31,9 @@ def register(sub) -> None:
                    help="azimuth and elevation in degrees, distance in metres (default: frame the bodies)")
     p.add_argument("--skeleton", action="store_true", help="draw the skeleton overlay (pivots and bones)")
     p.add_argument("--samples", type=int, default=0, help="multisampling for smoother edges (0, 2, 4)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="a progress bar on stderr for a render longer than a second (default: on a terminal)")
+    add_play_args(p)
     p.set_defaults(func=run)
 
 
@@ -37,10 +41,12 @@ def register(sub) -> None:
 CROWD_SPEEDS = (0.85, 1.15)
 
 
-def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool = False, seed: int = 0):
-    """A player with every action playing from time 0; a crowd starts on a grid one metre apart
-    (:func:`varteng.render.grid_placement`), each body at its own phase, heading and speed
-    (:data:`CROWD_SPEEDS` × the action's)."""
+def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool = False, seed: int = 0,
+                options: list[dict] | None = None):
+    """A player with every action playing from time 0 (``options``: the keyword arguments of
+    ``Player.play`` for each, such as ``priority``, ``weight``, ``mask``); a crowd starts on a grid
+    one metre apart (:func:`varteng.render.grid_placement`), each body at its own phase, heading
+    and speed (:data:`CROWD_SPEEDS` × the action's)."""
     import numpy as np
 
     from ..render import grid_placement
@@ -60,11 +66,12 @@ def make_player(scene, actions, bodies: int = 1, rate: float = 60.0, watch: bool
         import warnings
 
         warnings.warn("--watch: no action file to watch (the built-in walk is not a file)", stacklevel=2)
-    for a in actions:
+    for i, a in enumerate(actions):
+        opts = options[i] if options else {}
         if watch and isinstance(a, (str, Path)):
-            p.play(a, offset=offsets, speed=speeds, watch=True)
+            p.play(a, offset=offsets, speed=speeds, watch=True, **opts)
         else:
-            p.play(a, offset=offsets, speed=speeds)
+            p.play(a, offset=offsets, speed=speeds, **opts)
     return p
 
 
@@ -134,8 +141,8 @@ def run(args) -> int:
     size = parse_size(args.size)
     if args.at < 0 or not math.isfinite(args.at):
         raise VartengError(f"--at must be a time >= 0 in seconds (got {args.at})")
-    scene, actions = load_inputs(args.scene, args.actions)
-    player = make_player(scene, actions, args.bodies)
+    scene, actions = load_inputs(args.scene, [*args.actions, *args.play])
+    player = make_player(scene, actions, args.bodies, options=play_options(args, actions, scene))
     rate = float(player.rate)
     with Offscreen(size, samples=args.samples) as surf:
         r = Renderer(surf.ctx, scene, skeleton=args.skeleton)
@@ -146,9 +153,16 @@ def run(args) -> int:
             save_image(out, img)
             print(f"wrote {out} ({size[0]}x{size[1]}, t = {args.at:g} s)")
         else:
+            from .progress import bar
+
             ticks = video_ticks(args.seconds, args.fps, rate)
-            n = write_video(out, frames(player, r, surf, ticks), args.fps, total=len(ticks),
-                            progress=None if len(ticks) >= 30 else False)
+            with bar(f"rendering {out.name}", args.progress, total=len(ticks)) as pb:
+                def counted():
+                    for img in frames(player, r, surf, ticks):
+                        yield img
+                        pb.update(1)
+
+                n = write_video(out, counted(), args.fps, total=len(ticks), progress=False)
             print(f"wrote {out} ({n} frames, {size[0]}x{size[1]} at {args.fps:g} fps)")
         r.release()
     sys.stdout.flush()

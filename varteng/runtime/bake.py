@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,13 +37,14 @@ class Baked:
 
 
 def bake(scene, action, fps: float = 30.0, seconds: float | None = None, seed: int = 0,
-         start_pose: np.ndarray | None = None) -> Baked:
+         start_pose: np.ndarray | None = None, progress: Callable[[int, int], object] | None = None) -> Baked:
     """Bake ``action`` (an action or a path) on ``scene`` at ``fps`` frames per second.
 
     ``seconds`` (real time) defaults to the action's playing time, ``length / speed``: a
     non-cyclic action's frames include its end (``n = round(T·fps) + 1``), a cyclic one's cover one
     cycle without repeating the first frame (``n = round(T·fps)``). ``start_pose`` (n_dofs,) is the
-    pose the body is in when the action starts (default: rest)."""
+    pose the body is in when the action starts (default: rest). ``progress(done, total)``, if given,
+    is called as frames are done (about 100 times, and once at the end)."""
     from .player import Player
 
     fps = float(fps)
@@ -64,8 +66,13 @@ def bake(scene, action, fps: float = 30.0, seconds: float | None = None, seed: i
     player.play(act)
     frames = np.empty((n, player.skeleton.n_dofs))
     frames[0] = player.pose
+    chunk = max(1, n // 100)  # the progress callback is called about 100 times, not every frame
     for i in range(1, n):
         player.step(1)
         frames[i] = player.pose
+        if progress is not None and i % chunk == 0:
+            progress(i, n)
+    if progress is not None:
+        progress(n, n)
     times = np.arange(n) / fps
     return Baked(frames, times, fps, list(player.skeleton.dof_names), getattr(act, "name", ""))
