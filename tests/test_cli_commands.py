@@ -62,9 +62,9 @@ def test_the_built_in_names_work_in_every_command(tmp_path, argv):
 
 def test_a_name_that_is_neither_a_file_nor_built_in_says_so(capsys):
     assert main(["plot", "humanoid", "walkk", "-o", "x.png"]) == 1
-    assert "walkk: no such action file (built-in actions: walk)" in capsys.readouterr().err
+    assert "walkk: no such file (built-in actions: walk)" in capsys.readouterr().err
     assert main(["info", "humanoidd"]) == 1
-    assert "humanoidd: no such scene file (built-in scenes: humanoid)" in capsys.readouterr().err
+    assert "humanoidd: no such file (built-in scenes: humanoid)" in capsys.readouterr().err
 
 
 def test_several_actions_priority_and_mask_in_render(tmp_path, capsys):

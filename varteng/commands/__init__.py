@@ -11,7 +11,7 @@ SUMMARY: dict[str, str] = {
     "convert": "convert an action between the joint-mover and keyframe formats",
     "bake": "bake an action to per-frame poses (.npz)",
     "render": "render a scene playing actions to a PNG, MP4 or GIF (headless)",
-    "play": "play a scene's actions in a window (space, arrows, R, K, mouse)",
+    "play": "play a scene's actions in a window (the editor's keys: space, arrows, Home, S; H for help)",
     "demo": "render the humanoid walking to out/walk.mp4 and out/walk.png",
     "ik": "move a joint chain so an effector reaches a point; write the pose",
     "bench": "run the benchmark suite (benchmarks/) and print its table",

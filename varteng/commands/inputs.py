@@ -82,9 +82,11 @@ def walk(scene):
 
 
 def _exists(name, what: str) -> None:
-    if not Path(name).is_file():
+    """A name that is no file and no built-in: say so, with the built-in names (a path that is
+    there but not a regular file is left to the reader's own message)."""
+    if not Path(name).exists():
         builtin = BUILTIN_SCENES if what == "scene" else BUILTIN_ACTIONS
-        raise VartengError(f"no such {what} file (built-in {what}s: {', '.join(builtin)})", name)
+        raise VartengError(f"no such file (built-in {what}s: {', '.join(builtin)})", name)
 
 
 def model_scene(action_path) -> str | None:

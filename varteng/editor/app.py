@@ -74,6 +74,7 @@ class App:
                               "3.3 context current?)")
         self._layout_built = False
         self.show_skeleton = False
+        self.show_help = False
         self.ik_mode = False
         self.quit = False
         self._open_dialog = False
@@ -113,6 +114,7 @@ class App:
                 self.editor.error = str(e)
             imgui.end()
         self._dialogs()
+        self._help()
         imgui.render()
         fbo.use()
         fbo.viewport = (0, 0, *self.size)
@@ -166,12 +168,35 @@ class App:
         # status: the file, its state, then the last error (red) or message
         name = ed.path.name if ed.path else "(unsaved)"
         imgui.text_disabled(f"  {ed.action.name} - {name} [{ed.format}]{' *' if ed.dirty else ''}"
-                            f"{'  IK' if self.ik_mode else ''}")
+                            f"{'  IK' if self.ik_mode else ''}   {self.status()}   H: help")
         if ed.error:
             imgui.text_colored(imgui.ImVec4(*RED), "  " + ed.error)
         elif ed.messages:
             imgui.text_disabled("  " + ed.messages[-1])
         imgui.end_main_menu_bar()
+
+    def status(self) -> str:
+        """The status line: the time, paused or playing, the action's speed, the last reload."""
+        from .keys import status_text
+
+        ed = self.editor
+        return status_text(ed.time, not ed.playing, float(ed.action.speed), ed.last_reload)
+
+    def _help(self) -> None:
+        imgui = self.imgui
+        if not self.show_help:
+            return
+        from .keys import help_lines
+
+        vp = imgui.get_main_viewport()
+        imgui.set_next_window_pos(imgui.ImVec2(vp.size.x / 2, vp.size.y / 2), imgui.Cond_.always,
+                                  imgui.ImVec2(0.5, 0.5))
+        flags = imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_saved_settings
+        opened, self.show_help = imgui.begin("Keys (H)", True, flags)
+        if opened:
+            for line in help_lines("edit"):
+                imgui.text(line)
+        imgui.end()
 
     def _file_menu(self) -> None:
         imgui, ed = self.imgui, self.editor
@@ -254,6 +279,8 @@ class App:
             ed.save() if ed.path is not None else self.ask_save()
         elif pressed(K.o):
             self.ask_open()
+        elif pressed(K.q):
+            self.request_quit()
 
     def _plain_shortcut(self, pressed, K, shift: bool) -> None:
         ed, run = self.editor, self.run_safely
@@ -273,6 +300,8 @@ class App:
             self.show_skeleton = not self.show_skeleton
         elif pressed(K.f):
             self.curves.frame_all()
+        elif pressed(K.h):
+            self.show_help = not self.show_help
         elif pressed(K.escape):
             ed.selected_keys.clear()
 

@@ -125,6 +125,7 @@ class Editor:
         self.format = "keyframe"
         self.error: str | None = None
         self.messages: list[str] = []
+        self.last_reload: str | None = None  # the result of the last hot reload (the status line)
         self.prompt: Prompt | None = None
         self.selected: int | None = None
         self.selected_keys: set[KeyRef] = set()
@@ -804,12 +805,14 @@ class Editor:
         for r in self._watcher.poll():
             if not r.ok:
                 self.error = f"reload failed, keeping the action: {r.error}"
+                self.last_reload = "reload failed (kept the action)"
                 self.note(self.error)
                 continue
             try:
                 act = self._as_keyframe(r.value)
             except VartengError as e:
                 self.error = f"reload failed, keeping the action: {e}"
+                self.last_reload = "reload failed (kept the action)"
                 continue
             if act == self.action or (self._written is not None and _digest(r.path) == self._written):
                 continue  # our own save coming back
@@ -820,6 +823,7 @@ class Editor:
             self._replace(act)
             self.seek(t)
             self.note(f"reloaded {r.path.name}")
+            self.last_reload = f"reloaded {r.path.name}"
 
     def close(self) -> None:
         """Stop watching the open file."""

@@ -35,7 +35,7 @@ class Controls:
 
     def on_key(self, _win, key: int, _scancode: int, action: int, _mods: int) -> None:
         if action in (self._g.PRESS, self._g.REPEAT):
-            if key == self._g.KEY_ESCAPE:
+            if key == self._g.KEY_ESCAPE and key not in self.keys:  # (a program may bind Esc itself)
                 self.window.close()
             handler = self.keys.get(key)
             if handler is not None:
