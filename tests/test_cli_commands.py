@@ -143,7 +143,12 @@ def test_convert_honours_the_model_attribute_and_writes_short_numbers(tmp_path):
     assert "0.8500000000000001" not in arm.read_text()
 
 
-def test_progress_bars_on_a_long_bake_and_render(tmp_path, capsys):
+def test_progress_bars_on_a_long_bake_and_render(tmp_path, capsys, monkeypatch):
+    from varteng.commands import progress
+
+    # the bar shows once the work has run progress.DELAY (1 s); at 0 s this machine's speed does
+    # not decide whether these short runs show it
+    monkeypatch.setattr(progress, "DELAY", 0.0)
     assert main(["bake", "--seconds", "120", "--fps", "60", "--progress", "-o", str(tmp_path / "b.npz")]) == 0
     err = capsys.readouterr().err
     assert re.search(r"baking: 100%\|.*\| 7201/7201", err), err[-300:]
