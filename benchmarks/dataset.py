@@ -86,26 +86,27 @@ def _inline(sec: Section, frames: int) -> None:
         sec.add(f"dataset.stage.{k}", f"  per frame: {labels[k]}", "ms", summarise(v), scale=1e3)
 
 
-def _rate(events: list[tuple[float, int]], total: int) -> float:
-    """Frames/s from a quarter of ``total`` frames done to the end (start-up left out)."""
+def _rate(events: list[tuple[float, int, float]], total: int) -> tuple[float, float]:
+    """Frames/s from a quarter of ``total`` frames done to the end (start-up left out), and the
+    seconds of this process's CPU time (all its threads) a frame over the same frames."""
     done, start = 0, None
-    t_end = events[-1][0]
-    for t, n in events:
+    t_end, c_end = events[-1][0], events[-1][2]
+    for t, n, c in events:
         done += n
         if start is None and done >= total / 4:
-            start = (t, done)
-    t0, d0 = start
-    return (total - d0) / max(t_end - t0, 1e-9)
+            start = (t, done, c)
+    t0, d0, c0 = start
+    return (total - d0) / max(t_end - t0, 1e-9), (c_end - c0) / max(total - d0, 1)
 
 
-def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> float:
+def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> tuple[float, float]:
     from varteng.dataset.backends import run_inline, run_processes, run_ray
 
     spec = _spec(frames, shard_frames)
-    events: list[tuple[float, int]] = []
+    events: list[tuple[float, int, float]] = []
 
     def progress(n: int) -> None:
-        events.append((time.perf_counter(), n))
+        events.append((time.perf_counter(), n, time.process_time()))
 
     with tempfile.TemporaryDirectory() as d:
         shards = list(range(spec.n_shards))
@@ -129,12 +130,14 @@ def run(sec: Section) -> None:
                     target=f">= {TARGET_FPS:g}")
         return
     frames, shard = sec.runs(240, 96), sec.runs(24, 12)
-    inline = _backend("inline", 1, frames, shard)
+    inline, cpu = _backend("inline", 1, frames, shard)
     sec.add("dataset.inline.fps", "one worker (this process, PNGs written by 2 threads): frames/s, all labels",
             "fps", value=inline, target=f">= {TARGET_FPS:g}")
+    sec.add("dataset.inline.cpu", "  its CPU time a frame, all threads (2 free cores: up to 2000 / this fps)", "ms",
+            value=cpu * 1e3, note="steadier than frames/s on a busy machine")
     _inline(sec, sec.runs(60, 24))
-    one = _backend("local", 1, frames, shard)
-    two = _backend("local", 2, frames, shard)
+    one = _backend("local", 1, frames, shard)[0]
+    two = _backend("local", 2, frames, shard)[0]
     sec.add("dataset.local.1.fps", "local processes, 1 worker: steady frames/s", "fps", value=one)
     sec.add("dataset.local.2.fps", "local processes, 2 workers: steady frames/s", "fps", value=two)
     sec.add("dataset.local.speedup", "2 workers / 1 worker (needs both cores free)", "x", value=two / one,
@@ -149,7 +152,7 @@ def run(sec: Section) -> None:
     if started:
         ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
-        r2 = _backend("ray", 2, frames, shard)
+        r2 = _backend("ray", 2, frames, shard)[0]
     finally:
         if started:
             ray.shutdown()

@@ -39,7 +39,7 @@ def run(sec: Section) -> None:
         return
     repeats = sec.runs(7, 3)
     summary: dict = {"bodies": [], "fps": [], "floor_fps": [], "ratio": [], "draw_calls": [],
-                     "floor_draw_calls": [], "triangles": [], "lod": []}
+                     "floor_draw_calls": [], "triangles": [], "lod": [], "cpu_ratio": []}
     try:
         for n, fps_target in TARGET_FPS.items():
             frames = sec.runs({1: 120, 100: 40, 1_000: 20}[n], {1: 40, 100: 12, 1_000: 6}[n])
@@ -59,6 +59,11 @@ def run(sec: Section) -> None:
                         value=ratio.median, target=f">= {RATIO_TARGET}",
                         note="floor cached" if p["floor_cached"] else "")
             f.min, f.max, f.runs = ratio.min, ratio.max, ratio.runs
+            c = summarise(p["cpu_ratio_runs"])
+            f = sec.add(f"render.{n}.cpu_ratio", f"  the same by CPU time a frame, all threads: floor ÷ renderer "
+                        f"({p['floor_cpu_ms']:.1f} / {p['cpu_ms']:.1f} ms)", "×", value=c.median,
+                        note="steadier than frames/s on a busy machine")
+            f.min, f.max, f.runs = c.min, c.max, c.runs
             sec.add(f"render.{n}.draw_calls", f"render {n:,}: draw calls per frame", "calls",
                     value=float(p["draw_calls"]), target="<= 10")
     finally:

@@ -24,6 +24,7 @@ uniform vec3 u_ground;
 uniform int u_sel_joint;       // highlighted matrix slot, -1 for none
 uniform int u_sel_body;        // the body it belongs to, -1 for every body
 uniform vec3 u_sel_color;
+uniform bool u_rigid;          // every joint matrix is a rotation + translation: normals stay unit
 
 out vec3 v_color;
 #ifdef LABELS
@@ -42,7 +43,10 @@ mat4 fetch(int m) {
 void main() {
     mat4 M = fetch(in_body * u_slots + in_joint);
     vec4 wp = M * vec4(in_pos, 1.0);
-    vec3 n = normalize(mat3(M) * in_norm);
+    vec3 n = mat3(M) * in_norm;
+    if (!u_rigid) {  // a scaled placement or scene transform: ~a tenth of a crowd's vertex work saved
+        n = normalize(n);
+    }
     gl_Position = u_viewproj * wp;
 #ifdef LABELS
     v_id = in_body * u_slots + in_joint + 1;

@@ -125,11 +125,16 @@ class FloorLoop:
         self.objs = []
 
 
-def _timed(step, worlds, frames: int) -> float:
-    t0 = time.perf_counter()
+def _timed(step, worlds, frames: int, cpu: list | None = None) -> float:
+    """Frames/s of ``step`` over ``frames`` frames; appends to ``cpu`` the process CPU seconds a
+    frame (every thread: llvmpipe's rasteriser threads too)."""
+    c0, t0 = time.process_time(), time.perf_counter()
     for k in range(frames):
         step(worlds[k % len(worlds)])
-    return frames / (time.perf_counter() - t0)
+    dt = time.perf_counter() - t0
+    if cpu is not None:
+        cpu.append((time.process_time() - c0) / frames)
+    return frames / dt
 
 
 def paired(n_bodies: int, size: tuple[int, int] = (640, 480), frames: int = 60, repeats: int = 5,
@@ -138,8 +143,11 @@ def paired(n_bodies: int, size: tuple[int, int] = (640, 480), frames: int = 60, 
     runs of ``frames`` frames each (upload + draw + full read-back).
 
     Returns ``dict(bodies, fps, floor_fps, ratio, draw_calls, floor_draw_calls, triangles, lod,
-    culled, fps_runs, floor_runs, ratio_runs)``: ``fps`` and ``floor_fps`` medians, ``ratio`` the
-    median of the per-pair ratios renderer ÷ floor (each pair measured back to back).
+    culled, fps_runs, floor_runs, ratio_runs, cpu_ms, floor_cpu_ms, cpu_ratio, cpu_ratio_runs)``:
+    ``fps`` and ``floor_fps`` medians, ``ratio`` the median of the per-pair ratios renderer ÷
+    floor (each pair measured back to back); ``cpu_ms`` and ``floor_cpu_ms`` the median process
+    CPU milliseconds a frame (all threads) and ``cpu_ratio`` the median per-pair floor CPU ÷
+    renderer CPU: the work a frame costs, which a busy machine moves far less than the time.
     """
     from .renderer import Renderer
 
@@ -160,17 +168,20 @@ def paired(n_bodies: int, size: tuple[int, int] = (640, 480), frames: int = 60, 
         for k in range(3):  # warm up both (and let the renderer cache what stays the same)
             rend(worlds[k % len(worlds)])
             floor.frame(worlds[k % len(worlds)])
-        fps, ffps = [], []
+        fps, ffps, cpu, fcpu = [], [], [], []
         for _ in range(max(repeats, 1)):
-            fps.append(_timed(rend, worlds, frames))
-            ffps.append(_timed(floor.frame, worlds, frames))
+            fps.append(_timed(rend, worlds, frames, cpu))
+            ffps.append(_timed(floor.frame, worlds, frames, fcpu))
         st = r.stats
         ratios = [a / b for a, b in zip(fps, ffps, strict=True)]
+        cpu_ratios = [b / max(a, 1e-12) for a, b in zip(cpu, fcpu, strict=True)]
         return {"bodies": n_bodies, "fps": float(np.median(fps)), "floor_fps": float(np.median(ffps)),
                 "ratio": float(np.median(ratios)), "draw_calls": st.draw_calls,
                 "floor_draw_calls": floor.draw_calls, "triangles": st.triangles, "lod": tuple(st.lod),
                 "culled": st.culled, "floor_cached": st.floor_cached, "fps_runs": fps, "floor_runs": ffps,
-                "ratio_runs": ratios}
+                "ratio_runs": ratios, "cpu_ms": 1e3 * float(np.median(cpu)),
+                "floor_cpu_ms": 1e3 * float(np.median(fcpu)), "cpu_ratio": float(np.median(cpu_ratios)),
+                "cpu_ratio_runs": cpu_ratios}
     finally:
         if floor is not None:
             floor.release()

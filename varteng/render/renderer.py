@@ -219,6 +219,10 @@ class Renderer:
         self.body_centre = (self.body_lo + self.body_hi) / 2
         self.body_radius = max(float(np.linalg.norm(pts - self.body_centre, axis=1).max()), 1e-3)
         # the centre in the root joint's frame: culling follows a body its root moves (root motion)
+        # joint matrices stay rigid (DOFs rotate about pivots) when the rest pose's are: the body
+        # shader then skips normalising normals unless a placement scales or shears
+        self._rigid_skeleton = bool(np.allclose(np.einsum("jab,jac->jbc", rest[:, :3, :3], rest[:, :3, :3]),
+                                                np.eye(3), atol=1e-6)) if sk.n_joints else True
         self._centre_in_root = (np.linalg.solve(rest[0], np.append(self.body_centre, 1.0))[:3]
                                 if sk.n_joints else self.body_centre.copy())
         self.floor_y = float(self.body_lo[1])
@@ -276,6 +280,8 @@ class Renderer:
         scale = np.cbrt(np.abs(np.linalg.det(P[:, :3, :3])))
         centres = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
         self._radii = self.body_radius * scale
+        R = P[:, :3, :3]
+        self._rigid = self._rigid_skeleton and bool(np.allclose(np.einsum("nab,nac->nbc", R, R), np.eye(3), atol=1e-6))
         if n != self.n_bodies:
             self._allocate(n)
         lo = centres - self._radii[:, None]
@@ -781,6 +787,7 @@ class Renderer:
         prog["u_sel_joint"].value = self._selected
         prog["u_sel_body"].value = int(self.selected_body)
         prog["u_sel_color"].value = SELECT
+        prog["u_rigid"].value = self._rigid
         calls = tris = 0
         for k, ((inst, vao), mesh, ids) in enumerate(zip(self._inst, self.meshes, levels, strict=True)):
             if len(ids) == 0 or mesh.n_triangles == 0:
