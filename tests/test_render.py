@@ -393,6 +393,24 @@ def test_a_labels_renderer_draws_the_same_image_and_each_pixels_body_part_and_de
     for o in (fbo, *objs):
         o.release()
 
+
+def test_a_scaled_placement_is_lit_like_a_unit_one(surf, human):
+    """Normals are normalised when a placement scales (the shader skips it for rigid ones): a body
+    twice the size seen from twice as far looks the same, shading included."""
+    world = rest_world(human)
+    imgs = []
+    for k in (1.0, 2.0):
+        r = Renderer(surf.ctx, human, floor=False, shadows=False)
+        r.set_placement(np.diag([k, k, k, 1.0])[None])
+        r.camera = OrbitCamera(target=(0.0, 0.9 * k, 0.0), azimuth=30.0, elevation=10.0, distance=3.5 * k)
+        r.draw(world, surf.fbo)
+        imgs.append(surf.read().astype(int))
+        r.release()
+    body = background_mask(imgs[0]) & background_mask(imgs[1])
+    assert body.mean() > 0.05
+    diff = np.abs(imgs[0] - imgs[1])[body]
+    assert np.median(diff) <= 1 and diff.mean() < 3
+
 # -- lights ----------------------------------------------------------------------------------------
 def test_the_scene_files_lights_replace_the_default_ones(surf, tmp_path, human):
     from varteng.scene import humanoid_path
