@@ -126,6 +126,33 @@ def test_crowd_kernels_equal_the_numpy_reference(scene, monkeypatch):
     np.testing.assert_allclose(ca.anchor, cb.anchor, atol=1e-9)
 
 
+def test_planted_feet_of_a_float32_crowd_on_two_threads(scene, monkeypatch):
+    """The one-pass kernel on a float32 crowd in chunks on two threads gives the numpy reference's
+    poses (to float32 precision) and keeps every body's feet planted."""
+    from varteng.scene import fk
+
+    def crowd(jit):
+        monkeypatch.setattr(fk, "PARALLEL_MIN", 16)  # chunks on the FK threads
+        monkeypatch.setattr(fl, "_jit_on", (lambda: True) if jit else (lambda: False))
+        n = 90
+        rng = np.random.default_rng(9)
+        p = varteng.Player(scene, rate=60, bodies=n, dtype="float32")
+        p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+        p.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n), speed=rng.uniform(0.9, 1.1, n),
+               plant_feet=True)
+        P, D, _ = run(p, 100)
+        lock = next(c for c in p.constraints if isinstance(c, varteng.ik.FootLock))
+        return P, D, p.pose.copy(), lock.locked.copy()
+
+    Pa, Da, pa, la = crowd(True)
+    Pb, Db, pb, lb = crowd(False)
+    np.testing.assert_array_equal(Da, Db)
+    np.testing.assert_allclose(la, lb, atol=1e-12)
+    np.testing.assert_allclose(pa, pb, atol=2e-5)
+    worst = max(max(slides(Pa[30:], Da[30:], b)[1:] or [0.0]) for b in range(Pa.shape[1]))
+    assert worst < 0.005  # metres per stance, every body
+
+
 def test_a_pin_holds_a_world_point_on_a_body_that_moves(scene):
     p = varteng.Player(scene, rate=60)
     p.set_root((2.0, 0.0, -1.0), yaw=90.0)

@@ -7,8 +7,9 @@
 - :func:`sole_contacts`: every foot's heel and toe in world space, and the contact update with
   hysteresis (:meth:`varteng.runtime.contacts.Feet.points_in` then
   :meth:`varteng.runtime.contacts.FootContacts.update`).
-- :func:`footlock_step`: one damped least-squares step of the planted-feet solver
-  (:meth:`varteng.runtime.ik.FootLock._solve`), the analytic Jacobian per foot.
+- :func:`footlock_tick`: a tick of the planted-feet solver in one pass (the lock weights and
+  held corrections of :meth:`varteng.runtime.ik.FootLock.apply`, then one damped least-squares
+  step of :meth:`~varteng.runtime.ik.FootLock._solve`, the analytic Jacobian per foot).
 
 Both give what the numpy reference gives (``tests/test_root_motion.py`` checks them equal); the
 numpy code stays the reference and serves every other case. Bodies are independent, so both run
@@ -287,13 +288,18 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
 
 
 @_jit
-def footlock_step(W, pose, pts, target, mask, joints, dofs, dof_joint, dof_slot, joint_dofs, parent, offset,  # noqa: C901 - a flat numba loop
-                  axis, centre, K, aaT, lo, hi, has_evo, evo, lam2, moved, b0, b1):
-    """One damped least-squares step of FootLock._solve for bodies b0:b1 (rows of the subset):
-    each masked foot's point ``pts[b, f]`` (foot coordinates) towards ``target[b, f]`` by its
-    leg DOFs ``dofs[f]`` (-1 padded), with the analytic Jacobian from the world matrices ``W``
-    (b, J, 4, 4) of ``pose`` (b, D), which is changed in place (clamped to [0, 1]); ``moved``
-    (b, F) gets the error each foot started from (m)."""
+def footlock_tick(W, pose, pts, low, down, slip, lowest, floor, weight, step, locked, offset_out, root, error,  # noqa: C901 - a flat numba loop
+                  joints, dofs, dof_joint, dof_slot, joint_dofs, parent, offset, axis, centre, K, aaT, lo, hi,
+                  has_evo, evo, lam2, b0, b1):
+    """One tick of FootLock.apply for bodies b0:b1 in one pass (its numpy reference: the lock
+    weights, the correction of each foot held while it is down, then FootLock._solve's one damped
+    least-squares step). Per body and foot: ``locked`` (B, F) ← 1 while ``down``, else ramping
+    down by ``step``; while down, ``offset_out`` (B, F, 3) ← the contact's slip back (``-slip``)
+    and up out of the floor (``floor - lowest`` y, if positive); the sole point in contact
+    (``pts[f, low[b, f]]``, foot coordinates) moves by the weighted offset turned into the body's
+    frame (``root`` (B, 4, 4)), through the leg DOFs ``dofs[f]`` (-1 padded) with the analytic
+    Jacobian from the world matrices ``W`` (B, J, 4, 4) of ``pose`` (B, D), changed in place
+    (clamped to [0, 1]); ``error`` (B, F) gets how far (m) that was."""
     F, n = dofs.shape
     Jm = np.zeros((3, n))
     R = np.empty((3, 3))
@@ -304,17 +310,34 @@ def footlock_step(W, pose, pts, target, mask, joints, dofs, dof_joint, dof_slot,
     v = np.empty(3)
     for b in range(b0, b1):
         for f in range(F):
-            if not mask[b, f]:
-                moved[b, f] = 0.0
+            if down[b, f]:
+                lk = 1.0
+                offset_out[b, f, 0] = -slip[b, f, 0]
+                under = floor - lowest[b, f, 1]
+                offset_out[b, f, 1] = under if under > 0.0 else 0.0
+                offset_out[b, f, 2] = -slip[b, f, 2]
+            else:
+                lk = locked[b, f] - step
+                if lk < 0.0:
+                    lk = 0.0
+            locked[b, f] = lk
+            wgt = lk * weight
+            if not wgt > 0.0:
+                error[b, f] = 0.0
                 continue
+            sx, sy, sz = offset_out[b, f, 0] * wgt, offset_out[b, f, 1] * wgt, offset_out[b, f, 2] * wgt
+            # the world shift in the body's frame: R^T s
+            ex = root[b, 0, 0] * sx + root[b, 1, 0] * sy + root[b, 2, 0] * sz
+            ey = root[b, 0, 1] * sx + root[b, 1, 1] * sy + root[b, 2, 1] * sz
+            ez = root[b, 0, 2] * sx + root[b, 1, 2] * sy + root[b, 2, 2] * sz
+            error[b, f] = math.sqrt(ex * ex + ey * ey + ez * ez)
+            k_ = low[b, f]
+            px, py, pz = pts[f, k_, 0], pts[f, k_, 1], pts[f, k_, 2]
             jf = joints[f]
-            px, py, pz = pts[b, f, 0], pts[b, f, 1], pts[b, f, 2]
             Wf = W[b, jf]
             nx = Wf[0, 0] * px + Wf[0, 1] * py + Wf[0, 2] * pz + Wf[0, 3]
             ny = Wf[1, 0] * px + Wf[1, 1] * py + Wf[1, 2] * pz + Wf[1, 3]
             nz = Wf[2, 0] * px + Wf[2, 1] * py + Wf[2, 2] * pz + Wf[2, 3]
-            ex, ey, ez = target[b, f, 0] - nx, target[b, f, 1] - ny, target[b, f, 2] - nz
-            moved[b, f] = math.sqrt(ex * ex + ey * ey + ez * ez)
             for k in range(n):
                 d = dofs[f, k]
                 Jm[0, k] = 0.0
@@ -400,6 +423,8 @@ def footlock_step(W, pose, pts, target, mask, joints, dofs, dof_joint, dof_slot,
                     continue
                 nv = pose[b, d] + Jm[0, k] * y0 + Jm[1, k] * y1 + Jm[2, k] * y2
                 pose[b, d] = 0.0 if nv < 0.0 else (1.0 if nv > 1.0 else nv)
+
+
 
 
 @_jit

@@ -102,11 +102,16 @@ class FootLock:
         sk, contacts = self._plan
         feet = contacts.feet
         root = player.root_matrices()
-        W = sk.forward(np.asarray(pose, dtype=np.float64))
+        jit = self.iterations == 1 and _jit_on() and isinstance(pose, np.ndarray) and pose.flags.c_contiguous
+        # the FK in the pose's own precision (float32 for a float32 crowd: half the work)
+        W = sk.forward(pose if jit else np.asarray(pose, dtype=np.float64))
         contacts.update_world(player, W, player.root_parts())
         # lock weights: ramp in while down, out after lifting
         dt = player.dt
         step = 1.0 if self.ramp <= 0 else dt / self.ramp
+        if jit:
+            self._tick_jit(sk, feet, contacts, pose, W, root, step)
+            return
         down = contacts.down
         # full weight from the first tick down (the correction starts at zero there), fading out
         # over ``ramp`` after the foot lifts
@@ -132,13 +137,29 @@ class FootLock:
         target = now + local_shift[bodies]
         mask = active[bodies]
         p = np.array(pose[bodies], dtype=np.float64)
-        if self.iterations == 1 and _jit_on():
-            self._solve_jit(sk, feet.joints, pts, p, target, mask, Wb)
-        else:
-            p = self._solve(sk, feet.joints, pts, p, target, mask, Wb)
+        p = self._solve(sk, feet.joints, pts, p, target, mask, Wb)
         pose[bodies] = p
         self.error[:] = 0.0
         self.error[bodies] = self._last_error
+
+    def _tick_jit(self, sk, feet, contacts, pose: np.ndarray, W: np.ndarray, root: np.ndarray, step: float) -> None:
+        """:meth:`apply` after the contact update (one solver step) in one pass of the numba
+        kernel (:func:`varteng.runtime._root_jit.footlock_tick`; the numpy code above is its
+        reference), on the FK threads for a large crowd; ``pose`` changed in place."""
+        from ...scene import fk
+        from .. import _root_jit
+
+        plan = sk.plan
+        if not (self.locked.flags.writeable and self.locked.flags.c_contiguous):
+            self.locked = np.ascontiguousarray(self.locked, dtype=np.float64)
+        if not self._offset.flags.c_contiguous:
+            self._offset = np.ascontiguousarray(self._offset, dtype=np.float64)
+        args = (W, pose, feet.points, contacts.low, contacts.down, contacts.slip, contacts.lowest,
+                contacts.floor, self.weight, step, self.locked, self._offset, root, self.error, feet.joints,
+                self._dofs, sk.dof_joint, sk.dof_slot, sk.joint_dofs, sk.parent, sk.offset, sk.axis, sk.centre,
+                plan.K, plan.aaT, sk.lo, sk.hi, sk.has_evoluta, sk.evoluta, self.damping ** 2)
+        kern = _root_jit.footlock_tick
+        fk.run_chunked(pose.shape[0], lambda b0, b1: kern(*args, b0, b1))
 
     def _jacobian(self, sk, W: np.ndarray, p: np.ndarray, at: np.ndarray) -> np.ndarray:
         """d(point)/d(position) (b, F, 3, n) of the points ``at`` (b, F, 3) for each foot's leg
@@ -171,18 +192,6 @@ class FootLock:
                 centre = np.einsum("bij,bj->bi", R, self._centre(sk, d, p)) + t
                 J[:, f, :, k] = np.cross(axis, at[:, f] - centre) * (sk.hi[d] - sk.lo[d])
         return J
-
-    def _solve_jit(self, sk, joints, pts, p, target, mask, W) -> None:
-        """:meth:`_solve` (one step) in the numba kernel (varteng.runtime._root_jit), in place."""
-        from .. import _root_jit
-
-        plan = sk.plan
-        self._last_error = np.zeros(mask.shape)
-        _root_jit.footlock_step(np.ascontiguousarray(W, dtype=np.float64), p, np.ascontiguousarray(pts),
-                                np.ascontiguousarray(target), np.ascontiguousarray(mask), joints, self._dofs,
-                                sk.dof_joint, sk.dof_slot, sk.joint_dofs, sk.parent, sk.offset, sk.axis, sk.centre,
-                                plan.K, plan.aaT, sk.lo, sk.hi, sk.has_evoluta, sk.evoluta, self.damping ** 2,
-                                self._last_error, 0, p.shape[0])
 
     @staticmethod
     def _centre(sk, d: int, p: np.ndarray) -> np.ndarray:
