@@ -151,3 +151,12 @@ def test_array_times_are_snapped_to_the_grid_as_keys_are():
     assert [k.time for k in curves.root_keys(np.array(t), np.zeros((4, 3)))] == ch.times.tolist()
     with pytest.raises(VartengError, match="increase"):  # two times on one grid point
         Channel.from_arrays([0.0, 1.0, 1.0000004], [0.5] * 3)
+
+
+def test_array_actions_pickle_and_deepcopy(hum):
+    import copy
+    import pickle
+
+    by_list, by_arrays = _actions(hum, "repeat")
+    for again in (pickle.loads(pickle.dumps(by_arrays)), copy.deepcopy(by_arrays)):  # Ray, undo history
+        assert again == by_list and all(c.packed for c in again.channels.values())

@@ -9,7 +9,6 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -184,7 +183,7 @@ class KeyArrays:
             col = [getattr(k, n) for k in keys]
             if any(x is not None for x in col):
                 params[n] = _frozen(np.array([math.nan if x is None else x for x in col], dtype=np.float64))
-        return KeyArrays(_frozen(t), _frozen(v), _frozen(codes), MappingProxyType(params))
+        return KeyArrays(_frozen(t), _frozen(v), _frozen(codes), dict(params))
 
 
 def _code(name: str) -> int:
@@ -284,7 +283,7 @@ class Channel:
                 ps[n] = _frozen(a)
         ch = cls(None, settings)
         ch._keys = None
-        ch._arrays = KeyArrays(_frozen(t), _frozen(v), _frozen(_codes(interpolation, K)), MappingProxyType(ps))
+        ch._arrays = KeyArrays(_frozen(t), _frozen(v), _frozen(_codes(interpolation, K)), dict(ps))
         return ch
 
     @property
