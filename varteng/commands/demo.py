@@ -46,14 +46,19 @@ def run(args) -> int:
             root = p.root_matrices()[0]
             rend.camera.target = start + [root[0, 3], 0.0, root[2, 3]]
 
-        def keep(it):
+        from .progress import bar
+
+        def keep(it, pb):
             for k, f in enumerate(it):
                 if k in pick:
                     small = Image.fromarray(f).resize((size[0] // 2, size[1] // 2), Image.LANCZOS)
                     kept.append(np.asarray(small))
                 yield f
+                pb.update(1)
 
-        n = write_video(out / "walk.mp4", keep(frames(player, r, surf, ticks, each=follow)), fps, total=len(ticks))
+        with bar("rendering walk.mp4", None, total=len(ticks)) as pb:  # (tqdm, after 1 s, on a terminal)
+            n = write_video(out / "walk.mp4", keep(frames(player, r, surf, ticks, each=follow), pb), fps,
+                            total=len(ticks), progress=False)
         r.release()
     save_image(out / "walk.png", contact_sheet(kept, columns=4))
     dist = float(np.hypot(*player.root_matrices()[0, [0, 2], 3]))

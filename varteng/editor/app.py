@@ -192,6 +192,7 @@ class App:
         imgui.set_next_window_pos(imgui.ImVec2(vp.size.x / 2, vp.size.y / 2), imgui.Cond_.always,
                                   imgui.ImVec2(0.5, 0.5))
         flags = imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_saved_settings
+        imgui.set_next_window_bg_alpha(0.96)  # (the docked panels' background is transparent)
         opened, self.show_help = imgui.begin("Keys (H)", True, flags)
         if opened:
             for line in help_lines("edit"):
