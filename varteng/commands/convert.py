@@ -2,9 +2,9 @@
 and the thesis' keyframe files; IN may also be an animation of another format (``walk.glb``,
 ``--animation`` picks one), on the scene of that same file unless ``--scene`` names another. An
 XML action is read against the scene its V-ART ``model`` attribute names when that file is beside
-it (else the humanoid). Key values are written rounded to 12 decimals (0.85, not the
-0.8500000000000001 a conversion's arithmetic leaves; a 1e-12 of a DOF's range is far below
-anything a body shows) and key times are on the 1e-6 s grid."""
+it (else the humanoid). A joint-mover action converted to keyframes has its key values written
+rounded to 12 decimals (0.85, not the 0.8500000000000001 the conversion's arithmetic leaves; a
+1e-12 of a DOF's range is far below anything a body shows); key times are on the 1e-6 s grid."""
 
 from __future__ import annotations
 
@@ -48,8 +48,8 @@ def run(args) -> int:
         out = action if isinstance(action, KeyframeAction) else to_keyframe(action, scene)
     else:
         out = action if isinstance(action, JointMoverAction) else to_joint_mover(action)
-    if isinstance(out, KeyframeAction):
-        out = _short(out)
+    if isinstance(out, KeyframeAction) and isinstance(action, JointMoverAction):
+        out = _short(out)  # (a keyframe, BVH or glTF source is written exactly: its round trip is exact)
     out.save(args.output)
     print(f"{args.output}: {target} action '{out.name}'")
     return 0
