@@ -131,8 +131,12 @@ def _render(sec: Section) -> None:
     try:
         scene, act = character(n_joints=65, triangles=10_000, seconds=1.0)
         repeats, frames = sec.runs(5, 3), sec.runs(40, 15)
-        ours = summarise([_varteng_fps(surf, scene, 100, frames) for _ in range(repeats)])
-        bare = summarise([_bare_fps(surf, scene, 100, frames) for _ in range(repeats)])
+        vp = _camera(surf, scene, 100)
+        ours, bare = [], []
+        for _ in range(repeats):  # interleaved: the load of a shared machine moves both alike
+            ours.append(_varteng_fps(surf, scene, 100, frames))
+            bare.append(_bare_fps(surf, scene, 100, frames, vp))
+        ours, bare = summarise(ours), summarise(bare)
         tris = sum(p.n_triangles for p in scene.roots[-1].data.pieces)
         sec.add("gltf.render.fps", f"render 100 skinned characters of {tris:,} triangles (varteng renderer)",
                 "fps", value=ours.median)
@@ -154,6 +158,18 @@ def _poses(scene, n):
     return sk.forward(rng.uniform(0.45, 0.55, (n, sk.n_dofs)).astype(np.float32))
 
 
+def _camera(surf, scene, n) -> np.ndarray:
+    """The view-projection (4, 4) the renderer frames ``n`` bodies of ``scene`` with: the bare
+    loop draws through it too, so both rasterise the same pixels."""
+    from varteng.render import Renderer
+
+    r = Renderer(surf.ctx, scene)
+    r.draw(_poses(scene, n), surf.fbo)
+    vp = np.array(r.view_proj, dtype=np.float64)
+    r.release()
+    return vp
+
+
 def _varteng_fps(surf, scene, n, frames) -> float:
     from varteng.render import Renderer
 
@@ -170,9 +186,10 @@ def _varteng_fps(surf, scene, n, frames) -> float:
     return frames / dt
 
 
-def _bare_fps(surf, scene, n, frames) -> float:
-    """The same skinned triangles with the same shader: one matrix-texture upload and one
-    instanced draw a frame, nothing else (no floor, shadows, culling or levels of detail)."""
+def _bare_fps(surf, scene, n, frames, view_proj: np.ndarray) -> float:
+    """The same skinned triangles with the same shader through the renderer's camera
+    ``view_proj``: one matrix-texture upload and one instanced draw a frame, nothing else (no
+    floor, shadows, culling or levels of detail)."""
     import math
 
     import moderngl
@@ -209,7 +226,7 @@ def _bare_fps(surf, scene, n, frames) -> float:
     for t in (tex, btex):
         t.filter = (moderngl.NEAREST, moderngl.NEAREST)
     prog["u_mats"].value, prog["u_binds"].value, prog["u_slots"].value = 0, 1, J
-    prog["u_viewproj"].write(np.eye(4, dtype=np.float32).tobytes())
+    prog["u_viewproj"].write(glmath.to_gl(view_proj))
     prog["u_n_lights"].value = 0
     prog["u_color"].value = (0.8, 0.7, 0.6, 1.0)
     prog["u_has_tex"].value = 0
