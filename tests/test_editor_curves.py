@@ -204,3 +204,23 @@ def test_an_error_in_the_status_line_clears_at_the_next_success(ui):
     assert ed.error and "before 0 s" in ed.error
     key(app, surf, K.up_arrow)                            # the next command succeeds
     assert ed.error is None
+
+
+def test_the_curves_follow_a_drag_of_key_marks_in_the_timeline(ui):
+    app, surf, ed = ui
+    ed.select("chestJoint")
+    frames(app, surf, 3)
+    tl = app.timeline
+    row = tl.rows().index(("chestJoint", None))
+    t0 = ed.key_times("chestJoint")[2]
+    x, y = tl.x_of(t0), tl.row_y(row)
+    dof = next(iter(app.curves.drawn))
+    before = committed(ed, "chestJoint", dof).copy()
+    press(app, surf, x, y)
+    for i in range(1, 4):
+        move(app, surf, x + i * 4 / 60 * tl.geom[1], y)      # twelve ticks later, not released
+    assert not ed.history.can_undo
+    assert np.abs(app.curves.drawn[dof] - before).max() > 1e-3
+    release(app, surf)
+    assert ed.history.undo_label.startswith("move")
+    np.testing.assert_allclose(app.curves.drawn[dof], committed(ed, "chestJoint", dof))

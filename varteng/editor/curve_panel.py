@@ -131,7 +131,7 @@ class CurvePanel:
         for uid, what in self._held.items():
             if what[0] == "tangent" and uid in self._live:
                 return [self._tangent_op(what, self._live[uid])]
-        return None
+        return self.app.timeline.pending()  # key marks dragged in the timeline
 
     def _lines(self, implot, V4, curves, joint: str) -> None:
         """The curves, from the action as it is or, during a drag, as the drag would leave it."""

@@ -211,6 +211,14 @@ class Timeline:
         return got
 
     # -- mouse ------------------------------------------------------------------------------------
+    def pending(self) -> list | None:
+        """The edit operations a drag of key marks under way would make if released now (for the
+        curve editor, which draws them as they would be); None: no such drag."""
+        if self._drag is None or self._drag[0] != "keys" or not self.ed.selected_keys:
+            return None
+        dt = self._drag_dt(self.app.imgui)
+        return self.ed.drag_ops(self.ed.selected_keys, dt, 0.0) if dt else None
+
     def _drag_dt(self, imgui) -> float:
         mx = imgui.get_io().mouse_pos.x
         return self.snap((mx - self._press_x) / self.geom[1])
