@@ -158,6 +158,34 @@ def test_weight_mask_priority_and_layers_are_served(scene):
     assert pr3.fast.jit_ticks == 6
 
 
+def test_animated_pose_splits_from_the_state_and_back(scene):
+    # a walk at full weight: the animated pose is the state; an additive wave, a partial weight
+    # and a fade make them differ (the wave's arm moves in the animated pose, not in the state);
+    # once those end the two agree again, every tick equal to the numpy path
+    sk = scene.skeleton
+    arm = sk.dof_index("R_armJoint", "FLEX")
+    pr = Pair(scene, rate=30, bodies=6)
+    w, _ = pr.play(varteng.walk_action(scene), offset=-phases(6))
+    pr.step(3)
+    assert np.array_equal(pr.fast.animated, pr.fast.state)
+    h, g = pr.play(arm_action(sk), layer="additive", weight=0.8)
+    pr.step(8)
+    assert np.abs(pr.fast.animated[:, arm] - pr.fast.state[:, arm]).max() > 0.05
+    h.stop()
+    g.stop()
+    pr.step(2)
+    assert np.array_equal(pr.fast.animated, pr.fast.state)
+    pr.each(lambda p: setattr(p.handles[0], "weight", 0.5))
+    pr.step(4)  # half of each DOF from the walk, half from the state it leaves as it was
+    assert not np.array_equal(pr.fast.animated, pr.fast.state)
+    pr.each(lambda p: setattr(p.handles[0], "weight", 1.0))
+    pr.step(2)
+    assert np.array_equal(pr.fast.animated, pr.fast.state)
+    pr.each(lambda p: p.set_pose(np.full(sk.n_dofs, 0.2)))
+    pr.step(1)
+    assert pr.fast.jit_ticks == 20 and w.playing
+
+
 def test_joint_mover_clip_takes_the_numpy_path(scene):
     pr = Pair(scene, rate=30, bodies=3)
     pr.play(varteng.walk_action(scene), offset=-phases(3))
