@@ -58,3 +58,28 @@ def test_every_json_block_is_a_valid_events_file():
     for line, text in found:
         data = json.loads(text)
         assert parse_events(data, tuple(data["size"]), f"README.md:{line}")
+
+
+def test_every_varteng_command_line_of_the_readme_parses():
+    """Each `varteng ...` line of a ```sh block is a command line the CLI accepts (its arguments
+    and options exist); the several-actions example also runs."""
+    import shlex
+
+    from varteng.cli import build_parser
+
+    lines = [ln.split("  #")[0].strip() for _, text in blocks("sh") for ln in text.splitlines()]
+    lines = [ln for ln in lines if ln.startswith("varteng ")]
+    assert len(lines) >= 10
+    for ln in lines:
+        argv = shlex.split(ln)[1:]
+        build_parser(argv).parse_args(argv)   # a UsageError (exit 1) names what is wrong
+
+
+def test_the_several_actions_example_runs(tmp_path):
+    (line,) = [ln for _, text in blocks("sh") for ln in text.splitlines() if "--play" in ln]
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    (tmp_path / "out").mkdir()
+    p = subprocess.run([sys.executable, "-m", "varteng", *line.split()[1:]], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "out" / "walk_wave.png").is_file()
