@@ -286,7 +286,10 @@ def limb_root(sk: Skeleton, joint: int) -> int:
     """The joint where ``joint``'s limb starts: going up from its parent, the first joint whose
     parent branches (has several children) — the shoulder for a hand, the hip joint of the thigh
     for a foot — or the root when nothing branches. ``joint`` itself when it is the root."""
-    kids = np.bincount(sk.parent[sk.parent >= 0], minlength=sk.n_joints) if sk.n_joints else np.zeros(0)
+    c = skeleton_cache(sk)
+    kids = c.get("children")
+    if kids is None:  # children per joint, counted once per skeleton
+        kids = c["children"] = np.bincount(sk.parent[sk.parent >= 0], minlength=sk.n_joints).tolist()
     j = int(sk.parent[joint])
     if j < 0:
         return joint
