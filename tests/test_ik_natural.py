@@ -27,7 +27,7 @@ METHODS = ("two-bone", "ccd", "dls")
 N_REACH, N_FAR = 40, 10
 CLEARANCE = 0.02  # metres between capsules in the poses targets are made from (or as at rest)
 DEPTH = 0.01      # metres of overlap that count as passing through another part
-MAX_DEEP = 1      # targets of 50 allowed to end deeper than DEPTH (see test_fifty_reaches_are_natural)
+MAX_DEEP = 1      # out-of-reach targets of 10 allowed to end deeper (see test_fifty_reaches_are_natural)
 
 
 @pytest.fixture(scope="module")
@@ -217,8 +217,9 @@ def test_fifty_reaches_are_natural(sk, targets, method, effector):
     assert (errors[reachable] <= 1e-4).all(), (method, effector, errors[reachable].max())
     assert (errors[~reachable] > 1e-2).all()  # out of reach: reported as such
     deep = [(i, o) for i, o in enumerate(overlaps) if o[0] > DEPTH]
-    # known: one right-hand target (a forearm across the belly) settles 2.3 cm deep from the rest
-    # pose, and an out-of-reach foot target's straight leg may brush the hanging hand
+    assert not [d for d in deep if reachable[d[0]]], (method, effector, deep[:5])
+    # out of reach the closest pose is the straight limb, one pose: for one foot target of each
+    # foot it brushes the hanging hand (1.5-1.7 cm), which no solver can avoid and still reach
     assert len(deep) <= MAX_DEEP, (method, effector, deep[:5])
     share = comfort_share(sk, poses, dofs)
     assert share >= 0.9, (method, effector, share)

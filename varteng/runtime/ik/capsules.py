@@ -123,28 +123,37 @@ class Capsules:
         k = np.argmax(D, axis=1)
         return D[np.arange(len(k)), k], k
 
+    def penetration(self, p: np.ndarray) -> np.ndarray:
+        """Σ max(overlap, 0)² (B,) over every pair, m², at chain positions ``p`` (B, n)."""
+        if not self.any:
+            return np.zeros(p.shape[0])
+        D = np.maximum(self._depths(self.full(p)), 0.0)
+        return np.einsum("bp,bp->b", D, D)
+
     def push(self, p: np.ndarray, span: np.ndarray, eps: float = 1e-5) -> np.ndarray:
-        """The change of angles (B, n), radians, that removes the deepest overlap to first order
-        (zero for a body that is clear): ``−depth · g / |g|²``, ``g`` its gradient by finite
-        differences."""
+        """The change of angles (B, n), radians, that removes every overlap to first order (zero
+        for a body that is clear): the least-norm solution of ``G Δθ = −depth`` over the pairs
+        that overlap, ``G`` their gradients by finite differences."""
         B, n = p.shape
-        d0, k = self.depth(p)
         out = np.zeros((B, n))
-        hit = d0 > 0
+        if not self.any:
+            return out
+        D0 = self._depths(self.full(p))  # (B, P)
+        hit = D0 > 0
         if not hit.any():
             return out
-        g = np.zeros((B, n))
-        rows = np.arange(B)
+        G = np.zeros((B, D0.shape[1], n))
         for i in range(n):
             q = p.copy()
             q[:, i] = q[:, i] + eps / span[i]
             up = q[:, i] <= 1.0
             q[:, i] = np.where(up, q[:, i], p[:, i] - eps / span[i])
-            D = self._depths(self.full(q))[rows, k]
-            g[:, i] = np.where(up, D - d0, d0 - D) / eps
-        gg = np.einsum("bn,bn->b", g, g)
-        scale = np.where(hit & (gg > 1e-18), -d0 / np.where(gg > 1e-18, gg, 1.0), 0.0)
-        return g * scale[:, None]
+            D = self._depths(self.full(q))
+            G[:, :, i] = np.where(up[:, None], D - D0, D0 - D) / eps
+        G = G * hit[:, :, None]
+        A = G @ np.swapaxes(G, 1, 2) + 1e-8 * np.eye(G.shape[1])
+        y = np.linalg.solve(A, (-np.where(hit, D0, 0.0))[:, :, None])[:, :, 0]
+        return np.einsum("bpn,bp->bn", G, y)
 
 
 def for_chain(ch: Chain) -> Capsules:

@@ -76,8 +76,7 @@ class Posture:
         B = th.shape[0]
         h = np.zeros(B)
         if self.capsules is not None:
-            d = np.maximum(self.capsules.depth(p)[0], 0.0)
-            h += 0.5 * COLLIDE_G * d * d
+            h += 0.5 * COLLIDE_G * self.capsules.penetration(p)
         if self.natural:
             dr = th - self.rest
             ec = self.outside(th)
@@ -93,7 +92,7 @@ class Posture:
 
     def descent(self, p: np.ndarray, th: np.ndarray, W, P, contacts: bool = True) -> np.ndarray:
         """``z`` (B, n), radians: the posture's wanted change of the angles: ``−∇h`` of the comfort,
-        rest and pole terms, plus (``contacts``) the step out of the deepest overlap."""
+        rest and pole terms, plus (``contacts``) the step out of the overlaps."""
         B, n = th.shape
         z = np.zeros((B, n))
         if contacts and self.capsules is not None:
