@@ -120,3 +120,13 @@ def test_setup_script_installs_nothing_here_and_names_what_is_missing():
     assert subprocess.run(["sh", str(script), "nonsense"], capture_output=True).returncode == 2
     makefile = (ROOT / "Makefile").read_text()
     assert "tools/setup.sh test" in makefile and "tools/setup.sh demo" in makefile
+
+
+def test_a_reader_that_leaves_early_gets_no_traceback():
+    """``varteng info humanoid | head -1``: once the reader has gone, the command stops quietly."""
+    r, w = os.pipe()
+    os.close(r)  # the reader is gone before the first line is written
+    p = subprocess.run([sys.executable, "-m", "varteng", "info", "humanoid"], stdout=w, stderr=subprocess.PIPE,
+                       text=True, timeout=60)
+    os.close(w)
+    assert p.returncode == 1 and "Traceback" not in p.stderr and "BrokenPipe" not in p.stderr, p.stderr
