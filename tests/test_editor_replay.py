@@ -200,3 +200,45 @@ def test_the_replay_goes_through_a_real_window_under_xvfb(tmp_path, scene, layou
     after = key_times(out, scene)
     assert all(0.4125 not in times for times in after.values())
     assert shot.is_file()
+
+
+ARM = {"L_armJoint", "L_forearmJoint", "L_handJoint"}
+
+
+@pytest.fixture(scope="module")
+def hand_xy(scene):
+    """Where the left hand is drawn in the 3D view at SIZE, in window pixels: a point of the hand's
+    part between the wrist and the effector that the view's picker names as the hand."""
+    from varteng.render.picking import project
+
+    ed = Editor(scene, recent=None)
+    with Offscreen(SIZE) as surf:
+        app = App(ed, surf.ctx, SIZE)
+        try:
+            for _ in range(3):
+                app.frame(1 / 60, surf.fbo)
+            view, j = app.view, scene.skeleton.joint_index("L_handJoint")
+            wrist, tip = scene.skeleton.joint_positions(ed.world)[j], ed.effector(j)
+            for f in (0.5, 0.3, 0.7, 0.15, 0.85):
+                x, y = project(view.renderer.view_proj, wrist + f * (tip - wrist), view.size)
+                if view.pick(x, y) == j:
+                    return round(view.origin[0] + x, 1), round(view.origin[1] + y, 1)
+        finally:
+            app.release()
+    pytest.fail("the left hand is not under any of the points tried")
+
+
+def test_an_ik_drag_moves_the_arm_alone_and_undo_gives_back_the_walk(tmp_path, scene, hand_xy):
+    """IK mode (I), drag the left hand, key it (K): only the arm's DOFs are keyed (the body no
+    longer leans back nor lifts a foot); then Ctrl+Z: the file is the walk again."""
+    x, y = hand_xy
+    events = ([{"t": 0.05, "type": "key", "key": "i"}] + drag((x, y), (x + 30, y - 30), 0.1, steps=6)
+              + [{"t": 1.0, "type": "key", "key": "k"}])
+    rc, out = run(tmp_path, events)
+    assert rc == 0
+    walk, posed = varteng.walk_action(scene), varteng.load_action(out, scene)
+    changed = {j for (j, d) in posed.channels if posed.keys(j, d) != walk.keys(j, d)}
+    assert changed and changed <= ARM, changed
+    rc, out = run(tmp_path, events + [{"t": 1.2, "type": "key", "key": "z", "mods": ["ctrl"]}])
+    assert rc == 0
+    assert varteng.load_action(out, scene) == walk
