@@ -83,8 +83,11 @@ def _first_set(*arrays: np.ndarray | None) -> np.ndarray:
     return out
 
 
-def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> ChannelCode:
-    """Compile channel ``(j, d)`` of ``act`` (keys sorted by time) for ``skeleton``.
+def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton,
+                    length: float | None = None) -> ChannelCode:
+    """Compile channel ``(j, d)`` of ``act`` (keys sorted by time) for ``skeleton``; ``length``:
+    ``act.length`` when the caller has it already (it scans every channel: a whole action's
+    compile reads it once, not once per channel).
 
     Reads the channel's :class:`~varteng.runtime.keyframe.model.KeyArrays` (an array-backed
     channel builds no Key object) and computes every segment of one interpolation type in one
@@ -104,7 +107,7 @@ def compile_channel(act: KeyframeAction, j: str, d: str, skeleton: Skeleton) -> 
     coef[0, 0] = v[0]
     coef[-1, 0] = v[-1]
     bez = None
-    T = act.length
+    T = act.length if length is None else length
     periodic = act.loop != "once" and K > 2 and t[0] == 0.0 and t[-1] == T and v[0] == v[-1]
     inherited = interp.CODES[act.resolve(j, d, "interpolation") or "linear"]
     codes = ka.interpolation[:-1]
@@ -409,6 +412,7 @@ def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | N
     compiles = reuse.channel_compiles if reuse is not None else 0
     codes: dict[tuple[str, str], ChannelCode] = {}
     versions: dict[tuple[str, str], int] = {}
+    length = float(action.length)
     for k, ch in action.channels.items():
         if not ch.n_keys:
             continue
@@ -416,7 +420,7 @@ def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | N
         code = old_codes.get(k)
         if code is None or old_versions.get(k) != ver:
             try:
-                code = compile_channel(action, k[0], k[1], skeleton)
+                code = compile_channel(action, k[0], k[1], skeleton, length)
             except UnknownNameError as e:
                 # an action loaded without a scene meets its skeleton here: keep file and line
                 line = ch.first_line
@@ -426,6 +430,6 @@ def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | N
         codes[k] = code
         versions[k] = ver
     return Clip(skeleton=skeleton, name=action.name, source=action.uid, version=action.version,
-                length=float(action.length), loop=action.loop, speed=float(action.speed),
+                length=length, loop=action.loop, speed=float(action.speed),
                 markers=tuple((m.name, float(m.time)) for m in action.markers), codes=codes, versions=versions,
                 channel_compiles=compiles)
