@@ -30,15 +30,15 @@ from typing import Any
 import numpy as np
 
 from ..errors import VartengError
-from ..limits import snap_time
+from ..limits import MAX_COORD, snap_time
 
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 
 #: the largest magnitude of a root angle in a file or an argument (degrees): a key is a rotation,
 #: so 720° would silently mean 0°; a larger value is an error, not a wrapped angle
 MAX_ANGLE_DEG = 360.0
-#: the largest magnitude of a root position coordinate (metres)
-MAX_POSITION = 1.0e6
+#: the largest magnitude of a root position coordinate (metres): the scene's own bound
+MAX_POSITION = MAX_COORD
 
 
 def _finite_tuple(value, n: int, name: str) -> tuple[float, ...]:
