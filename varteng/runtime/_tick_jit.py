@@ -47,6 +47,7 @@ import numpy as np
 
 from ..jitnote import install as _note_compiles
 from ..scene._jit_helpers import ease, exact, loop_time, segment, unit_clip
+from .keyframe.clip import Packed
 
 _note_compiles()  # the first compile in a fresh install says so on stderr
 
@@ -73,8 +74,8 @@ class Mix:
     then additive ones. Per action ``a``: its groups ``gofs[a]:gofs[a + 1]``, ``length`` (s),
     ``mode`` (a :data:`LOOP_CODES` code), ``reference`` (A, D) its values at time 0 in pose
     columns (an additive layer's reference), ``wofs[a]`` where its table spread to every pose
-    column starts in ``wide`` (-1: none). Per group (every action's groups in a row): the
-    ``Packed`` fields, their offsets shifted into the concatenated arrays.
+    column starts in ``wide`` (-1: none). ``packed``: every action's groups in a row
+    (:meth:`Packed.concatenate`).
 
     ``wide`` is the kernel's working form of a one-group clip (the walk): its table (S, 5, Cg)
     spread to (S, 5, D), zero outside its columns, so that its values for a body are one
@@ -89,37 +90,11 @@ class Mix:
     length: np.ndarray
     mode: np.ndarray
     reference: np.ndarray
-    soff: np.ndarray
-    start: np.ndarray
-    t0: np.ndarray
-    inv_dt: np.ndarray
-    toff: np.ndarray
-    table: np.ndarray
-    coff: np.ndarray
-    cols: np.ndarray
-    delay: np.ndarray
-    factor: np.ndarray
-    timed: np.ndarray
-    boff: np.ndarray
-    bez: np.ndarray
+    packed: Packed
 
 
 def _offsets(sizes) -> np.ndarray:
     return np.concatenate([[0], np.cumsum(sizes, dtype=np.int64)]).astype(np.int64)
-
-
-def _cat(xs, dtype=np.float64) -> np.ndarray:
-    return np.ascontiguousarray(np.concatenate(xs) if len(xs) else np.zeros(0), dtype=dtype)
-
-
-def _shifted(offs: list[np.ndarray], sizes: list[int]) -> np.ndarray:
-    """Concatenate per-clip offset arrays (each starting at 0) into one over the concatenation."""
-    out = [np.zeros(1, np.int64)]
-    base = 0
-    for o, n in zip(offs, sizes, strict=True):
-        out.append(np.asarray(o[1:], np.int64) + base)
-        base += n
-    return np.concatenate(out)
 
 
 def mix(clips: tuple, n_over: int, D: int) -> Mix:
@@ -139,15 +114,10 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
             wofs[a] = at
             wide.append(w.ravel())
             at += w.size
-    return Mix(clips, n_over, _offsets([p.delay.size for p in pks]), wofs, _cat(wide),
+    return Mix(clips, n_over, _offsets([p.delay.size for p in pks]), wofs,
+               np.ascontiguousarray(np.concatenate(wide) if wide else np.zeros(0)),
                np.array([c.length for c in clips], dtype=np.float64),
-               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference,
-               _shifted([p.soff for p in pks], [p.start.size for p in pks]),
-               _cat([p.start for p in pks]), _cat([p.t0 for p in pks]), _cat([p.inv_dt for p in pks]),
-               _shifted([p.toff for p in pks], [p.table.size for p in pks]), _cat([p.table for p in pks]),
-               _shifted([p.coff for p in pks], [p.cols.size for p in pks]), _cat([p.cols for p in pks], np.int64),
-               _cat([p.delay for p in pks]), _cat([p.factor for p in pks]), _cat([p.timed for p in pks], np.bool_),
-               _shifted([p.boff for p in pks], [p.bez.size for p in pks]), _cat([p.bez for p in pks]))
+               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks))
 
 
 def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool, out: np.ndarray) -> None:
@@ -172,8 +142,9 @@ def blend(mx: Mix, base: np.ndarray, off_row: np.ndarray, offsets: np.ndarray, w
     float64 (the pose state), ``anim`` (B, D) float64 (the animated pose: the state array
     itself when every weight is 0 or 1 and no action is additive, as the two are then equal)
     and ``pose`` (B, D) (float32 or float64). Runs without the GIL."""
-    _blend(mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, mx.soff, mx.start, mx.t0, mx.inv_dt,
-           mx.toff, mx.table, mx.coff, mx.cols, mx.delay, mx.factor, mx.timed, mx.boff, mx.bez,
+    pk = mx.packed
+    _blend(mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, pk.soff, pk.start, pk.t0, pk.inv_dt,
+           pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, pk.boff, pk.bez,
            base, off_row, offsets, wcol, state, anim, pose, b0, b1)
 
 

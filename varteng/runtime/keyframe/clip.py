@@ -25,7 +25,7 @@ arrays the tick kernel reads); the numpy sampler reads the same memory through p
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
@@ -193,6 +193,30 @@ class Packed:
     boff: np.ndarray
     bez: np.ndarray
     has_bezier: bool
+
+    @staticmethod
+    def concatenate(parts: Sequence[Packed]) -> Packed:
+        """The groups of every one of ``parts`` in a row, as one :class:`Packed` (offsets shifted
+        into the concatenated arrays): what the tick kernel reads for several clips at once."""
+
+        def cat(xs, dtype=np.float64) -> np.ndarray:
+            return np.ascontiguousarray(np.concatenate(xs) if len(xs) else np.zeros(0), dtype=dtype)
+
+        def shifted(offs, sizes) -> np.ndarray:  # per-part offsets (each from 0) over the whole
+            out, base = [np.zeros(1, np.int64)], 0
+            for o, n in zip(offs, sizes, strict=True):
+                out.append(np.asarray(o[1:], np.int64) + base)
+                base += n
+            return np.concatenate(out)
+
+        ps = list(parts)
+        return Packed(shifted([p.soff for p in ps], [p.start.size for p in ps]), cat([p.start for p in ps]),
+                      cat([p.t0 for p in ps]), cat([p.inv_dt for p in ps]),
+                      shifted([p.toff for p in ps], [p.table.size for p in ps]), cat([p.table for p in ps]),
+                      shifted([p.coff for p in ps], [p.cols.size for p in ps]), cat([p.cols for p in ps], np.int64),
+                      cat([p.delay for p in ps]), cat([p.factor for p in ps]), cat([p.timed for p in ps], np.bool_),
+                      shifted([p.boff for p in ps], [p.bez.size for p in ps]), cat([p.bez for p in ps]),
+                      any(p.has_bezier for p in ps))
 
 
 @dataclass(frozen=True, eq=False)
