@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from editor_helpers import frames, offscreen_editor
 
 import varteng
-from varteng.editor import Editor, KeyRef
-from varteng.editor.app import App
+from varteng.editor import KeyRef
 from varteng.editor.curves import joint_curves
 from varteng.limits import snap_time
-from varteng.render import Offscreen
 
 SIZE = (960, 720)
 
@@ -26,18 +25,8 @@ def scene():
 
 @pytest.fixture
 def ui(scene):
-    ed = Editor(scene, recent=None)
-    with Offscreen(SIZE) as surf:
-        app = App(ed, surf.ctx, SIZE)
-        try:
-            yield app, surf, ed
-        finally:
-            app.release()
-
-
-def frames(app, surf, n=1):
-    for _ in range(n):
-        app.frame(1 / 60, surf.fbo)
+    with offscreen_editor(scene, SIZE) as ui:
+        yield ui
 
 
 def press(app, surf, x, y):

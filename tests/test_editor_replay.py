@@ -13,14 +13,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from editor_helpers import offscreen_editor
 from render_helpers import Xvfb
 
 import varteng
 from varteng.cli import main
-from varteng.editor import Editor
-from varteng.editor.app import App
 from varteng.limits import snap_time
-from varteng.render import Offscreen
 
 SIZE = (960, 720)
 JOINT = "chestJoint"      # its track is in view without scrolling at this size
@@ -34,18 +32,10 @@ def scene():
 @pytest.fixture(scope="module")
 def layout(scene):
     """Where the interface draws things at SIZE (the layout is built in code: the same every run)."""
-    ed = Editor(scene, recent=None)
-    with Offscreen(SIZE) as surf:
-        app = App(ed, surf.ctx, SIZE)
-        try:
-            for _ in range(3):
-                app.frame(1 / 60, surf.fbo)
-            tl = app.timeline
-            row = tl.rows().index((JOINT, None))
-            geo = {"y": tl.row_y(row), "x_of": (tl.geom[0], tl.geom[1])}
-        finally:
-            app.release()
-    return geo
+    with offscreen_editor(scene, SIZE, frames_first=3) as (app, _, _):
+        tl = app.timeline
+        row = tl.rows().index((JOINT, None))
+        return {"y": tl.row_y(row), "x_of": (tl.geom[0], tl.geom[1])}
 
 
 def mark_xy(layout, t: float) -> tuple[float, float]:
@@ -211,20 +201,13 @@ def hand_xy(scene):
     part between the wrist and the effector that the view's picker names as the hand."""
     from varteng.render.picking import project
 
-    ed = Editor(scene, recent=None)
-    with Offscreen(SIZE) as surf:
-        app = App(ed, surf.ctx, SIZE)
-        try:
-            for _ in range(3):
-                app.frame(1 / 60, surf.fbo)
-            view, j = app.view, scene.skeleton.joint_index("L_handJoint")
-            wrist, tip = scene.skeleton.joint_positions(ed.world)[j], ed.effector(j)
-            for f in (0.5, 0.3, 0.7, 0.15, 0.85):
-                x, y = project(view.renderer.view_proj, wrist + f * (tip - wrist), view.size)
-                if view.pick(x, y) == j:
-                    return round(view.origin[0] + x, 1), round(view.origin[1] + y, 1)
-        finally:
-            app.release()
+    with offscreen_editor(scene, SIZE, frames_first=3) as (app, _, ed):
+        view, j = app.view, scene.skeleton.joint_index("L_handJoint")
+        wrist, tip = scene.skeleton.joint_positions(ed.world)[j], ed.effector(j)
+        for f in (0.5, 0.3, 0.7, 0.15, 0.85):
+            x, y = project(view.renderer.view_proj, wrist + f * (tip - wrist), view.size)
+            if view.pick(x, y) == j:
+                return round(view.origin[0] + x, 1), round(view.origin[1] + y, 1)
     pytest.fail("the left hand is not under any of the points tried")
 
 

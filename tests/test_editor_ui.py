@@ -11,6 +11,7 @@ import sys
 
 import numpy as np
 import pytest
+from editor_helpers import frames, offscreen_editor
 from render_helpers import Xvfb, compare_reference
 
 import varteng
@@ -18,7 +19,6 @@ from varteng.cli import main
 from varteng.editor import Editor, KeyRef
 from varteng.editor.app import PANELS, App
 from varteng.editor.curves import DOF_COLORS
-from varteng.render import Offscreen
 from varteng.render.meshes import world_points
 from varteng.render.picking import project
 
@@ -33,19 +33,8 @@ def scene():
 @pytest.fixture
 def ui(scene):
     """(app, surface, editor): the interface over the walk, drawn offscreen."""
-    ed = Editor(scene, recent=None)
-    with Offscreen(SIZE) as surf:
-        app = App(ed, surf.ctx, SIZE)
-        try:
-            yield app, surf, ed
-        finally:
-            app.release()
-
-
-def frames(app, surf, n=1):
-    for _ in range(n):
-        app.frame(1 / 60, surf.fbo)
-    return surf.read()
+    with offscreen_editor(scene, SIZE) as ui:
+        yield ui
 
 
 def colour_pixels(img, rgb, tol=40) -> np.ndarray:

@@ -6,30 +6,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from editor_helpers import frames, offscreen_editor
 
 import varteng
-from varteng.editor import Editor
-from varteng.editor.app import App
-from varteng.render import Offscreen
 
 SIZE = (800, 520)
 
 
 @pytest.fixture
 def ui():
-    ed = Editor(varteng.humanoid(), recent=None)
-    with Offscreen(SIZE) as surf:
-        app = App(ed, surf.ctx, SIZE)
-        try:
-            yield app, surf, ed
-        finally:
-            app.release()
-
-
-def frames(app, surf, n=1):
-    for _ in range(n):
-        app.frame(1 / 60, surf.fbo)
-    return surf.read()
+    with offscreen_editor(varteng.humanoid(), SIZE) as ui:
+        yield ui
 
 
 def view_pixels(app, img):
