@@ -176,6 +176,17 @@ class _Problem:
         return np.maximum.reduceat(d2[:n], starts) <= tol2, np.maximum.reduceat(d2[n:], starts) <= tol2
 
 
+def _advance(res: list[str | None], js: list[int], lo: int, lo_kind: str,
+             hi: int | None) -> tuple[int, str, int | None]:
+    """The ends ``js`` (ascending) checked as ``res``: ``lo``, ``lo_kind`` moved to the last end
+    that passes before the first that fails, and ``hi`` to that failing end (kept when all pass)."""
+    for j, kind in zip(js, res, strict=True):
+        if kind is None:
+            return lo, lo_kind, j
+        lo, lo_kind = j, kind
+    return lo, lo_kind, hi
+
+
 def _next(pb: _Problem, i: int, reach: int) -> tuple[int, str]:
     """The farthest end j > i (and its kind) the check passes for, searching first up to about
     ``reach`` keys ahead: doubling, then narrowing the gap between a pass and a fail."""
@@ -190,21 +201,11 @@ def _next(pb: _Problem, i: int, reach: int) -> tuple[int, str]:
         if not js or (js[-1] < K - 1 and step > reach):
             js.append(min(i + step, K - 1))
             step *= 2
-        res = pb.check(i, js)
-        for j, kind in zip(js, res, strict=True):
-            if kind is None:
-                hi = j
-                break
-            lo, lo_kind = j, kind
+        lo, lo_kind, hi = _advance(pb.check(i, js), js, lo, lo_kind, hi)
         reach *= 4
     while hi is not None and hi - lo > 1:  # quartiles of the gap, one batch each
         js = sorted({lo + max(1, (hi - lo) * q // 4) for q in (1, 2, 3)} - {hi})
-        res = pb.check(i, js)
-        for j, kind in zip(js, res, strict=True):
-            if kind is None:
-                hi = j
-                break
-            lo, lo_kind = j, kind
+        lo, lo_kind, hi = _advance(pb.check(i, js), js, lo, lo_kind, hi)
     return lo, lo_kind
 
 
