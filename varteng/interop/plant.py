@@ -30,6 +30,7 @@ import numpy as np
 
 from ..errors import VartengError
 from ..runtime.contacts import Feet, FootContacts
+from ..runtime.ik.footlock import leg_dofs
 
 RAMP = 0.1  # seconds over which a correction fades out after the foot lifts
 ITERATIONS = 4
@@ -96,18 +97,6 @@ def stance_slide(feet: Feet, world: np.ndarray, stance: np.ndarray) -> np.ndarra
     return out
 
 
-def _leg_dofs(sk, feet: Feet) -> list[list[int]]:
-    cols = []
-    for j in feet.joints:
-        leg = int(sk.parent[j])
-        thigh = int(sk.parent[leg]) if leg >= 0 else -1
-        if leg < 0 or thigh < 0:
-            raise VartengError(f"foot '{sk.joint_names[j]}' needs two joints above it to be planted")
-        cols.append([int(d) for jj in (thigh, leg) for s, d in enumerate(sk.joint_dofs[jj])
-                     if d >= 0 and s != 2 and sk.hi[d] > sk.lo[d]])
-    return cols
-
-
 def _corrections(pts: np.ndarray, stance: np.ndarray, times: np.ndarray,
                  ramp: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(low (N, F), correction (N, F, 3) world metres, weight (N, F) > 0 where a foot is moved)."""
@@ -145,7 +134,7 @@ def plant(sk, pose: np.ndarray, root: np.ndarray, stance: np.ndarray, times: np.
     pts = feet.points_in(W)
     before = stance_slide(feet, W, stance)
     low, corr, active = _corrections(pts, stance, times, ramp)
-    dofs = _leg_dofs(sk, feet)
+    dofs = leg_dofs(sk, feet.joints)
     rows = np.flatnonzero(active.any(axis=1))
     p = np.array(pose, dtype=np.float64)
     if rows.size:

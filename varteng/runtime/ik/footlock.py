@@ -27,6 +27,21 @@ import numpy as np
 from ...errors import VartengError
 
 
+def leg_dofs(sk, feet: Sequence[int], purpose: str = "to be planted") -> list[list[int]]:
+    """Per foot joint of ``feet``: the DOFs (indices) that move it as a leg, those of the two
+    joints above it (thigh and shin) that are neither a twist nor fixed. A foot without two
+    joints above it is a :class:`VartengError` saying it cannot be used ``purpose``."""
+    cols = []
+    for j in feet:
+        leg = int(sk.parent[j])
+        thigh = int(sk.parent[leg]) if leg >= 0 else -1
+        if leg < 0 or thigh < 0:
+            raise VartengError(f"foot '{sk.joint_names[j]}' needs two joints above it {purpose}")
+        cols.append([int(d) for jj in (thigh, leg) for s, d in enumerate(sk.joint_dofs[jj])
+                     if d >= 0 and s != 2 and sk.hi[d] > sk.lo[d]])
+    return cols
+
+
 class FootLock:
     """Keep feet planted during stance (see the module doc).
 
@@ -70,19 +85,7 @@ class FootLock:
         sk = player.skeleton
         contacts = player.track_contacts(self.feet, **self.contact_options)
         feet = contacts.feet
-        cols = []
-        for j in feet.joints:
-            leg = int(sk.parent[j])
-            thigh = int(sk.parent[leg]) if leg >= 0 else -1
-            if leg < 0 or thigh < 0:
-                raise VartengError(f"foot '{sk.joint_names[j]}' needs two joints above it to lock")
-            dofs = []
-            for jj in (thigh, leg):
-                for s in range(3):
-                    d = int(sk.joint_dofs[jj, s])
-                    if d >= 0 and s != 2 and sk.hi[d] > sk.lo[d]:  # not a twist, not fixed
-                        dofs.append(d)
-            cols.append(dofs)
+        cols = leg_dofs(sk, feet.joints, "to lock")
         n = max(len(c) for c in cols)
         # (F, n) DOF indices, -1 padding
         self._dofs = np.full((feet.count, n), -1, dtype=np.int64)
