@@ -123,3 +123,62 @@ def test_reduce_method_on_the_action(hum):
     small = act.reduce(hum, 0.01)
     assert isinstance(small, KeyframeAction) and small is not act
     assert sum(len(c.keys) for c in small.channels.values()) * 10 <= sum(len(c.keys) for c in act.channels.values())
+
+
+def moving_capture(scene, seconds=1.0):
+    """The 120 fps walk with a root that moves and turns, and a DOF stepping across ±180° twice."""
+    act, d = capture(scene, seconds=seconds)
+    sk = scene.skeleton
+    n = d.times.size
+    pos = np.stack([np.linspace(0, 1.2, n), 0.02 * np.sin(d.times * 12), np.zeros(n)], axis=1)
+    yaw = np.radians(40 * d.times)
+    rot = np.stack([np.zeros(n), np.sin(yaw / 2), np.zeros(n), np.cos(yaw / 2)], axis=1)
+    wrap = np.zeros((n - 1, sk.n_dofs), dtype=bool)
+    c = sk.dof_index("L_armJoint", "TWIST")
+    wrap[[n // 3, 2 * n // 3], c] = True
+    return curves.dense_action("moving", d.times, d.pose, sk.dof_names, pos, rot, wrap=wrap), d
+
+
+def test_jit_and_numpy_checks_find_the_same_keys(hum):
+    act, _ = moving_capture(hum)
+    for tol in (0.0, 0.005, 0.02):
+        fast = reduce_action(hum, act, tol, jit=True)
+        ref = reduce_action(hum, act, tol, jit=False)
+        assert np.array_equal(fast.times, ref.times)
+        assert fast.action == ref.action
+        assert fast.keys_after == ref.keys_after and abs(fast.max_error - ref.max_error) <= 1e-12
+        assert fast.max_error <= tol + 1e-9
+
+
+def test_capture_sampled_between_its_keys_as_the_clip_does(hum):
+    act, d = moving_capture(hum, seconds=0.5)
+    sk = hum.skeleton
+    t = np.linspace(-0.01, act.length + 0.01, 7 * d.times.size)  # key times, between them, and outside
+    t = np.union1d(t, d.times)
+    got = curves.sample(act, sk, t).pose
+    clip = act.compile(sk)
+    want = np.broadcast_to(sk.rest_pose(), got.shape).copy()
+    want[:, clip.dofs] = clip.sample(np.clip(t, 0.0, None))[0]
+    assert np.abs(got - want).max() <= 1e-12
+    c = sk.dof_index("L_armJoint", "TWIST")
+    k = d.times.size // 3
+    inside = (t > d.times[k]) & (t < d.times[k + 1])
+    assert inside.any() and np.all(got[inside, c] == act.channels[("L_armJoint", "TWIST")].arrays().values[k])
+
+
+def test_points_kernel_gives_the_numpy_numbers(hum):
+    sk = hum.skeleton
+    rng = np.random.default_rng(3)
+    pose = rng.random((50, sk.n_dofs))
+    q = rng.normal(size=(50, 4))
+    root = curves.root_matrices(curves.dense_action("r", np.arange(50) / 10, pose, sk.dof_names,
+                                                    rng.normal(size=(50, 3)), q), np.arange(50) / 10)
+    world = sk.forward(pose)
+    layout = curves.point_layout(sk)
+    a = curves.points(world, root, layout, jit=True)
+    b = curves.points(world, root, layout, jit=False)
+    assert a.shape == (50, len(curves.point_names(sk)), 3)
+    assert np.abs(a - b).max() <= 1e-12
+    pts = curves.world_points(sk, pose, root)
+    assert np.abs(pts[:, : sk.n_joints] - (root[:, None, :3, :3] @ sk.joint_positions(world)[..., None])[..., 0]
+                  - root[:, None, :3, 3]).max() <= 1e-12

@@ -11,7 +11,6 @@ Site) — in world space, the points whose error bounds reduction and retargetin
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -130,11 +129,11 @@ def sample_times(act: KeyframeAction, step: float = 1.0 / 120.0) -> np.ndarray:
     kt = key_times(act)
     if kt.size == 0:
         return np.zeros(1)
-    out = [kt[:1]]
-    for a, b in zip(kt[:-1], kt[1:], strict=True):
-        n = max(1, math.ceil((b - a) / step - 1e-9))
-        out.append(a + (b - a) * np.arange(1, n + 1) / n)
-    return np.concatenate(out)
+    gap = np.diff(kt)
+    n = np.maximum(1, np.ceil(gap / step - 1e-9)).astype(np.int64)  # samples in each segment (its end too)
+    seg = np.repeat(np.arange(gap.size), n)
+    k = np.arange(seg.size) - np.repeat(np.cumsum(n) - n, n) + 1  # 1..n within each segment
+    return np.concatenate([kt[:1], kt[seg] + gap[seg] * k / n[seg]])
 
 
 def root_matrices(act: KeyframeAction, times: np.ndarray) -> np.ndarray:
@@ -158,11 +157,51 @@ def sample(act: KeyframeAction, skeleton, times: np.ndarray | None = None) -> De
     if shared is not None and shared.shape == times.shape and np.array_equal(shared, times):
         for (j, d), c in act.channels.items():
             pose[:, skeleton.dof_index(j, d)] = c.arrays().values
+    elif shared is not None and shared.size > 1 and _linear_or_step(act):
+        _sample_linear(act, skeleton, shared, times, pose)
     elif act.channels:
         clip = act.compile(skeleton)
         vals, _ = clip.sample(np.clip(times, 0.0, None))
         pose[:, clip.dofs] = vals
     return Dense(times, pose, root_matrices(act, times))
+
+
+_LINEAR = interp.CODES["linear"]
+
+
+def _linear_or_step(act: KeyframeAction) -> bool:
+    """Every segment of every channel ``linear`` or ``step`` (its own type, else the channel's),
+    and no channel delayed or advanced: what :func:`_sample_linear` samples."""
+    for (j, d), c in act.channels.items():
+        if act.resolve(j, d, "delay") or act.resolve(j, d, "advance"):
+            return False
+        own = c.arrays().interpolation[:-1]
+        inherited = interp.CODES[act.resolve(j, d, "interpolation") or "linear"]
+        codes = np.where(own < 0, inherited, own)
+        if not ((codes == _LINEAR) | (codes == STEP)).all():
+            return False
+    return True
+
+
+def _sample_linear(act: KeyframeAction, skeleton, kt: np.ndarray, times: np.ndarray, pose: np.ndarray) -> None:
+    """Channels that all key the times ``kt`` (K > 1), linear or step between keys, sampled at
+    ``times`` into ``pose`` (N, n_dofs) in place, for all channels at once (what the compiled
+    clip gives: a key time its key's value, a step segment its start's value until its end,
+    before the first key the first value, after the last the last)."""
+    seg = np.clip(np.searchsorted(kt, times, side="right") - 1, 0, kt.size - 2)
+    u = np.clip((times - kt[seg]) / (kt[seg + 1] - kt[seg]), 0.0, 1.0)
+    cols = np.array([skeleton.dof_index(j, d) for j, d in act.channels], dtype=np.int64)
+    vals = np.stack([c.arrays().values for c in act.channels.values()], axis=1)  # (K, C)
+    v0, v1 = vals[seg], vals[seg + 1]
+    out = v0 + u[:, None] * (v1 - v0)
+    for c, ((j, d), ch) in enumerate(act.channels.items()):
+        own = ch.arrays().interpolation[:-1]
+        inherited = interp.CODES[act.resolve(j, d, "interpolation") or "linear"]
+        steps = np.where(own < 0, inherited, own) == STEP
+        if steps.any():
+            held = steps[seg] & (u < 1.0)
+            out[held, c] = v0[held, c]
+    pose[:, cols] = out
 
 
 # -- points -------------------------------------------------------------------------------------
@@ -204,17 +243,37 @@ def world_points(skeleton, pose: np.ndarray, root: np.ndarray | None = None,
     (N, n_dofs) and root transforms (N, 4, 4); ``ends``: :func:`end_points` of the skeleton when
     the caller has them already."""
     world = skeleton.forward(np.asarray(pose, dtype=np.float64))
-    if root is not None:
-        world = np.asarray(root)[:, None] @ world
-    idx, pts = end_points(skeleton) if ends is None else ends
-    # point k of joint j is world[j] @ [p_k, 1]: tiny products written out (faster than matmul)
-    J = skeleton.n_joints
-    out = np.empty(world.shape[:-3] + (J + idx.size, 3))
-    out[..., :J, :] = (world[..., :3, :3] * skeleton.pivot[:, None, :]).sum(-1) + world[..., :3, 3]
-    if idx.size:
-        w = world[..., idx, :, :]
-        out[..., J:, :] = (w[..., :3, :3] * pts[:, None, :]).sum(-1) + w[..., :3, 3]
-    return out
+    joint, local = point_layout(skeleton, ends)
+    n = world.shape[0]
+    rt = np.broadcast_to(np.eye(4), (n, 4, 4)) if root is None else np.asarray(root, dtype=np.float64)
+    return points(world, rt, (joint, local))
+
+
+def points(world: np.ndarray, root: np.ndarray, layout: tuple[np.ndarray, np.ndarray],
+           jit: bool | None = None) -> np.ndarray:
+    """World positions (N, P, 3) of the points ``layout`` (:func:`point_layout`) of FK world
+    matrices ``world`` (N, J, 4, 4) under root transforms ``root`` (N, 4, 4): point k is
+    ``root @ world[joint[k]] @ [local[k], 1]``, the joint's point first, then the root applied
+    (the order :func:`point_errors` uses). The numba kernel when FK uses one (``jit`` None),
+    this numpy code otherwise; both give the same numbers."""
+    from ..scene.fk import jit_enabled
+
+    joint, local = layout
+    if jit is None:
+        jit = jit_enabled()
+    if jit:
+        from ._points_jit import world_points as kernel
+
+        out = np.empty((world.shape[0], joint.size, 3))
+        kernel(np.ascontiguousarray(world, dtype=np.float64), np.ascontiguousarray(root, dtype=np.float64),
+               joint, local, out)
+        return out
+    w = world[:, joint]
+    p = (w[..., :3, 0] * local[:, None, 0] + w[..., :3, 1] * local[:, None, 1]
+         + w[..., :3, 2] * local[:, None, 2] + w[..., :3, 3])
+    r = root[:, None]
+    return r[..., :3, 0] * p[..., None, 0] + r[..., :3, 1] * p[..., None, 1] + r[..., :3, 2] * p[..., None, 2] \
+        + r[..., :3, 3]
 
 
 def point_layout(skeleton, ends: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -241,13 +300,7 @@ def point_errors(world: np.ndarray, layout: tuple[np.ndarray, np.ndarray], ref: 
         return max_sq_error(np.ascontiguousarray(world, dtype=np.float64),
                             np.ascontiguousarray(root, dtype=np.float64), joint, local,
                             np.ascontiguousarray(ref, dtype=np.float64))
-    w = world[:, joint]
-    p = (w[..., :3, 0] * local[:, None, 0] + w[..., :3, 1] * local[:, None, 1]
-         + w[..., :3, 2] * local[:, None, 2] + w[..., :3, 3])
-    r = root[:, None]
-    pts = r[..., :3, 0] * p[..., None, 0] + r[..., :3, 1] * p[..., None, 1] + r[..., :3, 2] * p[..., None, 2] \
-        + r[..., :3, 3]
-    return ((pts - ref) ** 2).sum(-1).max(-1)
+    return ((points(world, root, layout, jit=False) - ref) ** 2).sum(-1).max(-1)
 
 
 def root_keys_from_matrices(times: np.ndarray, root: np.ndarray) -> list[RootKey]:
@@ -259,4 +312,5 @@ def root_keys_from_matrices(times: np.ndarray, root: np.ndarray) -> list[RootKey
 
 
 __all__ = ["Dense", "dense_action", "end_points", "key_times", "make_key", "point_names", "rigid_matrix",
-           "root_keys", "root_keys_from_matrices", "root_matrices", "sample", "sample_times", "world_points"]
+           "points", "root_keys", "root_keys_from_matrices", "root_matrices", "sample", "sample_times",
+           "world_points"]

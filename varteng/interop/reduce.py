@@ -15,6 +15,11 @@ be reached, the segment is kept as the original had it: ``hermite`` with the one
 (a BVH angle crossing ±180°). All channels share the kept times; a channel that never changes
 keeps one key. The root channel (linear position, slerp rotation) is kept at the same times.
 ``tolerance`` 0 (numerically 1e-9 m) removes only keys whose removal changes nothing.
+
+The check of a batch of segments is one numba call when forward kinematics uses its kernel
+(:mod:`._reduce_jit`: interpolation, FK and the distances fused, stopping where the answer is
+known); the numpy code (``_Problem._passes``, ``jit=False``) is its reference and finds the same
+keys.
 """
 
 from __future__ import annotations
@@ -77,7 +82,7 @@ class _Problem:
     """The dense motion, the reference points and the candidate keys of one reduction."""
 
     def __init__(self, sk, dense: Dense, cols: np.ndarray, cand: np.ndarray, left: np.ndarray,
-                 right: np.ndarray, steps: np.ndarray, with_root: bool, tol: float):
+                 right: np.ndarray, steps: np.ndarray, with_root: bool, tol: float, jit: bool):
         self.sk = sk
         self.d = dense
         self.cols = cols            # (C,) pose columns the action keys
@@ -87,14 +92,16 @@ class _Problem:
         self.left, self.right = left, right  # (K, C) one-sided slopes per second
         self.mid = 0.5 * (left + right)
         self.steps = steps          # (K-1, C) the original steps on that segment
+        # segments before candidate key k with a step: a span i..j steps iff stepped[j] > stepped[i]
+        self.stepped = np.concatenate([[0], np.cumsum(steps.any(axis=1))]) if steps.size else np.zeros(cand.size)
         self.with_root = with_root
         self.rp = dense.root[cand][:, :3, 3]
         from scipy.spatial.transform import Rotation
 
         q = Rotation.from_matrix(dense.root[cand][:, :3, :3]).as_quat()
-        for i in range(1, q.shape[0]):
-            if q[i] @ q[i - 1] < 0:
-                q[i] = -q[i]
+        # each quaternion on the side of the previous (as flipped): the flips multiply along
+        flip = np.cumprod(np.where((q[1:] * q[:-1]).sum(axis=1) < 0, -1.0, 1.0))
+        q[1:] *= flip[:, None]
         self.rq = q
         self.root_turns = bool(np.abs(q - q[0]).max() > 0.0)
         self.root_moves = bool(np.abs(self.rp - self.rp[0]).max() > 0.0)
@@ -103,6 +110,17 @@ class _Problem:
         self.layout = point_layout(sk, self.ends)
         self.tol = tol + EPS
         self.checks = 0
+        self.jit = jit
+        if jit:
+            from ..scene.fk import jit_arguments
+
+            self.fk = jit_arguments(sk)
+            self.move_root = bool(with_root and (self.root_turns or self.root_moves))
+            self.turn_root = bool(with_root and self.root_turns)
+            self.vc = np.ascontiguousarray(self.v)
+            self.midc = np.ascontiguousarray(self.mid)
+            self.pose = np.ascontiguousarray(dense.pose, dtype=np.float64)
+            self.root = np.ascontiguousarray(dense.root, dtype=np.float64)
 
     def segments(self, i: int, js: np.ndarray, kinds: tuple[str, ...], stride: int = 1):
         """Segments i..j for every end j of ``js``, concatenated: the dense sample rows (n,) (every
@@ -146,25 +164,39 @@ class _Problem:
         return rows, poses, root, starts
 
     def check(self, i: int, js: list[int]) -> list[str | None]:
-        """For each end ``j`` in ``js``: the first of ``linear``, ``hermite`` whose segment i..j keeps
-        every point within the tolerance, or None; all in one FK call."""
+        """For each end ``j`` in ``js`` (ascending): the first of ``linear``, ``hermite`` whose segment
+        i..j keeps every point within the tolerance, or None — exact up to the first None (the
+        JIT kernel does not try the ends after it; the search never reads them)."""
         out: list[str | None] = [None] * len(js)
-        ok = [n for n, j in enumerate(js) if not self.steps[i:j].any()]
+        ok = [n for n, j in enumerate(js) if self.stepped[j] == self.stepped[i]]
         if not ok:
             return out
         self.checks += 1
         je = np.array([js[n] for n in ok], dtype=np.int64)
-        lin, her = self._passes(i, je, 4)  # every 4th sample first: most failing spans fail there
-        keep = lin | her
-        if keep.any():
-            lin2, her2 = self._passes(i, je[keep], 1)
-            lin[keep] &= lin2
-            her[keep] &= her2
-        lin &= keep
-        her &= keep
+        if self.jit:
+            lin, her = self._passes_jit(i, je)
+        else:
+            lin, her = self._passes(i, je, 4)  # every 4th sample first: most failing spans fail there
+            keep = lin | her
+            if keep.any():
+                lin2, her2 = self._passes(i, je[keep], 1)
+                lin[keep] &= lin2
+                her[keep] &= her2
+            lin &= keep
+            her &= keep
         for k, nk in enumerate(ok):
             out[nk] = "linear" if lin[k] else ("hermite" if her[k] else None)
         return out
+
+    def _passes_jit(self, i: int, je: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_passes` over every sample, in one numba call (:mod:`._reduce_jit`)."""
+        from ._reduce_jit import check_ends
+
+        ok = np.empty((je.size, 2), dtype=np.bool_)
+        check_ends(i, je, 4, self.cand, self.t, self.vc, self.midc, self.pose, self.cols, self.root,
+                   self.move_root, self.turn_root, self.rp, self.rq, self.ref, self.layout[0], self.layout[1],
+                   self.tol * self.tol, self.fk, ok)
+        return ok[:, 0], ok[:, 1]
 
     def _passes(self, i: int, je: np.ndarray, stride: int) -> tuple[np.ndarray, np.ndarray]:
         rows, (pl, ph), root, starts = self.segments(i, je, ("linear", "hermite"), stride)
@@ -274,7 +306,8 @@ _LINEAR_OR_STEP = (interp.CODES["linear"], interp.CODES["step"])
 
 
 def _all_linear(act: KeyframeAction) -> bool:
-    return all(np.isin(_segment_types(act, j, d), _LINEAR_OR_STEP).all() for j, d in act.channels)
+    lin, step = _LINEAR_OR_STEP
+    return all(((c == lin) | (c == step)).all() for c in (_segment_types(act, j, d) for j, d in act.channels))
 
 
 def _steps(act: KeyframeAction | None, sk, cols: np.ndarray, tk: np.ndarray) -> np.ndarray:
@@ -347,17 +380,22 @@ def _build(act_meta: KeyframeAction | None, sk, pb: _Problem, segs, names: list[
 
 
 def reduce_dense(sk, dense: Dense, cols: np.ndarray, tolerance: float, *, act: KeyframeAction | None = None,
-                 cand: np.ndarray | None = None, root: bool = True, name: str = "action") -> Reduction:
+                 cand: np.ndarray | None = None, root: bool = True, name: str = "action",
+                 jit: bool | None = None) -> Reduction:
     """Reduce a dense motion (every sample a candidate key unless ``cand`` says which are) whose
     animated pose columns are ``cols``; ``act`` is the original action when there is one (its
     settings, markers and interpolation types). See :func:`reduce_action`."""
     tol = check_tolerance(tolerance)
+    if jit is None:
+        from ..scene.fk import jit_enabled
+
+        jit = jit_enabled()
     cols = np.asarray(cols, dtype=np.int64)
     if cand is None:
         cand = np.arange(dense.times.size)
     left, right = _slopes(act, sk, dense, cols, cand)
     steps = _steps(act, sk, cols, dense.times[cand])
-    pb = _Problem(sk, dense, cols, cand, left, right, steps, root, tol)
+    pb = _Problem(sk, dense, cols, cand, left, right, steps, root, tol, bool(jit))
     segs = _greedy(pb) if cand.size > 1 else []
     if not segs:
         segs = []
@@ -369,7 +407,7 @@ def reduce_dense(sk, dense: Dense, cols: np.ndarray, tolerance: float, *, act: K
         new = _build(act, sk, pb, segs, names, root, name)
         times = pb.t[pb.cand[[segs[0][0]] + [j for _, j, _ in segs]]]
     check = sample(new, sk, dense.times)
-    err = float(np.sqrt(((world_points(sk, check.pose, check.root, pb.ends) - pb.ref) ** 2).sum(-1)).max())
+    err = math.sqrt(float(point_errors(sk.forward(check.pose), pb.layout, pb.ref, check.root).max()))
     before = int(cand.size * cols.size + (cand.size if root else 0))
     if act is not None:
         before = sum(c.n_keys for c in act.channels.values()) + len(getattr(act, "root", []) or [])
@@ -388,9 +426,11 @@ def _build_single(act, sk, pb, names, root, name) -> KeyframeAction:
     return new
 
 
-def reduce_action(scene, action: KeyframeAction, tolerance: float = 0.005) -> Reduction:
+def reduce_action(scene, action: KeyframeAction, tolerance: float = 0.005, *, jit: bool | None = None) -> Reduction:
     """Reduce ``action`` (a :class:`KeyframeAction`, left untouched) on ``scene`` (a Scene or its
-    Skeleton) within ``tolerance`` metres; see the module doc. Returns a :class:`Reduction`."""
+    Skeleton) within ``tolerance`` metres; see the module doc. Returns a :class:`Reduction`.
+    ``jit``: the error check through its numba kernel (True) or numpy (False; the same keys);
+    None follows forward kinematics' switch (:func:`varteng.scene.fk.jit_enabled`)."""
     if not isinstance(action, KeyframeAction):
         raise VartengError("only keyframe actions can be reduced (convert a joint-mover action first)")
     tol = check_tolerance(tolerance)
@@ -404,7 +444,8 @@ def reduce_action(scene, action: KeyframeAction, tolerance: float = 0.005) -> Re
     cand = np.searchsorted(times, key_times(action))
     cols = np.array(sorted({sk.dof_index(j, d) for (j, d), c in action.channels.items() if c.n_keys}),
                     dtype=np.int64)
-    return reduce_dense(sk, dense, cols, tol, act=action, cand=cand, root=bool(getattr(action, "root", None)))
+    return reduce_dense(sk, dense, cols, tol, act=action, cand=cand, root=bool(getattr(action, "root", None)),
+                        jit=jit)
 
 
 def reduce(scene, action: KeyframeAction, tolerance: float = 0.005) -> KeyframeAction:

@@ -261,12 +261,23 @@ def run_chunked(B: int, fn) -> None:
         f.result()
 
 
+def _plan_arguments(plan: FKPlan, A: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+    return (plan.lo, plan.span, plan.mod_d, plan.mod_rel, plan.mod_lo, plan.mod_hi, plan.evo_row,
+            plan.evo_ctrl, plan.centre, plan.axis, A["RA"], A["RC"], A["RS"], A["U"], A["V"], plan.akind,
+            A["asign"], A["centre"], plan.jdofs, plan.ndof, A["offset12"], plan.off_rot, plan.parent)
+
+
+def jit_arguments(sk: Skeleton) -> tuple[np.ndarray, ...]:
+    """For a numba kernel that runs FK itself (keyframe reduction's error check): the plan's
+    arrays that :func:`varteng.scene._fk_jit.forward` takes between ``pose`` and ``out``, float64,
+    in its order (23 arrays; the kernel then passes ``out``, ``1.0`` and ``rows_set``)."""
+    plan: FKPlan = sk.plan
+    return _plan_arguments(plan, plan.arrays(np.float64))
+
+
 def _run_jit(plan: FKPlan, A: dict[str, np.ndarray], p: np.ndarray, W: np.ndarray, dtype: type,
              kernel, rows_set: bool = False) -> None:
-    kernel(p, plan.lo, plan.span, plan.mod_d, plan.mod_rel, plan.mod_lo, plan.mod_hi, plan.evo_row,
-           plan.evo_ctrl, plan.centre, plan.axis, A["RA"], A["RC"], A["RS"], A["U"], A["V"], plan.akind,
-           A["asign"], A["centre"], plan.jdofs, plan.ndof, A["offset12"], plan.off_rot, plan.parent,
-           W.reshape(W.shape[0], -1), dtype(1.0), rows_set)
+    kernel(p, *_plan_arguments(plan, A), W.reshape(W.shape[0], -1), dtype(1.0), rows_set)
 
 
 def threads() -> int:
