@@ -8,6 +8,7 @@ fade-out copy of a handle shares nothing mutable with the handle it was forked f
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -40,8 +41,10 @@ class ActionTime:
         if self.scales is not None:
             self.scales.flags.writeable = False
 
-    @property
+    @cached_property
     def has_offsets(self) -> bool:
+        """Whether any body lags or leads the base time (worked out once: the value is immutable,
+        and a tick asks it for every track)."""
         return bool(np.any(self.offsets != 0.0))
 
     def base(self, tick: int) -> float:
