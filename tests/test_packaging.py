@@ -31,7 +31,9 @@ def test_wheel_carries_and_finds_its_resources(tmp_path):
             f"assert str(r.schema_dir()).startswith({str(site)!r}); "
             "s = varteng.humanoid(); print(s.skeleton.n_joints)")
     env = dict(os.environ, PYTHONPATH=str(site))
+    # the extracted package has a cold numba cache of its own: a bound for a hang, not a speed test
+    # (120 s was once exceeded at load 10 on two cores)
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env,
-                       timeout=120)
+                       timeout=300)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "16"
