@@ -20,6 +20,7 @@ from varteng.editor.app import App
 from varteng.editor.keys import KEYS, help_lines
 from varteng.editor.overlay import TextOverlay
 from varteng.render import Offscreen
+from varteng.runtime.keyframe import KeyframeAction
 
 
 def test_play_and_edit_list_the_same_keys_for_the_same_things():
@@ -52,6 +53,39 @@ def test_the_status_line_shows_time_pause_speed_and_a_failed_reload(tmp_path):
             time.sleep(0.05)
             s.advance(0.02)
         assert "reload failed (kept the action)" in s.status()
+    finally:
+        s.player.close()
+
+
+def test_a_reload_while_paused_is_taken_and_shown_without_ticking(tmp_path):
+    scene = varteng.humanoid()
+    path = tmp_path / "w.xml"
+    walk = varteng.walk_action(scene)
+    walk.save(path)
+    s = Session(scene, [str(path)], 1, watch=True, options=[{"reload_fade": 0.0}])
+    try:
+        s.advance(0.5)
+        s.toggle_pause()
+        tick, before = int(s.player.tick), s.player.pose.copy()
+        path.write_text("<action>broken")
+        deadline = time.monotonic() + 20
+        while "reload failed" not in (s.last_reload or "") and time.monotonic() < deadline:
+            time.sleep(0.05)
+            s.advance(0.02)
+        assert "reload failed (kept the action)" in s.status() and "paused" in s.status()
+        assert int(s.player.tick) == tick and np.array_equal(s.player.pose, before)
+        # a valid version that holds one DOF at one end of its range: shown at once, same tick
+        still = KeyframeAction(name="still", loop="cycle")
+        joint, dof = next(iter(walk.channels))
+        still.add_key(joint, dof, 0.0, 0.0 if float(np.max(before)) > 0.5 else 1.0)
+        still.add_key(joint, dof, 1.0, 0.0 if float(np.max(before)) > 0.5 else 1.0)
+        still.save(path)
+        deadline = time.monotonic() + 20
+        while not (s.last_reload or "").startswith("reloaded") and time.monotonic() < deadline:
+            time.sleep(0.05)
+            s.advance(0.02)
+        assert s.last_reload.startswith("reloaded") and int(s.player.tick) == tick
+        assert not np.array_equal(s.player.pose, before)
     finally:
         s.player.close()
 

@@ -66,7 +66,9 @@ class Session:
         self._events()
 
     def advance(self, seconds: float) -> None:
-        if not self.paused:
+        if self.paused:
+            self.player.settle()  # a reload while paused is taken (and reported) without ticking
+        else:
             self.player.advance(seconds * self.speed)
         self._events()
 

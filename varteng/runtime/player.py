@@ -803,6 +803,23 @@ class Player:
         """The same as :meth:`refresh` (kept as the name of the stage pipeline)."""
         self.refresh()
 
+    def settle(self) -> bool:
+        """Take the tick boundary's work now without advancing the clock: calls queued from other
+        threads (a watcher's reload swap) and live edits take effect, posted events (``reload``,
+        ``reload_failed``) are delivered, and the current tick is evaluated again. What a paused
+        viewer calls each frame, so a hot reload shows while paused; a reload's crossfade runs on
+        player time, so a paused view shows the new version at once only for a 0 s fade (the fade
+        starts when the clock moves on). Returns whether anything was taken."""
+        with self._lock:
+            busy = bool(self._pending or self._posted)
+        edited = any(h.action.version != h.clip.version or h.action.uid != h.clip.source for h in self._handles)
+        if not (busy or edited):
+            return False
+        self._boundary()
+        self.refresh()
+        self._deliver()
+        return True
+
     def _tracks(self, tick: int, events: bool) -> list[Track]:
         """The live handles' tracks; stopped handles leave (with a ``stopped`` event)."""
         tracks = []
