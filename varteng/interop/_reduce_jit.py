@@ -25,6 +25,9 @@ from ..scene._fk_jit import forward
 
 #: rows per FK block
 NB = 64
+#: segments of more rows than this are checked every ``stride``-th row first (a shorter one in
+#: one pass: a second FK call would cost more than the rows it might save)
+SPLIT = 16
 
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 
@@ -134,6 +137,8 @@ def _segment_passes(kind, i, jr, stride, cand, t, v, mid, pose, cols, root, move
     b = cand[jr]
     t0 = t[a]
     dt = t[b] - t0
+    if b - a <= SPLIT:
+        stride = 1
     for phase in range(2 if stride > 1 else 1):
         n = 0
         r = a if phase == 0 else a + 1
@@ -190,3 +195,89 @@ def check_ends(i, je, stride, cand, t, v, mid, pose, cols, root, move_root, turn
                 break
         if not (ok[e, 0] or ok[e, 1]):
             return
+
+
+# -- the search (the JIT path of reduce._greedy / _next / _advance: the same steps) -------------
+
+#: segment kinds as :func:`greedy` numbers them
+EXACT, LINEAR, HERMITE = 0, 1, 2
+
+
+@_jit
+def _advance(ok, js, m, lo, lo_kind, hi):
+    """The ends ``js[:m]`` checked as ``ok``: ``lo``, ``lo_kind`` moved to the last end that passes
+    before the first that fails, and ``hi`` to that failing end (kept when all pass; -1: none)."""
+    for n in range(m):
+        kind = LINEAR if ok[n, 0] else (HERMITE if ok[n, 1] else EXACT)
+        if kind == EXACT:
+            return lo, lo_kind, js[n]
+        lo, lo_kind = js[n], kind
+    return lo, lo_kind, hi
+
+
+@_jit
+def _check(i, js, m, stepped, ok, stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq, ref,
+           joint, local, tol2, fk):
+    """:func:`check_ends` of the ends ``js[:m]`` that span no step of the original (a prefix: the
+    step counts ``stepped`` only grow); the others fail."""
+    k = 0
+    while k < m and stepped[js[k]] == stepped[i]:
+        k += 1
+    ok[:m, :] = False
+    if k:
+        check_ends(i, js[:k], stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq, ref, joint,
+                   local, tol2, fk, ok[:k])
+
+
+@_jit
+def greedy(stepped, stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq, ref, joint, local,
+           tol2, fk):
+    """The segments (S, 3) ``i, j, kind`` over the candidate keys, first to last, as
+    :func:`varteng.interop.reduce._greedy` finds them (doubling from the next key up to about
+    twice the last segment's length, then quartiles of the gap between a pass and a fail); kind
+    :data:`EXACT` where not even the next key passes. ``stepped`` (K,): the original's stepping
+    segments before each candidate key; the rest as :func:`check_ends` takes them."""
+    K = cand.shape[0]
+    segs = np.empty((max(K - 1, 0), 3), np.int64)
+    js = np.empty(66, np.int64)
+    ok = np.empty((66, 2), np.bool_)
+    s = 0
+    i = 0
+    reach = 8
+    while i < K - 1:
+        lo, lo_kind, hi = i, EXACT, -1
+        step = 1
+        wide = reach
+        while hi < 0 and lo < K - 1:  # doubling, a batch at a time
+            m = 0
+            while i + step < K - 1 and step <= wide:
+                js[m] = i + step
+                m += 1
+                step *= 2
+            if m == 0 or (js[m - 1] < K - 1 and step > wide):
+                js[m] = min(i + step, K - 1)
+                m += 1
+                step *= 2
+            _check(i, js, m, stepped, ok, stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq,
+                   ref, joint, local, tol2, fk)
+            lo, lo_kind, hi = _advance(ok, js, m, lo, lo_kind, hi)
+            wide *= 4
+        while hi >= 0 and hi - lo > 1:  # quartiles of the gap, one batch each
+            m = 0
+            for q in range(1, 4):
+                j = lo + max(1, (hi - lo) * q // 4)
+                if j != hi and (m == 0 or j != js[m - 1]):
+                    js[m] = j
+                    m += 1
+            _check(i, js, m, stepped, ok, stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq,
+                   ref, joint, local, tol2, fk)
+            lo, lo_kind, hi = _advance(ok, js, m, lo, lo_kind, hi)
+        if lo == i:
+            segs[s, 0], segs[s, 1], segs[s, 2] = i, i + 1, EXACT
+            i += 1
+        else:
+            segs[s, 0], segs[s, 1], segs[s, 2] = i, lo, lo_kind
+            reach = max(8, 2 * (lo - i))
+            i = lo
+        s += 1
+    return segs[:s]

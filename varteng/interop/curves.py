@@ -106,7 +106,11 @@ class Dense:
 
 def key_times(act: KeyframeAction) -> np.ndarray:
     """Every distinct key time of the action's DOF channels and root channel, sorted."""
-    ts = [c.times for c in act.channels.values()]
+    ts: list[np.ndarray] = []
+    for c in act.channels.values():  # a capture's channels share one time array: sort it once
+        t = c.times
+        if not (ts and t.shape == ts[-1].shape and np.array_equal(t, ts[-1])):
+            ts.append(t)
     ts.append(np.array([k.time for k in getattr(act, "root", []) or []], dtype=np.float64))
     return np.unique(np.concatenate(ts))
 
@@ -123,10 +127,11 @@ def _shared_times(act: KeyframeAction) -> np.ndarray | None:
     return first
 
 
-def sample_times(act: KeyframeAction, step: float = 1.0 / 120.0) -> np.ndarray:
+def sample_times(act: KeyframeAction, step: float = 1.0 / 120.0, keys: np.ndarray | None = None) -> np.ndarray:
     """Times to sample an action densely: every key time, and segments longer than ``step`` s
-    divided evenly (so a sparse action is checked between its keys too)."""
-    kt = key_times(act)
+    divided evenly (so a sparse action is checked between its keys too). ``keys``: the action's
+    :func:`key_times` when the caller has them already."""
+    kt = key_times(act) if keys is None else keys
     if kt.size == 0:
         return np.zeros(1)
     gap = np.diff(kt)

@@ -16,10 +16,10 @@ be reached, the segment is kept as the original had it: ``hermite`` with the one
 keeps one key. The root channel (linear position, slerp rotation) is kept at the same times.
 ``tolerance`` 0 (numerically 1e-9 m) removes only keys whose removal changes nothing.
 
-The check of a batch of segments is one numba call when forward kinematics uses its kernel
-(:mod:`._reduce_jit`: interpolation, FK and the distances fused, stopping where the answer is
-known); the numpy code (``_Problem._passes``, ``jit=False``) is its reference and finds the same
-keys.
+When forward kinematics uses its kernel the whole search is one numba call (:mod:`._reduce_jit`:
+the same steps, with interpolation, FK and the distances fused and stopping where the answer is
+known); the numpy code (``_greedy``, ``_Problem._passes``; ``jit=False``) is its reference and
+finds the same keys.
 """
 
 from __future__ import annotations
@@ -109,7 +109,6 @@ class _Problem:
         self.ref = world_points(sk, dense.pose, dense.root, self.ends)
         self.layout = point_layout(sk, self.ends)
         self.tol = tol + EPS
-        self.checks = 0
         self.jit = jit
         if jit:
             from ..scene.fk import jit_arguments
@@ -164,39 +163,35 @@ class _Problem:
         return rows, poses, root, starts
 
     def check(self, i: int, js: list[int]) -> list[str | None]:
-        """For each end ``j`` in ``js`` (ascending): the first of ``linear``, ``hermite`` whose segment
-        i..j keeps every point within the tolerance, or None — exact up to the first None (the
-        JIT kernel does not try the ends after it; the search never reads them)."""
+        """For each end ``j`` in ``js``: the first of ``linear``, ``hermite`` whose segment i..j keeps
+        every point within the tolerance, or None; all in one FK call (the numpy reference of
+        :func:`._reduce_jit.check_ends`)."""
         out: list[str | None] = [None] * len(js)
         ok = [n for n, j in enumerate(js) if self.stepped[j] == self.stepped[i]]
         if not ok:
             return out
-        self.checks += 1
         je = np.array([js[n] for n in ok], dtype=np.int64)
-        if self.jit:
-            lin, her = self._passes_jit(i, je)
-        else:
-            lin, her = self._passes(i, je, 4)  # every 4th sample first: most failing spans fail there
-            keep = lin | her
-            if keep.any():
-                lin2, her2 = self._passes(i, je[keep], 1)
-                lin[keep] &= lin2
-                her[keep] &= her2
-            lin &= keep
-            her &= keep
+        lin, her = self._passes(i, je, 4)  # every 4th sample first: most failing spans fail there
+        keep = lin | her
+        if keep.any():
+            lin2, her2 = self._passes(i, je[keep], 1)
+            lin[keep] &= lin2
+            her[keep] &= her2
+        lin &= keep
+        her &= keep
         for k, nk in enumerate(ok):
             out[nk] = "linear" if lin[k] else ("hermite" if her[k] else None)
         return out
 
-    def _passes_jit(self, i: int, je: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`_passes` over every sample, in one numba call (:mod:`._reduce_jit`)."""
-        from ._reduce_jit import check_ends
+    def greedy_jit(self) -> list[tuple[int, int, str]]:
+        """:func:`_greedy`'s segments, the whole search in one numba call (:mod:`._reduce_jit`)."""
+        from ._reduce_jit import greedy
 
-        ok = np.empty((je.size, 2), dtype=np.bool_)
-        check_ends(i, je, 4, self.cand, self.t, self.vc, self.midc, self.pose, self.cols, self.root,
-                   self.move_root, self.turn_root, self.rp, self.rq, self.ref, self.layout[0], self.layout[1],
-                   self.tol * self.tol, self.fk, ok)
-        return ok[:, 0], ok[:, 1]
+        segs = greedy(self.stepped.astype(np.int64), 8, self.cand.astype(np.int64), self.t, self.vc, self.midc,
+                      self.pose, self.cols, self.root, self.move_root, self.turn_root, self.rp, self.rq, self.ref,
+                      self.layout[0], self.layout[1], self.tol * self.tol, self.fk)
+        kinds = ("exact", "linear", "hermite")
+        return [(i, j, kinds[k]) for i, j, k in segs.tolist()]
 
     def _passes(self, i: int, je: np.ndarray, stride: int) -> tuple[np.ndarray, np.ndarray]:
         rows, (pl, ph), root, starts = self.segments(i, je, ("linear", "hermite"), stride)
@@ -244,6 +239,8 @@ def _next(pb: _Problem, i: int, reach: int) -> tuple[int, str]:
 def _greedy(pb: _Problem) -> list[tuple[int, int, str]]:
     """Segments (i, j, kind) over the candidate keys, from the first to the last; kind ``exact``
     where not even the next key passes (the original's own segment, kept)."""
+    if pb.jit:
+        return pb.greedy_jit()
     K = pb.cand.size
     segs: list[tuple[int, int, str]] = []
     i, reach = 0, 8
@@ -439,9 +436,10 @@ def reduce_action(scene, action: KeyframeAction, tolerance: float = 0.005, *, ji
         sk.dof_index(j, d)
         if action.resolve(j, d, "delay") or action.resolve(j, d, "advance"):
             raise VartengError(f"{j}.{d} has a delay or advance; reduce the action before timing its channels")
-    times = sample_times(action)
+    kt = key_times(action)
+    times = sample_times(action, keys=kt)
     dense = sample(action, sk, times)
-    cand = np.searchsorted(times, key_times(action))
+    cand = np.searchsorted(times, kt)
     cols = np.array(sorted({sk.dof_index(j, d) for (j, d), c in action.channels.items() if c.n_keys}),
                     dtype=np.int64)
     return reduce_dense(sk, dense, cols, tol, act=action, cand=cand, root=bool(getattr(action, "root", None)),
