@@ -229,3 +229,30 @@ def test_weights_and_quaternions_normalised_with_one_warning(tmp_path):
     assert sum("do not sum to 1" in s for s in msgs) == 1 and sum("non-unit quaternions" in s for s in msgs) == 1
     data = [n for n in sc.walk() if isinstance(n, GltfMesh)][0].data
     np.testing.assert_allclose(data.pieces[0].weights.sum(axis=1), 1.0, atol=1e-6)
+
+
+def test_rotation_helpers_agree_with_their_matrix_forms():
+    """The batched helpers the importer's curve check runs on: Euler angles → quaternions for
+    joints of mixed orders in one call (against the matrix product), the quaternion angle
+    ``2 acos |q0 . q1|`` (against the matrix angle), and the unwrap of runs in one pass (against
+    ``np.unwrap`` of each run)."""
+    from varteng.interop.gltf.importer import unwrap_runs
+    from varteng.interop.gltf.rotations import (ORDERS, angle_between, euler_to_matrix, euler_to_quat,
+                                                matrix_to_quat, order_axes, quat_to_matrix)
+
+    rng = np.random.default_rng(5)
+    e = rng.uniform(-3.5, 3.5, (6, 50, 3))
+    q = euler_to_quat(e, order_axes(ORDERS)[:, None, :])
+    for g, o in enumerate(ORDERS):
+        np.testing.assert_allclose(quat_to_matrix(q[g]), euler_to_matrix(e[g], o), atol=1e-12)
+        ref = matrix_to_quat(euler_to_matrix(e[g], o))
+        np.testing.assert_allclose(np.abs(np.sum(q[g] * ref, axis=-1)), 1.0, atol=1e-12)
+    q2 = euler_to_quat(e + rng.normal(scale=1e-3, size=e.shape), order_axes(ORDERS)[:, None, :])
+    angle = 2 * np.arccos(np.minimum(np.abs(np.sum(q * q2, axis=-1)), 1.0))
+    np.testing.assert_allclose(angle, angle_between(quat_to_matrix(q), quat_to_matrix(q2)), atol=1e-7)
+    runs = np.array([7, 1, 30, 12])
+    x = np.cumsum(rng.uniform(-2.0, 2.0, (runs.sum(), 3)), axis=0)
+    wrapped = np.angle(np.exp(1j * x))
+    starts = np.cumsum(runs) - runs
+    want = np.concatenate([np.unwrap(wrapped[s:s + n], axis=0) for s, n in zip(starts, runs, strict=True)])
+    np.testing.assert_allclose(unwrap_runs(wrapped, runs), want, atol=1e-12)

@@ -160,3 +160,21 @@ def test_array_actions_pickle_and_deepcopy(hum):
     by_list, by_arrays = _actions(hum, "repeat")
     for again in (pickle.loads(pickle.dumps(by_arrays)), copy.deepcopy(by_arrays)):  # Ray, undo history
         assert again == by_list and all(c.packed for c in again.channels.values())
+
+
+def test_channels_sharing_times_equal_one_by_one():
+    """``Channel.many_from_arrays`` (an importer's channels of one animation) makes the channels
+    ``from_arrays`` makes one at a time, and refuses a bad value in any of them."""
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.05, 0.2, 12)) - 0.05
+    v = rng.uniform(0.0, 1.0, (4, 12))
+    slope = rng.normal(size=(4, 12))
+    slope[2] = math.nan  # channel 2 sets no slope
+    many = Channel.many_from_arrays(t, v, "hermite", in_slope=slope, out_slope=-slope)
+    one = [Channel.from_arrays(t, v[c], "hermite", in_slope=slope[c], out_slope=-slope[c]) for c in range(4)]
+    assert many == one
+    assert "in_slope" not in many[2].arrays().params and "in_slope" in many[1].arrays().params
+    assert [k.value for k in many[3].keys] == v[3].tolist()
+    v[1, 5] = 1.5
+    with pytest.raises(VartengError, match=r"1\.5 is outside \[0, 1\]"):
+        Channel.many_from_arrays(t, v)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import os
 import warnings
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,7 +30,7 @@ from ...limits import MAX_KEYS
 from ...runtime.keyframe import Channel, KeyframeAction
 from ...scene.model import DOF_IDS, Scene
 from .rig import Animation, Rig, Sampler, load_rig
-from .rotations import angle_between, euler_to_matrix, matrix_to_euler, quat_conj, quat_mul, quat_to_matrix, slerp
+from .rotations import euler_to_quat, matrix_to_euler, order_axes, quat_conj, quat_mul, quat_to_matrix
 
 ROT_TOL = 5e-4  # radians between the V-ART curve and the file's rotation, between keys
 POS_TOL = 1e-5  # metres, root translation between keys
@@ -56,10 +57,12 @@ def sample(s: Sampler, ts: np.ndarray) -> np.ndarray:
     return sample_batch(s.times, v[None], s.interpolation, ts)[0]
 
 
-def sample_batch(times: np.ndarray, values: np.ndarray, interpolation: str, ts: np.ndarray) -> np.ndarray:
+def sample_batch(times: np.ndarray, values: np.ndarray, interpolation: str, ts: np.ndarray,
+                 arcs: Arcs | None = None) -> np.ndarray:
     """Values at ``ts`` (n,) of G channels sharing key ``times`` (K,): ``values`` (G, K, w), or
     (G, K, 3, w) (in-tangent, value, out-tangent) for CUBICSPLINE → (G, n, w); w = 4 quaternions
-    (normalised; LINEAR is slerp) or 3."""
+    (normalised; LINEAR is slerp, through ``arcs``, :func:`arcs` of ``values`` made once when
+    the same keys are sampled many times) or 3."""
     ts = np.asarray(ts, dtype=np.float64)
     K = len(times)
     w = values.shape[-1]
@@ -77,12 +80,45 @@ def sample_batch(times: np.ndarray, values: np.ndarray, interpolation: str, ts: 
     elif interpolation == "STEP":
         out = np.where((ts >= times[-1])[None, :, None], values[:, -1:], values[:, k])
     elif w == 4:
-        return slerp(values[:, k], values[:, k + 1], np.broadcast_to(u, (values.shape[0], len(ts))))
+        return slerp_at(arcs if arcs is not None else make_arcs(values), k, u)
     else:
         out = values[:, k] + u[None, :, None] * (values[:, k + 1] - values[:, k])
     if w == 4:
-        out = out / np.maximum(np.linalg.norm(out, axis=-1, keepdims=True), 1e-300)
+        out = out / np.maximum(np.sqrt(np.einsum("...i,...i->...", out, out))[..., None], 1e-300)
     return out
+
+
+class Arcs(NamedTuple):
+    """The K - 1 great arcs of G quaternion channels of K keys, for slerp: ``q0``, ``q1`` (G, K-1, 4)
+    the arc's ends (``q1`` on ``q0``'s side: the shortest arc), ``theta`` (G, K-1) its angle,
+    ``sin`` (G, K-1) ``sin theta`` (1 where the ends nearly agree: ``near``, a linear blend)."""
+
+    q0: np.ndarray
+    q1: np.ndarray
+    theta: np.ndarray
+    sin: np.ndarray
+    near: np.ndarray
+
+
+def make_arcs(q: np.ndarray) -> Arcs:
+    """:class:`Arcs` between consecutive keys of unit quaternions ``q`` (G, K, 4), K >= 2."""
+    q0, q1 = q[:, :-1], q[:, 1:]
+    d = np.einsum("...i,...i->...", q0, q1)
+    q1 = np.where((d < 0.0)[..., None], -q1, q1)
+    d = np.abs(d)
+    near = d > 1.0 - 1e-9
+    theta = np.arccos(np.clip(d, -1.0, 1.0))
+    return Arcs(q0, q1, theta, np.where(near, 1.0, np.sin(theta)), near)
+
+
+def slerp_at(arcs: Arcs, k: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Unit quaternions (G, n, 4) at fractions ``u`` (n,) along arcs ``k`` (n,) of ``arcs`` (the
+    slerp of :func:`varteng.runtime.root.slerp`, with the arcs' angles computed once)."""
+    th, s, near = np.take(arcs.theta, k, 1), np.take(arcs.sin, k, 1), np.take(arcs.near, k, 1)
+    a = np.where(near, 1.0 - u, np.sin((1.0 - u) * th) / s)
+    b = np.where(near, u, np.sin(u * th) / s)
+    q = a[..., None] * np.take(arcs.q0, k, 1) + b[..., None] * np.take(arcs.q1, k, 1)
+    return q / np.sqrt((q * q).sum(axis=-1))[..., None]
 
 
 # -- rotation → DOF curves --------------------------------------------------------------------------
@@ -111,14 +147,21 @@ class _RotBatch:
         self.interpolation = s0.interpolation
         K = len(s0.times)
         shape = (K, 3, 4) if s0.interpolation == "CUBICSPLINE" else (K, 4)
-        self.values = np.stack([s.values.reshape(shape) for s in samplers])
-        self.rest_inv = quat_conj(rests)[:, None, :]
+        rest_inv = quat_conj(rests)[:, None, None, :] if len(shape) == 3 else quat_conj(rests)[:, None, :]
+        # relative to the rest rotation once, at the keys: every curve of glTF's (slerp, the
+        # normalised cubic, steps) commutes with a fixed rotation's product on the left
+        self.values = quat_mul(rest_inv, np.stack([s.values.reshape(shape) for s in samplers]))
+        self.arcs = make_arcs(self.values) if s0.interpolation == "LINEAR" and K > 1 else None
         self.orders = orders
+        self.axes = order_axes(orders)[:, None, :]  # (G, 1, 3): broadcast over times
         self.groups = {o: np.array([g for g, x in enumerate(orders) if x == o]) for o in sorted(set(orders))}
 
+    def rel_quat(self, ts: np.ndarray) -> np.ndarray:
+        """The file's rotations at ``ts`` relative to the rest rotations, unit quaternions (G, n, 4)."""
+        return sample_batch(self.times, self.values, self.interpolation, ts, self.arcs)
+
     def rel(self, ts: np.ndarray) -> np.ndarray:
-        q = sample_batch(self.times, self.values, self.interpolation, ts)
-        return quat_to_matrix(quat_mul(self.rest_inv, q))
+        return quat_to_matrix(self.rel_quat(ts))
 
     def euler(self, m: np.ndarray) -> np.ndarray:
         out = np.empty(m.shape[:-1])
@@ -126,11 +169,9 @@ class _RotBatch:
             out[g] = matrix_to_euler(m[g], o)
         return out
 
-    def to_matrix(self, e: np.ndarray) -> np.ndarray:
-        out = np.empty(e.shape + (3,))
-        for o, g in self.groups.items():
-            out[g] = euler_to_matrix(e[g], o)
-        return out
+    def to_quat(self, e: np.ndarray) -> np.ndarray:
+        """Quaternions (G, n, 4) of angles ``e`` (G, n, 3) in each joint's order."""
+        return euler_to_quat(e, self.axes)
 
     def angles(self, ts: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
         """Angles (G, n, 3) at ``ts``: unwrapped along n, or each to the 2π-equivalent nearest ``near``."""
@@ -163,9 +204,26 @@ def _interp_angles(t: np.ndarray, e: np.ndarray, din: np.ndarray | None, dout: n
     return h[0] * e[:, k] + h[1] * dout[:, k] + h[2] * e[:, k + 1] + h[3] * din[:, k + 1]
 
 
+def segment_errors(batch: _RotBatch, t: np.ndarray, e: np.ndarray, din: np.ndarray | None,
+                   dout: np.ndarray | None, kind: str, seg: np.ndarray) -> np.ndarray:
+    """The largest angle (radians, (len(seg),)) over the batch's joints between the V-ART curve
+    through keys ``(t, e)`` and the file's rotation, at 1/4, 1/2 and 3/4 of segments ``seg``
+    (indices of their first keys in ``t``)."""
+    a, b = t[seg], t[seg + 1]
+    mids = (a + b) / 2
+    test = np.concatenate([mids, (a + mids) / 2, (mids + b) / 2])
+    approx = batch.to_quat(_interp_angles(t, e, din, dout, kind, test))
+    cos = np.abs((approx * batch.rel_quat(test)).sum(axis=-1)).reshape(len(e), 3, -1).min(axis=(0, 1))
+    return 2.0 * np.arccos(np.minimum(cos, 1.0))  # |q0 . q1| = cos(angle / 2) of unit quaternions
+
+
 def rotation_keys(batch: _RotBatch, kind: str):
     """Key times (K,), angles (G, K, 3) and for hermite in/out slopes (G, K, 3) of a batch: the
-    file's keys, plus a key in the middle of every segment where some joint's curve strays."""
+    file's keys, plus a key in the middle of every segment where some joint's curve strays.
+
+    A segment's curve depends on its two keys only (their angles, and slopes for hermite), so
+    after the first round only the halves of the segments just split are tested again: each
+    round's work is proportional to the keys it adds."""
     t = batch.times.copy()
     e = batch.angles(t)
     if kind == "step" or len(t) < 2:
@@ -174,15 +232,12 @@ def rotation_keys(batch: _RotBatch, kind: str):
     din = dout = None
     if kind == "hermite":
         din, dout = batch.slopes(t, e, -1.0, h), batch.slopes(t, e, +1.0, h)
+    seg = np.arange(len(t) - 1)
     for _ in range(MAX_SPLITS):
-        mids = (t[:-1] + t[1:]) / 2
-        test = np.concatenate([mids, (t[:-1] + mids) / 2, (mids + t[1:]) / 2])
-        approx = batch.to_matrix(_interp_angles(t, e, din, dout, kind, test))
-        err = angle_between(approx, batch.rel(test)).reshape(len(e), 3, -1).max(axis=(0, 1))
-        bad = err > ROT_TOL
-        if not bad.any():
+        bad = seg[segment_errors(batch, t, e, din, dout, kind, seg) > ROT_TOL]
+        if not bad.size:
             break
-        tn = mids[bad]
+        tn = (t[bad] + t[bad + 1]) / 2
         # angles at the new keys: the 2π-equivalent nearest the interpolated curve (no flips)
         en = batch.angles(tn, _interp_angles(t, e, din, dout, kind, tn))
         order = np.argsort(np.concatenate([t, tn]), kind="stable")
@@ -192,6 +247,9 @@ def rotation_keys(batch: _RotBatch, kind: str):
             dout = np.concatenate([dout, batch.slopes(tn, en, +1.0, h)], axis=1)[:, order]
         t = np.concatenate([t, tn])[order]
         e = np.concatenate([e, en], axis=1)[:, order]
+        new = np.searchsorted(t, tn)  # where the new keys went: test the two halves of each split
+        seg = np.concatenate([new - 1, new])
+        seg.sort()
     return t, e, din, dout
 
 
@@ -257,9 +315,7 @@ def build_action(rig: Rig, anim: Animation, scene: Scene) -> KeyframeAction:
         t, e, din, dout = rotation_keys(batch, kind)
         if len(t) * len(nodes) * 3 > MAX_KEYS:
             raise VartengError(f"/animations/{anim.index}: more than {MAX_KEYS} keys", rig.g.file)
-        for g, name in enumerate(names):
-            _add_channels(channels, sk, name, t, e[g], None if din is None else din[g],
-                          None if dout is None else dout[g], kind, samplers[g].pointer, rig.g.file)
+        _add_channels(channels, sk, names, t, e, din, dout, kind, [s.pointer for s in samplers], rig.g.file)
     root = _root_keys(rig, anim, sk)
     _warn_unmapped(rig, anim, skipped)
     duration = anim.duration
@@ -275,23 +331,28 @@ def build_action(rig: Rig, anim: Animation, scene: Scene) -> KeyframeAction:
     return act
 
 
-def _add_channels(channels: dict, sk, name: str, t: np.ndarray, e: np.ndarray, din, dout, kind: str,
-                  pointer: str, file: str) -> None:
-    """The three DOF channels of joint ``name`` from angles ``e`` (K, 3) at times ``t``."""
-    j = sk.joint_index(name)
-    for c in range(3):
-        d = int(sk.joint_dofs[j, c])
-        lo, span = float(sk.lo[d]), float(sk.hi[d] - sk.lo[d])
-        p = (e[:, c] - lo) / span
-        if p.min() < -1e-9 or p.max() > 1 + 1e-9:
-            raise VartengError(f"{file}: {pointer}: joint '{name}' turns to "
-                               f"{math.degrees(float(np.abs(e[:, c]).max())):.0f} deg, outside its DOF range")
-        p = np.clip(p, 0.0, 1.0)
-        if kind == "hermite":
-            ch = Channel.from_arrays(t, p, kind, in_slope=din[:, c] / span, out_slope=dout[:, c] / span)
-        else:
-            ch = Channel.from_arrays(t, p, kind)
-        channels[(name, DOF_IDS[c])] = ch
+def _add_channels(channels: dict, sk, names: list[str], t: np.ndarray, e: np.ndarray, din, dout, kind: str,
+                  pointers: list[str], file: str) -> None:
+    """The three DOF channels of each joint of ``names`` from angles ``e`` (G, K, 3) (and hermite
+    slopes ``din``, ``dout``, rad/s) at times ``t`` (K,): normalised positions of all at once."""
+    d = sk.joint_dofs[[sk.joint_index(n) for n in names]]  # (G, 3) DOF indices
+    lo, span = sk.lo[d][:, None, :], (sk.hi[d] - sk.lo[d])[:, None, :]
+    p = (e - lo) / span
+    out = (p < -1e-9) | (p > 1 + 1e-9)
+    if out.any():
+        g, _, c = (int(x[0]) for x in np.nonzero(out))
+        raise VartengError(f"{file}: {pointers[g]}: joint '{names[g]}' turns to "
+                           f"{math.degrees(float(np.abs(e[g, :, c]).max())):.0f} deg, outside its DOF range")
+
+    def rows(a: np.ndarray) -> np.ndarray:  # (G, K, 3) → (3G, K): joint-major, then the DOFs
+        return np.swapaxes(a, 1, 2).reshape(-1, len(t))
+
+    slopes = {}
+    if kind == "hermite":
+        slopes = {"in_slope": rows(din / span), "out_slope": rows(dout / span)}
+    made = Channel.many_from_arrays(t, rows(np.clip(p, 0.0, 1.0)), kind, **slopes)
+    for k, ch in enumerate(made):
+        channels[(names[k // 3], DOF_IDS[k % 3])] = ch
 
 
 def _root_keys(rig: Rig, anim: Animation, sk) -> tuple[np.ndarray, np.ndarray] | None:

@@ -30,7 +30,7 @@ import numpy as np
 from ...scene.model import Dof, GltfMesh, Joint, Node, Scene, Transform
 from .meshes import mesh_data
 from .rig import Rig, load_rig
-from .rotations import ORDERS, best_order, matrix_to_euler, quat_conj, quat_mul, quat_to_matrix
+from .rotations import ORDERS, lock_measure, matrix_to_euler, quat_conj, quat_mul, quat_to_matrix
 
 UNIT = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 
@@ -48,33 +48,55 @@ def read_scene(path: str | os.PathLike[str], **options) -> Scene:
     return build_scene(rig, Path(path).name)
 
 
-def key_rotations(rig: Rig, node: int) -> np.ndarray:
-    """Rotations (n, 3, 3) relative to the rest rotation at every key of every animation of ``node``."""
-    rest_inv = quat_conj(rig.nodes[node].r)
-    qs = []
-    for a in rig.animations:
-        s = a.rotation.get(node)
-        if s is not None:
-            v = s.values.reshape(len(s.times), 3, 4)[:, 1] if s.interpolation == "CUBICSPLINE" else s.values
-            qs.append(v)
-    if not qs:
-        return np.zeros((0, 3, 3))
-    return quat_to_matrix(quat_mul(rest_inv[None], np.concatenate(qs)))
+def joint_layouts(rig: Rig) -> dict[int, tuple[str, float]]:
+    """The Euler order and the DOF half-range (radians) of every joint node, all joints at once.
+
+    The order is the one of :data:`ORDERS` whose middle angle stays farthest from ±90° over the
+    rotations (relative to the rest rotation) at every key of every animation of the node (ties
+    go to the earlier order, so a joint without motion gets ``"XYZ"``). The half-range is pi, or a
+    multiple of it when a channel's unwrapped curve in that order turns further than ±171° from
+    rest."""
+    out = {i: (ORDERS[0], math.pi) for i in rig.joints}
+    vals, owner, lengths = [], [], []
+    for i in sorted(rig.joints):  # node-major: a joint's keys, and a channel's, are contiguous
+        for a in rig.animations:
+            s = a.rotation.get(i)
+            if s is not None:
+                v = s.values.reshape(len(s.times), 3, 4)[:, 1] if s.interpolation == "CUBICSPLINE" else s.values
+                vals.append(v)
+                owner.append(i)
+                lengths.append(len(v))
+    if not vals:
+        return out
+    n = np.asarray(lengths)
+    own = np.repeat(np.asarray(owner), n)
+    rest_inv = quat_conj(np.array([rig.nodes[i].r for i in range(len(rig.nodes))]))
+    m = quat_to_matrix(quat_mul(rest_inv[own], np.concatenate(vals)))
+    nodes, first = np.unique(own, return_index=True)
+    slot = np.searchsorted(nodes, own)
+    worst = np.stack([np.maximum.reduceat(lock_measure(m, o), first) for o in ORDERS], axis=1)
+    pick = np.argmax(worst <= worst.min(axis=1, keepdims=True) + 1e-9, axis=1)  # the first of the best
+    e = np.empty(m.shape[:-1])
+    for k in np.unique(pick):
+        sel = pick[slot] == k
+        e[sel] = matrix_to_euler(m[sel], ORDERS[k])
+    peak = np.maximum.reduceat(np.abs(unwrap_runs(e, n)).max(axis=1), first)
+    for i, k, p in zip(nodes.tolist(), pick.tolist(), peak.tolist(), strict=True):
+        out[i] = ORDERS[k], (math.pi if p < 0.95 * math.pi else math.pi * math.ceil(p / math.pi + 0.05))
+    return out
 
 
-def joint_range(rig: Rig, node: int, order: str) -> float:
-    """Half-width (radians) of the DOF ranges of ``node``: pi, or a multiple of it when an
-    animation's unwrapped curve turns further than ±171 deg from rest."""
-    rest_inv = quat_conj(rig.nodes[node].r)
-    peak = 0.0
-    for a in rig.animations:
-        s = a.rotation.get(node)
-        if s is None:
-            continue
-        v = s.values.reshape(len(s.times), 3, 4)[:, 1] if s.interpolation == "CUBICSPLINE" else s.values
-        e = np.unwrap(matrix_to_euler(quat_to_matrix(quat_mul(rest_inv[None], v)), order), axis=0)
-        peak = max(peak, float(np.abs(e).max()))
-    return math.pi if peak < 0.95 * math.pi else math.pi * math.ceil(peak / math.pi + 0.05)
+def unwrap_runs(e: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``np.unwrap(..., axis=0)`` of each run of rows of ``e`` (N, ...), runs of ``lengths``
+    (summing to N) one after the other, in one pass: no correction carries over between runs."""
+    dd = np.diff(e, axis=0)
+    mod = np.mod(dd + np.pi, 2 * np.pi) - np.pi
+    mod[(mod == -np.pi) & (dd > 0)] = np.pi
+    fix = mod - dd
+    fix[np.abs(dd) < np.pi] = 0.0
+    acc = np.concatenate([np.zeros((1,) + e.shape[1:]), np.cumsum(fix, axis=0)])
+    starts = np.repeat(np.cumsum(lengths) - lengths, lengths)
+    return e + acc - acc[starts]
 
 
 def _values(m: np.ndarray) -> tuple[float, ...]:
@@ -83,6 +105,7 @@ def _values(m: np.ndarray) -> tuple[float, ...]:
 
 def build_scene(rig: Rig, filename: str) -> Scene:
     skinned: list[Node] = []
+    layouts = joint_layouts(rig)
 
     def visit(i: int) -> Node:
         n = rig.nodes[i]
@@ -92,14 +115,12 @@ def build_scene(rig: Rig, filename: str) -> Scene:
             m[:3, :3] = quat_to_matrix(n.r)
             m[:3, 3] = n.t
             top = Transform(n.name, op="matrix", values=_values(m))
-            rots = key_rotations(rig, i)
-            order = best_order(rots) if len(rots) else ORDERS[0]
-            half = joint_range(rig, i, order)
+            order, half = layouts[i]
             joint = Joint(n.name, type="poliaxial",
                           dofs=[Dof(f"rot{a}", (0.0, 0.0, 0.0), UNIT[a], -half, half) for a in order])
             top.children.append(joint)
             holder = joint
-            if not np.allclose(n.s, 1.0, rtol=0, atol=1e-12):
+            if np.abs(n.s - 1.0).max() > 1e-12:
                 sc = Transform(f"{n.name} scale", op="scale", values=tuple(float(x) for x in n.s))
                 joint.children.append(sc)
                 holder = sc

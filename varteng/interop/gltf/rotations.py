@@ -15,8 +15,8 @@ import numpy as np
 
 from ...runtime.root import quat_conj, quat_mul, quat_to_matrix, slerp
 
-__all__ = ["ORDERS", "angle_between", "axis_matrix", "best_order", "euler_to_matrix", "lock_measure",
-           "matrix_to_euler", "matrix_to_quat", "quat_conj", "quat_mul", "quat_to_matrix", "slerp"]
+__all__ = ["ORDERS", "angle_between", "axis_matrix", "euler_to_matrix", "euler_to_quat", "lock_measure",
+           "matrix_to_euler", "matrix_to_quat", "order_axes", "quat_conj", "quat_mul", "quat_to_matrix", "slerp"]
 
 ORDERS = tuple("".join(p) for p in itertools.permutations("XYZ"))  # "XYZ" first: the default
 AXES = {"X": 0, "Y": 1, "Z": 2}
@@ -67,6 +67,34 @@ def euler_to_matrix(angles: np.ndarray, order: str) -> np.ndarray:
     return m @ axis_matrix(AXES[order[2]], a[..., 2])
 
 
+def order_axes(orders: list[str] | tuple[str, ...]) -> np.ndarray:
+    """Axis indices (len(orders), 3) (0 = X, 1 = Y, 2 = Z) of Euler orders ``["XYZ", ...]``."""
+    return np.array([[AXES[c] for c in o] for o in orders], dtype=np.int64).reshape(len(orders), 3)
+
+
+def euler_to_quat(angles: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """Unit quaternions (..., 4) of ``R_a(angles[..., 0]) @ R_b(angles[..., 1]) @ R_c(angles[..., 2])``,
+    the rotation :func:`euler_to_matrix` gives, for axis indices ``axes`` (..., 3) ("abc", from
+    :func:`order_axes`) broadcast against the leading dimensions of ``angles`` (..., 3) radians:
+    one call covers joints of different orders.
+
+    With half-angle cosines and sines ``c``, ``s`` and ``p = +1`` for an even order (XYZ, YZX,
+    ZXY), -1 for an odd one, the product ``q_a q_b q_c`` is ``w = c_a c_b c_c - p s_a s_b s_c`` and
+    on axes a, b, c: ``s_a c_b c_c + p c_a s_b s_c``, ``c_a s_b c_c - p s_a c_b s_c``,
+    ``c_a c_b s_c + p s_a s_b c_c``."""
+    h = 0.5 * np.asarray(angles, dtype=np.float64)
+    s, c = np.sin(h), np.cos(h)
+    sa, sb, sc = s[..., 0], s[..., 1], s[..., 2]
+    ca, cb, cc = c[..., 0], c[..., 1], c[..., 2]
+    ax = np.asarray(axes)
+    p = np.where((ax[..., 1] - ax[..., 0]) % 3 == 1, 1.0, -1.0)
+    cbcc, sbsc, sbcc, cbsc = cb * cc, sb * sc, sb * cc, cb * sc
+    comp = (sa * cbcc + p * ca * sbsc, ca * sbcc - p * sa * cbsc, ca * cbsc + p * sa * sbcc)  # on a, b, c
+    a0, a1 = ax[..., 0], ax[..., 1]
+    xyz = [np.where(a0 == i, comp[0], np.where(a1 == i, comp[1], comp[2])) for i in range(3)]
+    return np.stack(xyz + [ca * cbcc - p * sa * sbsc], axis=-1)
+
+
 def _parity(order: str) -> float:
     i, j, k = (AXES[c] for c in order)
     return 1.0 if (j - i) % 3 == 1 else -1.0  # XYZ, YZX, ZXY are even
@@ -93,16 +121,6 @@ def lock_measure(m: np.ndarray, order: str) -> np.ndarray:
     """``|sin b|`` of the middle angle of rotations ``m`` (..., 3, 3) in ``order``: 1 is gimbal lock."""
     i, k = AXES[order[0]], AXES[order[2]]
     return np.abs(m[..., i, k])
-
-
-def best_order(m: np.ndarray) -> str:
-    """The Euler order whose middle angle stays farthest from ±90° over rotations ``m`` (n, 3, 3)
-    (ties go to the earlier of :data:`ORDERS`, so a joint without motion gets ``"XYZ"``)."""
-    if len(m) == 0:
-        return ORDERS[0]
-    worst = [float(lock_measure(m, o).max()) for o in ORDERS]
-    best = min(worst)
-    return next(o for o, w in zip(ORDERS, worst, strict=True) if w <= best + 1e-9)
 
 
 def angle_between(r0: np.ndarray, r1: np.ndarray) -> np.ndarray:

@@ -252,39 +252,56 @@ class Channel:
         (:class:`KeyArrays`); ``params``: tangent parameters (:data:`KEY_PARAMS`) per key, (K,)
         arrays with NaN where a key sets none. Checked in numpy (a VartengError names the first
         bad key); the arrays are copied."""
+        v = np.asarray(values, dtype=np.float64).reshape(1, -1)
+        ps = {n: None if a is None else np.asarray(a, dtype=np.float64).reshape(1, -1) for n, a in params.items()}
+        ch = cls.many_from_arrays(times, v, interpolation, **ps)[0]
+        if settings is not None:
+            ch.settings = settings
+        return ch
+
+    @classmethod
+    def many_from_arrays(cls, times, values, interpolation=None, **params) -> list[Channel]:
+        """C channels sharing key ``times`` (K,): ``values`` (C, K), ``params`` (C, K) arrays;
+        each as :meth:`from_arrays` makes it (default settings), checked in numpy for all at once
+        (an importer's channels of one animation share their times)."""
         t = snap_times(np.asarray(times, dtype=np.float64).reshape(-1))  # on the time grid, as a Key's
-        v = np.array(values, dtype=np.float64).reshape(-1)
+        v = np.array(values, dtype=np.float64, ndmin=2)
         K = t.shape[0]
-        if K == 0 or v.shape != (K,):
+        if K == 0 or v.ndim != 2 or v.shape[1] != K:
             raise VartengError(f"a channel needs as many values as times, at least one (got {K} times, "
-                               f"{v.shape[0]} values)")
+                               f"{v.shape[-1]} values)")
         bad = ~(np.isfinite(t) & (t >= 0.0) & (t <= limits.MAX_TIME))
         if bad.any():
-            raise VartengError(f"key time {t[bad][0]!r} s must be finite, in [0, {limits.MAX_TIME:g}]")
+            raise VartengError(f"key time {float(t[bad][0])!r} s must be finite, in [0, {limits.MAX_TIME:g}]")
         if K > 1 and not (np.diff(t) > 0).all():
             i = int(np.flatnonzero(np.diff(t) <= 0)[0])
-            raise VartengError(f"key times must increase: {t[i + 1]!r} s follows {t[i]!r} s")
+            raise VartengError(f"key times must increase: {float(t[i + 1])!r} s follows {float(t[i])!r} s")
         bad = ~(np.isfinite(v) & (v >= 0.0) & (v <= 1.0))
         if bad.any():
-            raise VartengError(f"position {v[bad][0]!r} is outside [0, 1] (normalised DOF positions)")
+            raise VartengError(f"position {float(v[bad][0])!r} is outside [0, 1] (normalised DOF positions)")
         unknown = set(params) - set(KEY_PARAMS)
         if unknown:
             raise VartengError(f"unknown key parameter(s): {', '.join(sorted(unknown))}")
-        ps = {}
+        ps: dict[str, tuple[np.ndarray, list[bool]]] = {}
         for n in KEY_PARAMS:
             if params.get(n) is None:
                 continue
-            a = np.array(params[n], dtype=np.float64).reshape(-1)
-            if a.shape != (K,):
-                raise VartengError(f"key parameter {n}: {a.shape[0]} values for {K} keys")
+            a = np.array(params[n], dtype=np.float64, ndmin=2)
+            if a.shape != v.shape:
+                raise VartengError(f"key parameter {n}: {a.shape[-1]} values for {K} keys")
             if np.isinf(a).any():
                 raise VartengError(f"key parameter {n} is not finite")
-            if not np.isnan(a).all():
-                ps[n] = _frozen(a)
-        ch = cls(None, settings)
-        ch._keys = None
-        ch._arrays = KeyArrays(_frozen(t), _frozen(v), _frozen(_codes(interpolation, K)), dict(ps))
-        return ch
+            some = np.asarray((~np.isnan(a)).any(axis=1))  # the channels that set some
+            ps[n] = (a, some.tolist())
+        tf, codes = _frozen(t), _frozen(_codes(interpolation, K))
+        out = []
+        for c in range(v.shape[0]):
+            ch = cls(None)
+            ch._keys = None
+            ch._arrays = KeyArrays(tf, _frozen(v[c]), codes, {n: _frozen(a[c]) for n, (a, some) in ps.items()
+                                                              if some[c]})
+            out.append(ch)
+        return out
 
     @property
     def keys(self) -> list[Key]:
