@@ -237,8 +237,15 @@ def test_rotation_helpers_agree_with_their_matrix_forms():
     ``2 acos |q0 . q1|`` (against the matrix angle), and the unwrap of runs in one pass (against
     ``np.unwrap`` of each run)."""
     from varteng.interop.gltf.importer import unwrap_runs
-    from varteng.interop.gltf.rotations import (ORDERS, angle_between, euler_to_matrix, euler_to_quat,
-                                                matrix_to_quat, order_axes, quat_to_matrix)
+    from varteng.interop.gltf.rotations import (
+        ORDERS,
+        angle_between,
+        euler_to_matrix,
+        euler_to_quat,
+        matrix_to_quat,
+        order_axes,
+        quat_to_matrix,
+    )
 
     rng = np.random.default_rng(5)
     e = rng.uniform(-3.5, 3.5, (6, 50, 3))
