@@ -122,19 +122,22 @@ def slerp_at(arcs: Arcs, k: np.ndarray, u: np.ndarray) -> np.ndarray:
 
 
 # -- rotation → DOF curves --------------------------------------------------------------------------
-def _order(scene: Scene, joint: str) -> str:
-    jn = scene.skeleton.joint_of(joint)
-    order = ""
-    for d in jn.dofs:
-        a = np.abs(np.asarray(d.axis, dtype=np.float64))
-        k = int(np.argmax(a))
-        if len(jn.dofs) != 3 or a[k] < 1 - 1e-9 or any(c != 0 for c in d.position):
-            raise VartengError(f"joint '{joint}' of the scene is not a ball joint of three DOFs about X, Y and Z "
+def _orders(scene: Scene, names: list[str]) -> list[str]:
+    """The Euler order (``"XYZ"``...) of the DOFs of each joint of ``names``: each must be a ball
+    joint of three DOFs about X, Y and Z through its origin (what :mod:`.importer` makes)."""
+    sk = scene.skeleton
+    d = sk.joint_dofs[[sk.joint_index(n) for n in names]]  # (G, 3), -1 where a joint has fewer
+    ax = np.abs(sk.axis[d])  # (G, 3 DOFs, 3)
+    k = np.argmax(ax, axis=-1)
+    ball = (d >= 0).all(axis=1) & (np.take_along_axis(ax, k[..., None], -1)[..., 0] >= 1 - 1e-9).all(axis=1) \
+        & (sk.centre[d] == 0).all(axis=(1, 2))
+    out = ["".join("XYZ"[i] for i in row) for row in k.tolist()]
+    for g in np.flatnonzero(~ball | (np.sort(k, axis=1) != [0, 1, 2]).any(axis=1)).tolist()[:1]:
+        if not ball[g]:
+            raise VartengError(f"joint '{names[g]}' of the scene is not a ball joint of three DOFs about X, Y and Z "
                                f"through its origin (load the scene from the glTF file itself)")
-        order += "XYZ"[k]
-    if sorted(order) != ["X", "Y", "Z"]:
-        raise VartengError(f"joint '{joint}' of the scene has DOF axes {order}, not X, Y and Z")
-    return order
+        raise VartengError(f"joint '{names[g]}' of the scene has DOF axes {out[g]}, not X, Y and Z")
+    return out
 
 
 class _RotBatch:
@@ -156,11 +159,17 @@ class _RotBatch:
         self.axes = order_axes(orders)[:, None, :]  # (G, 1, 3): broadcast over times
         self.groups = {o: np.array([g for g, x in enumerate(orders) if x == o]) for o in sorted(set(orders))}
 
-    def rel_quat(self, ts: np.ndarray) -> np.ndarray:
-        """The file's rotations at ``ts`` relative to the rest rotations, unit quaternions (G, n, 4)."""
+    def rel_quat(self, ts: np.ndarray | None) -> np.ndarray:
+        """The file's rotations at ``ts`` (None: at its keys) relative to the rest rotations, unit
+        quaternions (G, n, 4)."""
+        if ts is None:
+            if self.interpolation != "CUBICSPLINE":
+                return self.values
+            v = self.values[:, :, 1]
+            return v / np.sqrt((v * v).sum(axis=-1))[..., None]
         return sample_batch(self.times, self.values, self.interpolation, ts, self.arcs)
 
-    def rel(self, ts: np.ndarray) -> np.ndarray:
+    def rel(self, ts: np.ndarray | None) -> np.ndarray:
         return quat_to_matrix(self.rel_quat(ts))
 
     def euler(self, m: np.ndarray) -> np.ndarray:
@@ -173,8 +182,9 @@ class _RotBatch:
         """Quaternions (G, n, 4) of angles ``e`` (G, n, 3) in each joint's order."""
         return euler_to_quat(e, self.axes)
 
-    def angles(self, ts: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
-        """Angles (G, n, 3) at ``ts``: unwrapped along n, or each to the 2π-equivalent nearest ``near``."""
+    def angles(self, ts: np.ndarray | None, near: np.ndarray | None = None) -> np.ndarray:
+        """Angles (G, n, 3) at ``ts`` (None: the file's keys): unwrapped along n, or each to the
+        2π-equivalent nearest ``near``."""
         e = self.euler(self.rel(ts))
         if near is None:
             return np.unwrap(e, axis=1)
@@ -225,7 +235,7 @@ def rotation_keys(batch: _RotBatch, kind: str):
     after the first round only the halves of the segments just split are tested again: each
     round's work is proportional to the keys it adds."""
     t = batch.times.copy()
-    e = batch.angles(t)
+    e = batch.angles(None)
     if kind == "step" or len(t) < 2:
         return t, e, None, None
     h = 1e-4 * float(np.diff(t).min())
@@ -311,7 +321,7 @@ def build_action(rig: Rig, anim: Animation, scene: Scene) -> KeyframeAction:
         samplers = [anim.rotation[n] for n in nodes]
         names = [rig.name_of(n) for n in nodes]
         kind = kinds[samplers[0].interpolation]
-        batch = _RotBatch(samplers, np.array([rig.nodes[n].r for n in nodes]), [_order(scene, n) for n in names])
+        batch = _RotBatch(samplers, np.array([rig.nodes[n].r for n in nodes]), _orders(scene, names))
         t, e, din, dout = rotation_keys(batch, kind)
         if len(t) * len(nodes) * 3 > MAX_KEYS:
             raise VartengError(f"/animations/{anim.index}: more than {MAX_KEYS} keys", rig.g.file)

@@ -29,7 +29,7 @@ import numpy as np
 
 from ...scene.model import Dof, GltfMesh, Joint, Node, Scene, Transform
 from .meshes import mesh_data
-from .rig import Rig, load_rig
+from .rig import Rig, load_rig, trs_matrices
 from .rotations import ORDERS, lock_measure, matrix_to_euler, quat_conj, quat_mul, quat_to_matrix
 
 UNIT = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
@@ -99,22 +99,25 @@ def unwrap_runs(e: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     return e + acc - acc[starts]
 
 
-def _values(m: np.ndarray) -> tuple[float, ...]:
-    return tuple(float(x) for x in m.T.reshape(16))  # V-ART's column-major m_ij at 4*i + j
+def _values(m: np.ndarray) -> list[tuple[float, ...]]:
+    """V-ART's column-major values (m_ij at 4*i + j) of matrices ``m`` (N, 4, 4)."""
+    return [tuple(v) for v in np.swapaxes(m, 1, 2).reshape(-1, 16).tolist()]
 
 
 def build_scene(rig: Rig, filename: str) -> Scene:
     skinned: list[Node] = []
     layouts = joint_layouts(rig)
+    nodes = rig.nodes
+    # above a joint: its rest translation and rotation (the scale goes below it); other nodes: local
+    rest = _values(trs_matrices(np.array([n.t for n in nodes]), np.array([n.r for n in nodes]),
+                                np.ones((len(nodes), 3)))) if nodes else []
+    local = _values(np.array([n.local for n in nodes])) if nodes else []
 
     def visit(i: int) -> Node:
         n = rig.nodes[i]
         holder: Node
         if i in rig.joints:
-            m = np.eye(4)
-            m[:3, :3] = quat_to_matrix(n.r)
-            m[:3, 3] = n.t
-            top = Transform(n.name, op="matrix", values=_values(m))
+            top = Transform(n.name, op="matrix", values=rest[i])
             order, half = layouts[i]
             joint = Joint(n.name, type="poliaxial",
                           dofs=[Dof(f"rot{a}", (0.0, 0.0, 0.0), UNIT[a], -half, half) for a in order])
@@ -125,7 +128,7 @@ def build_scene(rig: Rig, filename: str) -> Scene:
                 joint.children.append(sc)
                 holder = sc
         else:
-            top = holder = Transform(n.name, op="matrix", values=_values(n.local))
+            top = holder = Transform(n.name, op="matrix", values=local[i])
         if n.mesh is not None:
             mesh_name = rig.g.json["meshes"][n.mesh].get("name") or f"mesh{n.mesh}"
             gm = GltfMesh(str(mesh_name), filename=filename, mesh=n.mesh, skin=n.skin,

@@ -26,6 +26,7 @@ import numpy as np
 from .container import Gltf, finite_time, parse, unit_quaternions
 from .rotations import quat_to_matrix
 
+_NO_MATRIX = np.eye(4)
 MAX_DEPTH = 400  # nesting of nodes (the scene graph is walked recursively)
 INTERPOLATIONS = ("LINEAR", "STEP", "CUBICSPLINE")
 _CONTROL = re.compile(r"[\x00-\x1f\x7f]")
@@ -83,7 +84,13 @@ class Rig:
 
         if len(raw) > MAX_NODES:
             raise g.error("/nodes", f"{len(raw)} nodes, more than the {MAX_NODES} allowed")
+        self._times: dict[int, np.ndarray] = {}  # sampler inputs checked, by accessor (often shared)
         self.nodes = [self._node(i) for i in range(len(raw))]
+        if self.nodes:
+            local = trs_matrices(np.array([n.t for n in self.nodes]), np.array([n.r for n in self.nodes]),
+                                 np.array([n.s for n in self.nodes]))
+            for n, m in zip(self.nodes, local, strict=True):
+                n.local = m
         self._link()
         self.roots = self._scene_roots()
         self.in_scene = self._reachable()
@@ -108,7 +115,6 @@ class Rig:
             s = g.numbers(n, "scale", ptr, 3, (1.0, 1.0, 1.0))
         if np.any(np.abs(s) < 1e-12):
             raise g.error(f"{ptr}/scale", "a zero scale cannot be inverted")
-        local = trs_matrix(t, r, s)
         kids = n.get("children", [])
         if not isinstance(kids, list):
             raise g.error(f"{ptr}/children", "is not an array")
@@ -122,7 +128,7 @@ class Rig:
             g.item("skins", skin, f"{ptr}/skin")
             if mesh is None:
                 raise g.error(f"{ptr}/skin", "a node with a skin needs a mesh")
-        return NodeInfo(i, "", -1, list(kids), t, r, s, local, mesh, skin)
+        return NodeInfo(i, "", -1, list(kids), t, r, s, _NO_MATRIX, mesh, skin)  # local: set by __init__
 
     def _link(self) -> None:
         for n in self.nodes:
@@ -282,8 +288,13 @@ class Rig:
         interp = s.get("interpolation", "LINEAR")
         if interp not in INTERPOLATIONS:
             raise g.error(f"{ptr}/interpolation", f"{interp!r} is not LINEAR, STEP or CUBICSPLINE")
-        t = g.accessor(s.get("input"), f"{ptr}/input", ("SCALAR",))
-        times = finite_time(g, t, f"/accessors/{s.get('input')}")
+        src = s.get("input")
+        t = g.accessor(src, f"{ptr}/input", ("SCALAR",))
+        times = self._times.get(src) if isinstance(src, int) else None
+        if times is None:
+            times = finite_time(g, t, f"/accessors/{src}")
+            if isinstance(src, int):
+                self._times[src] = times
         width = 4 if path == "rotation" else 3
         v = g.accessor(s.get("output"), f"{ptr}/output", ("VEC4",) if width == 4 else ("VEC3",))
         need = len(times) * (3 if interp == "CUBICSPLINE" else 1)
@@ -313,11 +324,12 @@ class Rig:
         return self.animations[k]
 
 
-def trs_matrix(t: np.ndarray, r: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """``T @ R @ S`` (4, 4) of translation (3,), quaternion (4,) x y z w and scale (3,)."""
-    m = np.eye(4)
-    m[:3, :3] = quat_to_matrix(r) * s[None, :]
-    m[:3, 3] = t
+def trs_matrices(t: np.ndarray, r: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """``T @ R @ S`` (N, 4, 4) of translations (N, 3), quaternions (N, 4) x y z w and scales (N, 3)."""
+    m = np.zeros((len(t), 4, 4))
+    m[:, :3, :3] = quat_to_matrix(r) * s[:, None, :]
+    m[:, :3, 3] = t
+    m[:, 3, 3] = 1.0
     return m
 
 
