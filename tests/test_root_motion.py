@@ -297,3 +297,67 @@ def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene
     np.testing.assert_allclose(ca.slip, cb.slip, atol=1e-6)
     np.testing.assert_allclose(ca.anchor, cb.anchor, atol=1e-6)
     np.testing.assert_allclose(ca.lowest, cb.lowest, atol=1e-6)
+
+
+def _tilting(scene, turn=40.0, length=1.1, keys=23):
+    """A walk whose root channel travels, turns ``turn`` degrees a loop and rocks its pitch and
+    roll (a root that tilts)."""
+    act = varteng.walk_action(scene, root=False)
+    act.name = "tilting"
+    for i in range(keys):
+        t = length * i / (keys - 1)
+        w = 2 * np.pi * t / length
+        act.set_root_key(t, (0.05 * np.sin(w), 0.02 * np.cos(2 * w), 1.2 * t),
+                         rt.quat_from_euler(turn * t / length, 4.0 * np.sin(w), 3.0 * np.cos(w)))
+    return act
+
+
+@pytest.mark.parametrize("kind", ["one key", "turning and tilting", "straight"])
+def test_root_and_contact_kernels_equal_numpy_for_one_key_and_tilting_channels(scene, monkeypatch, kind):
+    """The kernels' cases beside the straight walk of the test above: a root channel of one key
+    (sampled as two equal keys), a root that turns and tilts (the contacts' tilted branch), and
+    in each, the straight walk too, bodies placed again mid-walk (every heading changes from
+    outside the kernels: their cached cosines follow). Roots, contacts and foot events equal
+    the numpy stages'."""
+    from varteng.runtime import contacts as ct
+    from varteng.scene import fk
+
+    def action():
+        if kind == "straight":
+            return varteng.walk_action(scene)
+        if kind == "one key":
+            act = varteng.walk_action(scene, root=False)
+            act.set_root_key(0.0, (0.0, 0.02, 0.0), rt.quat_from_euler(15.0, 4.0, -2.0))
+            return act
+        return _tilting(scene)
+
+    def crowd(jit):
+        monkeypatch.setattr(fk, "PARALLEL_MIN", 16 if jit else 10**9)
+        monkeypatch.setattr(ct, "JIT_MIN_BODIES", 1 if jit else 10**9)
+        monkeypatch.setattr(rt, "JIT_MIN_BODIES", 1 if jit else 10**9)
+        n = 40
+        rng = np.random.default_rng(11)
+        p = varteng.Player(scene, rate=60, bodies=n, jit=None if jit else False)
+        p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+        p.play(action(), offset=-rng.uniform(0, 1.1, n), root_motion="apply")
+        c = p.track_contacts()
+        roots, downs, lows, events = [], [], [], []
+        for i in range(90):
+            if i == 45:
+                p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+            p.step()
+            roots.append(p.root.copy())
+            downs.append(c.down.copy())
+            lows.append(c.lowest.copy())
+            events += [(e.tick, e.kind, e.name, tuple(e.detail.bodies)) for e in p.poll_events()
+                       if e.kind.startswith("foot")]
+        return np.array(roots), np.array(downs), np.array(lows), events
+
+    ra, da, la, ea = crowd(True)
+    rb, db, lb, eb = crowd(False)
+    np.testing.assert_allclose(ra, rb, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(da, db)
+    np.testing.assert_allclose(la, lb, rtol=0, atol=1e-6)
+    assert ea == eb and len(ea) >= 4
+    if kind == "one key":  # one key: the body keeps its placement, lifted and tilted by the key
+        np.testing.assert_allclose(ra[-1][:, 1, 3], ra[-1][:, 1, 3].mean(), atol=1e-12)

@@ -10,10 +10,19 @@
 - :func:`footlock_tick`: a tick of the planted-feet solver in one pass (the lock weights and
   held corrections of :meth:`varteng.runtime.ik.FootLock.apply`, then one damped least-squares
   step of :meth:`~varteng.runtime.ik.FootLock._solve`, the analytic Jacobian per foot).
+- :func:`foot_changes`: the bodies whose feet came down or lifted, grouped per foot and kind
+  (the events of :meth:`varteng.runtime.contacts.FootContacts.post`).
 
-Both give what the numpy reference gives (``tests/test_root_motion.py`` checks them equal); the
-numpy code stays the reference and serves every other case. Bodies are independent, so both run
-in chunks on the FK threads.
+They give what the numpy reference gives (``tests/test_root_motion.py`` and
+``tests/test_feet.py`` check them equal); the numpy code stays the reference and serves every
+other case. Bodies are independent, so the first three run in chunks on the FK threads.
+
+What makes them cheap (measured per body of a 10,000-body walking crowd): the root kernel finds
+its key segment without a search and keeps no scratch array (a third of its time before); a
+heading that does not turn costs no sine or cosine (:func:`_trig` caches them per body, exactly
+the numbers computed afresh); and the contact update does not branch on what a body's phase
+decides (heel or toe lowest, down or up), which a crowd's random phases made the processor guess
+wrong about half the time: it computes both sides and selects.
 """
 
 from __future__ import annotations
@@ -48,56 +57,43 @@ def _split(L, T, loop):
 
 
 @_jit
-def _sample(times, pos, rot, inv_dt, rotates, tau, out, inv_step):
-    """Trajectory (x, z, psi), lift and tilt quaternion of the track at tau, into out[0:8]:
-    x, z, psi, lift, tx, ty, tz, tw (as TrajectoryTrack.sample: linear position, slerp rotation,
-    the heading split off by the swing-twist decomposition about +Y)."""
+def _segment(times, inv_dt, inv_step, tau):
+    """(i, u): the key segment ``i`` (0..K-2) of time ``tau`` and the fraction ``u`` in [0, 1]
+    along it, as np.searchsorted(side="right") - 1 clipped finds it (K >= 2 keys; the stage pads
+    a one-key channel to two equal keys)."""
     K = times.shape[0]
-    if K == 1:
-        i = 0
-        u = 0.0
+    if inv_step > 0.0:  # evenly spaced keys from time 0: no search
+        i = int((tau - times[0]) * inv_step) if tau > times[0] else 0
+        if i > K - 2:
+            i = K - 2
+        # rounding at a key's time: step to the segment the search would find
+        if i < K - 2 and times[i + 1] <= tau:
+            i += 1
+        elif i > 0 and times[i] > tau:
+            i -= 1
     else:
         lo, hi = 0, K - 1  # the last key with time <= tau, within 0..K-2
-        if inv_step > 0.0:  # evenly spaced keys from time 0: no search
-            i = int((tau - times[0]) * inv_step) if tau > times[0] else 0
-            if i > K - 2:
-                i = K - 2
-            # rounding at a key's time: step to the segment the search would find
-            if i < K - 2 and times[i + 1] <= tau:
-                i += 1
-            elif i > 0 and times[i] > tau:
-                i -= 1
-        elif tau < times[0]:
-            i = 0
-        else:
+        if tau >= times[0]:
             while hi - lo > 1:
                 mid = (lo + hi) >> 1
                 if times[mid] <= tau:
                     lo = mid
                 else:
                     hi = mid
-            i = lo
-        if i > K - 2:
-            i = K - 2
-        u = (tau - times[i]) * inv_dt[i]
-        if u < 0.0:
-            u = 0.0
-        elif u > 1.0:
-            u = 1.0
-    j = i + 1 if K > 1 else 0
-    px = pos[i, 0] + u * (pos[j, 0] - pos[i, 0])
-    py = pos[i, 1] + u * (pos[j, 1] - pos[i, 1])
-    pz = pos[i, 2] + u * (pos[j, 2] - pos[i, 2])
-    out[0] = px
-    out[1] = pz
-    out[3] = py
-    if not rotates:
-        out[2] = 0.0
-        out[4] = 0.0
-        out[5] = 0.0
-        out[6] = 0.0
-        out[7] = 1.0
-        return
+        i = lo
+    u = (tau - times[i]) * inv_dt[i]
+    if u < 0.0:
+        u = 0.0
+    elif u > 1.0:
+        u = 1.0
+    return i, u
+
+
+@_jit
+def _slerp_tilt(rot, i, u):
+    """(psi, tilt x, y, z, w) of the slerp between keys i and i+1 of ``rot`` at ``u`` (as
+    TrajectoryTrack.sample: the heading split off by the swing-twist decomposition about +Y)."""
+    j = i + 1
     ax, ay, az, aw = rot[i, 0], rot[i, 1], rot[i, 2], rot[i, 3]
     bx, by, bz, bw = rot[j, 0], rot[j, 1], rot[j, 2], rot[j, 3]
     d = ax * bx + ay * by + az * bz + aw * bw
@@ -114,13 +110,21 @@ def _sample(times, pos, rot, inv_dt, rotates, tau, out, inv_step):
     n = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
     qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
     psi = 2.0 * math.atan2(qy, qw)
-    out[2] = psi
     # tilt = yaw_quat(-psi) * q
     hs, hc = math.sin(-0.5 * psi), math.cos(-0.5 * psi)
-    out[4] = hc * qx + hs * qz
-    out[5] = hc * qy + hs * qw
-    out[6] = hc * qz - hs * qx
-    out[7] = hc * qw - hs * qy
+    return psi, hc * qx + hs * qz, hc * qy + hs * qw, hc * qz - hs * qx, hc * qw - hs * qy
+
+
+@_jit
+def _trig(h, trig, b):
+    """(cos h, sin h) of body b's heading h through the cache ``trig`` (B, 3): heading, cos, sin,
+    recomputed only when the heading is not the cached one (a NaN entry: never computed). The
+    same numbers as computing them afresh: a heading that does not turn costs no sine."""
+    if h != trig[b, 0]:
+        trig[b, 0] = h
+        trig[b, 1] = math.cos(h)
+        trig[b, 2] = math.sin(h)
+    return trig[b, 1], trig[b, 2]
 
 
 @_jit
@@ -151,53 +155,63 @@ def _power(ex, ez, ep, m):
 
 @_jit
 def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev,
-               pos, heading, lift, tilt, b0, b1):
+               pos, heading, lift, tilt, trig, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
     ``L`` (B,); ``prev`` (B, 3) the trajectory sample at ``prev_L`` (updated to ``L``'s),
-    ``pos`` (B, 3), ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place."""
-    out = np.empty(8)
+    ``pos`` (B, 3), ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place; ``trig``
+    (B, 3) the heading's cosine cache (:func:`_trig`). The channel's keys: ``times`` (K,), K >= 2."""
     for b in range(b0, b1):
         ka, _ = _split(prev_L[b], T, loop)
         kb, tb = _split(L[b], T, loop)
-        _sample(times, pos_keys, rot_keys, inv_dt, rotates, tb, out, inv_step)
+        i, u = _segment(times, inv_dt, inv_step, tb)
+        j = i + 1
+        sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
+        sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
+        sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
+        if rotates:
+            sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
+            tilt[b, 0] = tx
+            tilt[b, 1] = ty
+            tilt[b, 2] = tz
+            tilt[b, 3] = tw
+        else:
+            sp = 0.0
         # d = prev^-1 (G^m) cur
         ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
         m = kb - ka
         if m != 0.0:
             gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
             ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
-        dx, dz, dp = _compose(ix, iz, ip, out[0], out[1], out[2])
+        dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
         dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
         h = heading[b]
         if h == 0.0:
             pos[b, 0] += dx
             pos[b, 2] += dz
         else:
-            c, s = math.cos(h), math.sin(h)
+            c, s = _trig(h, trig, b)
             pos[b, 0] += c * dx + s * dz
             pos[b, 2] += c * dz - s * dx
         if dp != 0.0:
             heading[b] = h + dp
-        lift[b] = out[3]
-        if rotates:
-            tilt[b, 0] = out[4]
-            tilt[b, 1] = out[5]
-            tilt[b, 2] = out[6]
-            tilt[b, 3] = out[7]
-        prev[b, 0] = out[0]
-        prev[b, 1] = out[1]
-        prev[b, 2] = out[2]
+        lift[b] = sy
+        prev[b, 0] = sx
+        prev[b, 1] = sz
+        prev[b, 2] = sp
         prev_L[b] = L[b]
 
 
 @_jit
 def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,
-                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, b0, b1):  # noqa: C901 - a flat numba loop
+                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, b0, b1):
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
     ``prev`` (B, F, 2, 3) holds the last points (read, then overwritten), ``change`` (B, F) int8
-    gets +1 (came down), -1 (lifted) or 0. Scalars only in the loop (no views, no scratch)."""
+    gets +1 (came down), -1 (lifted) or 0; ``trig`` (B, 3) the heading's cosine cache
+    (:func:`_trig`). Scalars only in the loop (no views, no scratch), and no branch on the data
+    per foot (which of heel and toe is lower, down or not: a body's phase decides them, so a
+    crowd's would be guessed wrong half the time): both sides are computed and one selected."""
     F = joints.shape[0]
     tilted = rtilt.shape[0] > 0
     inv_dt = 1.0 / dt if dt > 0.0 else 0.0
@@ -212,7 +226,7 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             r10, r11, r12 = 2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)
             r20, r21, r22 = 2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)
         else:
-            c, s = math.cos(h), math.sin(h)
+            c, s = _trig(h, trig, b)
             r00, r01, r02 = c, 0.0, s
             r10, r11, r12 = 0.0, 1.0, 0.0
             r20, r21, r22 = -s, 0.0, c
@@ -229,30 +243,37 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             wx = w00 * x + w01 * y + w02 * z + w03
             wy = w10 * x + w11 * y + w12 * z + w13
             wz = w20 * x + w21 * y + w22 * z + w23
-            ax = r00 * wx + r01 * wy + r02 * wz + r03
-            ay = r10 * wx + r11 * wy + r12 * wz + r13
-            az = r20 * wx + r21 * wy + r22 * wz + r23
             x, y, z = pts[f, 1, 0], pts[f, 1, 1], pts[f, 1, 2]
-            wx = w00 * x + w01 * y + w02 * z + w03
-            wy = w10 * x + w11 * y + w12 * z + w13
-            wz = w20 * x + w21 * y + w22 * z + w23
-            bx = r00 * wx + r01 * wy + r02 * wz + r03
-            by = r10 * wx + r11 * wy + r12 * wz + r13
-            bz = r20 * wx + r21 * wy + r22 * wz + r23
-            if by - floor < ay - floor:
-                low = 1
-                lx, ly, lz = bx, by, bz
-            else:
-                low = 0
-                lx, ly, lz = ax, ay, az
-            hgt = ly - floor
+            vx = w00 * x + w01 * y + w02 * z + w03
+            vy = w10 * x + w11 * y + w12 * z + w13
+            vz = w20 * x + w21 * y + w22 * z + w23
+            if tilted:
+                ax = r00 * wx + r01 * wy + r02 * wz + r03
+                ay = r10 * wx + r11 * wy + r12 * wz + r13
+                az = r20 * wx + r21 * wy + r22 * wz + r23
+                bx = r00 * vx + r01 * vy + r02 * vz + r03
+                by = r10 * vx + r11 * vy + r12 * vz + r13
+                bz = r20 * vx + r21 * vy + r22 * vz + r23
+            else:  # Ry(h): the same sums without the terms that are 0 and 1 times a value
+                ax = r00 * wx + r02 * wz + r03
+                ay = wy + r13
+                az = r20 * wx + r22 * wz + r23
+                bx = r00 * vx + r02 * vz + r03
+                by = vy + r13
+                bz = r20 * vx + r22 * vz + r23
+            ha = ay - floor
+            hb = by - floor
+            toe = hb < ha  # argmin: the heel on a tie
+            lx = bx if toe else ax
+            ly = by if toe else ay
+            lz = bz if toe else az
+            hgt = hb if toe else ha
             mx = 0.0
             mz = 0.0
-            v = 0.0
             if measure:
-                mx = lx - prev[b, f, low, 0]
-                mz = lz - prev[b, f, low, 2]
-                v = math.sqrt(mx * mx + mz * mz) * inv_dt
+                mx = lx - (prev[b, f, 1, 0] if toe else prev[b, f, 0, 0])
+                mz = lz - (prev[b, f, 1, 2] if toe else prev[b, f, 0, 2])
+            v = math.sqrt(mx * mx + mz * mz) * inv_dt
             prev[b, f, 0, 0] = ax
             prev[b, f, 0, 1] = ay
             prev[b, f, 0, 2] = az
@@ -263,25 +284,20 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             lowest[b, f, 1] = ly
             lowest[b, f, 2] = lz
             was = down[b, f]
-            if was:
-                now = hgt <= up_h and v <= up_v
-            else:
-                now = hgt <= down_h and v <= down_v
-            cc = 0
-            if now and not was:
-                cc = 1
+            now = (hgt <= (up_h if was else down_h)) & (v <= (up_v if was else down_v))
+            came = now & (not was)
+            stay = now & was
+            # slip += the motion while the foot stays down (numpy's ``slip += where(stay, moved, 0)``)
+            slip[b, f, 0] += mx if stay else 0.0
+            slip[b, f, 2] += mz if stay else 0.0
+            if came:  # a few feet a tick: a branch guessed right, and the other anchors left clean
                 anchor[b, f, 0] = lx
                 anchor[b, f, 1] = ly
                 anchor[b, f, 2] = lz
                 slip[b, f, 0] = 0.0
                 slip[b, f, 2] = 0.0
-            elif was and not now:
-                cc = -1
-            elif now:
-                slip[b, f, 0] += mx
-                slip[b, f, 2] += mz
-            change[b, f] = cc
-            low_out[b, f] = low
+            change[b, f] = (1 if came else 0) - (1 if was & (not now) else 0)
+            low_out[b, f] = 1 if toe else 0
             down[b, f] = now
             height[b, f] = hgt
             speed[b, f] = v
@@ -439,3 +455,32 @@ def _dof_centre(d, p, centre, has_evo, evo, out):
         b0, b1, b2, b3 = w * w * w, 3.0 * w * w * u, 3.0 * w * u * u, u * u * u
         for r in range(3):
             out[r] += b0 * evo[d, 0, r] + b1 * evo[d, 1, r] + b2 * evo[d, 2, r] + b3 * evo[d, 3, r]
+
+
+@_jit
+def foot_changes(change):
+    """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64 and
+    ``starts`` (2F + 1,), so that ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot
+    f came down (``change`` +1) and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f
+    lifted (-1), each in increasing order (what FootContacts.post finds with numpy)."""
+    B, F = change.shape
+    flat = change.reshape(B * F)
+    found = np.empty(B * F + 1, np.int64)
+    n = 0
+    for k in range(B * F):  # the few that changed, without a branch per foot
+        found[n] = k
+        n += flat[k] != 0
+    starts = np.zeros(2 * F + 1, np.int64)
+    for i in range(n):
+        k = found[i]
+        starts[2 * (k % F) + (1 if flat[k] > 0 else 2)] += 1
+    for g in range(2 * F):
+        starts[g + 1] += starts[g]
+    bodies = np.empty(n, np.int64)
+    fill = starts[:2 * F].copy()
+    for i in range(n):
+        k = found[i]
+        g = 2 * (k % F) + (0 if flat[k] > 0 else 1)
+        bodies[fill[g]] = k // F
+        fill[g] += 1
+    return bodies, starts

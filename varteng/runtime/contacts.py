@@ -170,6 +170,7 @@ class FootContacts:
         self.change = np.zeros((self.bodies, F), dtype=np.int8)
         self.low = np.zeros((self.bodies, F), dtype=np.int64)  # 0: the heel is lowest, 1: the toe
         self._prev_points: np.ndarray | None = None
+        self._trig = np.full((self.bodies, 3), np.nan)  # the kernel's cache of each heading's cosine and sine
         self._has_prev = False
         self.tick = -1  # the tick of the last update
 
@@ -212,7 +213,7 @@ class FootContacts:
             np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
             self._prev_points, float(player.dt), self.floor, self.down_height, self.up_height, self.down_speed,
             self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest, self.change,
-            self.low))
+            self.low, self._trig))
 
     def finished(self, player) -> None:
         """After a :class:`ContactJob` has run on every body: post the events."""
@@ -223,6 +224,16 @@ class FootContacts:
     def post(self, player) -> None:
         """Post this tick's ``foot_down`` / ``foot_up`` events from :attr:`change`: one per foot
         and kind, for all its bodies at once."""
+        if self.bodies >= JIT_MIN_BODIES and _jit_on():  # one pass of a kernel over a crowd's feet
+            from . import _root_jit
+
+            found, starts = _root_jit.foot_changes(self.change)
+            for f in range(self.feet.count):
+                for g, kind in ((2 * f, "foot_down"), (2 * f + 1, "foot_up")):
+                    if starts[g + 1] > starts[g]:
+                        bodies = found[starts[g]:starts[g + 1]]
+                        player.post_event(kind, None, self.feet.names[f], Contact(f, bodies, self.lowest[bodies, f]))
+            return
         flat = np.flatnonzero(self.change.reshape(-1))  # the few (body, foot) that changed
         if not flat.size:
             return

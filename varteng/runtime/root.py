@@ -287,6 +287,15 @@ class RootTrack:
         """False when every key's rotation is the identity (the channel only translates)."""
         return not self._identity_rotation
 
+    def kernel_keys(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+        """(times (K,), position (K, 3), rotation (K, 4), inv_dt (K,), inv_step) for the numba
+        kernel, which samples between two keys: a one-key channel is given as two equal keys
+        (sampled, they give that key's values, as :meth:`sample` does)."""
+        if self.times.size > 1:
+            return self.times, self.position, self.rotation, self.inv_dt, self.inv_step
+        two = np.zeros(2)
+        return (self.times[[0, 0]], self.position[[0, 0]], self.rotation[[0, 0]], two, 0.0)
+
     def sample(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Position (N, 3) and rotation (N, 4) at times ``tau`` (N,) inside the action (s)."""
         tau = np.asarray(tau, dtype=np.float64)
@@ -526,6 +535,7 @@ class RootStage:
         self._extract_key = None
         self._extract_points: np.ndarray | None = None
         self.evaluations = 0         # bumped by every step: the key of the extractor's cache
+        self._trig: np.ndarray | None = None  # the kernel's cache of each heading's cosine and sine
 
     def use_extractor(self, extractor, animated_pose) -> None:
         """Extract root motion with ``extractor`` (:class:`~varteng.runtime.contacts.Extractor`)
@@ -670,15 +680,15 @@ class RootStage:
             return None
         from . import _root_jit
 
-        tr = track.track
         if track.rotates and self.tilt is None:
             self.tilt = _identity_quats(self.bodies)
             self.tilt_state = self.tilt.copy()
         tilt = self.tilt if self.tilt is not None else np.zeros((0, 4))
-        return (st, (tr.times, tr.position, tr.rotation, tr.inv_dt, tr.inv_step, track.rotates,
-                     _root_jit.LOOP_CODES[track.loop], track.length,
+        if self._trig is None:
+            self._trig = np.full((self.bodies, 3), np.nan)  # no heading's cosine known yet
+        return (st, (*track.track.kernel_keys(), track.rotates, _root_jit.LOOP_CODES[track.loop], track.length,
                      np.asarray(track.loop_step, dtype=np.float64), np.ascontiguousarray(L),
-                     st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt))
+                     st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt, self._trig))
 
     def _finish_jit(self, st: _HandleRoot) -> None:
         """What the kernel leaves to do once every chunk has run."""
