@@ -83,3 +83,12 @@ def test_the_several_actions_example_runs(tmp_path):
                        text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "out" / "walk_wave.png").is_file()
+
+
+def test_every_picture_the_readme_shows_is_in_the_repository():
+    pictures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README.read_text())
+    assert len(pictures) >= 5
+    for rel in pictures:
+        path = ROOT / rel
+        assert path.is_file() and path.stat().st_size > 10_000, rel  # a real image, not a placeholder
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", rel

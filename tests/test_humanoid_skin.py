@@ -81,3 +81,40 @@ def test_weights_follow_the_bones(skinned):
     np.testing.assert_allclose(rest, v, atol=1e-5)
     moved = skin_vertices(p, idx, bind, np.asarray(p2.world, dtype=np.float64))
     assert np.abs(moved - rest).max() > 0.05
+
+
+def test_a_limb_skin_never_follows_another_limb(skinned):
+    """The weights stay on a body region's own bones: no hip skin on a wrist, no inside of one
+    thigh on the other thigh (which webbed the legs and tied a hand to the hip in the walk)."""
+    sc, data = skinned
+    p = data.pieces[0]
+    names = np.array(data.joint_names)
+    weight = {n: np.where(names[p.joints] == n, p.weights, 0.0).sum(1) for n in names}
+    chain = {s: [f"{s}_thighJoint", f"{s}_legJoint", f"{s}_footJoint"] for s in "LR"}
+    arm = {s: [f"{s}_armJoint", f"{s}_forearmJoint", f"{s}_handJoint"] for s in "LR"}
+    for s, o in (("L", "R"), ("R", "L")):
+        in_leg = sum(weight[n] for n in chain[s][1:]) > 0.5  # shin and foot skin
+        assert in_leg.sum() > 500
+        assert max(sum(weight[n] for n in chain[o] + arm[s] + arm[o])[in_leg]) == 0.0
+        in_hand = sum(weight[n] for n in arm[s][1:]) > 0.5  # forearm and hand skin
+        assert in_hand.sum() > 300
+        assert max(sum(weight[n] for n in chain[s] + chain[o] + ["hipJoint", "bellyJoint"])[in_hand]) == 0.0
+
+
+def test_the_walk_stretches_no_skin_edge_past_three_times(skinned):
+    sc, data = skinned
+    p = data.pieces[0]
+    sk = sc.skeleton
+    t = p.indices.astype(np.int64)
+    edges = np.unique(np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1), axis=0)
+    idx, bind = skin_binds(data, sk)
+    rest = skin_vertices(p, idx, bind, sk.forward(sk.rest_pose()))
+    length0 = np.linalg.norm(rest[edges[:, 0]] - rest[edges[:, 1]], axis=1)
+    player = varteng.Player(sc, rate=30)
+    player.play(varteng.walk_action(sc), root_motion="in_place")
+    worst = 0.0
+    for _ in range(36):  # a whole cycle at 30 Hz
+        player.step(1)
+        m = skin_vertices(p, idx, bind, np.asarray(player.world, dtype=np.float64))
+        worst = max(worst, float((np.linalg.norm(m[edges[:, 0]] - m[edges[:, 1]], axis=1) / length0).max()))
+    assert 1.1 < worst < 3.0  # 2.2 at the armpits; 5.5 when a wrist's skin was joined to the hip

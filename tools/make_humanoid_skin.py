@@ -5,12 +5,15 @@ mesh instead of its capsules). Run from the repository's top after ``tools/make_
 The body is an implicit surface: a signed distance field made of round cones (limbs, tapering),
 ellipsoids (torso, head, palms) and capsules (nose, thumbs, feet), joined with a smooth minimum
 so there are no seams at the waist, shoulders or knees, with eye sockets carved out by a smooth
-subtraction. Its zero level set is meshed by naive surface nets on a 13 mm grid (a vertex per
-cell the surface crosses, a quad per crossed grid edge; the grid is shifted until no thin gap
-pinches the surface, so it comes out closed), each vertex
+subtraction; below the armpit the hanging arms are kept 2 cm clear of the hips and thighs (joined
+there, the skin would web wrist to hip). Its zero level set is meshed by naive surface nets on a
+13 mm grid (a vertex per cell the surface crosses, a quad per crossed grid edge; the grid is
+shifted until no thin gap pinches the surface, so it comes out closed), each vertex
 pulled onto the surface by two Newton steps, normals from the field's gradient. Weights are
 painted by distance to the bones (the segment from each joint's pivot to its child's), with a
-Gaussian falloff from the nearest bone, the four largest kept. Metres, Y up, facing +Z.
+Gaussian falloff from the nearest bone, among the bones of the body region a vertex lies on (a
+limb's own chain and the joint it hangs from; the trunk's spine, hips and shoulders), the four
+largest kept. Metres, Y up, facing +Z.
 """
 
 from __future__ import annotations
@@ -26,6 +29,10 @@ sys.path.insert(0, str(ROOT))
 CELL = 0.013
 BLEND = 0.025  # smooth-union radius (m)
 FALLOFF = 0.035  # weight falloff from the nearest bone (m)
+ARMPIT = 1.25  # height (m) below which the hanging arm is kept apart from the trunk and thighs
+WAIST = 1.0  # height (m) above which the trunk's skin no longer follows the thighs
+CLEAR = 0.02  # m between the hanging arm and the trunk or thighs (more than a grid cell)
+REGION = 0.015  # m: a vertex within this of a second body region also takes that region's bones
 
 
 # -- distance fields (points (N, 3) -> (N,)) -----------------------------------------------------------
@@ -59,15 +66,26 @@ def side(s, p, fn):
     return fn(q)
 
 
-def arm(p):
-    d = round_cone(p, (0.2, 1.425, 0), (0.2, 1.13, 0), 0.05, 0.042)
-    d = smin(d, round_cone(p, (0.2, 1.13, 0), (0.2, 0.875, 0), 0.041, 0.031), 0.02)
+def forearm_and_hand(p):
+    d = round_cone(p, (0.2, 1.13, 0), (0.2, 0.875, 0), 0.041, 0.031)
     palm = ellipsoid(p, (0.2, 0.80, 0.0), (0.019, 0.065, 0.047))
     mitten = ellipsoid(p, (0.2, 0.725, 0.003), (0.017, 0.05, 0.042))
     hand = smin(palm, mitten, 0.02)
     thumb = round_cone(p, (0.197, 0.835, 0.035), (0.186, 0.775, 0.076), 0.016, 0.013)
     hand = smin(hand, thumb, 0.02)
     return smin(d, hand, 0.02)
+
+
+def arm(p):
+    d = round_cone(p, (0.2, 1.425, 0), (0.2, 1.13, 0), 0.05, 0.042)
+    return smin(d, forearm_and_hand(p), 0.02)
+
+
+def arm_below_armpit(p):
+    """The part of the arm that hangs beside the trunk and thighs in the rest pose (what
+    :func:`body` keeps ``CLEAR`` away from them, so the skin of a hip never joins a wrist)."""
+    d = round_cone(p, (0.2, ARMPIT, 0), (0.2, 1.13, 0), 0.046, 0.042)
+    return smin(d, forearm_and_hand(p), 0.02)
 
 
 def leg(p):
@@ -100,11 +118,24 @@ def head(p):
     return d
 
 
+def apart(d: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The field ``d`` (trunk, legs) kept ``CLEAR`` away from both hanging arms."""
+    for s in (-1.0, 1.0):
+        d = smax(d, CLEAR - side(s, p, arm_below_armpit), 0.01)
+    return d
+
+
 def body(p: np.ndarray) -> np.ndarray:
     d = smin(torso(p), head(p), 0.03)
     for s in (-1.0, 1.0):
-        d = smin(d, side(s, p, arm), 0.035)
         d = smin(d, side(s, p, leg), 0.04)
+    # the arms hang 1-2 cm from the hips and thighs: a smooth union would web wrist to hip (and
+    # the web would stretch with every arm swing), so the trunk and legs keep CLEAR away from
+    # the arm below the armpit, and the arm joins them smoothly only at the shoulder
+    d = apart(d, p)
+    k = np.where(p[:, 1] > ARMPIT + 0.03, 0.035, 0.006)
+    for s in (-1.0, 1.0):
+        d = smin(d, side(s, p, arm), k)
     return d
 
 
@@ -221,7 +252,33 @@ def bones(sk) -> list[tuple[int, np.ndarray, np.ndarray]]:
     return out
 
 
+def ramp(x: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """0 below ``lo``, 1 above ``hi``, smooth (smoothstep) between."""
+    t = np.clip((x - lo) / (hi - lo), 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def regions(sk) -> dict[str, tuple]:
+    """Each body region's distance field and the joints whose bones may weigh its skin: a limb
+    takes only its own chain and the joint it hangs from (so the inside of one thigh never
+    follows the other), the trunk its spine and the limbs' first joints (hips and shoulders)."""
+    j = sk.joint_index
+    trunk = ("hipJoint", "bellyJoint", "chestJoint", "headJoint", "L_armJoint", "R_armJoint", "L_thighJoint",
+             "R_thighJoint")
+    out = {"torso": (lambda p: apart(torso(p), p), [j(n) for n in trunk]),
+           "head": (head, [j("headJoint"), j("chestJoint")])}
+    for s, x in ((1.0, "L"), (-1.0, "R")):
+        out[f"{x}_arm"] = (lambda p, s=s: side(s, p, arm),
+                           [j(f"{x}_armJoint"), j(f"{x}_forearmJoint"), j(f"{x}_handJoint"), j("chestJoint")])
+        out[f"{x}_leg"] = (lambda p, s=s: apart(side(s, p, leg), p),
+                           [j(f"{x}_thighJoint"), j(f"{x}_legJoint"), j(f"{x}_footJoint"), j("hipJoint")])
+    return out
+
+
 def weights(v: np.ndarray, sk) -> tuple[np.ndarray, np.ndarray]:
+    """Each vertex's four joints and weights: a Gaussian falloff with the distance to each bone
+    (``FALLOFF`` beyond the nearest), among the bones of the body regions the vertex lies on
+    (the nearest region, and any other within ``REGION``: the blends at hips, shoulders, neck)."""
     segs = bones(sk)
     J = sk.n_joints
     d = np.full((len(v), J), np.inf)
@@ -230,7 +287,24 @@ def weights(v: np.ndarray, sk) -> tuple[np.ndarray, np.ndarray]:
         t = np.clip(((v - a) @ ab) / max(ab @ ab, 1e-12), 0.0, 1.0)
         dj = np.linalg.norm(v - (a + t[:, None] * ab), axis=1)
         d[:, j] = np.minimum(d[:, j], dj)
-    w = np.exp(-(((d - d.min(1, keepdims=True)) / FALLOFF) ** 2))
+    reg = regions(sk)
+    names = list(reg)
+    rd = np.stack([fn(v) for fn, _ in reg.values()], 1)
+    near = np.clip(1.0 - (rd - rd.min(1, keepdims=True)) / REGION, 0.0, 1.0)  # 1 on the nearest region
+    factor = np.zeros((len(v), J))
+    for r, (_, joints) in enumerate(reg.values()):
+        f = near[:, r:r + 1]
+        if names[r] == "torso":  # the trunk follows a shoulder only above the armpit, a hip below the waist
+            f = np.broadcast_to(f, (len(v), len(joints))).copy()
+            y = v[:, 1]
+            for c, j in enumerate(joints):
+                if sk.joint_names[j].endswith("armJoint"):
+                    f[:, c] *= ramp(y, ARMPIT, ARMPIT + 0.1)
+                elif sk.joint_names[j].endswith("thighJoint"):
+                    f[:, c] *= 1.0 - ramp(y, WAIST - 0.08, WAIST + 0.06)
+        factor[:, joints] = np.maximum(factor[:, joints], f)
+    dmin = np.where(factor > 0, d, np.inf).min(1, keepdims=True)
+    w = factor * np.exp(-(((d - dmin) / FALLOFF) ** 2))
     top = np.argsort(-w, axis=1)[:, :4]
     wt = np.take_along_axis(w, top, 1)
     wt[wt < 1e-3] = 0.0
