@@ -107,14 +107,33 @@ def test_png_encoder_round_trips_through_pillow(tmp_path):
     rgb[:20] = (200, 210, 220)  # a flat background
     grey = rng.integers(0, 65536, (29, 13), dtype=np.uint16)
     grey[5:] = 0
+    grey8 = (grey >> 8).astype(np.uint8)  # an 8-bit mask
     flipped = np.frombuffer(rgb.tobytes(), np.uint8).reshape(rgb.shape)[::-1]
-    for k, image in enumerate((rgb, grey, flipped, grey[::-1], grey.T)):
+    for k, image in enumerate((rgb, grey, flipped, grey[::-1], grey.T, grey8, grey8[::-1].T)):
         path = tmp_path / f"{k}.png"
         path.write_bytes(encode(image))
         np.testing.assert_array_equal(read(path), image)
         assert encode(np.ascontiguousarray(image)) == path.read_bytes()
     with pytest.raises(ValueError):
         encode(np.zeros((4, 4), np.float32))
+
+
+def test_masks_are_8_bit_when_every_id_fits_else_16_bit(reference, tmp_path):
+    """A spec of at most 15 humanoids a frame (17 ids each) writes 8-bit masks, one that can hold
+    more writes 16-bit ones; dataset.json says which, and the ids read back the same either way."""
+    _, out = reference
+    assert json.loads((out / "dataset.json").read_text())["mask_bits"] == 8
+    rec = records(out)[0]
+    small = read(rec["dir"] / f"{rec['frame']}.mask.png")
+    assert small.dtype == np.uint8 and small.max() > 0
+    crowd = SPEC.replace("frames = 12", "frames = 1").replace("count = [1, 2]", "count = 16") \
+        .replace("radius = 0.8", "radius = 3.0").replace("distance = [3.8, 5.5]", "distance = [9, 10]")
+    big = render(write_spec(tmp_path, crowd), tmp_path / "crowd")
+    assert json.loads((big / "dataset.json").read_text())["mask_bits"] == 16
+    rec = records(big)[0]
+    mask = read(rec["dir"] / f"{rec['frame']}.mask.png")
+    assert mask.dtype == np.uint16 and mask.max() > 255  # bodies past the 15th have ids above 255
+    assert set(np.unique(mask)) - {0} <= {int(k) for k in rec["mask_ids"]}
 
 
 # -- labels against pixels --------------------------------------------------------------------------

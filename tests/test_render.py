@@ -369,7 +369,7 @@ def test_a_labels_renderer_draws_the_same_image_and_each_pixels_body_part_and_de
     surf.fbo.clear(1.0, 0.0, 1.0, 1.0)
     plain.draw(world, surf.fbo, clear=False)
     bodies = ~(surf.read() == [255, 0, 255]).all(axis=2)  # what the bodies alone cover
-    objs = [ctx.renderbuffer(SMALL, 4), ctx.renderbuffer(SMALL, 2, dtype="f4"), ctx.depth_renderbuffer(SMALL)]
+    objs = [ctx.renderbuffer(SMALL, 4), ctx.renderbuffer(SMALL, 2, dtype="u2"), ctx.depth_renderbuffer(SMALL)]
     fbo = ctx.framebuffer(objs[:2], objs[2])
     r = Renderer(ctx, human, labels=True)
     r.camera = cam
@@ -377,9 +377,9 @@ def test_a_labels_renderer_draws_the_same_image_and_each_pixels_body_part_and_de
     for _ in range(2):  # the second frame clears what the first left in the label target
         r.draw(world, fbo)
     img = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
-    lab = np.frombuffer(fbo.read(components=2, dtype="f4", attachment=1), np.float32).reshape(h, w, 2)[::-1]
+    lab = np.frombuffer(fbo.read(components=2, dtype="u2", attachment=1), np.uint16).reshape(h, w, 2)[::-1]
     np.testing.assert_array_equal(img, want)
-    ids, depth = lab[..., 0], lab[..., 1]
+    ids, depth = lab[..., 0].astype(np.int64), lab[..., 1].astype(np.int64)
     np.testing.assert_array_equal(ids > 0, bodies)
     assert ((depth > 0) == (ids > 0)).all() and (ids == np.round(ids)).all() and (depth == np.round(depth)).all()
     assert set(np.unique(ids[ids > 0]).astype(int)) <= set(range(1, r.slots + 1))

@@ -108,6 +108,7 @@ class Library:
     def __init__(self, spec: Spec):
         self.spec = spec
         self.scenes: list[SceneInfo] = []
+        top = 0  # the largest mask id a frame can hold
         for i in range(len(spec.scenes)):
             scene = _load_scene(spec, i)
             sk = scene.skeleton
@@ -118,6 +119,10 @@ class Library:
             actions = [_load_action(spec, k, scene) for k in range(len(spec.actions))]
             centre, radius = _bounds(sk)
             self.scenes.append(SceneInfo(scene, actions, part_radius(sk), centre, radius))
+            top = max(top, spec.bodies[1] * slots)
+        #: bits of the dataset's mask PNGs: 8 when every id fits (the humanoid's 17 ids a body: up
+        #: to 15 bodies), else 16; fixed by the spec, so every frame of a dataset has the same kind
+        self.mask_bits = 8 if top <= 255 else 16
         self._check_camera()
 
     def _check_camera(self) -> None:
@@ -143,13 +148,15 @@ class Library:
 class Frame:
     """One rendered frame: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) uint16 (units of
     ``depth_scale`` metres, 0 where no body is), ``mask`` (H, W) uint16 ids, ``label`` the JSON
-    record of ``labels.jsonl``. The images are read-only views of what was read back (top row
-    first); copy one to change it."""
+    record of ``labels.jsonl``, ``mask_bits`` the bits of its mask PNG (8 when the spec's ids
+    fit, :attr:`Library.mask_bits`). The images are read-only views of what was read back (top
+    row first); copy one to change it."""
 
     rgb: np.ndarray
     depth: np.ndarray
     mask: np.ndarray
     label: dict[str, Any]
+    mask_bits: int = 16
 
 
 def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray,
@@ -195,12 +202,15 @@ class FrameRenderer:
                 raise VartengError(f"cannot open EGL device {device} ({e})") from None
         self.ctx = ctx
         ctx.__enter__()
-        # one framebuffer, two colour targets: the image (RGBA8) and the labels (RG32F: mask id,
-        # camera depth in metres), filled by one draw of the bodies (Renderer(labels=True))
+        # one framebuffer, two colour targets: the image (RGBA8) and the labels (RG16UI: the mask
+        # id and the camera depth in units of depth_scale, the 16-bit values the PNGs hold), filled
+        # by one draw of the bodies (Renderer(labels=True))
         size = check_size(self.size)
-        self._objs = [ctx.renderbuffer(size, 4), ctx.renderbuffer(size, 2, dtype="f4"), ctx.depth_renderbuffer(size)]
+        self._objs = [ctx.renderbuffer(size, 4), ctx.renderbuffer(size, 2, dtype="u2"), ctx.depth_renderbuffer(size)]
         self.fbo = ctx.framebuffer(self._objs[:2], self._objs[2])
         self._objs.append(self.fbo)
+        #: bits of the mask PNGs (:attr:`Library.mask_bits`)
+        self.mask_bits = self.library.mask_bits
         self._views: dict[int, tuple] = {}
         self.timings: dict[str, float] = {}
 
@@ -279,16 +289,17 @@ class FrameRenderer:
         r.draw(world, self.fbo)
         w, h = self.size
         fbo = self.fbo
+        # RGB: Mesa's conversion from RGBA costs ~0.5 ms here, where taking 3 of 4 channels in the
+        # PNG encoder costs ~2 ms (a copy 3 bytes at a time)
         rgb = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
         t2 = pc()
-        # whole numbers already (ids, depth in units of depth_scale): one conversion, top row first
-        lab = np.frombuffer(fbo.read(components=2, dtype="f4", attachment=1), np.float32).reshape(h, w, 2)
-        lab16 = lab[::-1].astype(np.uint16)
-        ids, depth = lab16[..., 0], lab16[..., 1]
+        # the ids and depths as the 16-bit values the PNGs hold (no conversion), top row first
+        lab = np.frombuffer(fbo.read(components=2, dtype="u2", attachment=1), np.uint16).reshape(h, w, 2)[::-1]
+        ids, depth = lab[..., 0], lab[..., 1]
         placed = np.matmul(P[:, None], world)
         t3 = pc()
         label = self._label(setup, sk, info, cam, P, placed, ids, depth, records)
-        frame = Frame(rgb, depth, ids, label)
+        frame = Frame(rgb, depth, ids, label, self.mask_bits)
         t4 = pc()
         self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
         return frame
@@ -372,5 +383,6 @@ def write_frame(folder: Path, frame: Frame) -> None:
     from . import png
 
     stem = frame.label["frame"]
-    for suffix, image in ((".png", frame.rgb), (".depth.png", frame.depth), (".mask.png", frame.mask)):
+    mask = frame.mask.astype(np.uint8) if frame.mask_bits == 8 else frame.mask
+    for suffix, image in ((".png", frame.rgb), (".depth.png", frame.depth), (".mask.png", mask)):
         png.write(folder / f"{stem}{suffix}", image)

@@ -148,7 +148,8 @@ def finish(spec: Spec, out: Path, library) -> None:
         scenes.append({"joints": list(sk.joint_names), "parents": [int(p) for p in sk.parent],
                        "part_radius": [float(x) for x in s.part_radius]})
     meta = {"format": FORMAT, "frames": spec.frames, "shards": spec.n_shards, "shard_frames": spec.shard_frames,
-            "resolution": list(spec.camera.resolution), "depth_scale": spec.depth_scale, "scenes": scenes,
+            "resolution": list(spec.camera.resolution), "depth_scale": spec.depth_scale,
+            "mask_bits": library.mask_bits, "scenes": scenes,
             "convention": "OpenCV camera: x right, y down, z forward; pixel centres at integer coordinates",
             "files": {"rgb": "NNNNNN.png", "depth": "NNNNNN.depth.png", "mask": "NNNNNN.mask.png",
                       "labels": "labels.jsonl"}}

@@ -148,12 +148,13 @@ class Renderer:
     1024 texels a row) and ``slots`` (matrices per body: joints + the fixed root frame).
 
     ``labels=True`` (datasets) draws into a framebuffer with two colour attachments: the image, and
-    a two-channel float target that the same draw of the bodies fills with, per pixel, the mask id
+    a two-channel unsigned 16-bit integer target (RG16UI: ``renderbuffer(size, 2, dtype="u2")``)
+    that the same draw of the bodies fills with, per pixel, the mask id
     (``body * slots + slot + 1``, slot ``n_joints`` the body's fixed root frame) and the camera
     depth (clip w) in whole units of :attr:`depth_unit` metres (rounded half to even, at most
-    65535: a 16-bit depth image's values), 0 and 0 where no body is (the floor, the shadows and extra passes
-    leave it alone). One rasterisation gives the pixels and their labels: a separate label pass
-    costs a second draw, clear and flush of the frame.
+    65535: a 16-bit depth image's values, read back as they are), 0 and 0 where no body is (the
+    floor, the shadows and extra passes leave it alone). One rasterisation gives the pixels and
+    their labels: a separate label pass costs a second draw, clear and flush of the frame.
     """
 
     def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True,
@@ -659,7 +660,7 @@ class Renderer:
         """Clear the label target to 0 (no body); the image is cleared by the floor pass."""
         if len(fbo.color_attachments or ()) != 2:
             raise RenderError("a labels renderer draws into a framebuffer with two colour attachments "
-                              "(the image and an RG32F label target)")
+                              "(the image and an RG16UI label target)")
         on, off = (True,) * 4, (False,) * 4
         fbo.color_mask = (off, on)
         fbo.use()
