@@ -58,3 +58,15 @@ def test_a_playing_editor_draws_every_frame_and_the_picture_moves(ui):
     b = frames(app, surf, 12)
     assert app.view.redraws == n + 15
     assert (np.abs(view_pixels(app, a) - view_pixels(app, b)).max(axis=2) > 30).sum() > 50
+
+
+def test_the_interface_shows_the_3d_view_image_pixel_for_pixel(ui):
+    app, surf, ed = ui
+    ed.select("L_forearmJoint")
+    img = frames(app, surf, 3)
+    w, h = app.view.size
+    view = np.frombuffer(app.view.texture.read(), np.uint8).reshape(h, w, 4)[::-1, :, :3]
+    assert (view[..., 2].astype(int) - view[..., 0] > 60).sum() > 200  # the body's blue shirt is in it
+    x, y = (round(v) for v in app.view.origin)
+    # where it was drawn, upright, every pixel below the label line (the label is ImGui text over it)
+    np.testing.assert_array_equal(img[y + 24:y + h, x:x + w], view[24:])

@@ -119,6 +119,7 @@ class App:
         fbo.use()
         fbo.viewport = (0, 0, *self.size)
         fbo.clear(*self._clear, 1.0)
+        self.view.present(fbo)  # the 3D view's image, under the interface (its window is transparent)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
         self.frames += 1
 

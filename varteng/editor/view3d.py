@@ -5,13 +5,18 @@ selected joint to turn its DOFs, or in IK mode to pull it to a target.
 The view is drawn again only when what it shows changed (the pose, the camera, the size, the
 selection, the overlay): a paused editor costs no 3D drawing. It alternates between two target
 textures, so drawing frame k + 1 never waits for the interface of frame k to finish reading the
-image of frame k (on llvmpipe that wait was most of the editor's frame)."""
+image of frame k (on llvmpipe that wait was most of the editor's frame). The image is copied into
+the interface's framebuffer by a blit (:mod:`varteng.render.blit`: a memory copy) before ImGui
+draws over it, rather than drawn by ImGui as a textured, blended quad that llvmpipe shades pixel by
+pixel (a third of the editor's frame at 1280×800); where the blit is not available it is an ImGui
+image as before."""
 
 from __future__ import annotations
 
 import moderngl
 import numpy as np
 
+from ..render import blit
 from ..render.picking import Picker, project, unproject
 
 CLICK_PIXELS = 3.0       # a press and release closer than this is a click, not a drag
@@ -40,6 +45,9 @@ class View3D:
         self._ik_depth: np.ndarray | None = None
         self.ik_target: np.ndarray | None = None
         self.origin = (0.0, 0.0)
+        #: copy the image into the interface's framebuffer (:meth:`present`) instead of an ImGui image
+        self.use_blit = blit.available()
+        self._present: tuple[int, int, int, int] | None = None  # where this frame shows the image
 
     def _target(self, w: int, h: int) -> None:
         if (w, h) == self.size and self._targets:
@@ -64,6 +72,16 @@ class View3D:
     def texture(self):
         """The texture holding the image shown (moderngl.Texture, RGBA8 of :attr:`size`)."""
         return self._targets[self._front][1]
+
+    def present(self, fbo) -> bool:
+        """Copy the image shown into ``fbo`` (the interface's framebuffer, cleared, before ImGui
+        draws into it) where this frame's layout put the view; False when there is nothing to copy
+        (the view was not laid out this frame, or it is drawn as an ImGui image)."""
+        rect, self._present = self._present, None
+        if rect is None or not self._targets:
+            return False
+        blit.blit(self.ctx, fbo, self._targets[self._front][0], rect)
+        return True
 
     def render(self, force: bool = False) -> bool:
         """Draw the pose shown into the view's next texture, unless nothing it shows changed since
@@ -93,8 +111,12 @@ class View3D:
         self.render()
         pos = imgui.get_cursor_screen_pos()
         self.origin = (pos.x, pos.y)
-        imgui.image(imgui.ImTextureRef(self.texture.glo), imgui.ImVec2(w, h), imgui.ImVec2(0, 1),
-                    imgui.ImVec2(1, 0))
+        if self.use_blit:  # space for the image, which present() copies in under the interface
+            imgui.dummy(imgui.ImVec2(w, h))
+            self._present = (round(pos.x), round(pos.y), w, h)
+        else:
+            imgui.image(imgui.ImTextureRef(self.texture.glo), imgui.ImVec2(w, h), imgui.ImVec2(0, 1),
+                        imgui.ImVec2(1, 0))
         hovered = imgui.is_item_hovered()
         self._overlay(imgui)
         self._mouse(imgui, hovered)

@@ -764,7 +764,9 @@ class Renderer:
         sh["u_y"].value = self.floor_y + 1e-3 * self.body_radius
         sh["u_strength"].value = 0.45
         ctx.enable(moderngl.BLEND)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        # the colour darkens, the frame's alpha stays 1: an image shown by a host (the editor's ImGui
+        # view) looks the same blended or copied
+        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO, moderngl.ONE
         ctx.depth_mask = False
         ctx.disable(moderngl.CULL_FACE)
         if over_floor:
