@@ -39,7 +39,7 @@ from . import glmath
 from .camera import MatrixCamera, OrbitCamera
 from .meshes import LODS, BodyMesh, build_body, world_points
 from .programs import load_program
-from .skinned import SkinnedMeshes, skinned_nodes
+from .skinned import SkinnedMeshes, skinned_nodes, skinning_mode
 
 TEX_WIDTH = 1024  # texels a row of the matrix texture (4 per matrix: a row never splits a matrix)
 BACKGROUND = (0.80, 0.83, 0.87)
@@ -147,6 +147,9 @@ class Renderer:
     ``matrices`` (the RGBA32F texture of every body's placed joint matrices, 4 texels a matrix,
     1024 texels a row) and ``slots`` (matrices per body: joints + the fixed root frame).
 
+    ``skinning``: ``"linear"`` (linear blend skinning, the default) or ``"dual_quaternion"``
+    (dual-quaternion skinning: a twisted joint keeps its volume; :mod:`.skinned`).
+
     ``labels=True`` (datasets) draws into a framebuffer with two colour attachments: the image, and
     a two-channel unsigned 16-bit integer target (RG16UI: ``renderbuffer(size, 2, dtype="u2")``)
     that the same draw of the bodies fills with, per pixel, the mask id
@@ -159,7 +162,9 @@ class Renderer:
 
     def __init__(self, ctx: moderngl.Context, scene: Scene, *, lod: bool = True,
                  lod_pixels: tuple[float, float] = (200.0, 70.0), skeleton: bool = False,
-                 floor: bool = True, shadows: bool = True, labels: bool = False):
+                 floor: bool = True, shadows: bool = True, labels: bool = False, skinning: str = "linear"):
+        #: ``"linear"`` (blend) or ``"dual_quaternion"`` skinning of the skinned meshes (skinned.py)
+        self.skinning = skinning_mode(skinning)  # checked before any GL object is made
         self.ctx = ctx
         ctx.__enter__()  # create every GL object in this context, whichever was current
         self.scene = scene
@@ -210,7 +215,8 @@ class Renderer:
         # the rest pose (placement identity) gives the body's extent, used for framing, culling, LOD
         rest = sk.forward(sk.rest_pose()) if sk.n_joints else np.zeros((0, 4, 4))
         pts = world_points(self.meshes[0], np.concatenate([rest, np.eye(4)[None]]))
-        self._skinned = SkinnedMeshes(ctx, scene, self._keep) if skinned_nodes(scene) else None  # skinned.py
+        self._skinned = (SkinnedMeshes(ctx, scene, self._keep, skinning) if skinned_nodes(scene)
+                         else None)  # skinned.py
         if self._skinned is not None:
             pts = np.concatenate([pts, self._skinned.rest_points()])
             self.add_pass(lambda f: self._skinned.draw(f, self.slots, self.set_light_uniforms))

@@ -6,6 +6,12 @@ the bind matrices of every skin go up once, into a second texture of the same la
 names four (joint slot, bind row) pairs and their weights. The renderer runs :meth:`draw` as a pass after
 its rigid bodies, with the same visible body ids, so rigid V-ART parts and skinned meshes share a
 scene. The numpy reference of the same skinning is :func:`varteng.scene.skin.skin_vertices`.
+
+``skinning="dual_quaternion"`` compiles the same shader with ``DUAL_QUATERNION`` defined: each
+skin matrix (joint matrix times bind matrix, from the same two textures) becomes a dual
+quaternion in the vertex shader, blended with the sign of each influence flipped to the first
+one's hemisphere (numpy reference: :func:`varteng.scene.dualquat.skin_vertices_dq`). The linear
+program is compiled from the same source without the define, unchanged.
 """
 
 from __future__ import annotations
@@ -25,6 +31,14 @@ from . import glmath
 from .programs import load_program
 
 TEX_WIDTH = 1024
+SKINNING = ("linear", "dual_quaternion")  # Renderer(skinning=...)
+
+
+def skinning_mode(value: str) -> str:
+    """``value`` if it is one of :data:`SKINNING`, else a VartengError naming the argument."""
+    if value not in SKINNING:
+        raise VartengError(f"skinning={value!r}: expected one of {', '.join(map(repr, SKINNING))}")
+    return value
 
 
 @dataclass(eq=False)
@@ -39,10 +53,12 @@ class SkinnedMeshes:
     """GPU resources of a scene's skinned meshes. ``keep`` registers each GL object with the
     owner (the renderer), which releases them."""
 
-    def __init__(self, ctx: moderngl.Context, scene: Scene, keep: Callable):
+    def __init__(self, ctx: moderngl.Context, scene: Scene, keep: Callable, skinning: str = "linear"):
         sk: Skeleton = scene.skeleton
         self.ctx = ctx
-        self.prog = keep(load_program(ctx, "skinned"))
+        self.skinning = skinning_mode(skinning)
+        dq = {"DUAL_QUATERNION": 1} if skinning == "dual_quaternion" else None
+        self.prog = keep(load_program(ctx, "skinned", defines=dq))
         self._ids = keep(ctx.buffer(reserve=4 * 64))
         instance_buffer = self._ids
         nodes = skinned_nodes(scene)

@@ -1,5 +1,6 @@
 """Rotation matrices, Euler angles and quaternions (x y z w, as glTF) in numpy; the quaternion
-product, conjugate, matrix and slerp are :mod:`varteng.runtime.root`'s.
+product, conjugate, matrix and slerp are :mod:`varteng.runtime.root`'s, the quaternion of a
+matrix :mod:`varteng.scene.dualquat`'s.
 
 An Euler *order* is a string of three distinct axes, ``"XYZ"``: the rotation is
 ``R_X(a) @ R_Y(b) @ R_Z(c)`` for column vectors (intrinsic: the first axis is the outermost), the
@@ -14,39 +15,13 @@ import itertools
 import numpy as np
 
 from ...runtime.root import quat_conj, quat_mul, quat_to_matrix, slerp
+from ...scene.dualquat import matrix_to_quat
 
 __all__ = ["ORDERS", "angle_between", "axis_matrix", "euler_to_matrix", "euler_to_quat", "lock_measure",
            "matrix_to_euler", "matrix_to_quat", "order_axes", "quat_conj", "quat_mul", "quat_to_matrix", "slerp"]
 
 ORDERS = tuple("".join(p) for p in itertools.permutations("XYZ"))  # "XYZ" first: the default
 AXES = {"X": 0, "Y": 1, "Z": 2}
-
-
-def matrix_to_quat(m: np.ndarray) -> np.ndarray:
-    """Unit quaternions (..., 4) (x, y, z, w; w >= 0) of rotation matrices (..., 3, 3)."""
-    m = np.asarray(m, dtype=np.float64)
-    tr = m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]
-    # the four candidates (4 q_i^2 = ...); take the largest for stability
-    cand = np.stack([1 + 2 * m[..., 0, 0] - tr, 1 + 2 * m[..., 1, 1] - tr, 1 + 2 * m[..., 2, 2] - tr, 1 + tr], -1)
-    k = np.argmax(cand, axis=-1)
-    q = np.empty(m.shape[:-2] + (4,))
-    s = np.sqrt(np.maximum(np.take_along_axis(cand, k[..., None], -1)[..., 0], 1e-300)) * 2  # 4 |q_k|
-    d = {  # off-diagonal combinations
-        "x": m[..., 2, 1] - m[..., 1, 2], "y": m[..., 0, 2] - m[..., 2, 0], "z": m[..., 1, 0] - m[..., 0, 1],
-        "xy": m[..., 0, 1] + m[..., 1, 0], "xz": m[..., 0, 2] + m[..., 2, 0], "yz": m[..., 1, 2] + m[..., 2, 1],
-    }
-    rows = [
-        (s / 4, d["xy"] / s, d["xz"] / s, d["x"] / s),
-        (d["xy"] / s, s / 4, d["yz"] / s, d["y"] / s),
-        (d["xz"] / s, d["yz"] / s, s / 4, d["z"] / s),
-        (d["x"] / s, d["y"] / s, d["z"] / s, s / 4),
-    ]
-    for i, r in enumerate(rows):
-        sel = k == i
-        if sel.any():
-            q[sel] = np.stack([c[sel] if np.ndim(c) else c for c in r], -1)
-    q *= np.where(q[..., 3:] < 0, -1.0, 1.0)
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
 def axis_matrix(axis: int, angle: np.ndarray) -> np.ndarray:
