@@ -6,6 +6,9 @@
 // directions and the loop has a constant count (unrolled; no normalisation per light), about a
 // tenth of a crowd's frame on llvmpipe. Compiled with LABELS defined (datasets), it also passes
 // each vertex's mask id and camera depth on, for a second render target (see body.frag.glsl).
+// The renderer compiles a variant per case rather than branching on uniforms (llvmpipe runs both
+// sides of a branch for every vertex): RIGID when every joint matrix and placement is a rotation +
+// translation (normals stay unit: no normalisation), SELECT when a joint is highlighted.
 
 in vec3 in_pos;      // in the joint's coordinates (metres)
 in vec3 in_norm;
@@ -21,10 +24,11 @@ uniform vec3 u_light_col[4];
 uniform int u_n_lights;
 uniform vec3 u_sky;            // hemisphere ambient: from above and from below
 uniform vec3 u_ground;
-uniform int u_sel_joint;       // highlighted matrix slot, -1 for none
+#ifdef SELECT
+uniform int u_sel_joint;       // highlighted matrix slot
 uniform int u_sel_body;        // the body it belongs to, -1 for every body
 uniform vec3 u_sel_color;
-uniform bool u_rigid;          // every joint matrix is a rotation + translation: normals stay unit
+#endif
 
 out vec3 v_color;
 #ifdef LABELS
@@ -44,9 +48,9 @@ void main() {
     mat4 M = fetch(in_body * u_slots + in_joint);
     vec4 wp = M * vec4(in_pos, 1.0);
     vec3 n = mat3(M) * in_norm;
-    if (!u_rigid) {  // a scaled placement or scene transform: ~a tenth of a crowd's vertex work saved
-        n = normalize(n);
-    }
+#ifndef RIGID
+    n = normalize(n);  // a scaled placement or scene transform
+#endif
     gl_Position = u_viewproj * wp;
 #ifdef LABELS
     v_id = in_body * u_slots + in_joint + 1;
@@ -55,10 +59,12 @@ void main() {
 
     vec3 albedo = in_color * in_color;  // to linear
     vec3 glow = vec3(0.0);
+#ifdef SELECT
     if (in_joint == u_sel_joint && (u_sel_body < 0 || in_body == u_sel_body)) {
         albedo = mix(albedo, u_sel_color * u_sel_color, 0.7);
         glow = 0.25 * u_sel_color * u_sel_color;
     }
+#endif
     vec3 light = mix(u_ground, u_sky, 0.5 + 0.5 * n.y);
 #ifdef N_SUNS
     for (int i = 0; i < N_SUNS; ++i) {

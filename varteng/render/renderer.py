@@ -192,7 +192,14 @@ class Renderer:
         if lod and self.meshes[-1].n_triangles >= self.meshes[0].n_triangles:
             self.meshes = self.meshes[:1]  # nothing to gain (e.g. an OBJ-only scene)
         self._progs = {name: self._keep(load_program(ctx, name)) for name in ("floor", "shadow", "overlay")}
-        self._progs["body"] = self._keep(self._body_program())
+        # the body program's variants, compiled when first drawn: keyed by (rigid, selection), the
+        # vertex work a frame does not need left out at compile time (llvmpipe runs both sides of a
+        # branch); their vertex arrays over the instance buffers of _allocate, and per variant the
+        # view and lights last written into it
+        self._body_progs: dict[tuple[bool, bool], moderngl.Program] = {}
+        self._body_vaos: dict[tuple[bool, bool], list] = {}
+        self._body_seen: dict[tuple[bool, bool], tuple] = {}
+        self._body_suns = self._suns()
         self.mesh_buffers: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
         for m in self.meshes:
             vbo = self._keep(ctx.buffer(m.interleaved().tobytes() or b"\0" * 40))
@@ -232,6 +239,8 @@ class Renderer:
         self._root_pivot = np.zeros(3)
         if sk.n_joints and sk.joint_dofs[0, 0] >= 0:
             self._root_pivot = sk.centre[sk.joint_dofs[0, 0]].copy()
+        # (2, 4): the body's centre and its shadow's spot (the root pivot) in the root joint's frame
+        self._root_probe = np.array([[*self._centre_in_root, 1.0], [*self._root_pivot, 1.0]], dtype=np.float32)
         d0 = sk.joint_dofs[:, 0] if sk.n_joints else np.zeros(0, int)
         self._pivots = np.where((d0 >= 0)[:, None], sk.centre[np.maximum(d0, 0)] if sk.n_dofs else 0.0, 0.0)
         self._bone_child = np.flatnonzero(sk.parent >= 0)
@@ -240,6 +249,8 @@ class Renderer:
         self.view_proj = np.eye(4)  # the last frame's projection @ view (4, 4)
         self.levels: list[np.ndarray] = []  # the last frame's body ids at each level of detail
         self._view_key: tuple | None = None
+        self._vis_key: tuple | None = None
+        self._vis: tuple[list[np.ndarray], int] = ([], 0)
         self._light_key: object = None
         self._floor_layer: moderngl.Framebuffer | None = None
         self._floor_layer_rb: moderngl.Renderbuffer | None = None
@@ -282,8 +293,12 @@ class Renderer:
         self._radii = self.body_radius * scale
         R = P[:, :3, :3]
         self._rigid = self._rigid_skeleton and bool(np.allclose(np.einsum("nab,nac->nbc", R, R), np.eye(3), atol=1e-6))
+        # the translations added to a grid's world matrices each frame, in the staging's float32
+        self._offsets = np.ascontiguousarray(P[:, None, :3, 3], dtype=np.float32)
         if n != self.n_bodies:
             self._allocate(n)
+        glmath.columns_into(self._staging[:, self.n_joints], P)  # the fixed root frames: written once
+        self._vis_key = None
         lo = centres - self._radii[:, None]
         hi = centres + self._radii[:, None]
         self.bounds = (np.minimum(lo.min(0), [np.inf, self.floor_y, np.inf]), hi.max(0))
@@ -302,8 +317,9 @@ class Renderer:
         ctx = self.ctx
         old = [getattr(self, a, None) for a in ("_tex", "_shadow_buf", "_shadow_vao", "_ov_buf", "_ov_vao",
                                                   "_pt_buf", "_pt_vao")]
-        old += [o for pair in getattr(self, "_inst", []) for o in pair]
+        old += getattr(self, "_inst", [])
         self._drop(*old)
+        self._drop_body_vaos()
         self.n_bodies = n
         rows = math.ceil(n * self.slots * 4 / TEX_WIDTH)
         if rows > ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384):
@@ -314,16 +330,12 @@ class Renderer:
         self._tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self._tex.repeat_x = self._tex.repeat_y = False
         self._placed = np.zeros((n, self.n_joints, 4, 4), dtype=np.float64)
+        if len(getattr(self, "placement", ())) == n:
+            glmath.columns_into(self._staging[:, self.n_joints], self.placement)
+        self._probed = np.zeros((n, 2, 4), dtype=np.float32)  # each body's centre and shadow spot (x, y, z, 1)
         self._shadow_centres = np.zeros((n, 3), dtype=np.float32)
         self._root_centres = np.zeros((n, 3))
-        body = self._progs["body"]
-        self._inst = []
-        for vbo, ibo in self.mesh_buffers:
-            inst = self._keep(ctx.buffer(reserve=4 * n))
-            content = [(vbo, "3f 3f 3f 1i", "in_pos", "in_norm", "in_color", "in_joint"),
-                       (inst, "1i/i", "in_body")]
-            vao = self._keep(ctx.vertex_array(body, content, index_buffer=ibo, index_element_size=4))
-            self._inst.append((inst, vao))
+        self._inst = [self._keep(ctx.buffer(reserve=4 * n)) for _ in self.mesh_buffers]  # body ids a level
         self._inst_ids: list[bytes | None] = [None] * len(self._inst)
         self._shadow_buf = self._keep(ctx.buffer(reserve=12 * n))
         content = [(self._quad, "2f", "in_corner"), (self._shadow_buf, "3f/i", "in_centre")]
@@ -421,12 +433,20 @@ class Renderer:
         self._planes = rows
         self._focal_px = abs(proj[1, 1]) * h / 2  # pixels per unit of size over clip w
         self._view_key = key
-        for prog in ("body", "floor", "shadow", "overlay"):
+        for prog in ("floor", "shadow", "overlay"):
             self._progs[prog]["u_viewproj"].write(self._vp_gl)
 
     def _visible(self, centres: np.ndarray) -> tuple[list[np.ndarray], int]:
         """Body ids (int32) per level of detail, nearest first, and the number culled (bounding
         spheres against the frustum; the level from the sphere's projected size in pixels)."""
+        key = (self._view_key, centres.tobytes())
+        if key == self._vis_key:  # bodies animated in place under a still camera: the same answer
+            return self._vis
+        self._vis = self._visible_now(centres)
+        self._vis_key = key
+        return self._vis
+
+    def _visible_now(self, centres: np.ndarray) -> tuple[list[np.ndarray], int]:
         dist = centres @ self._planes[:, :3].T + self._planes[:, 3]
         # poses move limbs beyond the rest extent: cull with a margin
         visible = (dist > -1.5 * self._radii[:, None]).all(axis=1)
@@ -447,13 +467,12 @@ class Renderer:
         """Read the scene graph's lights again (after an edit); drawing uses what this found."""
         self._scene_lights = scene_lights(self.scene)[:4]
         self._light_key = None
-        if "body" in getattr(self, "_progs", {}) and self._suns() != self._body_suns:
-            # another kind of lights: the other variant of the body program, and its vertex arrays
-            self._drop(self._progs["body"])
-            self._progs["body"] = self._keep(self._body_program())
-            self._view_key = None
-            n, self.n_bodies = self.n_bodies, 0
-            self._allocate(n)
+        if hasattr(self, "_body_progs") and self._suns() != self._body_suns:
+            # another kind of lights: other variants of the body program (compiled when drawn)
+            self._drop_body_vaos()
+            self._drop(*self._body_progs.values())
+            self._body_progs = {}
+            self._body_suns = self._suns()
 
     def lights_changed(self) -> None:
         """The lights :meth:`refresh_lights` found changed their values (direction, colour,
@@ -468,12 +487,36 @@ class Renderer:
             return 2
         return len(lights) if all(L.light_type == "directionallight" for L, _ in lights) else None
 
-    def _body_program(self) -> moderngl.Program:
-        self._body_suns = self._suns()
-        defines: dict[str, object] = {"N_SUNS": self._body_suns} if self._body_suns else {}
-        if self.labels:
-            defines["LABELS"] = 1
-        return load_program(self.ctx, "body", defines=defines)
+    def _body_variant(self, key: tuple[bool, bool]) -> tuple[moderngl.Program, list]:
+        """The body program for ``key`` = (rigid, a joint selected) and its vertex array a level of
+        detail, compiled and made on first use."""
+        vaos = self._body_vaos.get(key)
+        if vaos is not None:
+            return self._body_progs[key], vaos
+        prog = self._body_progs.get(key)
+        if prog is None:
+            defines: dict[str, object] = {"N_SUNS": self._body_suns} if self._body_suns else {}
+            if key[0]:
+                defines["RIGID"] = 1
+            if key[1]:
+                defines["SELECT"] = 1
+            if self.labels:
+                defines["LABELS"] = 1
+            prog = self._body_progs[key] = self._keep(load_program(self.ctx, "body", defines=defines))
+            prog["u_mats"].value = 0
+        vaos = []
+        for (vbo, ibo), inst in zip(self.mesh_buffers, self._inst, strict=True):
+            content = [(vbo, "3f 3f 3f 1i", "in_pos", "in_norm", "in_color", "in_joint"), (inst, "1i/i", "in_body")]
+            vaos.append(self._keep(self.ctx.vertex_array(prog, content, index_buffer=ibo, index_element_size=4)))
+        self._body_vaos[key] = vaos
+        self._body_seen.pop(key, None)
+        return prog, vaos
+
+    def _drop_body_vaos(self) -> None:
+        for vaos in getattr(self, "_body_vaos", {}).values():
+            self._drop(*vaos)
+        self._body_vaos = {}
+        self._body_seen = {}
 
     def _light_values(self, azimuth: float) -> tuple:
         lights = self._scene_lights
@@ -548,18 +591,17 @@ class Renderer:
             glmath.columns_into(st[:, :J], world)
         elif self._place_translate:
             glmath.columns_into(st[:, :J], world)
-            st[:, :J, 3, :3] += P[:, None, :3, 3]  # column 3 is the translation
+            st[:, :J, 3, :3] += self._offsets  # column 3 is the translation
         else:
             glmath.columns_into(st[:, :J], np.matmul(P[:, None], world, out=self._placed))
-        glmath.columns_into(st[:, J], P)
-        self._tex.write(self._staging_flat)
+        self._tex.write(self._staging_flat)  # (slot J, the fixed root frame, is written by set_placement)
         if J:
-            root = st[:, 0]  # GL layout: root[c] is column c of the placed root matrix
-            R, t = np.swapaxes(root[:, :3, :3], 1, 2), root[:, 3, :3]
-            np.add(R @ self._centre_in_root, t, out=self._root_centres)
-            np.add(R @ self._root_pivot, t, out=self._shadow_centres, casting="same_kind")
+            # GL layout: st[:, 0, c] is column c of the placed root matrix M, so [p, 1] @ st[:, 0] is
+            # M @ [p, 1]: both points of every body in one call
+            np.matmul(self._root_probe, st[:, 0], out=self._probed)
+            self._root_centres[:] = self._probed[:, 0, :3]
             # to 0.1 mm: float noise in a still root's matrix must not count as a moved shadow
-            np.round(self._shadow_centres, 4, out=self._shadow_centres)
+            np.round(self._probed[:, 1, :3], 4, out=self._shadow_centres)
         else:
             self._root_centres[:] = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
             self._shadow_centres[:] = P[:, :3, 3]
@@ -629,7 +671,6 @@ class Renderer:
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         if self.labels:
             self._mask(fbo, True)
-            self._progs["body"]["u_depth_unit"].value = float(self.depth_unit)
         c, t = self._draw_bodies(levels)
         calls, tris = calls + c, tris + t
         if self.labels:
@@ -779,19 +820,29 @@ class Renderer:
         return 2 * self.n_bodies
 
     def _draw_bodies(self, levels) -> tuple[int, int]:
-        prog = self._progs["body"]
-        prog["u_mats"].value = 0
-        prog["u_slots"].value = self.slots
+        key = (self._rigid, self._selected >= 0)
+        if not any(len(ids) and mesh.n_triangles for mesh, ids in zip(self.meshes, levels, strict=True)):
+            return 0, 0
+        prog, vaos = self._body_variant(key)
+        if self._light_key is None:  # lights_changed() or refresh_lights(): every variant again
+            self._body_seen = {}
+            self._light_key = True
         lkey = (self._azimuth, id(self._scene_lights)) if not self._scene_lights else id(self._scene_lights)
-        if lkey != self._light_key:
+        seen = self._body_seen.get(key)
+        if seen is None or seen[0] != self._view_key:
+            prog["u_viewproj"].write(self._vp_gl)
+            prog["u_slots"].value = self.slots
+        if seen is None or seen[1] != lkey:
             self.set_light_uniforms(prog, self._azimuth)
-            self._light_key = lkey
-        prog["u_sel_joint"].value = self._selected
-        prog["u_sel_body"].value = int(self.selected_body)
-        prog["u_sel_color"].value = SELECT
-        prog["u_rigid"].value = self._rigid
+        self._body_seen[key] = (self._view_key, lkey)
+        if key[1]:
+            prog["u_sel_joint"].value = self._selected
+            prog["u_sel_body"].value = int(self.selected_body)
+            prog["u_sel_color"].value = SELECT
+        if self.labels:
+            prog["u_depth_unit"].value = float(self.depth_unit)
         calls = tris = 0
-        for k, ((inst, vao), mesh, ids) in enumerate(zip(self._inst, self.meshes, levels, strict=True)):
+        for k, (inst, vao, mesh, ids) in enumerate(zip(self._inst, vaos, self.meshes, levels, strict=True)):
             if len(ids) == 0 or mesh.n_triangles == 0:
                 continue
             b = ids.tobytes()
