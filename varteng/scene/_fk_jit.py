@@ -128,33 +128,43 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
             p = parent[j]
             if p >= 0:
                 _world(W[p * 12 * NB:(p + 1) * 12 * NB], M, n)
-        # write the block out: out (B, J · 16) holds the rows of the (B, J, 4, 4) result. Joint by
-        # joint, each body's 16 values are one cache line and the joint's rows stay in L1.
-        zero = one - one
-        for j in range(J):
-            base = j * 12 * NB
-            o = 16 * j
-            for i in range(n):
-                row = out[b0 + i]
-                for k in range(12):
-                    row[o + k] = W[base + k * NB + i]
-                if rows_set:
-                    continue
-                row[o + 12] = zero
-                row[o + 13] = zero
-                row[o + 14] = zero
-                row[o + 15] = one
+        _store(out, W, b0, n, J, one, rows_set)
 
 
 @_jit
 def _load(Q, pose, b0, n):
-    """The block's positions clipped to [0, 1], transposed into DOF rows of ``Q``."""
+    """The block's positions clipped to [0, 1], transposed into DOF rows of ``Q``: DOF by DOF,
+    so that the writes run along a row (body by body, the D rows written NB apart fall into a
+    few L1 sets and evict each other: about 40 % slower)."""
     D = pose.shape[1]
-    for i in range(n):
-        row = pose[b0 + i]
-        for d in range(D):
-            v = np.float64(row[d])
-            Q[d * NB + i] = min(max(v, 0.0), 1.0)
+    pb = pose[b0:b0 + n]
+    for d in range(D):
+        q = Q[d * NB:d * NB + n]
+        for i in range(n):
+            v = np.float64(pb[i, d])
+            q[i] = min(max(v, 0.0), 1.0)
+
+
+@_jit
+def _store(out, W, b0, n, J, one, rows_set):
+    """The block's world matrices from the joint rows of ``W`` (J · 12 · NB) into ``out`` (B, J ·
+    16), the rows of the (B, J, 4, 4) result. Joint by joint: each body's 16 values are one
+    cache line, and the joint's rows stay in L1. The indices are unsigned: a signed one would
+    be checked for wrap-around per element, which cost more than the copy itself."""
+    zero = one - one
+    for j in range(J):
+        base = np.uint64(j * 12 * NB)
+        o = np.uint64(16 * j)
+        for i in range(n):
+            r = np.uint64(b0 + i)
+            wi = base + np.uint64(i)
+            for k in range(12):
+                out[r, o + np.uint64(k)] = W[wi + np.uint64(k * NB)]
+            if not rows_set:
+                out[r, o + np.uint64(12)] = zero
+                out[r, o + np.uint64(13)] = zero
+                out[r, o + np.uint64(14)] = zero
+                out[r, o + np.uint64(15)] = one
 
 
 @_jit
