@@ -1,5 +1,6 @@
 """Rotation matrices, Euler angles and quaternions (x y z w, as glTF) in numpy; the quaternion
-product, conjugate, matrix and slerp are :mod:`varteng.runtime.root`'s.
+product, conjugate, matrix and slerp are :mod:`varteng.runtime.root`'s, the quaternion of a
+matrix :mod:`varteng.scene.dualquat`'s.
 
 An Euler *order* is a string of three distinct axes, ``"XYZ"``: the rotation is
 ``R_X(a) @ R_Y(b) @ R_Z(c)`` for column vectors (intrinsic: the first axis is the outermost), the
@@ -14,39 +15,13 @@ import itertools
 import numpy as np
 
 from ...runtime.root import quat_conj, quat_mul, quat_to_matrix, slerp
+from ...scene.dualquat import matrix_to_quat
 
-__all__ = ["ORDERS", "angle_between", "axis_matrix", "best_order", "euler_to_matrix", "lock_measure",
-           "matrix_to_euler", "matrix_to_quat", "quat_conj", "quat_mul", "quat_to_matrix", "slerp"]
+__all__ = ["ORDERS", "angle_between", "axis_matrix", "euler_to_matrix", "euler_to_quat", "lock_measure",
+           "matrix_to_euler", "matrix_to_quat", "order_axes", "quat_conj", "quat_mul", "quat_to_matrix", "slerp"]
 
 ORDERS = tuple("".join(p) for p in itertools.permutations("XYZ"))  # "XYZ" first: the default
 AXES = {"X": 0, "Y": 1, "Z": 2}
-
-
-def matrix_to_quat(m: np.ndarray) -> np.ndarray:
-    """Unit quaternions (..., 4) (x, y, z, w; w >= 0) of rotation matrices (..., 3, 3)."""
-    m = np.asarray(m, dtype=np.float64)
-    tr = m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]
-    # the four candidates (4 q_i^2 = ...); take the largest for stability
-    cand = np.stack([1 + 2 * m[..., 0, 0] - tr, 1 + 2 * m[..., 1, 1] - tr, 1 + 2 * m[..., 2, 2] - tr, 1 + tr], -1)
-    k = np.argmax(cand, axis=-1)
-    q = np.empty(m.shape[:-2] + (4,))
-    s = np.sqrt(np.maximum(np.take_along_axis(cand, k[..., None], -1)[..., 0], 1e-300)) * 2  # 4 |q_k|
-    d = {  # off-diagonal combinations
-        "x": m[..., 2, 1] - m[..., 1, 2], "y": m[..., 0, 2] - m[..., 2, 0], "z": m[..., 1, 0] - m[..., 0, 1],
-        "xy": m[..., 0, 1] + m[..., 1, 0], "xz": m[..., 0, 2] + m[..., 2, 0], "yz": m[..., 1, 2] + m[..., 2, 1],
-    }
-    rows = [
-        (s / 4, d["xy"] / s, d["xz"] / s, d["x"] / s),
-        (d["xy"] / s, s / 4, d["yz"] / s, d["y"] / s),
-        (d["xz"] / s, d["yz"] / s, s / 4, d["z"] / s),
-        (d["x"] / s, d["y"] / s, d["z"] / s, s / 4),
-    ]
-    for i, r in enumerate(rows):
-        sel = k == i
-        if sel.any():
-            q[sel] = np.stack([c[sel] if np.ndim(c) else c for c in r], -1)
-    q *= np.where(q[..., 3:] < 0, -1.0, 1.0)
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
 def axis_matrix(axis: int, angle: np.ndarray) -> np.ndarray:
@@ -65,6 +40,34 @@ def euler_to_matrix(angles: np.ndarray, order: str) -> np.ndarray:
     m = axis_matrix(AXES[order[0]], a[..., 0])
     m = m @ axis_matrix(AXES[order[1]], a[..., 1])
     return m @ axis_matrix(AXES[order[2]], a[..., 2])
+
+
+def order_axes(orders: list[str] | tuple[str, ...]) -> np.ndarray:
+    """Axis indices (len(orders), 3) (0 = X, 1 = Y, 2 = Z) of Euler orders ``["XYZ", ...]``."""
+    return np.array([[AXES[c] for c in o] for o in orders], dtype=np.int64).reshape(len(orders), 3)
+
+
+def euler_to_quat(angles: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """Unit quaternions (..., 4) of ``R_a(angles[..., 0]) @ R_b(angles[..., 1]) @ R_c(angles[..., 2])``,
+    the rotation :func:`euler_to_matrix` gives, for axis indices ``axes`` (..., 3) ("abc", from
+    :func:`order_axes`) broadcast against the leading dimensions of ``angles`` (..., 3) radians:
+    one call covers joints of different orders.
+
+    With half-angle cosines and sines ``c``, ``s`` and ``p = +1`` for an even order (XYZ, YZX,
+    ZXY), -1 for an odd one, the product ``q_a q_b q_c`` is ``w = c_a c_b c_c - p s_a s_b s_c`` and
+    on axes a, b, c: ``s_a c_b c_c + p c_a s_b s_c``, ``c_a s_b c_c - p s_a c_b s_c``,
+    ``c_a c_b s_c + p s_a s_b c_c``."""
+    h = 0.5 * np.asarray(angles, dtype=np.float64)
+    s, c = np.sin(h), np.cos(h)
+    sa, sb, sc = s[..., 0], s[..., 1], s[..., 2]
+    ca, cb, cc = c[..., 0], c[..., 1], c[..., 2]
+    ax = np.asarray(axes)
+    p = np.where((ax[..., 1] - ax[..., 0]) % 3 == 1, 1.0, -1.0)
+    cbcc, sbsc, sbcc, cbsc = cb * cc, sb * sc, sb * cc, cb * sc
+    comp = (sa * cbcc + p * ca * sbsc, ca * sbcc - p * sa * cbsc, ca * cbsc + p * sa * sbcc)  # on a, b, c
+    a0, a1 = ax[..., 0], ax[..., 1]
+    xyz = [np.where(a0 == i, comp[0], np.where(a1 == i, comp[1], comp[2])) for i in range(3)]
+    return np.stack(xyz + [ca * cbcc - p * sa * sbsc], axis=-1)
 
 
 def _parity(order: str) -> float:
@@ -93,16 +96,6 @@ def lock_measure(m: np.ndarray, order: str) -> np.ndarray:
     """``|sin b|`` of the middle angle of rotations ``m`` (..., 3, 3) in ``order``: 1 is gimbal lock."""
     i, k = AXES[order[0]], AXES[order[2]]
     return np.abs(m[..., i, k])
-
-
-def best_order(m: np.ndarray) -> str:
-    """The Euler order whose middle angle stays farthest from ±90° over rotations ``m`` (n, 3, 3)
-    (ties go to the earlier of :data:`ORDERS`, so a joint without motion gets ``"XYZ"``)."""
-    if len(m) == 0:
-        return ORDERS[0]
-    worst = [float(lock_measure(m, o).max()) for o in ORDERS]
-    best = min(worst)
-    return next(o for o, w in zip(ORDERS, worst, strict=True) if w <= best + 1e-9)
 
 
 def angle_between(r0: np.ndarray, r1: np.ndarray) -> np.ndarray:
