@@ -1,7 +1,8 @@
 """Motion capture (issue 14): a CMU-size BVH — 3,000 frames at 120 fps on the 31-joint CMU
 skeleton, the humanoid's walk in a T-pose capture made by :mod:`varteng.interop.synth` — loaded
 (scene + keyframe action), retargeted onto the humanoid (with the default 5 mm reduction), and
-reduced on its own skeleton at 1 cm; with the key counts before and after."""
+reduced on its own skeleton at 1 cm (through the numba search, and through its numpy reference
+side by side); with the key counts before and after."""
 
 from __future__ import annotations
 
@@ -49,3 +50,10 @@ def run(sec: Section) -> None:
                 measure(lambda: reduce_action(scene, act, 0.01), runs, warmup=1), 1.0, target="<= 1",
                 note=f"keys {red.keys_before} -> {red.keys_after}, max error {red.max_error * 1e3:.2f} mm",
                 keys_before=red.keys_before, keys_after=red.keys_after)
+        # the same through the numpy error check (the JIT's tested reference), side by side
+        ref = reduce_action(scene, act, 0.01, jit=False)
+        same = "the same keys" if ref.action == red.action else "OTHER keys"
+        sec.add("capture.reduce.numpy", "the same, numpy error check (the reference)", "s",
+                measure(lambda: reduce_action(scene, act, 0.01, jit=False), sec.runs(3, 1), warmup=0), 1.0,
+                note=f"{same}: keys {ref.keys_before} -> {ref.keys_after}, max error {ref.max_error * 1e3:.2f} mm",
+                keys_before=ref.keys_before, keys_after=ref.keys_after)

@@ -429,16 +429,18 @@ def _check_lengths(b: Bvh, scale: float) -> None:
 def joint_offsets(b: Bvh, scale: float = 1.0) -> np.ndarray:
     """Each joint's rest offset (joints, 3) in metres: the root's ``OFFSET``; a non-root joint's
     translation at the first frame (its offset, with position channels in place)."""
-    tr = b.translations(scale)
-    off = tr[0].copy()
-    off[0] = b.joints[0].offset * scale
-    for j, jt in enumerate(b.joints[1:], start=1):
-        if jt.positions:
-            spread = np.abs(tr[:, j, :] - tr[0, j, :]).max()
-            if spread > 1e-9 * max(1.0, float(np.abs(tr[0, j, :]).max())):
-                warnings.warn(f"{b.path}:{jt.line}: the position channels of joint '{jt.name}' change over "
-                              f"the file (by up to {spread:g}); V-ART's joints only rotate, so the first "
-                              f"frame's offset is used", stacklevel=3)
+    off = np.array([jt.offset for jt in b.joints], dtype=np.float64).reshape(-1, 3)
+    moving = [(j, jt, jt.positions) for j, jt in enumerate(b.joints) if j and jt.positions]
+    for j, _, pos in moving:  # the first frame's translation: position channels in place
+        for col, ax in pos:
+            off[j, ax] = b.motion[0, col]
+    off *= scale
+    for j, jt, pos in moving:
+        spread = np.abs(b.motion[:, [c for c, _ in pos]] * scale - off[j, [a for _, a in pos]]).max()
+        if spread > 1e-9 * max(1.0, float(np.abs(off[j]).max())):
+            warnings.warn(f"{b.path}:{jt.line}: the position channels of joint '{jt.name}' change over "
+                          f"the file (by up to {spread:g}); V-ART's joints only rotate, so the first "
+                          f"frame's offset is used", stacklevel=3)
     return off
 
 
@@ -448,16 +450,19 @@ _BONE = (190.0, 190.0, 200.0)
 _BALL = (230.0, 170.0, 90.0)
 
 
-def _rot_z_to(v: np.ndarray) -> tuple[float, ...]:
-    """V-ART ``matrix`` values (column-major) of a rotation taking +Z onto the direction ``v``."""
-    z = v / np.linalg.norm(v)
-    a = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(a, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2] = x, y, z
-    return tuple(float(c) for c in m.T.reshape(-1))
+def _rot_z_to(v: tuple[float, float, float], h: float) -> tuple[float, ...]:
+    """V-ART ``matrix`` values (column-major) of a rotation taking +Z onto the direction ``v`` of
+    length ``h`` > 0 (plain floats: a skeleton has dozens of bones, numpy's per-call cost is most
+    of a small vector's work)."""
+    z0, z1, z2 = v[0] / h, v[1] / h, v[2] / h
+    if abs(z0) < 0.9:  # x = (1, 0, 0) × z
+        x0, x1, x2 = 0.0, -z2, z1
+    else:  # x = (0, 1, 0) × z
+        x0, x1, x2 = z2, 0.0, -z0
+    n = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+    x0, x1, x2 = x0 / n, x1 / n, x2 / n
+    y0, y1, y2 = z1 * x2 - z2 * x1, z2 * x0 - z0 * x2, z0 * x1 - z1 * x0
+    return (x0, x1, x2, 0.0, y0, y1, y2, 0.0, z0, z1, z2, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
 def dof_joints(jt: BvhJoint) -> list[tuple[str, list[int]]]:
@@ -478,20 +483,22 @@ def build_scene(b: Bvh, scale: float = 1.0):
     for j, jt in enumerate(b.joints):
         if jt.parent >= 0:
             children[jt.parent].append(j)
-    lengths = [float(np.linalg.norm(off[j])) for j in range(1, len(b.joints))]
-    lengths += [float(np.linalg.norm(e)) * scale for jt in b.joints for e in jt.ends]
+    ends = [e for jt in b.joints for e in jt.ends]
+    lengths = np.linalg.norm(off[1:], axis=1).tolist()
+    lengths += (np.linalg.norm(np.reshape(ends, (-1, 3)), axis=1) * scale).tolist()
     typical = float(np.median([x for x in lengths if x > 0])) if any(x > 0 for x in lengths) else scale
     names = {n for jt in b.joints for n, _ in dof_joints(jt)}
     if len(names) != sum(len(dof_joints(jt)) for jt in b.joints):
         raise FileFormatError("a joint's continuation name NAME.2 is taken by another joint", b.path)
 
     def bone(v: np.ndarray) -> list:
-        h = float(np.linalg.norm(v))
+        x, y, z = v.tolist()
+        h = math.sqrt(x * x + y * y + z * z)
         if h <= 1e-12:
             return []
         r = min(0.08 * typical, 0.15 * h)
         cyl = Cylinder(description="bone", radius=r, height=h, material=Material(*_BONE))
-        return [Transform(description="bone", op="matrix", values=_rot_z_to(v), children=[cyl])]
+        return [Transform(description="bone", op="matrix", values=_rot_z_to((x, y, z), h), children=[cyl])]
 
     nodes: list = [None] * len(b.joints)
     for j in range(len(b.joints) - 1, -1, -1):  # children first: each node is built once, no recursion
@@ -542,8 +549,13 @@ def motion_angles(b: Bvh) -> np.ndarray:
 
 def root_motion(b: Bvh, scale: float = 1.0) -> np.ndarray:
     """The root's translation per frame relative to its offset, (frames, 3) metres."""
-    tr = b.translations(scale)
-    return tr[:, 0, :] - b.joints[0].offset * scale
+    root = b.joints[0]
+    out = np.empty((b.frames, 3))
+    out[:] = root.offset
+    for col, ax in root.positions:
+        out[:, ax] = b.motion[:, col]
+    out *= scale
+    return out - root.offset * scale
 
 
 def _check_scene(b: Bvh, scene) -> None:

@@ -98,7 +98,11 @@ class _Problem:
         self.rp = dense.root[cand][:, :3, 3]
         from scipy.spatial.transform import Rotation
 
-        q = Rotation.from_matrix(dense.root[cand][:, :3, :3]).as_quat()
+        rot = dense.root[cand][:, :3, :3]
+        if (rot == np.eye(3)).all():  # a root that only moves (a BVH capture's): no rotation to convert
+            q = np.tile([0.0, 0.0, 0.0, 1.0], (rot.shape[0], 1))
+        else:
+            q = Rotation.from_matrix(rot).as_quat()
         # each quaternion on the side of the previous (as flipped): the flips multiply along
         flip = np.cumprod(np.where((q[1:] * q[:-1]).sum(axis=1) < 0, -1.0, 1.0))
         q[1:] *= flip[:, None]
