@@ -1,23 +1,28 @@
 """Labelled dataset rendering (``varteng.dataset``): 640×480, one humanoid walking, every label
-(RGB, id + depth pass, keypoints with visibility, three PNGs and the JSON record a frame).
+(RGB, id + depth target, keypoints with visibility, three PNGs and the JSON record a frame).
 
-- one worker: frames/s of the whole frame (render + labels + files), in this process, and the
-  cost of each stage (pose, the one draw of image and labels + the image's read-back, the
-  labels' read-back, keypoints and record, PNG encoding and writing);
+- one worker: frames/s of the whole frame (render + labels + files), in this process, and its CPU
+  time a frame (every thread: the PNG writers' and llvmpipe's rasteriser threads' included);
+- the cost of each pass, one after another in this thread: CPU time (the figure the load moves
+  least; the rasteriser threads' time during the draw has a row of its own), wall time in the note;
 - local processes: steady frames/s with 1 and 2 workers (the start-up of the workers, a spawn
-  and an EGL context each, left out: the rate from a quarter of the frames done to the end);
-- Ray: the same with 2 actors on a local ``ray.init(num_cpus=2)``, as the per-frame overhead
-  over the local processes at the same worker count.
+  and an EGL context each, left out: the rate from a quarter of the frames done to the end) and
+  the workers' CPU time a frame (from /proc: Linux);
+- Ray: the same with 1 and 2 actors on a local ``ray.init(num_cpus=2)``, each run right after the
+  local run of the same worker count, as the per-frame overhead over it.
 
-The machine's load moves every figure here (the header's load average); two workers can only
-beat one by 1.7× when both cores are free.
+The machine's load moves every figure here: each throughput row notes the 1-minute load average
+at its end; two workers can only beat one by 1.7× when both cores are free.
 """
 
 from __future__ import annotations
 
+import os
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 from .harness import Section, summarise
 
@@ -33,6 +38,19 @@ SPEC = {
     "sampling": {"duration": 60.0},
 }
 
+STAGES = {
+    "setup": "frame set-up (draws from the seed)",
+    "pose": "pose (players + FK)",
+    "rgb": "one draw, image + labels (2 targets); image read-back",
+    "raster": "  llvmpipe's rasteriser threads during that draw",
+    "labels": "labels (ids + depth, 16-bit) read-back",
+    "keypoints": "keypoints, visibility, boxes, record",
+    "png_rgb": "PNG: RGB",
+    "png_depth": "PNG: depth (16-bit)",
+    "png_mask": "PNG: mask (8-bit: the ids fit)",
+    "json": "JSON record",
+}
+
 
 def _spec(frames: int, shard_frames: int):
     from varteng.dataset import parse_spec
@@ -40,7 +58,29 @@ def _spec(frames: int, shard_frames: int):
     return parse_spec({**SPEC, "frames": frames, "shard_frames": shard_frames})
 
 
+def _load() -> str:
+    try:
+        return f"load {os.getloadavg()[0]:.1f}"
+    except OSError:
+        return ""
+
+
+def _proc_cpu(pids: list[int]) -> float:
+    """Seconds of CPU time (user + system, every thread) the processes ``pids`` have used so far
+    (Linux's /proc; 0 where it is missing)."""
+    total = 0.0
+    tick = os.sysconf("SC_CLK_TCK")
+    for pid in pids:
+        try:
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        total += (int(fields[11]) + int(fields[12])) / tick
+    return total
+
+
 def _inline(sec: Section, frames: int) -> None:
+    """Each pass of a frame one after another in this thread: CPU and wall time."""
     from varteng.dataset import png
     from varteng.dataset.draws import frame_setup
     from varteng.dataset.frames import FrameRenderer
@@ -48,47 +88,56 @@ def _inline(sec: Section, frames: int) -> None:
 
     spec = _spec(frames, frames)
     r = FrameRenderer(spec)
-    stages: dict[str, list[float]] = {k: [] for k in ("pose", "rgb", "labels", "keypoints", "png_rgb", "png_depth",
-                                                       "png_mask", "json")}
-    total = []
+    cpu: dict[str, list[float]] = {k: [] for k in STAGES}
+    wall: dict[str, list[float]] = {k: [] for k in STAGES}
+    total, total_cpu = [], []
     with tempfile.TemporaryDirectory() as d:
         folder = Path(d)
         for i in range(-3, frames):  # three warm-up frames
-            t0 = time.perf_counter()
-            f = r.render(frame_setup(spec, max(i, 0)))
-            t1 = time.perf_counter()
-            (folder / "a.png").write_bytes(png.encode(f.rgb))
-            t2 = time.perf_counter()
-            (folder / "a.depth.png").write_bytes(png.encode(f.depth))
-            t3 = time.perf_counter()
-            (folder / "a.mask.png").write_bytes(png.encode(f.mask))
-            t4 = time.perf_counter()
+            c0, w0, p0 = time.thread_time(), time.perf_counter(), time.process_time()
+            setup = frame_setup(spec, max(i, 0))
+            c1, w1, p1 = time.thread_time(), time.perf_counter(), time.process_time()
+            f = r.render(setup)
+            c2, w2, p2 = time.thread_time(), time.perf_counter(), time.process_time()
+            stamps = [(c2, w2)]
+            mask = f.mask.astype(np.uint8) if f.mask_bits == 8 else f.mask
+            for suffix, image in ((".png", f.rgb), (".depth.png", f.depth), (".mask.png", mask)):
+                (folder / f"a{suffix}").write_bytes(png.encode(image))
+                stamps.append((time.thread_time(), time.perf_counter()))
             dumps(f.label)
-            t5 = time.perf_counter()
+            stamps.append((time.thread_time(), time.perf_counter()))
             if i < 0:
                 continue
+            cpu["setup"].append(c1 - c0)
+            wall["setup"].append(w1 - w0)
+            # the render call's passes (its own timings); the rasteriser threads' CPU time is the
+            # process's during the call beyond this thread's (nothing else runs meanwhile)
             for k, v in r.timings.items():
-                stages[k].append(v)
-            stages["png_rgb"].append(t2 - t1)
-            stages["png_depth"].append(t3 - t2)
-            stages["png_mask"].append(t4 - t3)
-            stages["json"].append(t5 - t4)
-            total.append(t5 - t0)
+                wall[k].append(v)
+                cpu[k].append(r.cpu_timings[k])
+            cpu["raster"].append(max(p2 - p1 - (c2 - c1), 0.0))
+            wall["raster"].append(0.0)
+            steps = zip(stamps, stamps[1:], strict=False)
+            for k, (a, b) in zip(("png_rgb", "png_depth", "png_mask", "json"), steps, strict=True):
+                cpu[k].append(b[0] - a[0])
+                wall[k].append(b[1] - a[1])
+            total.append(stamps[-1][1] - w0)
+            total_cpu.append(time.process_time() - p0)
     r.release()
     seq = summarise([1.0 / t for t in total])
-    f = sec.add("dataset.sequential.fps", "one worker, stages one after another: frames/s", "fps", value=seq.median)
+    f = sec.add("dataset.sequential.fps", "one worker, the passes one after another in one thread: frames/s",
+                "fps", value=seq.median, note=_load())
     f.min, f.max, f.runs = seq.min, seq.max, seq.runs
-    labels = {"pose": "pose (players + FK)", "rgb": "one draw, image + labels (2 targets); image read-back",
-              "labels": "labels (ids + depth) read-back", "keypoints": "keypoints, visibility, record",
-              "png_rgb": "PNG: RGB", "png_depth": "PNG: depth (16-bit)", "png_mask": "PNG: mask (16-bit)",
-              "json": "JSON record"}
-    for k, v in stages.items():
-        sec.add(f"dataset.stage.{k}", f"  per frame: {labels[k]}", "ms", summarise(v), scale=1e3)
+    sec.add("dataset.sequential.cpu", "  their CPU time a frame, all threads", "ms", summarise(total_cpu), scale=1e3)
+    for k, label in STAGES.items():
+        note = "" if k == "raster" else f"wall {summarise(wall[k]).median * 1e3:.2f} ms"
+        sec.add(f"dataset.stage.{k}", f"  CPU a frame: {label}", "ms", summarise(cpu[k]), scale=1e3, note=note)
 
 
 def _rate(events: list[tuple[float, int, float]], total: int) -> tuple[float, float]:
     """Frames/s from a quarter of ``total`` frames done to the end (start-up left out), and the
-    seconds of this process's CPU time (all its threads) a frame over the same frames."""
+    seconds of CPU time a frame over the same frames (each event's third item: this process's,
+    or the workers' for local processes)."""
     done, start = 0, None
     t_end, c_end = events[-1][0], events[-1][2]
     for t, n, c in events:
@@ -99,14 +148,16 @@ def _rate(events: list[tuple[float, int, float]], total: int) -> tuple[float, fl
     return (total - d0) / max(t_end - t0, 1e-9), (c_end - c0) / max(total - d0, 1)
 
 
-def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> tuple[float, float]:
+def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> tuple[float, float, str]:
+    """(steady frames/s, CPU seconds a frame, the load at the end) of one backend's run."""
     from varteng.dataset.backends import run_inline, run_processes, run_ray
 
     spec = _spec(frames, shard_frames)
     events: list[tuple[float, int, float]] = []
+    pids: list[int] = []
 
     def progress(n: int) -> None:
-        events.append((time.perf_counter(), n, time.process_time()))
+        events.append((time.perf_counter(), n, _proc_cpu(pids) if kind == "local" else time.process_time()))
 
     with tempfile.TemporaryDirectory() as d:
         shards = list(range(spec.n_shards))
@@ -115,8 +166,9 @@ def _backend(kind: str, workers: int, frames: int, shard_frames: int) -> tuple[f
         elif kind == "inline":
             run_inline(spec, Path(d), shards, progress)
         else:
-            run_processes(spec, Path(d), shards, workers, progress)
-    return _rate(events, spec.frames)
+            run_processes(spec, Path(d), shards, workers, progress, on_start=pids.extend)
+    fps, cpu = _rate(events, spec.frames)
+    return fps, cpu, _load()
 
 
 def run(sec: Section) -> None:
@@ -130,32 +182,61 @@ def run(sec: Section) -> None:
                     target=f">= {TARGET_FPS:g}")
         return
     frames, shard = sec.runs(240, 96), sec.runs(24, 12)
-    inline, cpu = _backend("inline", 1, frames, shard)
+    inline, cpu, load = _backend("inline", 1, frames, shard)
     sec.add("dataset.inline.fps", "one worker (this process, PNGs written by 2 threads): frames/s, all labels",
-            "fps", value=inline, target=f">= {TARGET_FPS:g}")
+            "fps", value=inline, target=f">= {TARGET_FPS:g}", note=load)
     sec.add("dataset.inline.cpu", "  its CPU time a frame, all threads (2 free cores: up to 2000 / this fps)", "ms",
             value=cpu * 1e3, note="steadier than frames/s on a busy machine")
     _inline(sec, sec.runs(60, 24))
-    one = _backend("local", 1, frames, shard)[0]
-    two = _backend("local", 2, frames, shard)[0]
-    sec.add("dataset.local.1.fps", "local processes, 1 worker: steady frames/s", "fps", value=one)
-    sec.add("dataset.local.2.fps", "local processes, 2 workers: steady frames/s", "fps", value=two)
-    sec.add("dataset.local.speedup", "2 workers / 1 worker (needs both cores free)", "x", value=two / one,
-            target=">= 1.7")
+    _pairs(sec, frames, shard, sec.runs(2, 1))
+
+
+def _pairs(sec: Section, frames: int, shard: int, repeats: int) -> None:
+    """Local processes and Ray with 1 and 2 workers, in turn ``repeats`` times (local 1, Ray 1,
+    local 2, Ray 2, ...), so that each ratio compares runs made side by side; the ratios are the
+    medians of each round's."""
     try:
         import ray
     except ImportError:
-        sec.missing("dataset.ray.overhead", "Ray overhead per frame vs local processes (2 workers)", "%",
-                    "Ray is not installed (pip install 'varteng[ray]')", target="<= 10")
-        return
-    started = not ray.is_initialized()
+        ray = None
+    kinds = ("local", "ray") if ray is not None else ("local",)
+    runs: dict[tuple[str, int], list[tuple[float, float, str]]] = {(k, n): [] for k in kinds for n in (1, 2)}
+    started = ray is not None and not ray.is_initialized()
     if started:
         ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
-        r2 = _backend("ray", 2, frames, shard)[0]
+        for _ in range(repeats):
+            for n in (1, 2):
+                for kind in kinds:
+                    runs[kind, n].append(_backend(kind, n, frames, shard))
     finally:
         if started:
             ray.shutdown()
-    sec.add("dataset.ray.2.fps", "Ray, 2 actors: steady frames/s", "fps", value=r2)
-    sec.add("dataset.ray.overhead", "Ray overhead per frame vs local processes (2 workers)", "%",
-            value=(two / r2 - 1.0) * 100.0, target="<= 10")
+
+    def fig(key: str, label: str, unit: str, values: list[float], **kw):
+        st = summarise(values)
+        f = sec.add(key, label, unit, value=st.median, **kw)
+        f.min, f.max, f.runs = st.min, st.max, st.runs
+        return f
+
+    def loads(kind: str, n: int) -> str:
+        return ", ".join(r[2] for r in runs[kind, n])
+
+    for n in (1, 2):
+        s = "s" if n > 1 else ""
+        local = runs["local", n]
+        fig(f"dataset.local.{n}.fps", f"local processes, {n} worker{s}: steady frames/s", "fps",
+            [r[0] for r in local], note=loads("local", n))
+        fig(f"dataset.local.{n}.cpu", f"  the worker{s}' CPU time a frame, all threads", "ms",
+            [r[1] * 1e3 for r in local])
+        if ray is None:
+            continue
+        fig(f"dataset.ray.{n}.fps", f"Ray, {n} actor{s}, each run right after a local one: steady frames/s", "fps",
+            [r[0] for r in runs["ray", n]], note=loads("ray", n))
+        fig(f"dataset.ray.{n}.overhead", f"  Ray overhead per frame vs local processes ({n} worker{s})", "%",
+            [(a[0] / b[0] - 1.0) * 100.0 for a, b in zip(local, runs["ray", n], strict=True)], target="<= 10")
+    fig("dataset.local.speedup", "2 workers / 1 worker, local processes (needs both cores free)", "x",
+        [b[0] / a[0] for a, b in zip(runs["local", 1], runs["local", 2], strict=True)], target=">= 1.7")
+    if ray is None:
+        sec.missing("dataset.ray.overhead", "Ray overhead per frame vs local processes", "%",
+                    "Ray is not installed (pip install 'varteng[ray]')", target="<= 10")

@@ -213,6 +213,7 @@ class FrameRenderer:
         self.mask_bits = self.library.mask_bits
         self._views: dict[int, tuple] = {}
         self.timings: dict[str, float] = {}
+        self.cpu_timings: dict[str, float] = {}
 
     def _view(self, i: int):
         got = self._views.get(i)
@@ -267,12 +268,13 @@ class FrameRenderer:
         """Draw ``setup`` and compute its labels. :attr:`timings` then holds the seconds of each
         stage of this frame: ``pose`` (players, FK), ``rgb`` (the one draw of image and labels,
         and the image's read-back), ``labels`` (the id + depth target's read-back), ``keypoints``
-        (projection, visibility, the label record)."""
+        (projection, visibility, the label record); :attr:`cpu_timings` the CPU seconds of this
+        thread in the same stages (llvmpipe rasterises on threads of its own)."""
         from ..render import OrbitCamera
         from ..render.labels import fovy_for_focal
 
-        pc = time.perf_counter
-        t0 = pc()
+        pc, tc = time.perf_counter, time.thread_time
+        t0, c0 = pc(), tc()
         spec, info = self.spec, self.library.scenes[setup.scene]
         r, key, fill = self._view(setup.scene)
         sk = info.scene.skeleton
@@ -280,7 +282,7 @@ class FrameRenderer:
         cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
                           elevation=setup.elevation, distance=setup.distance,
                           fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
-        t1 = pc()
+        t1, c1 = pc(), tc()
         self._light(setup, key, fill)
         r.lights_changed()  # the same two lights, new values
         r.background = setup.background
@@ -292,16 +294,17 @@ class FrameRenderer:
         # RGB: Mesa's conversion from RGBA costs ~0.5 ms here, where taking 3 of 4 channels in the
         # PNG encoder costs ~2 ms (a copy 3 bytes at a time)
         rgb = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
-        t2 = pc()
+        t2, c2 = pc(), tc()
         # the ids and depths as the 16-bit values the PNGs hold (no conversion), top row first
         lab = np.frombuffer(fbo.read(components=2, dtype="u2", attachment=1), np.uint16).reshape(h, w, 2)[::-1]
         ids, depth = lab[..., 0], lab[..., 1]
         placed = np.matmul(P[:, None], world)
-        t3 = pc()
+        t3, c3 = pc(), tc()
         label = self._label(setup, sk, info, cam, P, placed, ids, depth, records)
         frame = Frame(rgb, depth, ids, label, self.mask_bits)
-        t4 = pc()
+        t4, c4 = pc(), tc()
         self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
+        self.cpu_timings = {"pose": c1 - c0, "rgb": c2 - c1, "labels": c3 - c2, "keypoints": c4 - c3}
         return frame
 
     @staticmethod
@@ -359,21 +362,30 @@ class FrameRenderer:
 
 
 def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
-    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count."""
+    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count. One
+    whole-image pass (a row maximum) finds the rows any body covers; the rest looks only at that
+    band, then at the box of all bodies."""
+    empty = ([0, 0, 0, 0], 0)
+    ys = np.flatnonzero(ids.max(1))
+    if len(ys) == 0:
+        return [empty] * n
+    band = ids[ys[0]:ys[-1] + 1]
+    xs = np.flatnonzero(band.max(0))
+    x0, y0 = int(xs[0]), int(ys[0])
+    crop = band[:, x0:int(xs[-1]) + 1]
     if n == 1:
-        masks = [ids > 0]
-    else:
-        lut = np.full(n * slots + 1, -1, np.int16)
-        lut[1:] = np.repeat(np.arange(n, dtype=np.int16), slots)
-        body = lut[ids]
-        masks = [body == b for b in range(n)]
+        return [([x0, y0, crop.shape[1], crop.shape[0]], int(np.count_nonzero(crop)))]
+    lut = np.full(n * slots + 1, -1, np.int16)
+    lut[1:] = np.repeat(np.arange(n, dtype=np.int16), slots)
+    body = lut[crop]
     out = []
-    for m in masks:
+    for b in range(n):
+        m = body == b
         ys, xs = np.flatnonzero(m.any(1)), np.flatnonzero(m.any(0))
         if len(ys) == 0:
-            out.append(([0, 0, 0, 0], 0))
+            out.append(empty)
             continue
-        out.append(([int(xs[0]), int(ys[0]), int(xs[-1] - xs[0] + 1), int(ys[-1] - ys[0] + 1)],
+        out.append(([x0 + int(xs[0]), y0 + int(ys[0]), int(xs[-1] - xs[0] + 1), int(ys[-1] - ys[0] + 1)],
                     int(np.count_nonzero(m[ys[0]:ys[-1] + 1, xs[0]:xs[-1] + 1]))))
     return out
 
