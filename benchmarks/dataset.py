@@ -227,7 +227,8 @@ def _pairs(sec: Section, frames: int, shard: int, repeats: int) -> None:
         local = runs["local", n]
         fig(f"dataset.local.{n}.fps", f"local processes, {n} worker{s}: steady frames/s", "fps",
             [r[0] for r in local], note=loads("local", n))
-        fig(f"dataset.local.{n}.cpu", f"  the worker{s}' CPU time a frame, all threads", "ms",
+        owner = "workers'" if n > 1 else "worker's"
+        fig(f"dataset.local.{n}.cpu", f"  the {owner} CPU time a frame, all threads", "ms",
             [r[1] * 1e3 for r in local])
         if ray is None:
             continue
