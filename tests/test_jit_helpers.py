@@ -16,7 +16,7 @@ def _sincos_all(x, short):
     c = np.empty_like(x)
     s = np.empty_like(x)
     for i in range(x.size):
-        c[i], s[i] = H.sincos_short(x[i]) if short else H.sincos(x[i])
+        c[i], s[i] = H.sincos_f32(x[i]) if short else H.sincos(x[i])
     return c, s
 
 
@@ -73,9 +73,13 @@ def test_sincos_matches_libm():
     # the two-part reduction by π/2 loses about 1e-16 · |x|: negligible for joint angles
     tol = 2e-15 + 2e-16 * np.abs(x)
     assert np.all(np.abs(c - np.cos(x)) <= tol) and np.all(np.abs(s - np.sin(x)) <= tol)
-    c, s = _sincos_all(x[:20001], True)
-    np.testing.assert_allclose(c, np.cos(x[:20001]), rtol=0, atol=5e-9)
-    np.testing.assert_allclose(s, np.sin(x[:20001]), rtol=0, atol=5e-9)
+    # float32: within 2 ulps of 1 of the exact values of the float32 angles, joint angles and far
+    x32 = np.linspace(-40.0, 40.0, 200001).astype(np.float32)
+    c, s = _sincos_all(x32, True)
+    assert c.dtype == s.dtype == np.float32
+    exact = x32.astype(np.float64)
+    np.testing.assert_allclose(c, np.cos(exact), rtol=0, atol=2.4e-7)
+    np.testing.assert_allclose(s, np.sin(exact), rtol=0, atol=2.4e-7)
 
 
 def test_ease_is_the_basis_function():

@@ -27,7 +27,7 @@ import numba
 import numpy as np
 
 from ..jitnote import install as _note_compiles
-from ._jit_helpers import affine_mul, axis_turn, bezier3, dof_affine, inline, pivot_uv, sincos, sincos_short, turn
+from ._jit_helpers import affine_mul, axis_turn, bezier3, dof_affine, inline, pivot_uv, sincos, sincos_f32, turn
 
 _note_compiles()  # the first compile in a fresh install says so on stderr
 
@@ -60,7 +60,8 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
     ``parent`` (J,), ``parent[j] < j``, -1 for a root. ``one`` is 1 in the working dtype.
     ``rows_set``: the constant last rows ``0 0 0 1`` of ``out`` are already there (a reused
     output the kernel wrote before), so only the 12 rows that change are written. A float32
-    result takes its cosines and sines from shorter polynomials (error below 2e-9).
+    result takes its cosines and sines in float32 arithmetic from the angles rounded to float32
+    (as the numpy path's float32 angles are), twice the lanes of float64 (:func:`.sincos_f32`).
     """
     B, D = pose.shape
     J = jdofs.shape[0]
@@ -71,6 +72,7 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
     X = np.empty((max(mod_d.shape[0], 1), NB))
     W = np.empty(J * 12 * NB, dt)
     P = np.empty((6, NB), dt)
+    T = np.empty(NB, np.float32)              # a DOF's float32 angles
     short = out.itemsize == 4
     for b0 in range(0, B, NB):
         n = min(NB, B - b0)
@@ -79,7 +81,7 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
             _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n)
         for d in range(D):
             if short:
-                _sincos32(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
+                _sincos32(Q[d * NB:d * NB + n], lo[d], span[d], T, C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
             else:
                 _sincos(Q[d * NB:d * NB + n], lo[d], span[d], C[d * NB:d * NB + n], S[d * NB:d * NB + n], n)
         for j in range(J):
@@ -203,10 +205,13 @@ def _sincos(q, lo, span, c, s, n):
 
 
 @_jit
-def _sincos32(q, lo, span, c, s, n):
-    """:func:`_sincos` for a float32 result (:func:`.sincos_short`)."""
+def _sincos32(q, lo, span, T, c, s, n):
+    """:func:`_sincos` for a float32 result: the angles rounded to float32 into ``T``, then
+    :func:`.sincos_f32` in a loop of float32 alone (a float64 value in it would halve the lanes)."""
     for i in range(n):
-        c[i], s[i] = sincos_short(lo + q[i] * span)
+        T[i] = np.float32(lo + q[i] * span)
+    for i in range(n):
+        c[i], s[i] = sincos_f32(T[i])
 
 
 @_jit

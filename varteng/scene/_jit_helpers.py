@@ -74,15 +74,27 @@ def sincos(x):
     return _quadrant(sr, cr, quad)
 
 
+# the same in float32 (Cody and Waite's three-part π/2, Taylor to r^9 and r^10)
+_F32 = np.float32
+_F_TWO_OVER_PI, _F_HALF, _F_ONE = _F32(_TWO_OVER_PI), _F32(0.5), _F32(1.0)
+_F_P1, _F_P2, _F_P3 = _F32(1.5703125), _F32(4.837512969970703125e-4), _F32(7.549789948768648e-8)
+_F_S1, _F_S2, _F_S3, _F_S4 = _F32(_S1), _F32(_S2), _F32(_S3), _F32(_S4)
+_F_C1, _F_C2, _F_C3, _F_C4, _F_C5 = _F32(_C1), _F32(_C2), _F32(_C3), _F32(_C4), _F32(_C5)
+
+
 @inline
-def sincos_short(x):
-    """:func:`sincos` for a float32 result: Taylor to r^9 and r^10 (error below 2e-9 on
-    [-π/4, π/4], far below float32's rounding), the same reduction and quadrants."""
-    r, quad = _reduce(x)
+def sincos_f32(x):
+    """(cos x, sin x) of a float32 ``x`` in float32 arithmetic (twice the lanes of
+    :func:`sincos`), for the float32 FK: reduction by the nearest multiple of π/2 in three parts
+    (exact products for |x| below 1e4), Taylor to r^9 and r^10 on [-π/4, π/4] (truncation below
+    2e-9), the quadrants as :func:`sincos`. Error within a few float32 ulps of the exact values
+    of ``x`` for joint angles (|x| of a few radians)."""
+    k = np.floor(x * _F_TWO_OVER_PI + _F_HALF)
+    r = ((x - k * _F_P1) - k * _F_P2) - k * _F_P3
     z = r * r
-    sr = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * _S4)))
-    cr = 1.0 + z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * _C5))))
-    return _quadrant(sr, cr, quad)
+    sr = r + r * z * (_F_S1 + z * (_F_S2 + z * (_F_S3 + z * _F_S4)))
+    cr = _F_ONE + z * (_F_C1 + z * (_F_C2 + z * (_F_C3 + z * (_F_C4 + z * _F_C5))))
+    return _quadrant(sr, cr, int(k) & 3)
 
 
 @inline
