@@ -232,24 +232,36 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
     from varteng.scene import fk
 
     p = _player(varteng, scene, 10_000, np.float32)
-    for _ in range(5):
-        p.tick_once()
-    one: list[float] = []
-    two: list[float] = []
-    pc = time.perf_counter
-    for _ in range(sec.runs(60, 8)):
-        for n, into in ((1, one), (2, two)):
-            fk.set_threads(n)
-            t0 = pc()
+    for n in (2, 1):  # the pool's worker thread exists from here on
+        fk.set_threads(n)
+        for _ in range(5):
             p.tick_once()
-            into.append(pc() - t0)
+    got = {1: [], 2: []}
+    for _ in range(sec.runs(60, 8)):
+        for n in (1, 2):
+            fk.set_threads(n)
+            got[n].append(_threaded_tick(fk, p))
+    one = np.array(got[1])  # per round: wall, CPU of every thread, CPU inside the chunks
+    two = np.array(got[2])
     sec.add("tick.10000.total.2threads", "tick, 10,000 humanoids walking: total on two threads", "ms",
-            summarise(two), 1e3)
+            summarise(two[:, 0]), 1e3)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     sec.add("tick.threads_speedup", "  speed-up of the second thread (one-thread tick ÷ two-thread tick)", "×",
-            summarise([a / b for a, b in zip(one, two, strict=True)]), target=">= 1.6",
-            note=f"needs the second core free; {os.cpu_count()} cores, load average {load:.1f} "
-                 f"(default threads: {threads})")
+            summarise(one[:, 0] / two[:, 0]), target=">= 1.6",
+            note=f"wall time, rounds alternating one and two threads; needs the second core free; "
+                 f"{os.cpu_count()} cores, load average {load:.1f} (default threads: {threads})")
+    # the same from CPU times, which the machine's load moves far less: the one-thread tick's CPU
+    # over what the two-thread tick would take with a core per thread, its serial part (outside
+    # the chunks) plus half the CPU its chunks took on both threads
+    serial = two[:, 1] - two[:, 2]
+    sec.add("tick.threads_speedup.cpu", "  the same from CPU times: one-thread tick ÷ (serial part + half the "
+            "chunks) of the two-thread tick", "×", summarise(one[:, 1] / (serial + two[:, 2] / 2)),
+            note="what two free cores would give if the chunks shared out evenly and memory bandwidth did not "
+                 f"limit; serial part {np.median(serial) * 1e3:.2f} ms of CPU, "
+                 f"{np.median(serial / two[:, 1]) * 100:.0f} % of the two-thread tick's")
+    sec.add("tick.threads_cpu_ratio", "  CPU time of the two-thread tick (both threads) ÷ the one-thread tick's",
+            "×", summarise(two[:, 1] / one[:, 1]),
+            note="the cost of threading itself (more chunks to dispatch, the pool's hand-over; 1 is none)")
     # memory of a walking crowd per body: what the player allocates for it, traced by numpy
     n = 10_000
     used = _crowd_memory(varteng, scene, n, IN_PLACE)
@@ -260,6 +272,38 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
     sec.add("tick.memory_per_body.root", "the same with root motion applied (the walk travels)", "KB",
             value=used / n / 1024,
             note="adds each body's root transform and the world matrices composed with it (Player.world)")
+
+
+def _threaded_tick(fk, p) -> tuple[float, float, float]:
+    """One tick of ``p``: (wall s, CPU s of all the FK threads and the calling one, CPU s spent inside
+    the chunks of the fused pass on all of them). The chunks are timed by wrapping
+    :func:`varteng.scene.fk.run_chunked`'s chunk function for this call (each thread's
+    ``time.thread_time``); the pool's threads' CPU clocks are read around the tick."""
+    import threading
+
+    clocks = [time.pthread_getcpuclockid(t.ident) for t in threading.enumerate()
+              if t.name.startswith("varteng-fk") and t.ident is not None]
+    inside: list[float] = []
+    run = fk.run_chunked
+
+    def timed(B, fn):
+        def chunk(b0, b1):
+            c = time.thread_time()
+            fn(b0, b1)
+            inside.append(time.thread_time() - c)  # list.append is atomic under the GIL
+        run(B, chunk)
+
+    fk.run_chunked = timed
+    try:
+        k0 = [time.clock_gettime(c) for c in clocks]
+        c0 = time.thread_time()
+        t0 = time.perf_counter()
+        p.tick_once()
+        wall = time.perf_counter() - t0
+        cpu = time.thread_time() - c0 + sum(time.clock_gettime(c) - k for c, k in zip(clocks, k0, strict=True))
+    finally:
+        fk.run_chunked = run
+    return wall, cpu, sum(inside)
 
 
 def _crowd_memory(varteng, scene, n: int, root_motion: str) -> int:
