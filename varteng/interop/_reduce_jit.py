@@ -11,7 +11,8 @@ segment passes when none is beyond the tolerance. The work stops early wherever 
 known: rows go through FK in blocks of up to :data:`NB`, every ``stride``-th row first (most
 failing segments fail there), a segment at the first block that fails it, hermite is not tried
 where linear passes, and no end after the first that fails both is tried (the search moves on
-there). Compiled on first call and cached on disk.
+there). Compiled on first call and cached on disk. (numba's cache does not see a change of the
+FK kernel these call: after one, touch this file, or clear ``__pycache__``, to rebuild them.)
 """
 
 from __future__ import annotations
@@ -131,8 +132,10 @@ def _put_row(P, R, m, r, kind, i, jr, u, dt, pose, cols, v, mid, root, move_root
 def _segment_passes(kind, i, jr, stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq, ref,
                     joint, local, tol2, fk, P, W, R, br):
     """Whether the segment from candidate key ``i`` to ``jr`` passes as ``kind`` (0 linear, 1
-    hermite): every ``stride``-th row (and the end) first, then the others, in blocks, stopping
-    at the first block that fails."""
+    hermite): its rows inside, every ``stride``-th first, then the others, in blocks, stopping at
+    the first block that fails. Its two ends are not computed: there both kinds give the keys'
+    own values (to a rounding of the pose, ~1e-16, far below the check's 1e-9 m slack), so they
+    pass, as the numpy reference finds computing them."""
     a = cand[i]
     b = cand[jr]
     t0 = t[a]
@@ -141,9 +144,9 @@ def _segment_passes(kind, i, jr, stride, cand, t, v, mid, pose, cols, root, move
         stride = 1
     for phase in range(2 if stride > 1 else 1):
         n = 0
-        r = a if phase == 0 else a + 1
-        while r <= b:
-            if phase == 0 or ((r - a) % stride != 0 and r != b):
+        r = a + stride if phase == 0 else a + 1
+        while r < b:
+            if phase == 0 or (r - a) % stride != 0:
                 _put_row(P, R, n, r, kind, i, jr, (t[r] - t0) / dt, dt, pose, cols, v, mid, root, move_root,
                          turn_root, rp, rq)
                 br[n] = r
@@ -152,13 +155,9 @@ def _segment_passes(kind, i, jr, stride, cand, t, v, mid, pose, cols, root, move
                     if _block_fails(n, P, W, R, br, joint, local, ref, tol2, fk):
                         return False
                     n = 0
-            if phase == 0:
-                r = b if r < b < r + stride else r + stride
-            else:
-                r += 1
-        if n:
-            if _block_fails(n, P, W, R, br, joint, local, ref, tol2, fk):
-                return False
+            r += stride if phase == 0 else 1
+        if n and _block_fails(n, P, W, R, br, joint, local, ref, tol2, fk):
+            return False
     return True
 
 
