@@ -45,13 +45,19 @@ def dense_action(name: str, times: np.ndarray, values: np.ndarray, dof_names: li
     v = np.asarray(values, dtype=np.float64)
     act = KeyframeAction(name=name, loop="once", settings=Settings(interpolation="linear"))
     none = np.full(t.size, NO_INTERPOLATION, np.int8)
+    stepping = np.zeros(len(dof_names), dtype=bool) if wrap is None else np.asarray(wrap).any(axis=0)
+    plain = np.flatnonzero(~stepping)
+    # the channels without a step share their times and codes: made and checked in one call
+    made = dict(zip(plain.tolist(), Channel.many_from_arrays(t, v[:, plain].T, none) if plain.size else [],
+                    strict=True))
     for c, dn in enumerate(dof_names):
         joint, _, dof = dn.rpartition(".")
-        codes = none
-        if wrap is not None and wrap[:, c].any():
+        ch = made.get(c)
+        if ch is None:
             codes = none.copy()
             codes[:-1][wrap[:, c]] = STEP
-        act.channels[(joint, dof)] = Channel.from_arrays(t, v[:, c], codes)
+            ch = Channel.from_arrays(t, v[:, c], codes)
+        act.channels[(joint, dof)] = ch
     if root_position is not None or root_rotation is not None:
         n = t.size
         pos = np.zeros((n, 3)) if root_position is None else np.asarray(root_position, dtype=np.float64)
