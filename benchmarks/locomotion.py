@@ -5,6 +5,7 @@ the built-in walk per stance, with its root motion alone and with planted feet."
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -60,6 +61,74 @@ def skate(varteng, plant: bool, seconds: float = 4.4) -> tuple[float, float, flo
     return max(slides), float(np.mean(slides)), float(max(0.0, -P[..., 1].min()))
 
 
+def _load() -> str:
+    return ", ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "?"
+
+
+class _Timed:
+    """A constraint timed in wall and thread CPU time each tick (the FootLock, 1,000 bodies: below
+    the FK threads' minimum, so all of it runs in the ticking thread)."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.wall: list[float] = []
+        self.cpu: list[float] = []
+
+    def apply(self, player, pose) -> None:
+        c0, t0 = time.thread_time(), time.perf_counter()
+        self.inner.apply(player, pose)
+        self.wall.append(time.perf_counter() - t0)
+        self.cpu.append(time.thread_time() - c0)
+
+
+def _ratio(varteng, scene, sec: Section) -> None:
+    """Today's tick (the walk in place, no contacts) and the tick with root motion applied and
+    foot contacts, 10,000 bodies each, in interleaved rounds (one tick of each a round, the order
+    alternating): wall time and the ticking thread's CPU time of the same ticks, on one FK thread
+    (so that thread does all of a tick's work), then wall and process CPU time on the default
+    threads."""
+    from varteng.scene import fk
+
+    n = 10_000
+    today = _crowd(varteng, scene, n, "in_place", False)
+    loco = _crowd(varteng, scene, n, "apply", True)
+    default = fk.threads()
+    pc, tt, pt = time.perf_counter, time.thread_time, time.process_time
+    try:
+        for threads, cpu, what in ((1, tt, "one FK thread"), (default, pt, f"{default} FK threads")):
+            fk.set_threads(threads)
+            for p in (today, loco):
+                p.step(10)
+            wall: dict[str, list[float]] = {"today": [], "loco": []}
+            used: dict[str, list[float]] = {"today": [], "loco": []}
+            load0 = _load()
+            for r in range(sec.runs(200, 20)):
+                for k in (("today", "loco") if r % 2 == 0 else ("loco", "today")):
+                    p = today if k == "today" else loco
+                    c0, t0 = cpu(), pc()
+                    p.tick_once()
+                    wall[k].append(pc() - t0)
+                    used[k].append(cpu() - c0)
+            load = f"load average {load0} before, {_load()} after"
+            key = "" if threads == 1 else ".threads"
+            a, b = np.asarray(wall["today"]), np.asarray(wall["loco"])
+            ca, cb = np.asarray(used["today"]), np.asarray(used["loco"])
+            sec.add(f"locomotion.tick{key}.today", f"tick, 10,000 humanoids walking in place (today's tick), {what}",
+                    "ms", summarise(a), 1e3, note=f"CPU {np.median(ca) * 1e3:.2f} ms")
+            sec.add(f"locomotion.tick{key}.root",
+                    f"tick, 10,000 humanoids: root motion applied + foot contacts, {what}", "ms", summarise(b), 1e3,
+                    note=f"CPU {np.median(cb) * 1e3:.2f} ms")
+            sec.add(f"locomotion.tick{key}.ratio", f"  ratio in wall time ({what}, same rounds)", "×",
+                    summarise(b / a), target="<= 1.3",
+                    note=f"median of per-round ratios; ratio of sums {b.sum() / a.sum():.3f}; {load}")
+            cpu_what = "the ticking thread's CPU time" if threads == 1 else "process CPU time (every thread)"
+            sec.add(f"locomotion.tick{key}.ratio.cpu", f"  ratio in {cpu_what} ({what}, same ticks)", "×",
+                    summarise(cb / ca), target="<= 1.3",
+                    note=f"median of per-round ratios; ratio of sums {cb.sum() / ca.sum():.3f}")
+    finally:
+        fk.set_threads(default)
+
+
 def run(sec: Section) -> None:
     try:
         import varteng
@@ -68,39 +137,20 @@ def run(sec: Section) -> None:
         sec.missing("locomotion.tick", "tick with root motion and contacts", "ms", f"not available ({e})")
         return
     scene = varteng.humanoid()
-    n = 10_000
-    today = _crowd(varteng, scene, n, "in_place", False)
-    loco = _crowd(varteng, scene, n, "apply", True)
-    for p in (today, loco):
-        p.step(10)
-    a: list[float] = []
-    b: list[float] = []
-    pc = time.perf_counter
-    for _ in range(sec.runs(200, 20)):
-        t0 = pc()
-        today.tick_once()
-        t1 = pc()
-        loco.tick_once()
-        t2 = pc()
-        a.append(t1 - t0)
-        b.append(t2 - t1)
-    sa, sb = summarise(a), summarise(b)
-    sec.add("locomotion.tick.today", "tick, 10,000 humanoids walking in place (today's tick)", "ms", sa, 1e3)
-    sec.add("locomotion.tick.root", "tick, 10,000 humanoids: root motion applied + foot contacts", "ms", sb, 1e3)
-    ratios = np.asarray(b) / np.asarray(a)
-    sec.add("locomotion.tick.ratio", "tick with root motion + contacts / today's tick (same run)", "×",
-            summarise(ratios), target="<= 1.3")
-
+    _ratio(varteng, scene, sec)
     lock = _crowd(varteng, scene, 1_000, "apply", True, plant=True)
     lock.step(10)
     fl = next(c for c in lock.constraints if isinstance(c, FootLock))
-    times: list[float] = []
+    timed = _Timed(fl)
+    lock.constraints[lock.constraints.index(fl)] = timed
     for _ in range(sec.runs(60, 8)):
-        prof: dict[str, float] = {}
-        lock.tick_once(prof)
-        times.append(prof["constraints"])
+        lock.tick_once()
+    load = _load()
     sec.add("locomotion.footlock.1000", "foot locking, 1,000 walking bodies (the constraint's time a tick)", "ms",
-            summarise(times), 1e3, target="<= 5", locked=float((fl.locked > 0).mean()))
+            summarise(timed.wall), 1e3, target="<= 5", locked=float((fl.locked > 0).mean()),
+            note=f"wall time; load average {load}")
+    sec.add("locomotion.footlock.1000.cpu", "  the same in CPU time of the ticking thread", "ms",
+            summarise(timed.cpu), 1e3, target="<= 5", note="what the constraint itself costs, whatever the load")
 
     for plant in (False, True):
         worst, mean, under = skate(varteng, plant)

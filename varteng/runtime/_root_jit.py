@@ -33,6 +33,10 @@ import numba
 import numpy as np
 
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
+#: the per-body arithmetic of the root and contact kernels may fuse a multiply and an add (one
+#: rounding instead of two: results within an ulp of the numpy reference's, the same from run to
+#: run on a machine), about a tenth of their time; loop counts and key segments stay exact
+_fjit = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})
 
 LOOP_CODES = {"once": 0, "repeat": 1, "ping-pong": 2}
 
@@ -153,7 +157,7 @@ def _power(ex, ez, ep, m):
     return s.real, s.imag, m * ep
 
 
-@_jit
+@_fjit
 def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev,
                pos, heading, lift, tilt, trig, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
@@ -201,7 +205,7 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
         prev_L[b] = L[b]
 
 
-@_jit
+@_fjit
 def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,
                   down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, b0, b1):
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
