@@ -462,14 +462,15 @@ def _dof_centre(d, p, centre, has_evo, evo, out):
 
 
 @_jit
-def foot_changes(change):
-    """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64 and
-    ``starts`` (2F + 1,), so that ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot
-    f came down (``change`` +1) and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f
-    lifted (-1), each in increasing order (what FootContacts.post finds with numpy)."""
+def foot_changes(change, lowest, found):
+    """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64, their
+    ``positions`` (n, 3) (``lowest[body, foot]``) and ``starts`` (2F + 1,), so that
+    ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot f came down (``change`` +1)
+    and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f lifted (-1), each in
+    increasing order (what FootContacts.post finds with numpy). ``found`` (B F + 1,) int64 is
+    scratch kept by the caller (a new one each tick would be fresh pages of memory each tick)."""
     B, F = change.shape
     flat = change.reshape(B * F)
-    found = np.empty(B * F + 1, np.int64)
     n = 0
     for k in range(B * F):  # the few that changed, without a branch per foot
         found[n] = k
@@ -481,10 +482,16 @@ def foot_changes(change):
     for g in range(2 * F):
         starts[g + 1] += starts[g]
     bodies = np.empty(n, np.int64)
+    positions = np.empty((n, 3))
     fill = starts[:2 * F].copy()
     for i in range(n):
         k = found[i]
-        g = 2 * (k % F) + (0 if flat[k] > 0 else 1)
-        bodies[fill[g]] = k // F
-        fill[g] += 1
-    return bodies, starts
+        b, f = k // F, k % F
+        g = 2 * f + (0 if flat[k] > 0 else 1)
+        r = fill[g]
+        bodies[r] = b
+        positions[r, 0] = lowest[b, f, 0]
+        positions[r, 1] = lowest[b, f, 1]
+        positions[r, 2] = lowest[b, f, 2]
+        fill[g] = r + 1
+    return bodies, positions, starts

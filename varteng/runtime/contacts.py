@@ -171,6 +171,7 @@ class FootContacts:
         self.low = np.zeros((self.bodies, F), dtype=np.int64)  # 0: the heel is lowest, 1: the toe
         self._prev_points: np.ndarray | None = None
         self._trig = np.full((self.bodies, 3), np.nan)  # the kernel's cache of each heading's cosine and sine
+        self._scratch: np.ndarray | None = None  # foot_changes' scratch
         self._has_prev = False
         self.tick = -1  # the tick of the last update
 
@@ -227,12 +228,15 @@ class FootContacts:
         if self.bodies >= JIT_MIN_BODIES and _jit_on():  # one pass of a kernel over a crowd's feet
             from . import _root_jit
 
-            found, starts = _root_jit.foot_changes(self.change)
+            if self._scratch is None:
+                self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
+            found, where, starts = _root_jit.foot_changes(self.change, self.lowest, self._scratch)
+            cuts = starts.tolist()
             for f in range(self.feet.count):
                 for g, kind in ((2 * f, "foot_down"), (2 * f + 1, "foot_up")):
-                    if starts[g + 1] > starts[g]:
-                        bodies = found[starts[g]:starts[g + 1]]
-                        player.post_event(kind, None, self.feet.names[f], Contact(f, bodies, self.lowest[bodies, f]))
+                    a, b = cuts[g], cuts[g + 1]
+                    if b > a:
+                        player.post_event(kind, None, self.feet.names[f], Contact(f, found[a:b], where[a:b]))
             return
         flat = np.flatnonzero(self.change.reshape(-1))  # the few (body, foot) that changed
         if not flat.size:
