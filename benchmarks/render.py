@@ -120,13 +120,14 @@ def _editor(sec: Section) -> None:
                 for _ in range(5):
                     app.frame(1 / 60, surf.fbo)
                 ed.play()
-                rates = []
+                rates, cpu = [], []
                 for _ in range(sec.runs(3, 1)):
-                    t0 = time.perf_counter()
+                    c0, t0 = time.process_time(), time.perf_counter()
                     for _ in range(frames):
                         app.frame(1 / 60, surf.fbo)
                     surf.ctx.finish()
                     rates.append(frames / (time.perf_counter() - t0))
+                    cpu.append(1e3 * (time.process_time() - c0) / frames)
             finally:
                 app.release()
     except Exception as e:  # noqa: BLE001 - report, keep going
@@ -136,4 +137,8 @@ def _editor(sec: Section) -> None:
     f = sec.add("render.editor.fps", "editor 1280×800, walk playing (offscreen, full interface)", "fps",
                 value=s.median, target=">= 30")
     f.min, f.max, f.runs = s.min, s.max, s.runs
-    sec.summary["editor_fps"] = s.median
+    c = summarise(cpu)
+    f = sec.add("render.editor.cpu_ms", "  the same: CPU time a frame, all threads (llvmpipe's rasteriser threads too)",
+                "ms", value=c.median, note="steadier than frames/s on a busy machine")
+    f.min, f.max, f.runs = c.min, c.max, c.runs
+    sec.summary["editor_fps"], sec.summary["editor_cpu_ms"] = s.median, c.median

@@ -162,7 +162,7 @@ class Timeline:
                 dl.add_text(V2(origin.x + 4, y - 7), col, joint)
                 dl.add_line(V2(self.x_of(0), y), V2(x_end, y), c_line)
                 for t, refs in self._joint_marks(joint):
-                    chosen = any(r in sel for r in refs)
+                    chosen = bool(sel) and any(r in sel for r in refs)
                     x = self.x_of(t + (drag_dt if chosen else 0.0))
                     _diamond(dl, V2, x, y, MARK + (1 if chosen else 0), c_sel if chosen else c_mark)
                     self.hits.append((self.x_of(t), y, ("mark", joint, t, refs)))

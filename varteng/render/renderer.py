@@ -192,6 +192,7 @@ class Renderer:
         self.meshes: list[BodyMesh] = [build_body(sk, d) for d in (LODS if lod else LODS[:1])]
         if lod and self.meshes[-1].n_triangles >= self.meshes[0].n_triangles:
             self.meshes = self.meshes[:1]  # nothing to gain (e.g. an OBJ-only scene)
+        self._mesh_tris = [m.n_triangles for m in self.meshes]
         self._progs = {name: self._keep(load_program(ctx, name)) for name in ("floor", "shadow", "overlay")}
         # the body program's variants, compiled when first drawn: keyed by (rigid, selection), the
         # vertex work a frame does not need left out at compile time (llvmpipe runs both sides of a
@@ -258,6 +259,9 @@ class Renderer:
         self._floor_key: tuple | None = None
         self._floor_seen: tuple | None = None
         self._floor_centre: np.ndarray | None = None
+        self._floor_u: tuple | None = None  # (root centres' bytes, the floor's uniform) last computed
+        self._cache_target: tuple | None = None  # (framebuffer, viewport, whether the layer fits it)
+        self._centres_key = b""
         self.set_placement(grid_placement(1))
 
     # -- resources ------------------------------------------------------------------------------
@@ -310,6 +314,7 @@ class Renderer:
         self._floor_half = max(self.bounds[1][0] - self.bounds[0][0],
                                self.bounds[1][2] - self.bounds[0][2]) / 2 + 2.5 * self.body_radius
         self._floor_centre = None
+        self._floor_u = None
         self._view_key = None
         if self._auto_camera:
             self._camera = None
@@ -440,7 +445,7 @@ class Renderer:
     def _visible(self, centres: np.ndarray) -> tuple[list[np.ndarray], int]:
         """Body ids (int32) per level of detail, nearest first, and the number culled (bounding
         spheres against the frustum; the level from the sphere's projected size in pixels)."""
-        key = (self._view_key, centres.tobytes())
+        key = (self._view_key, self._centres_key)
         if key == self._vis_key:  # bodies animated in place under a still camera: the same answer
             return self._vis
         self._vis = self._visible_now(centres)
@@ -649,6 +654,7 @@ class Renderer:
             cam = self._camera
         self._view_state(cam, w, h)
         self._upload(world)
+        self._centres_key = self._root_centres.tobytes()  # what the culling and the floor's centre follow
         levels, culled = self._visible(self._root_centres)
         self.levels = levels
 
@@ -726,12 +732,16 @@ class Renderer:
     def _floor_uniforms(self) -> tuple:
         """The floor's centre follows the bodies (root motion included) a cell at a time, so that a
         body walking away keeps a floor under it and a body walking in place keeps the floor still."""
+        if self._floor_u is not None and self._floor_u[0] == self._centres_key:
+            return self._floor_u[1]
         lo, hi = self._root_centres.min(0), self._root_centres.max(0)
         centre = np.array([(lo[0] + hi[0]) / 2, (lo[2] + hi[2]) / 2])
         if self._floor_centre is None or np.abs(centre - self._floor_centre).max() > self._cell:
             self._floor_centre = centre
         c = self._floor_centre
-        return (float(c[0]), float(self._floor_half), float(c[1]), self.floor_y)
+        u = (float(c[0]), float(self._floor_half), float(c[1]), self.floor_y)
+        self._floor_u = (self._centres_key, u)
+        return u
 
     def _floor(self, fbo, vp_rect, clear: bool, shadows: bool) -> bool:
         """Clear and draw the floor; True when it came from the cached layer, shadows included (the
@@ -742,10 +752,7 @@ class Renderer:
         spots = self._shadow_centres.tobytes() if shadows else b""
         key = (self._view_key, u, tuple(self.background), clear, spots)
         w, h = vp_rect[2], vp_rect[3]
-        atts = fbo.color_attachments or ()
-        cacheable = (clear and self.cache_floor and vp_rect[:2] == (0, 0) and tuple(fbo.size) == (w, h)
-                     and not fbo.samples and len(atts) == 1 and getattr(atts[0], "components", 0) == 4
-                     and getattr(atts[0], "dtype", "") == "f1")
+        cacheable = clear and self.cache_floor and self._cacheable(fbo, vp_rect)
         if not cacheable:
             self._floor_seen = None
             self._draw_floor(fbo, vp_rect, u, clear)
@@ -770,6 +777,17 @@ class Renderer:
         fbo.color_mask = (True, True, True, True)
         fbo.use()  # moderngl applies the colour mask when the framebuffer is bound
         return True
+
+    def _cacheable(self, fbo, vp_rect) -> bool:
+        """Whether the floor layer can be copied into ``fbo`` at ``vp_rect``: all of a single-sampled
+        RGBA8 framebuffer (asked once per framebuffer and viewport)."""
+        if self._cache_target is not None and self._cache_target[0] is fbo and self._cache_target[1] == vp_rect:
+            return self._cache_target[2]
+        atts = fbo.color_attachments or ()
+        ok = (vp_rect[:2] == (0, 0) and tuple(fbo.size) == tuple(vp_rect[2:]) and not fbo.samples
+              and len(atts) == 1 and getattr(atts[0], "components", 0) == 4 and getattr(atts[0], "dtype", "") == "f1")
+        self._cache_target = (fbo, vp_rect, ok)
+        return ok
 
     def _layer(self, size) -> moderngl.Framebuffer:
         if self._floor_layer is None or tuple(self._floor_layer.size) != tuple(size):
@@ -822,7 +840,7 @@ class Renderer:
 
     def _draw_bodies(self, levels) -> tuple[int, int]:
         key = (self._rigid, self._selected >= 0)
-        if not any(len(ids) and mesh.n_triangles for mesh, ids in zip(self.meshes, levels, strict=True)):
+        if not any(len(ids) and t for t, ids in zip(self._mesh_tris, levels, strict=True)):
             return 0, 0
         prog, vaos = self._body_variant(key)
         if self._light_key is None:  # lights_changed() or refresh_lights(): every variant again
@@ -843,15 +861,15 @@ class Renderer:
         if self.labels:
             prog["u_depth_unit"].value = float(self.depth_unit)
         calls = tris = 0
-        for k, (inst, vao, mesh, ids) in enumerate(zip(self._inst, vaos, self.meshes, levels, strict=True)):
-            if len(ids) == 0 or mesh.n_triangles == 0:
+        for k, (inst, vao, n_tris, ids) in enumerate(zip(self._inst, vaos, self._mesh_tris, levels, strict=True)):
+            if len(ids) == 0 or n_tris == 0:
                 continue
             b = ids.tobytes()
             if b != self._inst_ids[k]:
                 inst.write(b)
                 self._inst_ids[k] = b
             vao.render(moderngl.TRIANGLES, instances=len(ids))
-            calls, tris = calls + 1, tris + mesh.n_triangles * len(ids)
+            calls, tris = calls + 1, tris + n_tris * len(ids)
         return calls, tris
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
