@@ -155,13 +155,22 @@ class Timeline:
         drag_dt = self._drag_dt(imgui) if self._drag and self._drag[0] == "keys" else 0.0
         sel = ed.selected_keys
         self.hits = []
+        # rows scrolled out of the list's window are not drawn (their marks still count for picking
+        # and box selection): each primitive costs llvmpipe's rasteriser threads, drawn or clipped
+        wy = imgui.get_window_pos().y
+        seen_lo, seen_hi = wy - ROW, wy + imgui.get_window_height() + ROW
         for i, (joint, dof) in enumerate(rows):
             y = origin.y + RULER + i * ROW + ROW / 2
+            shown = seen_lo <= y <= seen_hi
             if dof is None:
+                marks = self._joint_marks(joint)
+                if not shown:
+                    self.hits += [(self.x_of(t), y, ("mark", joint, t, refs)) for t, refs in marks]
+                    continue
                 col = c_sel if joint == ed.selected_name else c_text
                 dl.add_text(V2(origin.x + 4, y - 7), col, joint)
                 dl.add_line(V2(self.x_of(0), y), V2(x_end, y), c_line)
-                for t, refs in self._joint_marks(joint):
+                for t, refs in marks:
                     chosen = bool(sel) and any(r in sel for r in refs)
                     x = self.x_of(t + (drag_dt if chosen else 0.0))
                     _diamond(dl, V2, x, y, MARK + (1 if chosen else 0), c_sel if chosen else c_mark)
