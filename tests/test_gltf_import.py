@@ -263,3 +263,43 @@ def test_rotation_helpers_agree_with_their_matrix_forms():
     starts = np.cumsum(runs) - runs
     want = np.concatenate([np.unwrap(wrapped[s:s + n], axis=0) for s, n in zip(starts, runs, strict=True)])
     np.testing.assert_allclose(unwrap_runs(wrapped, runs), want, atol=1e-12)
+
+
+@pytest.mark.parametrize("rig", ["biped", "spin"])
+def test_curve_check_kernel_equals_numpy(tmp_path, rig):
+    """The numba kernel of the curve check (LINEAR rotations) gives the numpy reference's errors
+    and so the same keys: a 20-joint biped, and joints turning far (a 300° spin, a 90° tilt)."""
+    from varteng.interop.gltf.animation import RotationBatch, joint_orders, rotation_keys, segment_errors
+    from varteng.interop.gltf.rig import load_rig
+
+    if rig == "biped":
+        path = gs.biped(tmp_path / "b.glb", interp="LINEAR", keys=13)
+    else:
+        b = gs.Builder()
+        j = b.node("j", t=(0, 1, 0), children=[b.node("tip", t=(0, 0.5, 0))])
+        spin = b.node("spin", t=(1, 0, 0))
+        b.doc.scenes = [gs.pg.Scene(nodes=[j, spin])]
+        b.doc.scene = 0
+        times = np.linspace(0, 1, 11)
+        q = np.array([gs.quat_mul(gs.axis_angle((0, 1, 0), np.pi / 2 * t), gs.axis_angle((1, 0, 0), 2.0 * t))
+                      for t in times])
+        tilted = np.array([1.0, 1.0, 0.2]) / np.linalg.norm([1.0, 1.0, 0.2])
+        qs = np.array([gs.axis_angle(tilted, math.radians(300) * t) for t in times])
+        b.animation("a", [(j, "rotation", times, q, "LINEAR"), (spin, "rotation", times, qs, "LINEAR")])
+        path = b.save(tmp_path / "spin.glb")
+    sc = varteng.load_scene(path)
+    r = load_rig(path)
+    anim = r.animation(0)
+    nodes = list(anim.rotation)
+    batch = RotationBatch([anim.rotation[n] for n in nodes], np.array([r.nodes[n].r for n in nodes]),
+                          joint_orders(sc, [r.name_of(n) for n in nodes]))
+    t = batch.times.copy()
+    e = batch.angles(None)
+    seg = np.arange(len(t) - 1)
+    want = segment_errors(batch, t, e, None, None, "linear", seg, jit=False)
+    got = segment_errors(batch, t, e, None, None, "linear", seg, jit=True)
+    assert want.max() > 1e-3  # the curves do stray: the check has work to do
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-7)  # atol: the angle of |cos| ~ 1
+    k_np, k_jit = rotation_keys(batch, "linear", jit=False), rotation_keys(batch, "linear", jit=True)
+    np.testing.assert_array_equal(k_jit[0], k_np[0])
+    np.testing.assert_array_equal(k_jit[1], k_np[1])

@@ -122,7 +122,7 @@ def slerp_at(arcs: Arcs, k: np.ndarray, u: np.ndarray) -> np.ndarray:
 
 
 # -- rotation → DOF curves --------------------------------------------------------------------------
-def _orders(scene: Scene, names: list[str]) -> list[str]:
+def joint_orders(scene: Scene, names: list[str]) -> list[str]:
     """The Euler order (``"XYZ"``...) of the DOFs of each joint of ``names``: each must be a ball
     joint of three DOFs about X, Y and Z through its origin (what :mod:`.importer` makes)."""
     sk = scene.skeleton
@@ -140,9 +140,12 @@ def _orders(scene: Scene, names: list[str]) -> list[str]:
     return out
 
 
-class _RotBatch:
+class RotationBatch:
     """The rotation channels of G joints that share key times and interpolation, relative to each
-    joint's rest rotation, as Euler angles in each joint's order. Arrays are (G, n, ...)."""
+    joint's rest rotation, as Euler angles in each joint's order. Arrays are (G, n, ...).
+
+    ``samplers`` (G) of one animation, ``rests`` (G, 4) the joints' rest rotations (x y z w),
+    ``orders`` (G) their Euler orders (:func:`joint_orders`)."""
 
     def __init__(self, samplers: list[Sampler], rests: np.ndarray, orders: list[str]):
         s0 = samplers[0]
@@ -156,7 +159,9 @@ class _RotBatch:
         self.values = quat_mul(rest_inv, np.stack([s.values.reshape(shape) for s in samplers]))
         self.arcs = make_arcs(self.values) if s0.interpolation == "LINEAR" and K > 1 else None
         self.orders = orders
-        self.axes = order_axes(orders)[:, None, :]  # (G, 1, 3): broadcast over times
+        self.axes_rows = order_axes(orders)  # (G, 3) axis indices of each joint's order
+        self.axes = self.axes_rows[:, None, :]  # (G, 1, 3): broadcast over times
+        self.parity = np.where((self.axes_rows[:, 1] - self.axes_rows[:, 0]) % 3 == 1, 1.0, -1.0)
         self.groups = {o: np.array([g for g, x in enumerate(orders) if x == o]) for o in sorted(set(orders))}
 
     def rel_quat(self, ts: np.ndarray | None) -> np.ndarray:
@@ -214,11 +219,23 @@ def _interp_angles(t: np.ndarray, e: np.ndarray, din: np.ndarray | None, dout: n
     return h[0] * e[:, k] + h[1] * dout[:, k] + h[2] * e[:, k + 1] + h[3] * din[:, k + 1]
 
 
-def segment_errors(batch: _RotBatch, t: np.ndarray, e: np.ndarray, din: np.ndarray | None,
-                   dout: np.ndarray | None, kind: str, seg: np.ndarray) -> np.ndarray:
+def segment_errors(batch: RotationBatch, t: np.ndarray, e: np.ndarray, din: np.ndarray | None,
+                   dout: np.ndarray | None, kind: str, seg: np.ndarray, jit: bool | None = None) -> np.ndarray:
     """The largest angle (radians, (len(seg),)) over the batch's joints between the V-ART curve
     through keys ``(t, e)`` and the file's rotation, at 1/4, 1/2 and 3/4 of segments ``seg``
-    (indices of their first keys in ``t``)."""
+    (indices of their first keys in ``t``). For a file's LINEAR rotations (linear V-ART keys),
+    the numba kernel of :mod:`._curves_jit` when FK uses one (``jit`` None); this numpy code is
+    its reference."""
+    if jit is None:
+        from ...scene.fk import jit_enabled
+
+        jit = jit_enabled()
+    if jit and batch.arcs is not None and kind == "linear":
+        from ._curves_jit import segment_errors as kernel
+
+        ar = batch.arcs
+        return kernel(t, e, seg, batch.times, ar.q0, ar.q1, ar.theta, ar.sin, ar.near, batch.axes_rows,
+                      batch.parity)
     a, b = t[seg], t[seg + 1]
     mids = (a + b) / 2
     test = np.concatenate([mids, (a + mids) / 2, (mids + b) / 2])
@@ -227,7 +244,7 @@ def segment_errors(batch: _RotBatch, t: np.ndarray, e: np.ndarray, din: np.ndarr
     return 2.0 * np.arccos(np.minimum(cos, 1.0))  # |q0 . q1| = cos(angle / 2) of unit quaternions
 
 
-def rotation_keys(batch: _RotBatch, kind: str):
+def rotation_keys(batch: RotationBatch, kind: str, jit: bool | None = None):
     """Key times (K,), angles (G, K, 3) and for hermite in/out slopes (G, K, 3) of a batch: the
     file's keys, plus a key in the middle of every segment where some joint's curve strays.
 
@@ -244,7 +261,7 @@ def rotation_keys(batch: _RotBatch, kind: str):
         din, dout = batch.slopes(t, e, -1.0, h), batch.slopes(t, e, +1.0, h)
     seg = np.arange(len(t) - 1)
     for _ in range(MAX_SPLITS):
-        bad = seg[segment_errors(batch, t, e, din, dout, kind, seg) > ROT_TOL]
+        bad = seg[segment_errors(batch, t, e, din, dout, kind, seg, jit) > ROT_TOL]
         if not bad.size:
             break
         tn = (t[bad] + t[bad + 1]) / 2
@@ -321,7 +338,7 @@ def build_action(rig: Rig, anim: Animation, scene: Scene) -> KeyframeAction:
         samplers = [anim.rotation[n] for n in nodes]
         names = [rig.name_of(n) for n in nodes]
         kind = kinds[samplers[0].interpolation]
-        batch = _RotBatch(samplers, np.array([rig.nodes[n].r for n in nodes]), _orders(scene, names))
+        batch = RotationBatch(samplers, np.array([rig.nodes[n].r for n in nodes]), joint_orders(scene, names))
         t, e, din, dout = rotation_keys(batch, kind)
         if len(t) * len(nodes) * 3 > MAX_KEYS:
             raise VartengError(f"/animations/{anim.index}: more than {MAX_KEYS} keys", rig.g.file)
