@@ -17,12 +17,12 @@ They give what the numpy reference gives (``tests/test_root_motion.py`` and
 ``tests/test_feet.py`` check them equal); the numpy code stays the reference and serves every
 other case. Bodies are independent, so the first three run in chunks on the FK threads.
 
-What makes them cheap (measured per body of a 10,000-body walking crowd): the root kernel finds
-its key segment without a search and keeps no scratch array (a third of its time before); a
-heading that does not turn costs no sine or cosine (:func:`_trig` caches them per body, exactly
-the numbers computed afresh); and the contact update does not branch on what a body's phase
-decides (heel or toe lowest, down or up), which a crowd's random phases made the processor guess
-wrong about half the time: it computes both sides and selects.
+What makes them cheap (measured per body of a 10,000-body walking crowd): the root kernel
+samples its key segment in a small helper with no scratch array and no one-key branch (a third
+of its time before); a heading that does not turn costs no sine or cosine (:func:`_trig` caches
+them per body, exactly the numbers computed afresh); the contact update leaves out the terms of
+a turn about +Y that are 0 or 1 times a value, writes an anchor only when a foot comes down, and
+writes its heel/toe and up/down choices as selections of computed values.
 """
 
 from __future__ import annotations
@@ -213,9 +213,8 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
     ``prev`` (B, F, 2, 3) holds the last points (read, then overwritten), ``change`` (B, F) int8
     gets +1 (came down), -1 (lifted) or 0; ``trig`` (B, 3) the heading's cosine cache
-    (:func:`_trig`). Scalars only in the loop (no views, no scratch), and no branch on the data
-    per foot (which of heel and toe is lower, down or not: a body's phase decides them, so a
-    crowd's would be guessed wrong half the time): both sides are computed and one selected."""
+    (:func:`_trig`). Scalars only in the loop (no views, no scratch); which of heel and toe is
+    lower and whether the foot is down are selections of values computed both ways."""
     F = joints.shape[0]
     tilted = rtilt.shape[0] > 0
     inv_dt = 1.0 / dt if dt > 0.0 else 0.0
