@@ -85,7 +85,7 @@ void main() {
             bd += in_weights[k] * d;
         }
     }
-    float len = length(br);
+    float len = max(length(br), 1e-20);  // no weights at all: the bind pose, not NaN
     br /= len;
     bd /= len;
     vec3 t = 2.0 * (br.w * bd.xyz - bd.w * br.xyz + cross(br.xyz, bd.xyz));
