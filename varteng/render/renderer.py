@@ -269,6 +269,7 @@ class Renderer:
         self._cache_target: tuple | None = None  # (framebuffer, viewport, whether the layer fits it)
         self._centres_key = b""
         self.set_placement(grid_placement(1))
+        self._body_variant((self._rigid, False))  # the usual variant now: the first frame compiles nothing
 
     # -- resources ------------------------------------------------------------------------------
     def _keep(self, obj):
