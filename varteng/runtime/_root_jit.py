@@ -17,12 +17,12 @@ They give what the numpy reference gives (``tests/test_root_motion.py`` and
 ``tests/test_feet.py`` check them equal); the numpy code stays the reference and serves every
 other case. Bodies are independent, so the first three run in chunks on the FK threads.
 
-What makes them cheap (measured per body of a 10,000-body walking crowd): the root kernel finds
-its key segment without a search and keeps no scratch array (a third of its time before); a
-heading that does not turn costs no sine or cosine (:func:`_trig` caches them per body, exactly
-the numbers computed afresh); and the contact update does not branch on what a body's phase
-decides (heel or toe lowest, down or up), which a crowd's random phases made the processor guess
-wrong about half the time: it computes both sides and selects.
+What makes them cheap (measured per body of a 10,000-body walking crowd): the root kernel
+samples its key segment in a small helper with no scratch array and no one-key branch (a third
+of its time before); a heading that does not turn costs no sine or cosine (:func:`_trig` caches
+them per body, exactly the numbers computed afresh); the contact update leaves out the terms of
+a turn about +Y that are 0 or 1 times a value, writes an anchor only when a foot comes down, and
+writes its heel/toe and up/down choices as selections of computed values.
 """
 
 from __future__ import annotations
@@ -213,9 +213,8 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
     ``prev`` (B, F, 2, 3) holds the last points (read, then overwritten), ``change`` (B, F) int8
     gets +1 (came down), -1 (lifted) or 0; ``trig`` (B, 3) the heading's cosine cache
-    (:func:`_trig`). Scalars only in the loop (no views, no scratch), and no branch on the data
-    per foot (which of heel and toe is lower, down or not: a body's phase decides them, so a
-    crowd's would be guessed wrong half the time): both sides are computed and one selected."""
+    (:func:`_trig`). Scalars only in the loop (no views, no scratch); which of heel and toe is
+    lower and whether the foot is down are selections of values computed both ways."""
     F = joints.shape[0]
     tilted = rtilt.shape[0] > 0
     inv_dt = 1.0 / dt if dt > 0.0 else 0.0
@@ -462,14 +461,15 @@ def _dof_centre(d, p, centre, has_evo, evo, out):
 
 
 @_jit
-def foot_changes(change):
-    """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64 and
-    ``starts`` (2F + 1,), so that ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot
-    f came down (``change`` +1) and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f
-    lifted (-1), each in increasing order (what FootContacts.post finds with numpy)."""
+def foot_changes(change, lowest, found):
+    """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64, their
+    ``positions`` (n, 3) (``lowest[body, foot]``) and ``starts`` (2F + 1,), so that
+    ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot f came down (``change`` +1)
+    and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f lifted (-1), each in
+    increasing order (what FootContacts.post finds with numpy). ``found`` (B F + 1,) int64 is
+    scratch kept by the caller (a new one each tick would be fresh pages of memory each tick)."""
     B, F = change.shape
     flat = change.reshape(B * F)
-    found = np.empty(B * F + 1, np.int64)
     n = 0
     for k in range(B * F):  # the few that changed, without a branch per foot
         found[n] = k
@@ -481,10 +481,16 @@ def foot_changes(change):
     for g in range(2 * F):
         starts[g + 1] += starts[g]
     bodies = np.empty(n, np.int64)
+    positions = np.empty((n, 3))
     fill = starts[:2 * F].copy()
     for i in range(n):
         k = found[i]
-        g = 2 * (k % F) + (0 if flat[k] > 0 else 1)
-        bodies[fill[g]] = k // F
-        fill[g] += 1
-    return bodies, starts
+        b, f = k // F, k % F
+        g = 2 * f + (0 if flat[k] > 0 else 1)
+        r = fill[g]
+        bodies[r] = b
+        positions[r, 0] = lowest[b, f, 0]
+        positions[r, 1] = lowest[b, f, 1]
+        positions[r, 2] = lowest[b, f, 2]
+        fill[g] = r + 1
+    return bodies, positions, starts
