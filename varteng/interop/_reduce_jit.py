@@ -1,8 +1,9 @@
-"""The numba kernel of keyframe reduction's error check (the JIT path of
-:meth:`varteng.interop.reduce._Problem.check`; the numpy code there, ``_passes``, is the tested
-reference: a reduction gives the same keys through either).
+"""The numba kernels of keyframe reduction: the whole greedy search (:func:`greedy`, the JIT path
+of :func:`varteng.interop.reduce._greedy`) and its error check (:func:`check_ends`, the JIT path
+of ``reduce._Problem.check``). The numpy code there is the tested reference: a reduction gives
+the same keys through either.
 
-One call checks, from candidate key ``i``, the ends ``je`` in ascending order, each as a
+One check, from candidate key ``i``, tries the ends ``je`` in ascending order, each as a
 ``linear`` and, where that fails, as a ``hermite`` segment: each dense sample row of the segment
 gets the interpolated pose (the candidate keys' values, and for ``hermite`` their smoothed
 slopes), the interpolated root transform, forward kinematics (:func:`varteng.scene._fk_jit.forward`,
@@ -11,8 +12,11 @@ segment passes when none is beyond the tolerance. The work stops early wherever 
 known: rows go through FK in blocks of up to :data:`NB`, every ``stride``-th row first (most
 failing segments fail there), a segment at the first block that fails it, hermite is not tried
 where linear passes, and no end after the first that fails both is tried (the search moves on
-there). Compiled on first call and cached on disk. (numba's cache does not see a change of the
-FK kernel these call: after one, touch this file, or clear ``__pycache__``, to rebuild them.)
+there); a segment's own two ends are not computed, and short segments in a row (the first ends
+of a search) share one FK call.
+
+Compiled on first call and cached on disk. numba's cache does not see a change of the FK kernel
+these call: after one, touch this file (or clear ``__pycache__``) to rebuild them.
 """
 
 from __future__ import annotations
@@ -90,12 +94,19 @@ def _fails(W, m, R, row, joint, local, ref, tol2):
 
 
 @_jit
-def _block_fails(n, P, W, R, br, joint, local, ref, tol2, fk):
-    """FK of the block's ``n`` rows, then whether any of them puts a point beyond the tolerance."""
+def _fk(n, P, W, fk):
+    """World matrices of the block's first ``n`` poses ``P`` into the rows of ``W`` (J · 16; the
+    last row of each matrix is not written: nothing here reads it)."""
     (lo, span, mod_d, mod_o, mod_lo, mod_hi, evo_row, evo_ctrl, centre, axis, RA, RC, RS, U, V, akind, asign,
      pivot, jdofs, ndof, offset, off_rot, parent) = fk
     forward(P[:n], lo, span, mod_d, mod_o, mod_lo, mod_hi, evo_row, evo_ctrl, centre, axis, RA, RC, RS, U, V,
             akind, asign, pivot, jdofs, ndof, offset, off_rot, parent, W[:n], 1.0, True)
+
+
+@_jit
+def _block_fails(n, P, W, R, br, joint, local, ref, tol2, fk):
+    """FK of the block's ``n`` rows, then whether any of them puts a point beyond the tolerance."""
+    _fk(n, P, W, fk)
     for m in range(n):
         if _fails(W, m, R, br[m], joint, local, ref, tol2):
             return True
@@ -162,6 +173,35 @@ def _segment_passes(kind, i, jr, stride, cand, t, v, mid, pose, cols, root, move
 
 
 @_jit
+def _short_passes(kind, i, je, e, g, ok, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq, ref, joint,
+                  local, tol2, fk, P, W, R, br, owner):
+    """``ok[e:g, kind]`` for the ends ``je[e:g]``, whose inner rows fit one block: every inner
+    row of each (hermite: of each that failed as linear) in one FK call."""
+    a = cand[i]
+    t0 = t[a]
+    n = 0
+    for x in range(e, g):
+        ok[x, kind] = kind == 0 or not ok[x, 0]
+        if kind == 1 and ok[x, 0]:
+            ok[x, 1] = False  # not tried: linear passes there
+            continue
+        jr = je[x]
+        b = cand[jr]
+        dt = t[b] - t0
+        for r in range(a + 1, b):
+            _put_row(P, R, n, r, kind, i, jr, (t[r] - t0) / dt, dt, pose, cols, v, mid, root, move_root,
+                     turn_root, rp, rq)
+            br[n] = r
+            owner[n] = x
+            n += 1
+    if n:
+        _fk(n, P, W, fk)
+        for m in range(n):
+            if ok[owner[m], kind] and _fails(W, m, R, br[m], joint, local, ref, tol2):
+                ok[owner[m], kind] = False
+
+
+@_jit
 def check_ends(i, je, stride, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp, rq, ref, joint,
                local, tol2, fk, ok):
     """``ok`` (E, 2) bool, filled for the ends ``je`` (ascending) from candidate key ``i``: column
@@ -184,16 +224,36 @@ def check_ends(i, je, stride, cand, t, v, mid, pose, cols, root, move_root, turn
     W = np.empty((NB, J * 16))
     R = np.empty((NB, 12))
     br = np.empty(NB, np.int64)
+    owner = np.empty(NB, np.int64)
     ok[:, :] = False
-    for e in range(E):
-        for kind in range(2):
-            ok[e, kind] = _segment_passes(kind, i, je[e], stride, cand, t, v, mid, pose, cols, root, move_root,
-                                          turn_root, rp, rq, ref, joint, local, tol2, fk, P, W, R, br)
-            if ok[e, 0]:
-                ok[e, 1] = True
-                break
-        if not (ok[e, 0] or ok[e, 1]):
-            return
+    a = cand[i]
+    e = 0
+    while e < E:
+        # short segments in a row (a search's first ends) share one FK call: their linear rows
+        # together, then the hermite rows of those that failed (rows of an end past the first
+        # failing one are computed for nothing, but cost less than a call of their own)
+        g, rows = e, 0
+        while g < E and cand[je[g]] - a <= SPLIT and rows + cand[je[g]] - a - 1 <= NB:
+            rows += cand[je[g]] - a - 1
+            g += 1
+        if g - e < 2:
+            g = e + 1
+            for kind in range(2):
+                ok[e, kind] = _segment_passes(kind, i, je[e], stride, cand, t, v, mid, pose, cols, root, move_root,
+                                              turn_root, rp, rq, ref, joint, local, tol2, fk, P, W, R, br)
+                if ok[e, 0]:
+                    break
+        else:
+            for kind in range(2):
+                _short_passes(kind, i, je, e, g, ok, cand, t, v, mid, pose, cols, root, move_root, turn_root, rp,
+                              rq, ref, joint, local, tol2, fk, P, W, R, br, owner)
+        for x in range(e, g):
+            if ok[x, 0]:
+                ok[x, 1] = True
+            elif not ok[x, 1]:
+                ok[x + 1:, :] = False
+                return
+        e = g
 
 
 # -- the search (the JIT path of reduce._greedy / _next / _advance: the same steps) -------------

@@ -430,7 +430,7 @@ def _build_single(act, sk, pb, names, root, name) -> KeyframeAction:
 def reduce_action(scene, action: KeyframeAction, tolerance: float = 0.005, *, jit: bool | None = None) -> Reduction:
     """Reduce ``action`` (a :class:`KeyframeAction`, left untouched) on ``scene`` (a Scene or its
     Skeleton) within ``tolerance`` metres; see the module doc. Returns a :class:`Reduction`.
-    ``jit``: the error check through its numba kernel (True) or numpy (False; the same keys);
+    ``jit``: the search through its numba kernel (True) or its numpy reference (False; the same keys);
     None follows forward kinematics' switch (:func:`varteng.scene.fk.jit_enabled`)."""
     if not isinstance(action, KeyframeAction):
         raise VartengError("only keyframe actions can be reduced (convert a joint-mover action first)")
