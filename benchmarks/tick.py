@@ -91,6 +91,17 @@ def _headline(varteng, scene, sec: Section) -> None:
         sec.add(f"tick.{n}.bodies_per_s", f"tick, {n:,} humanoid{'s' if n > 1 else ''}: bodies per second",
                 "bodies/s",
                 value=n / totals[n].median)
+    # the same crowd's tick in CPU time of the ticking thread (what the machine's load moves least;
+    # one thread: all of the tick's work), beside the wall time above
+    cpu = []
+    for _ in range(runs):
+        c0 = time.thread_time()
+        players[10_000].tick_once()
+        cpu.append(time.thread_time() - c0)
+    sec.add("tick.10000.total.cpu", "tick, 10,000 humanoids: total, CPU time of the ticking thread (one thread)",
+            "ms", summarise(cpu), 1e3,
+            note="time the OS gives other processes does not count; the machine's pace in the same run: a numpy "
+                 f"axpy of 1e6 float64 took {_axpy_ms():.2f} ms of CPU (about 1 ms on the quiet machine of 2026-12-13)")
     got = _ticks(_player(varteng, scene, 10_000, np.float64), 5, sec.runs(30, 10))
     sec.add("tick.10000.total.float64", "tick, 10,000 humanoids: total (float64 pose, one thread)", "ms",
             summarise(got["total"]), 1e3)
@@ -134,6 +145,18 @@ def _headline(varteng, scene, sec: Section) -> None:
         ratios.append(((t2 - t1) / n_base) / ((t1 - t0) / (3 * 10_000)))
     sec.add("speedup.paired", "the same, tick and baseline interleaved (caches cold for the tick)", "×",
             summarise(ratios), note=f"median of {len(ratios)} pairs: 3 ticks vs {n_base} baseline body-ticks")
+
+
+def _axpy_ms() -> float:
+    """CPU ms of ``y = 2 x + y`` over 1e6 float64 (median of 20): how fast the machine is right now."""
+    x = np.random.default_rng(0).random(1_000_000)
+    y = np.zeros_like(x)
+    got = []
+    for _ in range(20):
+        c0 = time.thread_time()
+        np.add(x * 2.0, y, out=y)
+        got.append(time.thread_time() - c0)
+    return float(np.median(got)) * 1e3
 
 
 def _wave(varteng, scene):
