@@ -259,7 +259,7 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
         fk.set_threads(n)
         for _ in range(5):
             p.tick_once()
-    got = {1: [], 2: []}
+    got: dict[int, list[tuple[float, float, float]]] = {1: [], 2: []}
     for _ in range(sec.runs(60, 8)):
         for n in (1, 2):
             fk.set_threads(n)
@@ -304,8 +304,9 @@ def _threaded_tick(fk, p) -> tuple[float, float, float]:
     ``time.thread_time``); the pool's threads' CPU clocks are read around the tick."""
     import threading
 
-    clocks = [time.pthread_getcpuclockid(t.ident) for t in threading.enumerate()
-              if t.name.startswith("varteng-fk") and t.ident is not None]
+    clock_of = getattr(time, "pthread_getcpuclockid", None)  # POSIX; elsewhere the pool's CPU is not counted
+    clocks = [clock_of(t.ident) for t in threading.enumerate()
+              if clock_of is not None and t.name.startswith("varteng-fk") and t.ident is not None]
     inside: list[float] = []
     run = fk.run_chunked
 

@@ -139,6 +139,9 @@ def test_cli_bench_quick_writes_json_and_markdown(tmp_path):
     for key in ("tick.mix.walk", "tick.mix.crossfade.ratio", "tick.mix.additive.ratio", "tick.mix.four.ratio",
                 "tick.threads_speedup", "tick.memory_per_body"):
         assert figs[key]["status"] == "ok" and figs[key]["median"] > 0 and figs[key]["target"], key
+    # the same tick in CPU time, and the second thread judged from CPU times (no target: measured figures)
+    for key in ("tick.10000.total.cpu", "tick.threads_speedup.cpu", "tick.threads_cpu_ratio"):
+        assert figs[key]["status"] == "ok" and figs[key]["median"] > 0, key
 
 
 def test_cli_bench_unknown_section():
