@@ -296,15 +296,19 @@ class Renderer:
             raise VartengError("need at least one body to draw")
         if not np.isfinite(P).all():
             raise VartengError("body placement contains NaN or infinity")
-        self.placement = P
-        self._place_identity = n == 1 and np.allclose(P[0], np.eye(4))
-        # translations only (a grid): placed matrices are the world ones with a translation added
-        self._place_translate = bool(np.allclose(P[:, :3, :3], np.eye(3)))
-        scale = np.cbrt(np.abs(np.linalg.det(P[:, :3, :3])))
-        centres = np.einsum("nij,j->ni", P[:, :3, :3], self.body_centre) + P[:, :3, 3]
-        self._radii = self.body_radius * scale
         R = P[:, :3, :3]
-        self._rigid = self._rigid_skeleton and bool(np.allclose(np.einsum("nab,nac->nbc", R, R), np.eye(3), atol=1e-6))
+        # bodies that only moved (root motion: a new placement every frame) keep the rotation part's
+        # findings; the translations are what changes
+        same_turn = n == self.n_bodies and np.array_equal(R, self.placement[:, :3, :3])
+        self.placement = P
+        if not same_turn:
+            # translations only (a grid): placed matrices are the world ones with a translation added
+            self._place_translate = bool(np.allclose(R, np.eye(3)))
+            self._radii = self.body_radius * np.cbrt(np.abs(np.linalg.det(R)))
+            self._rigid = self._rigid_skeleton and bool(np.allclose(np.einsum("nab,nac->nbc", R, R), np.eye(3),
+                                                                    atol=1e-6))
+        self._place_identity = n == 1 and self._place_translate and bool(np.abs(P[0, :3, 3]).max() <= 1e-8)
+        centres = np.einsum("nij,j->ni", R, self.body_centre) + P[:, :3, 3]
         # the translations added to a grid's world matrices each frame, in the staging's float32
         self._offsets = np.ascontiguousarray(P[:, None, :3, 3], dtype=np.float32)
         if n != self.n_bodies:
