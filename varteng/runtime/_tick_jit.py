@@ -344,21 +344,16 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
                 # what is left of a DOF comes from the state; the state keeps a DOF's new value
                 # where the override actions covered it completely (``anim`` may be the state
                 # itself: the caller passes it when every DOF is taken in full or not at all)
-                if n_over and A == n_over:  # no additive action: the pose is written here too
+                if n_over:
+                    to_pose = A == n_over  # no additive action: the pose is written here too
                     for k in range(m):
                         s = sb[k]
                         r = REM[k]
                         x = unit_clip(ACC[k] + r * s)
                         sb[k] = x if r <= 0.0 else s
                         ab[k] = x
-                        pb[k] = x
-                elif n_over:
-                    for k in range(m):
-                        s = sb[k]
-                        r = REM[k]
-                        x = unit_clip(ACC[k] + r * s)
-                        sb[k] = x if r <= 0.0 else s
-                        ab[k] = x
+                        if to_pose:  # loop-invariant: compiled as two loops
+                            pb[k] = x
                 else:
                     for k in range(m):
                         ab[k] = sb[k]

@@ -247,6 +247,11 @@ class Handle:
         self.envelope = self.envelope.stopped_at(self.player.clock.tick, f)
 
     @property
+    def edited(self) -> bool:
+        """Whether the action changed (a live edit) since its playing clip was compiled."""
+        return self.action.version != self.clip.version or self.action.uid != self.clip.source
+
+    @property
     def playing(self) -> bool:
         return not (self.finished or self.stopped)
 
@@ -812,7 +817,7 @@ class Player:
         starts when the clock moves on). Returns whether anything was taken."""
         with self._lock:
             busy = bool(self._pending or self._posted)
-        edited = any(h.action.version != h.clip.version or h.action.uid != h.clip.source for h in self._handles)
+        edited = any(h.edited for h in self._handles)
         if not (busy or edited):
             return False
         self._boundary()
@@ -947,10 +952,9 @@ class Player:
         for fn in pending:
             fn(self)
         for h in list(self._handles):
-            a, c = h.action, h.clip
-            if a.version != c.version or a.uid != c.source:
+            if h.edited:
                 # a live edit: the new clip shares the unchanged channels, and swaps in at once
-                h.swap_clip(a, a.compile(self.skeleton, reuse=c), 0.0)
+                h.swap_clip(h.action, h.action.compile(self.skeleton, reuse=h.clip), 0.0)
 
     def _deliver(self) -> None:
         with self._lock:
