@@ -263,16 +263,22 @@ def test_bad_per_body_speeds_name_the_argument(scene, bad, message):
     np.testing.assert_array_equal(h.speed, SPEEDS)  # unchanged
 
 
-def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene, monkeypatch):
-    """The fused pass (root stage and contact update on each chunk of bodies right after its FK,
-    on two threads) gives the numpy stages' roots, contacts and foot events."""
+def _kernels(monkeypatch, jit: bool) -> None:
+    """The root and contact kernels (and FK in many chunks) for any crowd size, or the numpy
+    stages only."""
     from varteng.runtime import contacts as ct
     from varteng.scene import fk
 
+    monkeypatch.setattr(fk, "PARALLEL_MIN", 16 if jit else 10**9)  # many chunks
+    monkeypatch.setattr(ct, "JIT_MIN_BODIES", 1 if jit else 10**9)
+    monkeypatch.setattr(rt, "JIT_MIN_BODIES", 1 if jit else 10**9)
+
+
+def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene, monkeypatch):
+    """The fused pass (root stage and contact update on each chunk of bodies right after its FK,
+    on two threads) gives the numpy stages' roots, contacts and foot events."""
     def crowd(jit):
-        monkeypatch.setattr(fk, "PARALLEL_MIN", 16 if jit else 10**9)  # many chunks
-        monkeypatch.setattr(ct, "JIT_MIN_BODIES", 1 if jit else 10**9)
-        monkeypatch.setattr(rt, "JIT_MIN_BODIES", 1 if jit else 10**9)
+        _kernels(monkeypatch, jit)
         n = 150
         rng = np.random.default_rng(8)
         p = varteng.Player(scene, rate=60, bodies=n, jit=None if jit else False)
@@ -319,8 +325,6 @@ def test_root_and_contact_kernels_equal_numpy_for_one_key_and_tilting_channels(s
     in each, the straight walk too, bodies placed again mid-walk (every heading changes from
     outside the kernels: their cached cosines follow). Roots, contacts and foot events equal
     the numpy stages'."""
-    from varteng.runtime import contacts as ct
-    from varteng.scene import fk
 
     def action():
         if kind == "straight":
@@ -332,9 +336,7 @@ def test_root_and_contact_kernels_equal_numpy_for_one_key_and_tilting_channels(s
         return _tilting(scene)
 
     def crowd(jit):
-        monkeypatch.setattr(fk, "PARALLEL_MIN", 16 if jit else 10**9)
-        monkeypatch.setattr(ct, "JIT_MIN_BODIES", 1 if jit else 10**9)
-        monkeypatch.setattr(rt, "JIT_MIN_BODIES", 1 if jit else 10**9)
+        _kernels(monkeypatch, jit)
         n = 40
         rng = np.random.default_rng(11)
         p = varteng.Player(scene, rate=60, bodies=n, jit=None if jit else False)
