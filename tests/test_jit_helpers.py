@@ -132,3 +132,21 @@ def test_affine_product_and_point():
     m, pt = _mul(a, b)
     np.testing.assert_allclose(m, (A @ B)[:3].ravel(), atol=1e-14)
     np.testing.assert_allclose(pt, (A @ [0.3, -1.2, 2.0, 1.0])[:3], atol=1e-14)
+
+
+def test_prefetch_changes_no_result_even_past_the_array_end():
+    prefetch = H.prefetch
+
+    @numba.njit
+    def total(a, ahead):
+        s = 0.0
+        for i in range(a.size):
+            prefetch(a, i + ahead)  # past the end near the loop's end: a hint, never a fault
+            s += a[i]
+        return s
+
+    a = np.random.default_rng(3).normal(size=10_000)
+    plain = 0.0
+    for x in a:
+        plain += x
+    assert total(a, 0) == total(a, 64) == total(a, 1 << 20) == plain

@@ -139,8 +139,10 @@ class FootContacts:
     lowest sole point was when it came down (world metres); ``slip`` (B, F, 3): how far the
     contact has slid horizontally since (world metres; summed tick by tick on the sole point that
     is lowest, so a foot rolling from heel to toe does not count as sliding); ``height`` and
-    ``speed`` (B, F): the last tick's values. ``down_height`` < ``up_height`` (m) and ``down_speed`` < ``up_speed``
-    (m/s) are the two thresholds of the hysteresis; ``floor`` the floor's height (m).
+    ``speed`` (B, F): the last tick's values; ``lowest`` (B, F, 3) the lowest sole point now and
+    ``low`` (B, F) int8 which one it is (0 the heel, 1 the toe). ``down_height`` < ``up_height``
+    (m) and ``down_speed`` < ``up_speed`` (m/s) are the two thresholds of the hysteresis;
+    ``floor`` the floor's height (m).
     """
 
     def __init__(self, skeleton, bodies: int, feet: Sequence[str] | None = None, *, floor: float = 0.0,
@@ -168,8 +170,8 @@ class FootContacts:
         self.lowest = np.zeros((self.bodies, F, 3))
         self.slip = np.zeros((self.bodies, F, 3))
         self.change = np.zeros((self.bodies, F), dtype=np.int8)
-        self.low = np.zeros((self.bodies, F), dtype=np.int64)  # 0: the heel is lowest, 1: the toe
-        self._prev_points: np.ndarray | None = None
+        self.low = np.zeros((self.bodies, F), dtype=np.int8)  # 0: the heel is lowest, 1: the toe
+        self._prev_points: np.ndarray | None = None  # (B, F, 2, 2): the last sole points' x and z
         self._trig = np.full((self.bodies, 3), np.nan)  # the kernel's cache of each heading's cosine and sine
         self._scratch: np.ndarray | None = None  # foot_changes' scratch
         self._has_prev = False
@@ -206,7 +208,7 @@ class FootContacts:
         if w.ndim != 4 or w.shape[0] != self.bodies or not w.flags.c_contiguous:
             return None
         if self._prev_points is None:
-            self._prev_points = np.zeros((self.bodies, self.feet.count, 2, 3))
+            self._prev_points = np.zeros((self.bodies, self.feet.count, 2, 2))
             self._has_prev = False
         pos, heading, lift, tilt = roots
         return ContactJob(self, (
@@ -266,12 +268,12 @@ class FootContacts:
         sel = low[..., None, None].repeat(3, axis=3)
         if prev is None or dt <= 0:
             speed = np.zeros_like(height)
-            moved = np.zeros(height.shape + (3,))
+            moved = np.zeros(height.shape + (2,))
         else:
             # the same material point's motion (the lowest now), not a jump from heel to toe
-            moved = np.take_along_axis(points - prev, sel, axis=2)[:, :, 0]   # (B, F, 3)
-            speed = np.hypot(moved[..., 0], moved[..., 2]) / dt
-        self._prev_points = np.array(points, dtype=np.float64)
+            moved = np.take_along_axis(points[..., ::2] - prev, sel[..., :2], axis=2)[:, :, 0]   # (B, F, 2): x, z
+            speed = np.hypot(moved[..., 0], moved[..., 1]) / dt
+        self._prev_points = np.array(points[..., ::2], dtype=np.float64)
         self._has_prev = True
         self.lowest[:] = np.take_along_axis(points, sel, axis=2)[:, :, 0]
         was = self.down
@@ -281,7 +283,7 @@ class FootContacts:
         left = was & ~down_now
         stay = down_now & was
         self.slip[..., 0] += np.where(stay, moved[..., 0], 0.0)
-        self.slip[..., 2] += np.where(stay, moved[..., 2], 0.0)
+        self.slip[..., 2] += np.where(stay, moved[..., 1], 0.0)
         if came.any():
             self.anchor[came] = self.lowest[came]
             self.slip[came] = 0.0

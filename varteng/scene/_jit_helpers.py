@@ -25,6 +25,10 @@ import math
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 inline = numba.njit(inline="always", nogil=True, boundscheck=False, cache=True)
 #: a helper whose rounding matters: a call, so that the caller's ``fastmath`` never applies to it
@@ -244,3 +248,26 @@ def unit_clip(x):
     """``x`` clipped to [0, 1] as ``np.clip`` does (NaN stays NaN)."""
     x = 0.0 if x < 0.0 else x
     return 1.0 if x > 1.0 else x
+
+
+# -- memory -------------------------------------------------------------------------------------
+
+@intrinsic
+def prefetch(typingctx, arr, i):
+    """Ask the CPU to bring element ``i`` of the contiguous array ``arr`` (flat index) into its
+    caches, for reading soon (LLVM's ``prefetch``: no effect on results, never a fault, also past
+    the array's end). For a kernel whose loads jump through memory by a stride the hardware does
+    not follow (a foot joint's matrix of each body, a kilobyte apart), issued a few bodies ahead."""
+    if not isinstance(arr, types.Array) or not isinstance(i, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
+        ptr = builder.gep(ary.data, [args[1]])
+        i32 = ir.IntType(32)
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.VoidType(), [ptr.type, i32, i32, i32]),
+                                            "llvm.prefetch.p0")
+        builder.call(fn, [ptr, i32(0), i32(3), i32(1)])  # read, keep in every cache level, data
+        return context.get_dummy_value()
+
+    return types.void(arr, i), codegen
