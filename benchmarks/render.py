@@ -91,7 +91,7 @@ def _capture(sec: Section, bench) -> None:
         return
     a, b = summarise(piped), summarise(plain)
     f = sec.add("render.capture.fps", f"capture {seconds} s 640×480 MP4 of the walk (pipelined read-back, "
-                "writer thread, x264 veryfast)", "fps", value=a.median)
+                "writer thread, x264 superfast)", "fps", value=a.median)
     f.min, f.max, f.runs = a.min, a.max, a.runs
     f = sec.add("render.capture.sync_fps", "the same capture as before: read after each draw, encoded on "
                 "the calling thread, x264 medium", "fps", value=b.median)

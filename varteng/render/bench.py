@@ -247,7 +247,7 @@ def capture_fps(seconds: float = 4.0, size: tuple[int, int] = (640, 480), fps: f
             t0 = time.perf_counter()
             n = write_video(path, render_frames(player, r, surf, ticks, pipelined=pipelined), fps,
                             total=len(ticks), progress=False, threaded=pipelined,
-                            preset="veryfast" if pipelined else "medium")
+                            preset="superfast" if pipelined else "medium")
             dt = time.perf_counter() - t0
             r.release()
     return {"fps": n / dt, "frames": n, "seconds": dt}
