@@ -22,8 +22,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 from .harness import Section, summarise
 
 NAME = "dataset"
@@ -100,9 +98,9 @@ def _inline(sec: Section, frames: int) -> None:
             f = r.render(setup)
             c2, w2, p2 = time.thread_time(), time.perf_counter(), time.process_time()
             stamps = [(c2, w2)]
-            mask = f.mask.astype(np.uint8) if f.mask_bits == 8 else f.mask
-            for suffix, image in ((".png", f.rgb), (".depth.png", f.depth), (".mask.png", mask)):
-                (folder / f"a{suffix}").write_bytes(png.encode(image))
+            images = ((".png", f.rgb, None), (".depth.png", f.depth, None), (".mask.png", f.mask, f.mask_bits))
+            for suffix, image, bits in images:
+                (folder / f"a{suffix}").write_bytes(png.encode(image, bits=bits))
                 stamps.append((time.thread_time(), time.perf_counter()))
             dumps(f.label)
             stamps.append((time.thread_time(), time.perf_counter()))

@@ -114,6 +114,13 @@ def test_png_encoder_round_trips_through_pillow(tmp_path):
         path.write_bytes(encode(image))
         np.testing.assert_array_equal(read(path), image)
         assert encode(np.ascontiguousarray(image)) == path.read_bytes()
+    # a 16-bit mask read back from GL whose ids fit a byte, written as 8-bit grey with no copy first
+    wide = grey8.astype(np.uint16)[::-1]
+    (tmp_path / "w.png").write_bytes(encode(wide, bits=8))
+    back = read(tmp_path / "w.png")
+    assert back.dtype == np.uint8
+    np.testing.assert_array_equal(back, wide)
+    assert encode(wide, bits=8) == encode(grey8[::-1])
     with pytest.raises(ValueError):
         encode(np.zeros((4, 4), np.float32))
 

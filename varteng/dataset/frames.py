@@ -395,6 +395,6 @@ def write_frame(folder: Path, frame: Frame) -> None:
     from . import png
 
     stem = frame.label["frame"]
-    mask = frame.mask.astype(np.uint8) if frame.mask_bits == 8 else frame.mask
-    for suffix, image in ((".png", frame.rgb), (".depth.png", frame.depth), (".mask.png", mask)):
-        png.write(folder / f"{stem}{suffix}", image)
+    png.write(folder / f"{stem}.png", frame.rgb)
+    png.write(folder / f"{stem}.depth.png", frame.depth)
+    png.write(folder / f"{stem}.mask.png", frame.mask, bits=frame.mask_bits)

@@ -1,20 +1,33 @@
 """A small PNG encoder for dataset images: 8-bit RGB, 16-bit grey (depth, masks of many ids) and
-8-bit grey (masks whose ids fit), one filter for every row and zlib at level 1.
+8-bit grey (masks whose ids fit), one filter for every row, deflated by ISA-L (``isal``).
 
 Pillow's encoder tries every filter on every row, which costs several times more than the frame
-takes to render. Measured on the dataset benchmark's frames (640×480, one humanoid; zlib level 1,
-CPU time per image, 2026-12-15 under load ~7): the RGB image with no filter ("None") and zlib's
-default strategy takes 6.7 ms for 67 KiB, where "Up" took 11.7 ms for 79 KiB (a rendered image's
-flat floor and background repeat byte for byte, which deflate's matches find without a filter);
-the 16-bit depth and mask with "Up" (one numpy subtraction) and the run-length strategy take
-3.4 ms for 14 KiB and 3.0 ms for 3 KiB (Up with the default strategy: 3.8 ms, 16 KiB and
-2.6 ms, 6 KiB). An 8-bit mask (Up, run-length) takes 1.4 ms for 2 KiB where the 16-bit one
-took 3.1 ms (load ~8). Level 6 would make the RGB file ~15 % smaller for several times the time.
-The filtered rows go into a buffer kept per thread, not allocated every frame.
+takes to render; so does zlib's deflate, even at level 1. ISA-L's deflate (Intel's
+Intelligent Storage Acceleration Library, through python-isal: a standard zlib stream, any PNG
+reader opens it) costs a fraction of zlib's. Measured side by side on the dataset benchmark's
+frames (640×480, one humanoid; CPU time per image, median of 72; 2026-12-15 13:31 UTC, load ~1.8,
+the CPU ~3× slower than a quiet day):
 
-The bytes are a function of the pixels only (zlib is deterministic), so the same frame gives the
-same file on any worker. Any PNG reader opens the result (a dataset's images are read back with
-Pillow in the tests).
+=========  =================  ==================  ====================
+image      zlib level 1       ISA-L level 2       zlib-ng level 1
+=========  =================  ==================  ====================
+RGB        8.7 ms, 67.3 KiB   1.35 ms, 69.3 KiB   2.0 ms, 83.3 KiB
+depth      4.5 ms, 13.9 KiB   0.43 ms, 14.4 KiB   0.96 ms, 13.9 KiB
+mask (8)   1.9 ms,  2.2 KiB   0.15 ms,  2.9 KiB   0.26 ms,  2.2 KiB
+=========  =================  ==================  ====================
+
+(zlib with the filters and strategies it did best with: RGB unfiltered, depth and mask "Up" with
+run-length matching; ISA-L has no strategies: RGB and the 8-bit mask unfiltered, depth "Up".)
+ISA-L's levels 0–2 cost about the same here; level 2 makes the smallest files of them (level 0
+gives 83 KiB RGB images, level 3 costs as much as zlib). A rendered image's flat floor and
+background repeat byte for byte, which deflate's matches find without a filter; the 16-bit
+depth's high bytes change slowly down a column, which "Up" (one numpy subtraction) turns into
+runs of zeros. The filtered rows go into a buffer kept per thread, not allocated every frame.
+
+The bytes are a function of the pixels and of the installed ISA-L build only (deflate has no
+randomness), so the same frame gives the same file on any worker of one installation; there is
+no zlib fallback, which would give other (equally valid) bytes. Any PNG reader opens the result
+(a dataset's images are read back with Pillow in the tests).
 """
 
 from __future__ import annotations
@@ -25,8 +38,9 @@ import zlib
 from pathlib import Path
 
 import numpy as np
+from isal import isal_zlib
 
-LEVEL = 1  # zlib level: 1 is several times faster than 6 and within ~15 % of its size here
+LEVEL = 2  # ISA-L's level (0-3): 0-2 cost the same here, 2 gives the smallest files of those
 NONE, UP = 0, 2  # PNG row filters
 _local = threading.local()  # per thread: the scratch buffer of the filtered rows
 
@@ -44,19 +58,19 @@ def _scratch(n: int) -> np.ndarray:
     return buf[:n]
 
 
-def encode(image: np.ndarray, level: int = LEVEL) -> bytes:
+def encode(image: np.ndarray, level: int = LEVEL, bits: int | None = None) -> bytes:
     """PNG bytes of ``image``: (H, W, 3) uint8 (RGB), (H, W) uint16 (grey, stored big-endian) or
-    (H, W) uint8 (grey). Any strides: a flipped view, or 3 channels of an RGBA read-back."""
+    (H, W) uint8 (grey). Any strides: a flipped view, or 3 channels of an RGBA read-back.
+    ``bits=8`` writes a (H, W) uint16 image as 8-bit grey (a mask whose ids all fit in a byte:
+    the caller's guarantee, larger values would wrap), with no uint8 copy made first."""
     a = np.asarray(image)
     if a.ndim == 3 and a.shape[2] == 3 and a.dtype == np.uint8:
-        depth, colour, row_filter, strategy = 8, 2, NONE, zlib.Z_DEFAULT_STRATEGY
-        rows = a
-    elif a.ndim == 2 and a.dtype == np.uint16:
-        depth, colour, row_filter, strategy = 16, 0, UP, zlib.Z_RLE
+        depth, colour, row_filter, rows = 8, 2, NONE, a
+    elif a.ndim == 2 and a.dtype == np.uint16 and bits != 8:
+        depth, colour, row_filter = 16, 0, UP
         rows = np.ascontiguousarray(a, dtype=">u2").view(np.uint8).reshape(a.shape[0], -1)
-    elif a.ndim == 2 and a.dtype == np.uint8:
-        depth, colour, row_filter, strategy = 8, 0, UP, zlib.Z_RLE
-        rows = a
+    elif a.ndim == 2 and a.dtype in (np.uint8, np.uint16):
+        depth, colour, row_filter, rows = 8, 0, NONE, a
     else:
         raise ValueError(f"cannot encode an image of shape {a.shape} and type {a.dtype}")
     h, w = a.shape[:2]
@@ -68,16 +82,15 @@ def encode(image: np.ndarray, level: int = LEVEL) -> bytes:
         body[0] = rows[0]
         np.subtract(rows[1:], rows[:-1], out=body[1:], dtype=np.uint8)
     else:
-        body[...] = rows
-    z = zlib.compressobj(level, zlib.DEFLATED, 15, 8, strategy)
-    data = z.compress(filtered) + z.flush()
+        np.copyto(body, rows, casting="unsafe")  # a uint16 mask of 8-bit ids: cast here
+    data = isal_zlib.compress(filtered, level)
     ihdr = struct.pack(">IIBBBBB", w, h, depth, colour, 0, 0, 0)
     return b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", data) + _chunk(b"IEND", b"")
 
 
-def write(path: str | Path, image: np.ndarray) -> None:
+def write(path: str | Path, image: np.ndarray, bits: int | None = None) -> None:
     """Write ``image`` (see :func:`encode`) to ``path``."""
-    Path(path).write_bytes(encode(image))
+    Path(path).write_bytes(encode(image, bits=bits))
 
 
 def read(path: str | Path) -> np.ndarray:
