@@ -1,6 +1,6 @@
 #version 330
-// The floor: one quad at height u_floor.w, centred on (u_floor.x, u_floor.z), half size u_floor.y.
-in vec2 in_corner;  // -1..1
+// The floor: a polygon around the unit disc (in_corner), at height u_floor.w, centred on (u_floor.x, u_floor.z), radius u_floor.y.
+in vec2 in_corner;  // a corner of the polygon, just outside the unit circle
 uniform vec4 u_floor;
 uniform mat4 u_viewproj;
 out vec2 v_xz;

@@ -46,7 +46,11 @@ BACKGROUND = (0.80, 0.83, 0.87)
 FLOOR = (0.66, 0.68, 0.70)
 FLOOR_LINE = (0.52, 0.54, 0.57)
 SELECT = (1.0, 0.55, 0.1)
-FLOOR_SEGMENTS = 48  # sides of the floor disc (its rim is the background colour: the polygon is invisible)
+# sides of the floor's polygon, drawn around the disc of radius 1 where the floor's fade reaches the
+# background (the polygon's corners are background: invisible). Few sides: llvmpipe spends per edge
+# crossing its tiles, and 8 sides cost ~1 ms less CPU a 640×480 frame than 48 (the dataset's frames,
+# side by side, 2026-12-15); the pixels differ from 48's by at most 1 of 255 on a few rim pixels
+FLOOR_SEGMENTS = 8
 
 
 @dataclass
@@ -215,7 +219,8 @@ class Renderer:
         quad = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype=np.float32)
         self._quad = self._keep(ctx.buffer(quad.tobytes()))
         th = 2 * np.pi * np.arange(FLOOR_SEGMENTS + 1) / FLOOR_SEGMENTS
-        disc = np.concatenate([[[0.0, 0.0]], np.stack([np.cos(th), -np.sin(th)], 1)]).astype(np.float32)
+        rim = 1.0 / math.cos(math.pi / FLOOR_SEGMENTS)  # the polygon holds the unit disc
+        disc = np.concatenate([[[0.0, 0.0]], rim * np.stack([np.cos(th), -np.sin(th)], 1)]).astype(np.float32)
         self._disc = self._keep(ctx.buffer(disc.tobytes()))
         self._floor_vao = self._keep(ctx.vertex_array(self._progs["floor"], [(self._disc, "2f", "in_corner")]))
         self.floor_triangles = FLOOR_SEGMENTS
