@@ -1,7 +1,9 @@
 """glTF sources of retargeting (``varteng retarget SOURCE.glb --anim N``): a Mixamo-named glTF rig
 written here with pygltflib, playing the humanoid's walk as node rotations and the hips'
 translation (animation 1; animation 0 is a still pose), retargets onto the humanoid through the
-built-in Mixamo map with every joint within 1 cm of the walk it was made from."""
+built-in Mixamo map with every joint within 1 cm of the walk it was made from. The rig has no
+geometry, so it stands on its lowest points: its hips are lowered by as much as the humanoid's
+soles lie below its own lowest points, and the retarget lifts the humanoid back onto its soles."""
 
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ import varteng
 from varteng.cli import main
 from varteng.interop import curves
 from varteng.interop.retarget import retarget_report
+from varteng.runtime.contacts import Feet
 
 MIXAMO = {"hipJoint": "Hips", "bellyJoint": "Spine", "chestJoint": "Spine2", "headJoint": "Head",
           "L_armJoint": "LeftArm", "L_forearmJoint": "LeftForeArm", "L_handJoint": "LeftHand",
@@ -72,6 +75,11 @@ def walk_rig(path, hum, seconds: float = 2.2):
                                    translation=(Rr[j].T @ (end[:3] - Pr[j])).tolist()))
         ends.append(len(doc.g.nodes) - 1)
         doc.g.nodes[node_of[j]].children.append(ends[-1])
+    # the rig has no geometry: it stands on its lowest points, which the humanoid's soles are
+    # below by ``drop``; so that the rig stands on its floor, its hips walk that much lower
+    soles = Feet(sk).points_in(rest[None])[0]
+    end_heights = [(rest[j] @ np.append(pt, 1.0))[1] for j, pt in zip(idx.tolist(), pts, strict=True)]
+    drop = min(Pr[:, 1].min(), *end_heights) - soles[..., 1].min()
     doc.g.scenes = [pg.Scene(nodes=[node_of[0]])]
     doc.g.scene = 0
     for name, ts, frames in (("still", times[:2], slice(0, 1)), ("walk", times, slice(None))):
@@ -91,7 +99,7 @@ def walk_rig(path, hum, seconds: float = 2.2):
             channel(node_of[j], "rotation", np.broadcast_to(q, (ts.size, 4)) if q.shape[0] == 1 else q)
         for e in ends:  # keyed at rest, as an exporter keys a rig's end bones: so they are joints
             channel(e, "rotation", np.tile([0.0, 0.0, 0.0, 1.0], (ts.size, 1)))
-        hips = P[frames, 0]
+        hips = P[frames, 0] - [0.0, drop, 0.0]
         channel(node_of[0], "translation", np.broadcast_to(hips, (ts.size, 3)) if hips.shape[0] == 1 else hips)
         doc.g.animations.append(an)
     doc.g.buffers = [pg.Buffer(byteLength=len(doc.blob))]

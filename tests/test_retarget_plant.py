@@ -124,3 +124,23 @@ def test_plant_feet_needs_mapped_feet(capture):
     jm = {"Hips": "hipJoint", "LeftUpLeg": "L_thighJoint", "RightUpLeg": "R_thighJoint"}
     with pytest.raises(VartengError, match="no source joint drives the target's foot"):
         retarget_report(sc, act, hum, jm, plant_feet=True)
+
+
+def test_a_capture_standing_on_its_floor_puts_the_humanoid_on_its_soles(tmp_path):
+    """The capture's soles touch its floor in every frame; the humanoid's soles lie 4.5 cm below
+    its feet's end points and the capture's 8 mm below its toes, so placing the root by hip height
+    alone (to the lowest joints and end points) sank the humanoid's soles ~4 cm into the floor.
+    With the retarget's lift they stand on it, within what the two feet's other shapes give."""
+    path = tmp_path / "walk.bvh"
+    planted_capture(path, thigh=0.42, shin=0.42)  # the humanoid's own leg lengths
+    sc = varteng.load_scene(path, scale=synth.CMU_UNIT)
+    act = varteng.load_action(path, sc, scale=synth.CMU_UNIT)
+    hum = varteng.humanoid()
+    res = retarget_report(sc, act, hum, tolerance=None)
+    times = res.dense.times
+    d = curves.sample(act, sc.skeleton, times)
+    src = Feet(sc.skeleton, ["LeftFoot", "RightFoot"]).points_in(d.root[:, None] @ sc.skeleton.forward(d.pose))
+    assert np.abs(src[..., 1].min(axis=(1, 2))).max() < 1e-6  # the capture on its floor, frame by frame
+    t = curves.sample(res.action, hum.skeleton, times)
+    low = Feet(hum.skeleton).points_in(t.root[:, None] @ hum.skeleton.forward(t.pose))[..., 1].min(axis=(1, 2))
+    assert abs(low.mean()) < 0.015 and low.min() > -0.03 and low.max() < 0.01, (low.mean(), low.min(), low.max())

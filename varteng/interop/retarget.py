@@ -25,7 +25,12 @@ a fit within the target's DOF limits, never a copy of angles (DESIGN.md "Outside
 5. **Root**: the source root's path, scaled by the ratio of hip heights (the root's rest height
    above each body's lowest rest point) about the world origin (each capture stands on its floor
    ``y = 0`` once ``G`` turned it upright), and its rotation go on the action's root channel;
-   the target's root DOFs stay at rest.
+   the target's root DOFs stay at rest. The path is then lifted by ``lift``: how far the
+   target's soles lie below its lowest rest point less (scaled) how far the source's do (the
+   soles as :class:`~varteng.runtime.contacts.Feet` sees them: the bottom of each foot's part),
+   so that the target's soles are where the source's were. A V-ART humanoid's soles are 4.5 cm
+   below its feet's end points, a BVH body's 8 mm below its toes: without the lift, a capture
+   whose feet touch its floor would put the humanoid's soles about 4 cm under it.
 6. **Reduce** (:mod:`varteng.interop.reduce`) within ``tolerance`` metres, by default 5 mm.
 
 The report (:class:`Retargeted`) gives per target joint its fitting error — how far its children
@@ -72,8 +77,9 @@ class JointFit:
 class Retargeted:
     """What :func:`retarget_report` gives: the ``action`` on the target, the ``joint_map`` used,
     per-joint ``fits``, the ``frames`` retargeted, the hip-height ``scale`` of the root's
-    translation, the ``reduction`` (None when not reduced) and ``planting`` (None unless the feet
-    were planted: :class:`~varteng.interop.plant.Planting`)."""
+    translation, the ``reduction`` (None when not reduced), ``planting`` (None unless the feet
+    were planted: :class:`~varteng.interop.plant.Planting`) and the root's ``lift`` (metres,
+    along up: the soles' difference, module doc step 5)."""
 
     action: KeyframeAction
     joint_map: JointMap
@@ -83,6 +89,7 @@ class Retargeted:
     reduction: Reduction | None = None
     dense: Dense | None = field(default=None, repr=False)
     planting: Planting | None = None
+    lift: float = 0.0
 
     def table(self) -> str:
         """The per-joint report as text."""
@@ -158,6 +165,7 @@ class _Body:
             self.end[j] = w[j, :3, :3] @ p + w[j, :3, 3]
         allp = [self.pos] + ([np.array(list(self.end.values()))] if self.end else [])
         self.points = np.concatenate(allp, axis=0)
+        self.soles = _rest_soles(sk, w)
 
     def leaf_ends(self, j: int) -> list[np.ndarray]:
         """Rest end points of the leaves below (or at) joint ``j``."""
@@ -183,6 +191,25 @@ class _Body:
     def height(self, j: int, up: np.ndarray) -> float:
         """Height of joint ``j``'s rest pivot above the body's lowest rest point along ``up``."""
         return float(np.max((self.pos[j] - self.points) @ up))
+
+    def sole_drop(self, up: np.ndarray) -> float:
+        """How far (m, >= 0) the body's lowest rest sole lies below its lowest rest point along
+        ``up``; 0 for a body without feet."""
+        if self.soles is None:
+            return 0.0
+        return max(0.0, float(np.min(self.points @ up) - np.min(self.soles @ up)))
+
+
+def _rest_soles(sk, world: np.ndarray) -> np.ndarray | None:
+    """Heel and toe points (2F, 3) of the body's feet at rest (world matrices ``world`` (J, 4, 4)),
+    as the foot contacts see them, or None for a body without feet."""
+    from ..runtime.contacts import Feet  # interop uses runtime
+
+    try:
+        feet = Feet(sk)
+    except VartengError:
+        return None
+    return feet.points_in(world[None])[0].reshape(-1, 3)
 
 
 def _bone_dir(body: _Body, j: int, below: list[int]) -> np.ndarray:
@@ -398,8 +425,10 @@ def retarget_report(source_scene, source_action: KeyframeAction, target_scene, j
     up_s = G.T @ up_t
     hs, ht = src.height(sr, up_s), tgt.height(r, up_t)
     scale = ht / hs if hs > 1e-9 else 1.0
-    # both worlds stand on their floor through the origin: the capture's root path scales about it
-    Pt = scale * Ps[:, sr] @ G.T  # (N, 3) wanted root pivot
+    # both worlds stand on their floor through the origin: the capture's root path scales about
+    # it, lifted so that the target's soles are where the source's were (module doc, step 5)
+    lift = tgt.sole_drop(up_t) - scale * src.sole_drop(up_s)
+    Pt = scale * Ps[:, sr] @ G.T + lift * up_t  # (N, 3) wanted root pivot
     Q = want[r] @ tgt.rot[r].T  # root channel rotation
     root = np.broadcast_to(np.eye(4), (N, 4, 4)).copy()
     root[:, :3, :3] = Q
@@ -452,7 +481,7 @@ def retarget_report(source_scene, source_action: KeyframeAction, target_scene, j
         act = red.action
     act.name = _safe_name(name)
     act.skeleton = tsk
-    return Retargeted(act, jm, fits, N, scale, red, dense_t, planting)
+    return Retargeted(act, jm, fits, N, scale, red, dense_t, planting, lift)
 
 
 def _plant(ssk, tsk, jm: JointMap, Ws: np.ndarray, times: np.ndarray, G: np.ndarray, scale: float,

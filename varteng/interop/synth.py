@@ -4,7 +4,8 @@ database's joint names, channel orders and units, standing in a T-pose, written 
 Made for the benchmark, the README's example and the tests (nothing is downloaded): per frame,
 each CMU joint takes the world rotation of the humanoid joint it stands for (a T-pose arm turned
 by the rotation that brings it down to the humanoid's rest), and the hips walk forward at
-``speed`` m/s. Lengths are the humanoid's in CMU units (1 unit = 0.056444 m, so
+``speed`` m/s, as high above the floor as puts the capture's soles where the humanoid's are (as a
+capture stands on its floor). Lengths are the humanoid's in CMU units (1 unit = 0.056444 m, so
 ``scale=0.056444`` reads the file in metres). Channels: the root ``Xposition Yposition Zposition
 Zrotation Yrotation Xrotation``, every other joint ``Zrotation Yrotation Xrotation``.
 """
@@ -15,7 +16,7 @@ import os
 
 import numpy as np
 
-from .bvh import Bvh, BvhJoint, write_bvh
+from .bvh import Bvh, BvhJoint, build_scene, write_bvh
 
 CMU_UNIT = 0.056444  # metres per CMU unit (1/0.45 inch)
 
@@ -99,7 +100,22 @@ def cmu_walk(seconds: float = 25.0, fps: float = 120.0, speed: float = 1.2, scen
             hip = hip + np.outer(times * speed, [0.0, 0.0, 1.0])
             cols.append(hip / CMU_UNIT)
         cols.append(zyx)
-    return Bvh("cmu_walk.bvh", joints, 1.0 / fps, np.concatenate(cols, axis=1), 0)
+    motion = np.concatenate(cols, axis=1)
+    # the capture stands on its floor: its soles where the humanoid's are (the hips lowered by the
+    # difference of the two bodies' hip heights above their soles)
+    rig = Bvh("cmu_walk.bvh", joints, 1.0 / fps, motion[:1].copy(), 0)
+    motion[:, 1] -= (_hip_above_soles(sk) - _hip_above_soles(build_scene(rig, CMU_UNIT).skeleton)) / CMU_UNIT
+    return Bvh("cmu_walk.bvh", joints, 1.0 / fps, motion, 0)
+
+
+def _hip_above_soles(sk) -> float:
+    """Height (m) of the root joint's rest pivot above the body's lowest rest sole (the
+    :class:`~varteng.runtime.contacts.Feet` points)."""
+    from ..runtime.contacts import Feet
+
+    w = sk.forward(sk.rest_pose()[None])
+    soles = Feet(sk).points_in(w)[0]
+    return float(sk.joint_positions(w)[0, 0, 1] - soles[..., 1].min())
 
 
 def write_cmu_walk(path: str | os.PathLike[str], seconds: float = 25.0, fps: float = 120.0,
