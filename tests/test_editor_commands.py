@@ -540,3 +540,64 @@ def test_saving_the_watched_file_keeps_the_history(scene, tmp_path):
         assert e.action is act and e.history.can_undo and not e.dirty
     finally:
         e.close()
+
+
+def test_preview_of_a_drag_is_the_edit_compiled_and_leaves_the_action_alone(scene, tmp_path):
+    """A drag frame's preview is what the action would play if the drag were released now: the
+    same samples as the edit applied to a full copy and compiled afresh. It compiles only the
+    dragged channel (the others come from a clip of the action as it is), and neither the
+    action nor the clip the player plays changes."""
+    e = Editor(scene, varteng.walk_action(scene), recent=tmp_path / "recent.json")
+    try:
+        act = e.action
+        before = act.copy()
+        version = act.version
+        key = act.keys("L_thighJoint", "FLEX")[2]
+        ops = e.drag_ops([KeyRef("L_thighJoint", "FLEX", key.time)], 0.05, -0.1)
+        got = e.preview(ops)
+        assert got is not None
+        trial, clip = got
+        full = act.copy()
+        from varteng.editor.history import apply_all
+
+        apply_all(full, ops)
+        ref = full.compile(scene.skeleton)
+        times = np.linspace(0.0, full.length, 301)
+        assert list(clip.dofs) == list(ref.dofs)
+        np.testing.assert_array_equal(clip.sample(times)[0], ref.sample(times)[0])
+        assert act == before and act.version == version  # the action is untouched
+        # a second frame of the same drag, further on: one channel compiled again, not the action
+        ops2 = e.drag_ops([KeyRef("L_thighJoint", "FLEX", key.time)], 0.08, -0.15)
+        _, clip2 = e.preview(ops2)
+        assert clip2.channel_compiles == clip.channel_compiles
+        same = [k for k in clip.codes if clip.codes[k] is clip2.codes[k]]
+        assert len(same) == len(clip.codes) - 1 and ("L_thighJoint", "FLEX") not in same
+        # an edit of the whole action (the speed) previews through a full copy, still exact
+        _, fast = e.preview([("speed", 2.0)])
+        assert fast.speed == 2.0 and act.speed != 2.0
+        # a refused edit previews as None
+        assert e.preview([("del", "L_thighJoint", "FLEX", 123.0)]) is None
+    finally:
+        e.close()
+
+
+def test_trial_copy_shares_untouched_channels_and_borrows_their_compiled_code(scene):
+    sk = scene.skeleton
+    w = varteng.walk_action(scene)
+    c1 = w.compile(sk)
+    k = ("L_thighJoint", "FLEX")
+    t = w.trial_copy([k])
+    assert t.based_on == w.uid and w.based_on is None and t.uid != w.uid
+    assert t.channels[k] is not w.channels[k]
+    assert all(t.channels[o] is w.channels[o] for o in w.channels if o != k)
+    t.set_key(*k, w.keys(*k)[1].time, 0.9)
+    assert w.keys(*k)[1].value != 0.9  # the original's channel did not change
+    c2 = t.compile(sk, reuse=c1)
+    assert c2.channel_compiles == c1.channel_compiles + 1
+    # the original edits a channel the copy shares: a clip of the copy is not lent back for it
+    o = ("R_thighJoint", "FLEX")
+    w.set_key(*o, w.keys(*o)[1].time, 0.1)
+    c3 = w.compile(sk, reuse=c2)  # c2 is the copy's clip, not the original's: nothing reused
+    c4 = w.compile(sk, reuse=c1)
+    np.testing.assert_array_equal(c3.sample(np.linspace(0, 1, 50))[0], c4.sample(np.linspace(0, 1, 50))[0])
+    assert c4.codes[o] is not c1.codes[o] and c4.codes[k] is c1.codes[k]

@@ -95,6 +95,17 @@ class PoseEdit:
         return bool(self.values)
 
 
+def _channels_of(ops: list[Op]) -> set[tuple[str, str]] | None:
+    """The ``(joint, dof)`` channels that key operations ``ops`` change, or None when one of them
+    is not a key operation (it may change every channel)."""
+    out = set()
+    for op in ops:
+        if op[0] not in ("add", "del", "set", "move"):
+            return None
+        out.add((op[1], op[2]))
+    return out
+
+
 class Editor:
     """An editing session: a scene, the action being edited (playing on :attr:`player`), the
     selection, the undo history, the clipboard and the open file.
@@ -124,6 +135,7 @@ class Editor:
         self.path: Path | None = None
         self.format = "keyframe"
         self.error: str | None = None
+        self._preview_base = None  # a clip of the action as it is, lent to previews (preview)
         self.messages: list[str] = []
         self.last_reload: str | None = None  # the result of the last hot reload (the status line)
         self.prompt: Prompt | None = None
@@ -533,11 +545,20 @@ class Editor:
     def preview(self, ops: list[Op]):
         """``(action, clip)``: a copy of the action with ``ops`` applied, compiled (what the
         action would play if the drag under way were released now), or None if the edit would be
-        refused. The action itself does not change."""
-        act = self.action.copy()
+        refused. The action itself does not change. For key operations the copy shares the
+        channels they do not touch with the action (treat it as read-only) and only the touched
+        channels are compiled: a drag frame costs what its channels cost, not the action."""
+        keys = _channels_of(ops)
         try:
+            if keys is None:  # an edit of the whole action (speed, loop, settings): a full copy
+                act, base = self.action.copy(), None
+            else:
+                base = self._preview_base
+                if base is None or base.source != self.action.uid or base.version != self.action.version:
+                    base = self._preview_base = self.action.compile(self.skeleton, reuse=base)
+                act = self.action.trial_copy(keys)
             apply_all(act, ops)
-            return act, act.compile(self.skeleton)
+            return act, act.compile(self.skeleton, reuse=base)
         except VartengError:
             return None
 

@@ -428,9 +428,11 @@ class Clip:
 def compile_keyframe(action: KeyframeAction, skeleton: Skeleton, reuse: Clip | None = None) -> Clip:
     """Compile ``action`` for ``skeleton`` (names are resolved once, here) into a new :class:`Clip`.
 
-    ``reuse``: a clip compiled earlier from the same action (same ``uid``) for the same skeleton;
-    its channels whose version has not changed since are shared, not compiled again."""
-    ok = reuse is not None and reuse.source == action.uid and reuse.skeleton is skeleton
+    ``reuse``: a clip compiled earlier from the same action (same ``uid``, or the action a
+    :meth:`~varteng.runtime.keyframe.model.KeyframeAction.trial_copy` was made from) for the same
+    skeleton; its channels whose version has not changed since are shared, not compiled again."""
+    ok = (reuse is not None and reuse.source in (action.uid, action.based_on)
+          and reuse.skeleton is skeleton)
     old_codes: Mapping[tuple[str, str], ChannelCode] = reuse.codes if ok and reuse is not None else {}
     old_versions: Mapping[tuple[str, str], int] = reuse.versions if ok and reuse is not None else {}
     compiles = reuse.channel_compiles if reuse is not None else 0

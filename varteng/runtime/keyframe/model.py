@@ -6,7 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -28,6 +28,7 @@ if TYPE_CHECKING:
 
 LOOP_MODES = ("once", "repeat", "ping-pong")
 _UIDS = itertools.count(1)
+_CHANNEL_VERSIONS = itertools.count(1)  # a channel version no other channel of the process has
 
 
 def new_uid() -> int:
@@ -414,6 +415,7 @@ class KeyframeAction:
 
     def __post_init__(self) -> None:
         self._uid = new_uid()
+        self._based_on: int | None = None  # a trial copy's original (see trial_copy)
         self._chan_version: dict[tuple[str, str], int] = {}
         self._version = 0  # bumped by any edit (timing, markers, channels)
         self._timing_version = 0
@@ -468,6 +470,12 @@ class KeyframeAction:
     def uid(self) -> int:
         """A number no other action object of this process has (what a clip records as its source)."""
         return self._uid
+
+    @property
+    def based_on(self) -> int | None:
+        """For a :meth:`trial_copy`, the ``uid`` of the action it was made from (whose clips may
+        lend it their unchanged channels); None otherwise."""
+        return self._based_on
 
     @property
     def root_version(self) -> int:
@@ -594,7 +602,7 @@ class KeyframeAction:
     # -- edits (each applies at the player's next tick) ------------------------------------------
     def _touch(self, *keys: tuple[str, str]) -> None:
         for k in keys:
-            self._chan_version[k] = self._chan_version.get(k, 0) + 1
+            self._chan_version[k] = next(_CHANNEL_VERSIONS)
         self._version += 1
 
     def _touch_timing(self) -> None:
@@ -807,6 +815,24 @@ class KeyframeAction:
             {j: replace(s) for j, s in self.joint_settings.items()},
             {k: c.copy() for k, c in self.channels.items()},
             [replace(m) for m in self.markers], self.path, self.skeleton, list(self.root))
+        return a
+
+    def trial_copy(self, keys: Iterable[tuple[str, str]]) -> KeyframeAction:
+        """A copy for trying out an edit of the channels ``keys`` (``(joint, dof)``) without
+        touching this action (the editor's preview of a drag under way): those channels are
+        copied, every other one is *shared* with this action (the copy must not edit them). The
+        copy keeps the channel versions and records this action as :attr:`based_on`, so
+        ``copy.compile(skeleton, reuse=clip)`` with a clip of this action compiles only the
+        channels the trial changes. (Channel versions are unique in the process, so a shared
+        channel is reused only while neither action has edited it.)"""
+        wanted = set(keys)
+        a = KeyframeAction(
+            self.name, self.speed, self.loop, self.model, self.duration, replace(self.settings),
+            {j: replace(s) for j, s in self.joint_settings.items()},
+            {k: c.copy() if k in wanted else c for k, c in self.channels.items()},
+            [replace(m) for m in self.markers], self.path, self.skeleton, list(self.root))
+        a._based_on = self._uid
+        a._chan_version = dict(self._chan_version)
         return a
 
     def reduce(self, scene, tolerance: float = 0.005) -> KeyframeAction:
