@@ -357,3 +357,25 @@ def test_editor_ik_keeps_the_pose_on_bad_targets_and_undo_restores_it(sk):
     e.pause()
     e.seek(0.2)
     assert np.abs(np.array(e.pose) - before).max() <= 1e-9
+
+
+@pytest.mark.parametrize("effector", ["L_handJoint", "R_footJoint"])
+def test_capsule_overlaps_of_the_kernel_equal_the_numpy_reference(sk, effector):
+    """The natural solve's capsule overlaps come from a numba kernel; the numpy code is the
+    reference: the same overlaps, pair by pair, for random poses of the limb (many overlapping)."""
+    from varteng.runtime.ik.capsules import for_chain
+    from varteng.runtime.ik.chain import default_chain, get_chain, joint_id, local_point
+
+    j = joint_id(sk, effector)
+    caps = for_chain(get_chain(sk, ((j, local_point(sk, j, None)),), tuple(default_chain(sk, j))))
+    assert caps.any
+    rng = np.random.default_rng(3)
+    p = rng.uniform(0.0, 1.0, (1000, len(caps.movable)))
+    full = caps.full(p)
+    ref = caps.depths_numpy(full)
+    got = caps.penetration(p)
+    over = np.maximum(ref, 0.0)
+    np.testing.assert_allclose(got, np.einsum("bp,bp->b", over, over), rtol=1e-9, atol=1e-15)
+    deep, _ = caps.depth(p)
+    np.testing.assert_allclose(deep, ref.max(axis=1), rtol=0, atol=1e-12)
+    assert (ref > 0).any(axis=1).sum() >= 20  # some of the poses do make parts overlap

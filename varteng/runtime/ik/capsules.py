@@ -79,6 +79,7 @@ class Capsules:
         self.a = np.array([a for a, _ in pairs], dtype=np.int64)
         self.b = np.array([b for _, b in pairs], dtype=np.int64)
         if pairs:
+            self._pack()
             rest = self._depths(sk.rest_pose()[None, :])[0]
             keep = rest <= JOINED
             self.a, self.b = self.a[keep], self.b[keep]
@@ -86,6 +87,20 @@ class Capsules:
         self.ends = np.array([c[1] for c in caps]).reshape(len(caps), 2, 4)
         self.radius = np.array([c[2] for c in caps])
         self.any = len(self.a) > 0
+        self._pack()
+
+    def _pack(self) -> None:
+        """The arrays :meth:`_depths` works on, built once: the capsules some pair uses
+        (``_used`` (U,) indices into the parts), their joints and end points (U, 2, 4), each pair's
+        two capsules as positions in ``_used`` and its radii's sum (P,)."""
+        used = np.unique(np.concatenate([self.a, self.b])) if len(self.a) else np.zeros(0, dtype=np.int64)
+        where = {int(c): k for k, c in enumerate(used.tolist())}
+        self._used_joint = np.array([self.caps[i][0] for i in used.tolist()], dtype=np.int64)
+        self._used_ends = np.array([self.caps[i][1] for i in used.tolist()]).reshape(len(used), 2, 4)
+        self._ia = np.array([where[i] for i in self.a.tolist()], dtype=np.int64)
+        self._ib = np.array([where[i] for i in self.b.tolist()], dtype=np.int64)
+        self._rsum = (np.array([self.caps[i][2] for i in self.a.tolist()])
+                      + np.array([self.caps[i][2] for i in self.b.tolist()]))
 
     def at(self, start: np.ndarray) -> Capsules:
         """These capsules with the other parts held by ``start`` ((D,) or (B, D))."""
@@ -94,19 +109,23 @@ class Capsules:
         return c
 
     def _depths(self, pose: np.ndarray) -> np.ndarray:
-        """Overlap (B, pairs) of full poses (B, D)."""
+        """Overlap (B, pairs) of full poses (B, D): the numba kernel when the JIT is on, else
+        :meth:`depths_numpy` (the reference)."""
+        kernel = _kernel()
+        if kernel is None:
+            return self.depths_numpy(pose)
+        W = np.ascontiguousarray(self.sk.forward(pose), dtype=np.float64)
+        out = np.empty((W.shape[0], len(self._ia)))
+        kernel(W, self._used_joint, self._used_ends, self._ia, self._ib, self._rsum, out)
+        return out
+
+    def depths_numpy(self, pose: np.ndarray) -> np.ndarray:
+        """:meth:`_depths` in numpy: overlap (B, pairs) of full poses (B, D)."""
         W = self.sk.forward(pose)  # (B, J, 4, 4)
-        caps = self.caps
-        idx = sorted(set(self.a.tolist()) | set(self.b.tolist()))
-        ends = {}
-        for i in idx:
-            j, e, _ = caps[i]
-            ends[i] = np.einsum("bij,kj->bki", W[:, j, :3, :], e)  # (B, 2, 3)
-        A = np.stack([ends[i] for i in self.a], axis=1)  # (B, P, 2, 3)
-        Bq = np.stack([ends[i] for i in self.b], axis=1)
+        E = np.einsum("buij,ukj->buki", W[:, self._used_joint, :3, :], self._used_ends)  # (B, U, 2, 3)
+        A, Bq = E[:, self._ia], E[:, self._ib]  # (B, P, 2, 3)
         d = segment_distances(A[:, :, 0], A[:, :, 1], Bq[:, :, 0], Bq[:, :, 1])
-        r = np.array([caps[i][2] for i in self.a]) + np.array([caps[i][2] for i in self.b])
-        return r[None, :] - d
+        return self._rsum[None, :] - d
 
     def full(self, p: np.ndarray) -> np.ndarray:
         """Full poses (B, D) with the chain's positions ``p`` (B, n) over the start poses."""
@@ -154,6 +173,23 @@ class Capsules:
         A = G @ np.swapaxes(G, 1, 2) + 1e-8 * np.eye(G.shape[1])
         y = np.linalg.solve(A, (-np.where(hit, D0, 0.0))[:, :, None])[:, :, 0]
         return np.einsum("bpn,bp->bn", G, y)
+
+
+_KERNEL: list = []
+
+
+def _kernel():
+    """The numba kernel of the overlaps, or None when the JIT is off (decided once)."""
+    if not _KERNEL:
+        from ...scene.fk import jit_enabled
+
+        k = None
+        if jit_enabled():
+            from ._capsules_jit import depths
+
+            k = depths
+        _KERNEL.append(k)
+    return _KERNEL[0]
 
 
 def for_chain(ch: Chain) -> Capsules:
