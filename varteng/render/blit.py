@@ -4,43 +4,27 @@ moderngl's ``Context.copy_framebuffer`` copies from corner (0, 0) to corner (0, 
 that shows an offscreen image inside a larger frame (the editor's 3D view in its interface) would
 otherwise draw it as a textured, blended quad, which llvmpipe shades pixel by pixel (about a third
 of the editor's frame at 1280×800); a blit of the same format and size is a memory copy. The GL
-entry points come from the system's GL library through ctypes (they dispatch to the context
-current on the calling thread); where they cannot be found :func:`available` is False and the
+entry points come from the system's GL library through ctypes (:mod:`.glcalls`; they dispatch to
+the context current on the calling thread); where they cannot be found :func:`available` is False and the
 caller keeps its quad.
 """
 
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
-import sys
 
 import moderngl
 
+from . import glcalls
+
 _READ_FRAMEBUFFER, _DRAW_FRAMEBUFFER = 0x8CA8, 0x8CA9
 _COLOR_BUFFER_BIT, _NEAREST = 0x4000, 0x2600
-_LIBRARIES = {"linux": ("libOpenGL.so.0", "libGL.so.1"),
-              "darwin": ("/System/Library/Frameworks/OpenGL.framework/OpenGL",)}
-_gl: tuple | None | bool = False  # not looked up yet; None: not available
 
 
 def _functions() -> tuple | None:
-    global _gl
-    if _gl is False:
-        _gl = None
-        names = _LIBRARIES.get(sys.platform, ())
-        found = ctypes.util.find_library("GL")
-        for name in (*names, *([found] if found else [])):
-            try:
-                lib = ctypes.CDLL(name)
-                bind, blit = lib.glBindFramebuffer, lib.glBlitFramebuffer
-            except (OSError, AttributeError):
-                continue
-            bind.argtypes, bind.restype = [ctypes.c_uint, ctypes.c_uint], None
-            blit.argtypes, blit.restype = [ctypes.c_int] * 8 + [ctypes.c_uint, ctypes.c_uint], None
-            _gl = (bind, blit)
-            break
-    return _gl
+    bind = glcalls.function("glBindFramebuffer", [ctypes.c_uint, ctypes.c_uint])
+    blit = glcalls.function("glBlitFramebuffer", [ctypes.c_int] * 8 + [ctypes.c_uint, ctypes.c_uint])
+    return (bind, blit) if bind is not None and blit is not None else None
 
 
 def available() -> bool:

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import RenderError, VartengError
 from ..scene.model import Light, Scene, Transform
-from . import glmath
+from . import glcalls, glmath
 from .camera import MatrixCamera, OrbitCamera
 from .meshes import LODS, BodyMesh, build_body, world_points
 from .programs import load_program
@@ -51,6 +51,10 @@ SELECT = (1.0, 0.55, 0.1)
 # crossing its tiles, and 8 sides cost ~1 ms less CPU a 640×480 frame than 48 (the dataset's frames,
 # side by side, 2026-12-15); the pixels differ from 48's by at most 1 of 255 on a few rim pixels
 FLOOR_SEGMENTS = 8
+#: a frame whose bodies make at least this many triangles is handed to the rasteriser in pieces
+#: (:attr:`Renderer.overlap`); a single instanced draw of them is split in two (nearer half first).
+#: Below it the extra pieces cost llvmpipe more than they overlap (one body: ~0.2 ms CPU a frame)
+SPLIT_TRIANGLES = 20_000
 
 
 @dataclass
@@ -187,6 +191,12 @@ class Renderer:
         #: keep the finished floor in a layer of its own while the camera stays still (off: draw it
         #: every frame)
         self.cache_floor = True
+        #: hand the frame to the rasteriser in pieces (``glFlush`` after the floor and between the
+        #: bodies' draws, a big single draw split in two): llvmpipe's rasteriser threads then shade
+        #: the floor and the nearer bodies while this thread runs the vertex shader of the rest
+        #: (llvmpipe runs vertex shading, triangle setup and binning on the calling thread and
+        #: rasterises only what was flushed). The image is the same; off: one piece.
+        self.overlap = True
         self._selected = -1
         self.selected_body = -1
         self.background = BACKGROUND
@@ -216,6 +226,11 @@ class Renderer:
             vbo = self._keep(ctx.buffer(m.interleaved().tobytes() or b"\0" * 40))
             ibo = self._keep(ctx.buffer(m.indices.astype(np.uint32).tobytes() or b"\0" * 12))
             self.mesh_buffers.append((vbo, ibo))
+        # per level, two indirect draw commands (count, instances, first index, base vertex, base
+        # instance): a level's instances in two halves, for a split draw (see overlap)
+        self._split_cmds = [self._keep(ctx.buffer(reserve=40)) for _ in self.meshes]
+        self._split_seen: list[int] = [-1] * len(self.meshes)
+        self._can_split = ctx.version_code >= 420  # indirect draws with a base instance: GL 4.2
         quad = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype=np.float32)
         self._quad = self._keep(ctx.buffer(quad.tobytes()))
         th = 2 * np.pi * np.arange(FLOOR_SEGMENTS + 1) / FLOOR_SEGMENTS
@@ -876,17 +891,43 @@ class Renderer:
             prog["u_sel_color"].value = SELECT
         if self.labels:
             prog["u_depth_unit"].value = float(self.depth_unit)
-        calls = tris = 0
-        for k, (inst, vao, n_tris, ids) in enumerate(zip(self._inst, vaos, self._mesh_tris, levels, strict=True)):
-            if len(ids) == 0 or n_tris == 0:
-                continue
+        draws = [k for k, (n_tris, ids) in enumerate(zip(self._mesh_tris, levels, strict=True))
+                 if len(ids) and n_tris]
+        total = sum(self._mesh_tris[k] * len(levels[k]) for k in draws)
+        overlap = self.overlap and total >= SPLIT_TRIANGLES
+        if overlap:
+            glcalls.flush()  # the floor (and shadows) to the rasteriser threads while the bodies are shaded
+        calls = 0
+        for i, k in enumerate(draws):
+            ids, vao = levels[k], vaos[k]
             b = ids.tobytes()
             if b != self._inst_ids[k]:
-                inst.write(b)
+                self._inst[k].write(b)
                 self._inst_ids[k] = b
-            vao.render(moderngl.TRIANGLES, instances=len(ids))
-            calls, tris = calls + 1, tris + n_tris * len(ids)
-        return calls, tris
+            if overlap and len(draws) == 1 and len(ids) >= 2 and self._can_split:
+                # nearer bodies first (ids run front to back): they are rasterised while the farther
+                # half goes through the vertex shader
+                cmds = self._split_cmd(k, len(ids))
+                vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=0)
+                glcalls.flush()
+                vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=1)
+                calls += 2
+            else:
+                vao.render(moderngl.TRIANGLES, instances=len(ids))
+                calls += 1
+            if overlap and i < len(draws) - 1:
+                glcalls.flush()
+        return calls, total
+
+    def _split_cmd(self, level: int, n: int) -> moderngl.Buffer:
+        """The two indirect draw commands of ``level`` for ``n`` instances: the first half, then
+        the rest (base instance = the first half's count)."""
+        buf = self._split_cmds[level]
+        if self._split_seen[level] != n:
+            count, half = 3 * self._mesh_tris[level], n // 2
+            buf.write(np.array([count, half, 0, 0, 0, count, n - half, 0, 0, half], dtype=np.uint32).tobytes())
+            self._split_seen[level] = n
+        return buf
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
         """World positions (n, J, 3) of every joint's pivot (its first DOF's centre) in ``placed``."""
