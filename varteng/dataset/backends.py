@@ -52,10 +52,14 @@ def run_inline(spec: Spec, out: Path, shards: list[int], progress: Progress = _n
 def share_cores(workers: int) -> None:
     """Before a worker's EGL context exists: let llvmpipe (Mesa's CPU rasteriser) use this
     worker's share of the cores, so N workers do not run N × cores rendering threads (a user's
-    own ``LP_NUM_THREADS`` wins)."""
+    own ``LP_NUM_THREADS`` wins). A share of one core is 0 threads: llvmpipe then rasterises in
+    the worker's own thread, which waits for it anyway, with no hand-over to a thread of its own
+    (2 workers on 2 cores, five runs of each side by side at load 3-6: ~1 ms less CPU a frame,
+    in 4 of the 5; the pixels are the same with any number of threads)."""
     import os
 
-    os.environ.setdefault("LP_NUM_THREADS", str(max(1, (os.cpu_count() or 1) // max(1, workers))))
+    share = (os.cpu_count() or 1) // max(1, workers)
+    os.environ.setdefault("LP_NUM_THREADS", str(share if share > 1 else 0))
 
 
 def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, results, workers: int = 1) -> None:
