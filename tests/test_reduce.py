@@ -182,3 +182,18 @@ def test_points_kernel_gives_the_numpy_numbers(hum):
     pts = curves.world_points(sk, pose, root)
     assert np.abs(pts[:, : sk.n_joints] - (root[:, None, :3, :3] @ sk.joint_positions(world)[..., None])[..., 0]
                   - root[:, None, :3, 3]).max() <= 1e-12
+
+
+def test_dense_sampling_adds_no_midpoints_between_the_frames_of_a_capture():
+    """A 120 fps capture's key times, snapped to the microsecond grid, lie 8,333 or 8,334 µs apart:
+    each gap is one frame, sampled at its keys only (it once put a midpoint into every third
+    frame); a sparse action's long segments are still divided."""
+    from varteng.limits import snap_time
+
+    times = [snap_time(k / 120.0) for k in range(241)]
+    dense = KeyframeAction(name="dense", channels={("L_armJoint", "FLEX"): Channel([Key(t, 0.5) for t in times])})
+    got = curves.sample_times(dense, step=1.0 / 120.0)
+    np.testing.assert_array_equal(got, np.array(times))
+    sparse = KeyframeAction(name="sparse", channels={("L_armJoint", "FLEX"): Channel([Key(0.0, 0.2), Key(0.1, 0.8)])})
+    got = curves.sample_times(sparse, step=1.0 / 120.0)
+    assert got.size == 13 and got[0] == 0.0 and np.allclose(np.diff(got), 0.1 / 12)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import VartengError
+from ..limits import TIME_GRID
 from ..runtime import interp
 from ..runtime.keyframe import Channel, Key, KeyframeAction, Settings
 from ..runtime.keyframe.model import NO_INTERPOLATION, snap_times
@@ -141,7 +142,10 @@ def sample_times(act: KeyframeAction, step: float = 1.0 / 120.0, keys: np.ndarra
     if kt.size == 0:
         return np.zeros(1)
     gap = np.diff(kt)
-    n = np.maximum(1, np.ceil(gap / step - 1e-9)).astype(np.int64)  # samples in each segment (its end too)
+    # samples in each segment (its end too); a gap longer than ``step`` by less than the key-time
+    # grid is one step (a 120 fps capture's keys, snapped to the microsecond, lie 8,333 or 8,334 µs
+    # apart: each is one frame, not two)
+    n = np.maximum(1, np.ceil((gap - TIME_GRID) / step - 1e-9)).astype(np.int64)
     seg = np.repeat(np.arange(gap.size), n)
     k = np.arange(seg.size) - np.repeat(np.cumsum(n) - n, n) + 1  # 1..n within each segment
     return np.concatenate([kt[:1], kt[seg] + gap[seg] * k / n[seg]])
