@@ -171,6 +171,14 @@ def test_labels_agree_with_pixels(tmp_path):
         ids = {int(k): v for k, v in rec["mask_ids"].items()}
         assert set(np.unique(mask)) - {0} <= set(ids)
         assert ((mask > 0) == (depth > 0)).all()
+        # each body's box and area are those of its pixels in the mask
+        owner_of = np.full(max(ids) + 1, -1)
+        for k, (b, _) in ids.items():
+            owner_of[k] = b
+        for b, body in enumerate(rec["bodies"]):
+            ys, xs = np.nonzero(owner_of[mask] == b)
+            want = [int(xs.min()), int(ys.min()), int(np.ptp(xs)) + 1, int(np.ptp(ys)) + 1] if len(xs) else [0, 0, 0, 0]
+            assert body["bbox"] == want and body["area"] == len(xs), (rec["frame"], b)
         for b in range(len(kp)):
             for j, (u, v, vis) in enumerate(kp[b]):
                 if vis != 2:

@@ -296,11 +296,16 @@ class FrameRenderer:
         rgb = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
         t2, c2 = pc(), tc()
         # the ids and depths as the 16-bit values the PNGs hold (no conversion), top row first
-        lab = np.frombuffer(fbo.read(components=2, dtype="u2", attachment=1), np.uint16).reshape(h, w, 2)[::-1]
+        raw = fbo.read(components=2, dtype="u2", attachment=1)
+        lab = np.frombuffer(raw, np.uint16).reshape(h, w, 2)[::-1]
         ids, depth = lab[..., 0], lab[..., 1]
+        # each pixel's id and depth as one 32-bit word, nonzero exactly where a body is (the body
+        # draw writes both, id >= 1; nothing else writes the target, cleared to 0): a contiguous
+        # array for the boxes' whole-image passes, where the strided ids cost twice as much
+        occupied = np.frombuffer(raw, np.uint32).reshape(h, w)[::-1]
         placed = np.matmul(P[:, None], world)
         t3, c3 = pc(), tc()
-        label = self._label(setup, sk, info, cam, P, placed, ids, depth, records)
+        label = self._label(setup, sk, info, cam, P, placed, ids, depth, records, occupied)
         frame = Frame(rgb, depth, ids, label, self.mask_bits)
         t4, c4 = pc(), tc()
         self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
@@ -318,7 +323,7 @@ class FrameRenderer:
         fill.intensity = 0.35 * setup.light_intensity
         fill.ambient_intensity = 0.0
 
-    def _label(self, setup, sk, info, cam, P, placed, ids, depth, records) -> dict[str, Any]:
+    def _label(self, setup, sk, info, cam, P, placed, ids, depth, records, occupied=None) -> dict[str, Any]:
         from ..render.labels import intrinsics, world_to_camera
 
         K = intrinsics(cam, self.size)
@@ -344,7 +349,7 @@ class FrameRenderer:
             "depth_scale": self.spec.depth_scale,
             "actions": records,
             "bodies": [{"root": root.tolist(), "heading": b.heading, "bbox": bb, "area": area}
-                       for b, root, (bb, area) in zip(setup.bodies, P, _boxes(ids, slots, n), strict=True)],
+                       for b, root, (bb, area) in zip(setup.bodies, P, _boxes(ids, slots, n, occupied), strict=True)],
             "scene": setup.scene,
             "camera": {"azimuth": setup.azimuth, "elevation": setup.elevation, "distance": setup.distance,
                        "focal_length": setup.focal_length, "target": list(setup.target)},
@@ -361,15 +366,17 @@ class FrameRenderer:
         self.ctx.release()
 
 
-def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
-    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count. One
-    whole-image pass (a row maximum) finds the rows any body covers; the rest looks only at that
-    band, then at the box of all bodies."""
+def _boxes(ids: np.ndarray, slots: int, n: int, occupied: np.ndarray | None = None) -> list[tuple[list[int], int]]:
+    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count.
+    ``occupied`` (H, W), optional: any array nonzero exactly where ``ids`` is (a contiguous one is
+    cheaper to scan than strided ids). One whole-image pass (a row maximum) finds the rows any
+    body covers; the rest looks only at that band, then at the box of all bodies."""
+    occ = ids if occupied is None else occupied
     empty = ([0, 0, 0, 0], 0)
-    ys = np.flatnonzero(ids.max(1))
+    ys = np.flatnonzero(occ.max(1))
     if len(ys) == 0:
         return [empty] * n
-    band = ids[ys[0]:ys[-1] + 1]
+    band = occ[ys[0]:ys[-1] + 1]
     xs = np.flatnonzero(band.max(0))
     x0, y0 = int(xs[0]), int(ys[0])
     crop = band[:, x0:int(xs[-1]) + 1]
@@ -377,7 +384,7 @@ def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
         return [([x0, y0, crop.shape[1], crop.shape[0]], int(np.count_nonzero(crop)))]
     lut = np.full(n * slots + 1, -1, np.int16)
     lut[1:] = np.repeat(np.arange(n, dtype=np.int16), slots)
-    body = lut[crop]
+    body = lut[ids[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]]]
     out = []
     for b in range(n):
         m = body == b
