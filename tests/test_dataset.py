@@ -114,6 +114,13 @@ def test_png_encoder_round_trips_through_pillow(tmp_path):
         path.write_bytes(encode(image))
         np.testing.assert_array_equal(read(path), image)
         assert encode(np.ascontiguousarray(image)) == path.read_bytes()
+    # a 16-bit mask read back from GL whose ids fit a byte, written as 8-bit grey with no copy first
+    wide = grey8.astype(np.uint16)[::-1]
+    (tmp_path / "w.png").write_bytes(encode(wide, bits=8))
+    back = read(tmp_path / "w.png")
+    assert back.dtype == np.uint8
+    np.testing.assert_array_equal(back, wide)
+    assert encode(wide, bits=8) == encode(grey8[::-1])
     with pytest.raises(ValueError):
         encode(np.zeros((4, 4), np.float32))
 
@@ -164,6 +171,14 @@ def test_labels_agree_with_pixels(tmp_path):
         ids = {int(k): v for k, v in rec["mask_ids"].items()}
         assert set(np.unique(mask)) - {0} <= set(ids)
         assert ((mask > 0) == (depth > 0)).all()
+        # each body's box and area are those of its pixels in the mask
+        owner_of = np.full(max(ids) + 1, -1)
+        for k, (b, _) in ids.items():
+            owner_of[k] = b
+        for b, body in enumerate(rec["bodies"]):
+            ys, xs = np.nonzero(owner_of[mask] == b)
+            want = [int(xs.min()), int(ys.min()), int(np.ptp(xs)) + 1, int(np.ptp(ys)) + 1] if len(xs) else [0, 0, 0, 0]
+            assert body["bbox"] == want and body["area"] == len(xs), (rec["frame"], b)
         for b in range(len(kp)):
             for j, (u, v, vis) in enumerate(kp[b]):
                 if vis != 2:
