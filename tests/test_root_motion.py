@@ -363,3 +363,51 @@ def test_root_and_contact_kernels_equal_numpy_for_one_key_and_tilting_channels(s
     assert ea == eb and len(ea) >= 4
     if kind == "one key":  # one key: the body keeps its placement, lifted and tilted by the key
         np.testing.assert_allclose(ra[-1][:, 1, 3], ra[-1][:, 1, 3].mean(), atol=1e-12)
+
+
+@pytest.mark.parametrize("into", ["a faster walk", "a stop"])
+def test_crossfades_with_root_motion_in_the_blend_kernel_equal_the_numpy_reference(scene, monkeypatch, into):
+    """Two actions applying their root channels at once (a crossfade, partial weights, bodies
+    that have not started the second action yet: negative offsets) go through the blend kernel
+    in the fused pass's chunks and give the numpy stage's roots, contacts and foot events; the
+    root moves continuously (no jump beyond a tick's travel at the faster walk's speed)."""
+    from varteng.runtime import _root_jit
+
+    calls = []
+    blend = _root_jit.blend_roots
+
+    def counted(*args):
+        calls.append(args[-1] - args[-2])  # the chunk's bodies
+        blend(*args)
+
+    def crowd(jit):
+        _kernels(monkeypatch, jit)
+        monkeypatch.setattr(_root_jit, "blend_roots", counted)
+        n = 120
+        rng = np.random.default_rng(21)
+        p = varteng.Player(scene, rate=60, bodies=n, jit=None if jit else False)
+        p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+        h = p.play(travelling(scene), offset=-rng.uniform(0, 1.1, n), speed=rng.uniform(0.8, 1.2, n))
+        c = p.track_contacts()
+        roots, downs, events = [], [], []
+        for i in range(100):
+            if i == 20:
+                second = travelling(scene, speed=1.6, name="faster") if into == "a faster walk" else still(scene)
+                p.crossfade(h, second, 1.0, offset=-rng.uniform(0, 0.3, n))
+            p.step()
+            roots.append(p.root.copy())
+            downs.append(c.down.copy())
+            events += [(e.tick, e.kind, e.name, tuple(e.detail.bodies)) for e in p.poll_events()
+                       if e.kind.startswith("foot")]
+        return np.array(roots), np.array(downs), events
+
+    ra, da, ea = crowd(True)
+    assert sum(calls) >= 55 * 120  # the blend kernel moved every body on the crossfade's ticks
+    n_kernel = len(calls)
+    rb, db, eb = crowd(False)
+    assert len(calls) == n_kernel   # and the numpy stage alone the second time
+    np.testing.assert_allclose(ra, rb, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(da, db)
+    assert ea == eb and len(ea) > 20
+    step = np.linalg.norm(np.diff(ra[:, :, :3, 3], axis=0)[..., [0, 2]], axis=-1)
+    assert step.max() <= 1.6 * 1.2 / 60 + 1e-9

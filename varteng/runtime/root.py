@@ -536,6 +536,7 @@ class RootStage:
         self._extract_points: np.ndarray | None = None
         self.evaluations = 0         # bumped by every step: the key of the extractor's cache
         self._trig: np.ndarray | None = None  # the kernel's cache of each heading's cosine and sine
+        self._blend: tuple | None = None      # the blend kernel's (deltas, lifts, times) of its writers
 
     def use_extractor(self, extractor, animated_pose) -> None:
         """Extract root motion with ``extractor`` (:class:`~varteng.runtime.contacts.Extractor`)
@@ -607,9 +608,48 @@ class RootStage:
         if not writers:
             return RootJob(self, handles, None)
         if len(writers) > 1:
-            return None
+            return self._blend_job(handles, writers, tick)
         args = self._jit_args(writers[0], tick)
         return None if args is None else RootJob(self, handles, args)
+
+    def _blend_job(self, handles, writers, tick: int) -> BlendJob | None:
+        """The kernel's job for several actions applying their root channels (a crossfade): each
+        channel's deltas, then their blend (:func:`varteng.runtime._root_jit.blend_roots`); or
+        None (then the numpy stage runs) for a small crowd, the JIT off, a tilt (a channel that
+        rotates, or a tilt held), extracted root motion, or an action's first tick."""
+        if self.bodies < JIT_MIN_BODIES or self.tilt is not None or self.tilt_state is not None:
+            return None
+        from ..scene import fk
+
+        if not fk.jit_enabled():
+            return None
+        from . import _root_jit
+
+        A, B = len(writers), self.bodies
+        calls = []
+        for h in writers:
+            st = self._states.get(id(h))
+            track = track_of(h.action)
+            if (h.root_motion != "apply" or st is None or track is None or track.rotates
+                    or st.key != (id(track), h.epoch) or st.prev_L is None):
+                return None
+            calls.append((h, st, track))
+        if self._blend is None or self._blend[0].shape[:2] != (A, B):
+            self._blend = (np.zeros((A, B, 3)), np.zeros((A, B)), np.zeros((A, B)))
+        if self._trig is None:
+            self._trig = np.full((B, 3), np.nan)  # no heading's cosine known yet
+        d, lifts, L = self._blend
+        weights = np.empty(A)
+        args = []
+        no_tilt = np.zeros((0, 4))
+        for a, (h, st, track) in enumerate(calls):
+            weights[a] = min(h.blend_weight(tick), 1.0)
+            L[a] = h.body_times(tick)
+            args.append((*track.track.kernel_keys(), False, _root_jit.LOOP_CODES[track.loop], track.length,
+                         np.asarray(track.loop_step, dtype=np.float64), L[a], st.prev_L, st.prev, no_tilt, d[a],
+                         lifts[a]))
+        blend = (weights, L, d, lifts, self.pos, self.heading, self.lift, self.lift_state, self._trig)
+        return BlendJob(self, handles, [st for _, st, _ in calls], args, blend)
 
     def step(self, handles, tick: int, move: bool = True, anim_world=None) -> None:
         """Move every body's root for ``tick`` from the playing ``handles`` (the player's, in
@@ -813,3 +853,36 @@ def _identity_quats(n: int) -> np.ndarray:
     q = np.zeros((n, 4))
     q[:, 3] = 1.0
     return q
+
+
+class BlendJob(RootJob):
+    """The root stage of several actions applying their root channels (a crossfade) in the numba
+    kernels, for bodies in chunks (:meth:`RootStage.job`): per chunk each channel's deltas
+    (:func:`~varteng.runtime._root_jit.track_deltas`), then their blend
+    (:func:`~varteng.runtime._root_jit.blend_roots`)."""
+
+    __slots__ = ("states", "calls", "blend", "deltas")
+
+    def __init__(self, stage: RootStage, handles, states: list, calls: list, blend: tuple):
+        super().__init__(stage, handles, None)
+        from . import _root_jit
+
+        self.states = states
+        self.calls = calls
+        self.blend = blend
+        self.deltas: Any = _root_jit.track_deltas
+        self.kernel = _root_jit.blend_roots
+
+    def run(self, b0: int, b1: int) -> None:
+        for args in self.calls:
+            self.deltas(*args, b0, b1)
+        self.kernel(*self.blend, b0, b1)
+
+    def finish(self) -> None:
+        stage = self.stage
+        stage._begin(self.handles)  # noqa: SLF001 - the stage's own job
+        lifts = self.blend[3]
+        for a, st in enumerate(self.states):
+            st.lift, st.tilt = lifts[a].copy(), None  # what a re-evaluation of this tick blends
+        stage.fresh[:] = False
+        stage._changed()  # noqa: SLF001
