@@ -208,6 +208,28 @@ def test_frames_depend_on_seed_and_index_only(reference):
     assert frame_setup(spec.replace(seed=4), 0) != forward[0]
 
 
+def test_a_frame_alone_is_the_frame_of_the_shard(reference):
+    """The shards' frames (drawn in turn, the next one posed while the last is rasterised) are the
+    frames FrameRenderer.render gives one at a time, in any order: nothing carries over."""
+    from varteng.dataset.frames import FrameRenderer
+    from varteng.dataset.shards import dumps
+
+    spec_path, out = reference
+    spec = load_spec(spec_path)
+    recs = {r["frame"]: r for r in records(out)}
+    r = FrameRenderer(spec)
+    try:
+        for i in reversed(range(spec.frames)):
+            f = r.render(frame_setup(spec, i))
+            rec = recs[f.label["frame"]]
+            np.testing.assert_array_equal(f.rgb, read(rec["dir"] / f"{rec['frame']}.png"))
+            np.testing.assert_array_equal(f.depth, read(rec["dir"] / f"{rec['frame']}.depth.png"))
+            np.testing.assert_array_equal(f.mask, read(rec["dir"] / f"{rec['frame']}.mask.png"))
+            assert json.loads(dumps(f.label)) == {k: v for k, v in rec.items() if k != "dir"}
+    finally:
+        r.release()
+
+
 @pytest.mark.parametrize("n", [1, 2, 7, 64, 1000, 4097])
 def test_permute_is_a_bijection(n):
     got = [permute(i, n, 11) for i in range(n)]

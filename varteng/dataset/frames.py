@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -214,6 +215,7 @@ class FrameRenderer:
         self._views: dict[int, tuple] = {}
         self.timings: dict[str, float] = {}
         self.cpu_timings: dict[str, float] = {}
+        self._draw_time = (0.0, 0.0)
 
     def _view(self, i: int):
         got = self._views.get(i)
@@ -270,25 +272,64 @@ class FrameRenderer:
         and the image's read-back), ``labels`` (the id + depth target's read-back), ``keypoints``
         (projection, visibility, the label record); :attr:`cpu_timings` the CPU seconds of this
         thread in the same stages (llvmpipe rasterises on threads of its own)."""
+        pc, tc = time.perf_counter, time.thread_time
+        t0, c0 = pc(), tc()
+        posed = self._posed(setup)
+        t1, c1 = pc(), tc()
+        self._draw(posed)
+        frame = self._collect(posed)
+        self.timings["pose"], self.cpu_timings["pose"] = t1 - t0, c1 - c0
+        self.timings["rgb"] += self._draw_time[0]
+        self.cpu_timings["rgb"] += self._draw_time[1]
+        return frame
+
+    def frames(self, setups: Iterable[FrameSetup]) -> Iterator[Frame]:
+        """The frames of ``setups`` in order, each the same as :meth:`render` gives; the next
+        frame's bodies are posed while llvmpipe rasterises this one (handed to its threads with
+        ``glFlush`` before the read-backs, which wait for it)."""
+        it = iter(setups)
+        first = next(it, None)
+        posed = self._posed(first) if first is not None else None
+        while posed is not None:
+            self._draw(posed)
+            nxt = next(it, None)
+            following = self._posed(nxt) if nxt is not None else None  # meanwhile, llvmpipe rasterises
+            yield self._collect(posed)
+            posed = following
+
+    def _posed(self, setup: FrameSetup) -> tuple:
+        """The CPU half before the draw (no GL): each body's pose, and the camera."""
         from ..render import OrbitCamera
         from ..render.labels import fovy_for_focal
 
-        pc, tc = time.perf_counter, time.thread_time
-        t0, c0 = pc(), tc()
-        spec, info = self.spec, self.library.scenes[setup.scene]
-        r, key, fill = self._view(setup.scene)
-        sk = info.scene.skeleton
+        info = self.library.scenes[setup.scene]
         P, world, records = self._pose(setup, info)
         cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
                           elevation=setup.elevation, distance=setup.distance,
-                          fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
-        t1, c1 = pc(), tc()
+                          fovy=fovy_for_focal(setup.focal_length, self.spec.camera.sensor_width, self.size))
+        return setup, info, P, world, records, cam
+
+    def _draw(self, posed: tuple) -> None:
+        """Draw a posed frame and hand it to the rasteriser (``glFlush``) without waiting for it."""
+        from ..render import glcalls
+
+        t, c = time.perf_counter(), time.thread_time()
+        setup, _, P, world, _, cam = posed
+        r, key, fill = self._view(setup.scene)
         self._light(setup, key, fill)
         r.lights_changed()  # the same two lights, new values
         r.background = setup.background
         r.set_placement(P)
         r.camera = cam
         r.draw(world, self.fbo)
+        glcalls.flush()
+        self._draw_time = (time.perf_counter() - t, time.thread_time() - c)
+
+    def _collect(self, posed: tuple) -> Frame:
+        """Read a drawn frame back (waiting for the rasteriser) and compute its labels."""
+        pc, tc = time.perf_counter, time.thread_time
+        t1, c1 = pc(), tc()
+        setup, info, P, world, records, cam = posed
         w, h = self.size
         fbo = self.fbo
         # RGB: Mesa's conversion from RGBA costs ~0.5 ms here, where taking 3 of 4 channels in the
@@ -305,11 +346,11 @@ class FrameRenderer:
         occupied = np.frombuffer(raw, np.uint32).reshape(h, w)[::-1]
         placed = np.matmul(P[:, None], world)
         t3, c3 = pc(), tc()
-        label = self._label(setup, sk, info, cam, P, placed, ids, depth, records, occupied)
+        label = self._label(setup, info.scene.skeleton, info, cam, P, placed, ids, depth, records, occupied)
         frame = Frame(rgb, depth, ids, label, self.mask_bits)
         t4, c4 = pc(), tc()
-        self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
-        self.cpu_timings = {"pose": c1 - c0, "rgb": c2 - c1, "labels": c3 - c2, "keypoints": c4 - c3}
+        self.timings = {"pose": 0.0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
+        self.cpu_timings = {"pose": 0.0, "rgb": c2 - c1, "labels": c3 - c2, "keypoints": c4 - c3}
         return frame
 
     @staticmethod

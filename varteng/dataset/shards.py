@@ -59,8 +59,7 @@ def render_shard(spec: Spec, k: int, out: Path, renderer, on_frame=None) -> int:
         lines = []
         with ThreadPoolExecutor(WRITERS, thread_name_prefix="varteng-png") as pool:
             pending: deque = deque()
-            for i in spec.shard_range(k):
-                frame = renderer.render(frame_setup(spec, i))
+            for frame in renderer.frames(frame_setup(spec, i) for i in spec.shard_range(k)):
                 pending.append(pool.submit(write_frame, tmp, frame))
                 lines.append(dumps(frame.label) + "\n")
                 while len(pending) > IN_FLIGHT or (pending and pending[0].done()):
