@@ -166,58 +166,6 @@ def _power(ex, ez, ep, m):
 
 
 @_fjit
-def _track_delta(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev, tilt, b):
-    """Body b's trajectory delta (dx, dz, dpsi) of one root channel from action time
-    ``prev_L[b]`` to ``L[b]`` (TrajectoryTrack.delta: ``T(tau_a)^-1 G^m T(tau_b)``, the heading's
-    change wrapped into [-pi, pi)) and its lift at ``L[b]``; ``prev[b]``, ``prev_L[b]`` and (for a
-    channel that rotates) ``tilt[b]`` updated to ``L[b]``'s sample."""
-    ka, _ = _split(prev_L[b], T, loop)
-    kb, tb = _split(L[b], T, loop)
-    i, u = _segment(times, inv_dt, inv_step, tb)
-    j = i + 1
-    sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
-    sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
-    sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
-    if rotates:
-        sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
-        tilt[b, 0] = tx
-        tilt[b, 1] = ty
-        tilt[b, 2] = tz
-        tilt[b, 3] = tw
-    else:
-        sp = 0.0
-    # d = prev^-1 (G^m) cur
-    ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
-    m = kb - ka
-    if m != 0.0:
-        gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
-        ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
-    dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
-    if dp != 0.0:  # into [-pi, pi) (a heading that does not turn: nothing to wrap)
-        dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
-    prev[b, 0] = sx
-    prev[b, 1] = sz
-    prev[b, 2] = sp
-    prev_L[b] = L[b]
-    return dx, dz, dp, sy
-
-
-@_fjit
-def _move(pos, heading, trig, b, dx, dz, dp):
-    """Move body b by the trajectory delta (dx, dz, dpsi) in its own frame (RootStage._apply)."""
-    h = heading[b]
-    if h == 0.0:
-        pos[b, 0] += dx
-        pos[b, 2] += dz
-    else:
-        c, s = _trig(h, trig, b)
-        pos[b, 0] += c * dx + s * dz
-        pos[b, 2] += c * dz - s * dx
-    if dp != 0.0:
-        heading[b] = h + dp
-
-
-@_fjit
 def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev,
                pos, heading, lift, tilt, trig, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
@@ -225,10 +173,45 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
     ``pos`` (B, 3), ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place; ``trig``
     (B, 3) the heading's cosine cache (:func:`_trig`). The channel's keys: ``times`` (K,), K >= 2."""
     for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
-        dx, dz, dp, sy = _track_delta(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L,
-                                      prev_L, prev, tilt, b)
-        _move(pos, heading, trig, b, dx, dz, dp)
+        ka, _ = _split(prev_L[b], T, loop)
+        kb, tb = _split(L[b], T, loop)
+        i, u = _segment(times, inv_dt, inv_step, tb)
+        j = i + 1
+        sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
+        sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
+        sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
+        if rotates:
+            sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
+            tilt[b, 0] = tx
+            tilt[b, 1] = ty
+            tilt[b, 2] = tz
+            tilt[b, 3] = tw
+        else:
+            sp = 0.0
+        # d = prev^-1 (G^m) cur
+        ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
+        m = kb - ka
+        if m != 0.0:
+            gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
+            ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
+        dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
+        if dp != 0.0:  # into [-pi, pi) (a heading that does not turn: nothing to wrap)
+            dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
+        h = heading[b]
+        if h == 0.0:
+            pos[b, 0] += dx
+            pos[b, 2] += dz
+        else:
+            c, s = _trig(h, trig, b)
+            pos[b, 0] += c * dx + s * dz
+            pos[b, 2] += c * dz - s * dx
+        if dp != 0.0:
+            heading[b] = h + dp
         lift[b] = sy
+        prev[b, 0] = sx
+        prev[b, 1] = sz
+        prev[b, 2] = sp
+        prev_L[b] = L[b]
 
 
 @_fjit
@@ -236,14 +219,42 @@ def track_deltas(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, 
                  d, lift, b0, b1):
     """One of several root channels blended (:func:`blend_roots`): bodies b0:b1's trajectory
     deltas ``d`` (B, 3) and lifts ``lift`` (B,) from ``prev_L`` to ``L``, the arguments as
-    :func:`step_track`'s."""
-    for b in range(numba.uint64(b0), numba.uint64(b1)):
-        dx, dz, dp, sy = _track_delta(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L,
-                                      prev_L, prev, tilt, b)
+    :func:`step_track`'s. Its loop is step_track's up to the move, written out again: shared
+    through a helper (called or inlined), step_track ran four times slower (measured on a
+    10,000-body crowd; the cause not pinned down)."""
+    for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
+        ka, _ = _split(prev_L[b], T, loop)
+        kb, tb = _split(L[b], T, loop)
+        i, u = _segment(times, inv_dt, inv_step, tb)
+        j = i + 1
+        sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
+        sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
+        sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
+        if rotates:
+            sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
+            tilt[b, 0] = tx
+            tilt[b, 1] = ty
+            tilt[b, 2] = tz
+            tilt[b, 3] = tw
+        else:
+            sp = 0.0
+        # d = prev^-1 (G^m) cur
+        ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
+        m = kb - ka
+        if m != 0.0:
+            gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
+            ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
+        dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
+        if dp != 0.0:  # into [-pi, pi) (a heading that does not turn: nothing to wrap)
+            dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
         d[b, 0] = dx
         d[b, 1] = dz
         d[b, 2] = dp
         lift[b] = sy
+        prev[b, 0] = sx
+        prev[b, 1] = sz
+        prev[b, 2] = sp
+        prev_L[b] = L[b]
 
 
 @_fjit
@@ -269,7 +280,16 @@ def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, 
             dp += take * d[a, b, 2]
             la += take * lifts[a, b]
             rem = rem - take
-        _move(pos, heading, trig, b, dx, dz, dp)
+        h = heading[b]
+        if h == 0.0:
+            pos[b, 0] += dx
+            pos[b, 2] += dz
+        else:
+            c, s = _trig(h, trig, b)
+            pos[b, 0] += c * dx + s * dz
+            pos[b, 2] += c * dz - s * dx
+        if dp != 0.0:
+            heading[b] = h + dp
         if rem <= 0.0:
             lift[b] = la
             lift_state[b] = la
