@@ -8,8 +8,9 @@
 - local processes: steady frames/s with 1 and 2 workers (the start-up of the workers, a spawn
   and an EGL context each, left out: the rate from a quarter of the frames done to the end) and
   the workers' CPU time a frame (from /proc: Linux);
-- Ray: the same with 1 and 2 actors on a local ``ray.init(num_cpus=2)``, each run right after the
-  local run of the same worker count, as the per-frame overhead over it.
+- Ray: the same with 1 and 2 actors on a local ``ray.init(num_cpus=2)`` (its workers at the
+  local workers' niceness), each run right after the local run of the same worker count, as the
+  per-frame overhead over it.
 
 The machine's load moves every figure here: each throughput row notes the 1-minute load average
 at its end; two workers can only beat one by 1.7× when both cores are free.
@@ -201,6 +202,11 @@ def _pairs(sec: Section, frames: int, shard: int, repeats: int) -> None:
     runs: dict[tuple[str, int], list[tuple[float, float, str]]] = {(k, n): [] for k in kinds for n in (1, 2)}
     started = ray is not None and not ray.is_initialized()
     if started:
+        # Ray starts its workers at a niceness above its own (RAY_worker_niceness; nice 19 here under a
+        # driver at nice 10): on a machine shared with other work its actors would get less CPU than
+        # the local workers they are compared with (2026-12-15, load ~5: Ray 1 actor 31.7 / 38.2 /
+        # 53.8 fps, the local worker 48.8 / 45.0 / 57.5). The overhead compares like with like.
+        os.environ.setdefault("RAY_worker_niceness", "0")
         ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         for _ in range(repeats):
