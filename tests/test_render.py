@@ -308,7 +308,7 @@ def test_any_number_of_bodies_takes_at_most_ten_draw_calls(surf, human, n):
 @pytest.mark.parametrize("n", [100, 1000])
 def test_a_big_frame_handed_over_in_pieces_is_the_same_image(human, n):
     """Renderer.overlap flushes after the floor and between the bodies' draws, splitting a single
-    big draw in two halves: the pixels are those of the frame drawn in one piece."""
+    big draw into pieces (nearer bodies first): the pixels are those of the frame drawn in one piece."""
     with Offscreen((320, 240)) as s:
         r = Renderer(s.ctx, human)
         world = human.skeleton.forward(np.tile(human.skeleton.rest_pose(), (n, 1)))
@@ -320,8 +320,10 @@ def test_a_big_frame_handed_over_in_pieces_is_the_same_image(human, n):
         assert stats[True].floor_cached and stats[False].floor_cached
         assert np.array_equal(frames[True], frames[False])
         assert background_mask(frames[True]).mean() > 0.1  # bodies and floor were drawn
-        split = sum(1 for k in stats[True].lod if k) == 1
-        assert stats[True].draw_calls == stats[False].draw_calls + (1 if split else 0)
+        single = sum(1 for k in stats[True].lod if k) == 1  # one draw: split into 2-4 pieces
+        assert stats[True].draw_calls > stats[False].draw_calls if single else \
+            stats[True].draw_calls == stats[False].draw_calls
+        assert stats[True].draw_calls <= 10
         assert stats[True].triangles == stats[False].triangles
         r.release()
 

@@ -52,9 +52,13 @@ SELECT = (1.0, 0.55, 0.1)
 # side by side, 2026-12-15); the pixels differ from 48's by at most 1 of 255 on a few rim pixels
 FLOOR_SEGMENTS = 8
 #: a frame whose bodies make at least this many triangles is handed to the rasteriser in pieces
-#: (:attr:`Renderer.overlap`); a single instanced draw of them is split in two (nearer half first).
-#: Below it the extra pieces cost llvmpipe more than they overlap (one body: ~0.2 ms CPU a frame)
+#: (:attr:`Renderer.overlap`); below it the extra pieces cost llvmpipe more than they overlap (one
+#: body: ~0.2 ms CPU a frame). A frame's single instanced draw is split into pieces of about
+#: PIECE_TRIANGLES (2 to MAX_PIECES), nearer bodies first: 4 pieces for 1,000 bodies at the cheap
+#: level gave ~4 % more frames/s than 2 (20 alternating pairs, load 4-5; within the spread)
 SPLIT_TRIANGLES = 20_000
+PIECE_TRIANGLES = 60_000
+MAX_PIECES = 4
 
 
 @dataclass
@@ -192,7 +196,7 @@ class Renderer:
         #: every frame)
         self.cache_floor = True
         #: hand the frame to the rasteriser in pieces (``glFlush`` after the floor and between the
-        #: bodies' draws, a big single draw split in two): llvmpipe's rasteriser threads then shade
+        #: bodies' draws, a single big draw split into 2-4): llvmpipe's rasteriser threads then shade
         #: the floor and the nearer bodies while this thread runs the vertex shader of the rest
         #: (llvmpipe runs vertex shading, triangle setup and binning on the calling thread and
         #: rasterises only what was flushed). The image is the same; off: one piece.
@@ -226,10 +230,10 @@ class Renderer:
             vbo = self._keep(ctx.buffer(m.interleaved().tobytes() or b"\0" * 40))
             ibo = self._keep(ctx.buffer(m.indices.astype(np.uint32).tobytes() or b"\0" * 12))
             self.mesh_buffers.append((vbo, ibo))
-        # per level, two indirect draw commands (count, instances, first index, base vertex, base
-        # instance): a level's instances in two halves, for a split draw (see overlap)
-        self._split_cmds = [self._keep(ctx.buffer(reserve=40)) for _ in self.meshes]
-        self._split_seen: list[int] = [-1] * len(self.meshes)
+        # per level, up to MAX_PIECES indirect draw commands (count, instances, first index, base
+        # vertex, base instance): runs of a level's instances, for a split draw (see overlap)
+        self._split_cmds = [self._keep(ctx.buffer(reserve=20 * MAX_PIECES)) for _ in self.meshes]
+        self._split_seen: list[tuple[int, int]] = [(-1, -1)] * len(self.meshes)
         self._can_split = ctx.version_code >= 420  # indirect draws with a base instance: GL 4.2
         quad = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype=np.float32)
         self._quad = self._keep(ctx.buffer(quad.tobytes()))
@@ -899,19 +903,23 @@ class Renderer:
             glcalls.flush()  # the floor (and shadows) to the rasteriser threads while the bodies are shaded
         calls = 0
         for i, k in enumerate(draws):
-            ids, vao = levels[k], vaos[k]
+            ids, vao, n_tris = levels[k], vaos[k], self._mesh_tris[k]
             b = ids.tobytes()
             if b != self._inst_ids[k]:
                 self._inst[k].write(b)
                 self._inst_ids[k] = b
-            if overlap and len(draws) == 1 and len(ids) >= 2 and self._can_split:
-                # nearer bodies first (ids run front to back): they are rasterised while the farther
-                # half goes through the vertex shader
-                cmds = self._split_cmd(k, len(ids))
-                vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=0)
-                glcalls.flush()
-                vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=1)
-                calls += 2
+            pieces = 1  # several draws: the flushes between them give the pieces
+            if overlap and len(draws) == 1:
+                pieces = min(MAX_PIECES, len(ids), max(2, -(-n_tris * len(ids) // PIECE_TRIANGLES)))
+            if pieces > 1 and self._can_split:
+                # ids run front to back: the nearer bodies are rasterised while the farther ones go
+                # through the vertex shader
+                cmds = self._split_cmd(k, len(ids), pieces)
+                for p in range(pieces):
+                    if p:
+                        glcalls.flush()
+                    vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=p)
+                calls += pieces
             else:
                 vao.render(moderngl.TRIANGLES, instances=len(ids))
                 calls += 1
@@ -919,14 +927,16 @@ class Renderer:
                 glcalls.flush()
         return calls, total
 
-    def _split_cmd(self, level: int, n: int) -> moderngl.Buffer:
-        """The two indirect draw commands of ``level`` for ``n`` instances: the first half, then
-        the rest (base instance = the first half's count)."""
+    def _split_cmd(self, level: int, n: int, pieces: int) -> moderngl.Buffer:
+        """``pieces`` indirect draw commands (index count, instances, first index, base vertex, base
+        instance) of ``level`` for ``n`` instances, consecutive runs of them of about equal size."""
         buf = self._split_cmds[level]
-        if self._split_seen[level] != n:
-            count, half = 3 * self._mesh_tris[level], n // 2
-            buf.write(np.array([count, half, 0, 0, 0, count, n - half, 0, 0, half], dtype=np.uint32).tobytes())
-            self._split_seen[level] = n
+        if self._split_seen[level] != (n, pieces):
+            edges = (np.arange(pieces + 1) * n) // pieces
+            cmd = np.zeros((pieces, 5), np.uint32)
+            cmd[:, 0], cmd[:, 1], cmd[:, 4] = 3 * self._mesh_tris[level], np.diff(edges), edges[:-1]
+            buf.write(cmd.tobytes())
+            self._split_seen[level] = (n, pieces)
         return buf
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
