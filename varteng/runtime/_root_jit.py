@@ -22,7 +22,11 @@ samples its key segment in a small helper with no scratch array and no one-key b
 of its time before); a heading that does not turn costs no sine or cosine (:func:`_trig` caches
 them per body, exactly the numbers computed afresh); the contact update leaves out the terms of
 a turn about +Y that are 0 or 1 times a value, writes an anchor only when a foot comes down, and
-writes its heel/toe and up/down choices as selections of computed values.
+writes its heel/toe and up/down choices as selections of computed values. Its loads of the foot
+matrices (two of a body's 16, a kilobyte apart from the next body's: a stride the hardware
+prefetcher does not follow, and FK wrote the whole crowd's matrices since) waited on memory for
+about half of its time; it asks for them :data:`PREFETCH` bodies ahead (``prefetch`` in the
+shared helpers), which halves its time on a 10,000-body crowd with bit-identical results.
 """
 
 from __future__ import annotations
@@ -32,6 +36,8 @@ import math
 import numba
 import numpy as np
 
+from ..scene._jit_helpers import prefetch
+
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 #: the per-body arithmetic of the root and contact kernels may fuse a multiply and an add (one
 #: rounding instead of two: results within an ulp of the numpy reference's, the same from run to
@@ -39,6 +45,8 @@ _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 _fjit = numba.njit(cache=True, nogil=True, boundscheck=False, fastmath={"contract"})
 
 LOOP_CODES = {"once": 0, "repeat": 1, "ping-pong": 2}
+#: how many bodies ahead the contact kernel asks for the foot matrices
+PREFETCH = 12
 
 
 @_jit
@@ -158,51 +166,115 @@ def _power(ex, ez, ep, m):
 
 
 @_fjit
+def _track_delta(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev, tilt, b):
+    """Body b's trajectory delta (dx, dz, dpsi) of one root channel from action time
+    ``prev_L[b]`` to ``L[b]`` (TrajectoryTrack.delta: ``T(tau_a)^-1 G^m T(tau_b)``, the heading's
+    change wrapped into [-pi, pi)) and its lift at ``L[b]``; ``prev[b]``, ``prev_L[b]`` and (for a
+    channel that rotates) ``tilt[b]`` updated to ``L[b]``'s sample."""
+    ka, _ = _split(prev_L[b], T, loop)
+    kb, tb = _split(L[b], T, loop)
+    i, u = _segment(times, inv_dt, inv_step, tb)
+    j = i + 1
+    sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
+    sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
+    sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
+    if rotates:
+        sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
+        tilt[b, 0] = tx
+        tilt[b, 1] = ty
+        tilt[b, 2] = tz
+        tilt[b, 3] = tw
+    else:
+        sp = 0.0
+    # d = prev^-1 (G^m) cur
+    ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
+    m = kb - ka
+    if m != 0.0:
+        gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
+        ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
+    dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
+    if dp != 0.0:  # into [-pi, pi) (a heading that does not turn: nothing to wrap)
+        dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
+    prev[b, 0] = sx
+    prev[b, 1] = sz
+    prev[b, 2] = sp
+    prev_L[b] = L[b]
+    return dx, dz, dp, sy
+
+
+@_fjit
+def _move(pos, heading, trig, b, dx, dz, dp):
+    """Move body b by the trajectory delta (dx, dz, dpsi) in its own frame (RootStage._apply)."""
+    h = heading[b]
+    if h == 0.0:
+        pos[b, 0] += dx
+        pos[b, 2] += dz
+    else:
+        c, s = _trig(h, trig, b)
+        pos[b, 0] += c * dx + s * dz
+        pos[b, 2] += c * dz - s * dx
+    if dp != 0.0:
+        heading[b] = h + dp
+
+
+@_fjit
 def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev,
                pos, heading, lift, tilt, trig, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
     ``L`` (B,); ``prev`` (B, 3) the trajectory sample at ``prev_L`` (updated to ``L``'s),
     ``pos`` (B, 3), ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place; ``trig``
     (B, 3) the heading's cosine cache (:func:`_trig`). The channel's keys: ``times`` (K,), K >= 2."""
-    for b in range(b0, b1):
-        ka, _ = _split(prev_L[b], T, loop)
-        kb, tb = _split(L[b], T, loop)
-        i, u = _segment(times, inv_dt, inv_step, tb)
-        j = i + 1
-        sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
-        sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
-        sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
-        if rotates:
-            sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
-            tilt[b, 0] = tx
-            tilt[b, 1] = ty
-            tilt[b, 2] = tz
-            tilt[b, 3] = tw
-        else:
-            sp = 0.0
-        # d = prev^-1 (G^m) cur
-        ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
-        m = kb - ka
-        if m != 0.0:
-            gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
-            ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
-        dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
-        dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
-        h = heading[b]
-        if h == 0.0:
-            pos[b, 0] += dx
-            pos[b, 2] += dz
-        else:
-            c, s = _trig(h, trig, b)
-            pos[b, 0] += c * dx + s * dz
-            pos[b, 2] += c * dz - s * dx
-        if dp != 0.0:
-            heading[b] = h + dp
+    for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
+        dx, dz, dp, sy = _track_delta(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L,
+                                      prev_L, prev, tilt, b)
+        _move(pos, heading, trig, b, dx, dz, dp)
         lift[b] = sy
-        prev[b, 0] = sx
-        prev[b, 1] = sz
-        prev[b, 2] = sp
-        prev_L[b] = L[b]
+
+
+@_fjit
+def track_deltas(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev, tilt,
+                 d, lift, b0, b1):
+    """One of several root channels blended (:func:`blend_roots`): bodies b0:b1's trajectory
+    deltas ``d`` (B, 3) and lifts ``lift`` (B,) from ``prev_L`` to ``L``, the arguments as
+    :func:`step_track`'s."""
+    for b in range(numba.uint64(b0), numba.uint64(b1)):
+        dx, dz, dp, sy = _track_delta(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L,
+                                      prev_L, prev, tilt, b)
+        d[b, 0] = dx
+        d[b, 1] = dz
+        d[b, 2] = dp
+        lift[b] = sy
+
+
+@_fjit
+def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, b1):
+    """Blend A root channels' deltas (RootStage.step with several writers, no tilt) and move
+    bodies b0:b1: in blend order each channel ``a`` takes ``min(weights[a], what is left)`` of a
+    body that has started it (``L[a, b] >= 0``), the trajectory moves by the weighted sum of the
+    deltas ``d`` (A, B, 3) (linear in position and in the heading's shortest-arc change), the
+    lift is the weighted sum of ``lifts`` (A, B) plus what is left times the held ``lift_state``
+    (B,), which takes the lift where nothing is left."""
+    A = weights.shape[0]
+    for b in range(numba.uint64(b0), numba.uint64(b1)):
+        rem = 1.0
+        dx = 0.0
+        dz = 0.0
+        dp = 0.0
+        la = 0.0
+        for a in range(A):
+            w = weights[a] if L[a, b] >= 0.0 else 0.0
+            take = w if w < rem else rem
+            dx += take * d[a, b, 0]
+            dz += take * d[a, b, 1]
+            dp += take * d[a, b, 2]
+            la += take * lifts[a, b]
+            rem = rem - take
+        _move(pos, heading, trig, b, dx, dz, dp)
+        if rem <= 0.0:
+            lift[b] = la
+            lift_state[b] = la
+        else:
+            lift[b] = la + rem * lift_state[b]
 
 
 @_fjit
@@ -211,15 +283,23 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
-    ``prev`` (B, F, 2, 3) holds the last points (read, then overwritten), ``change`` (B, F) int8
-    gets +1 (came down), -1 (lifted) or 0; ``trig`` (B, 3) the heading's cosine cache
-    (:func:`_trig`). Scalars only in the loop (no views, no scratch); which of heel and toe is
-    lower and whether the foot is down are selections of values computed both ways."""
+    ``prev`` (B, F, 2, 2) holds the last points' x and z (read, then overwritten), ``change``
+    (B, F) int8 gets +1 (came down), -1 (lifted) or 0, ``low_out`` (B, F) int8 0 (heel) or 1
+    (toe); ``trig`` (B, 3) the heading's cosine cache (:func:`_trig`). Scalars only in the loop
+    (no views, no scratch); which of heel and toe is lower and whether the foot is down are
+    selections of values computed both ways. ``world`` must be C-contiguous (the prefetch of
+    the foot matrices :data:`PREFETCH` bodies ahead indexes it flat)."""
     F = joints.shape[0]
     tilted = rtilt.shape[0] > 0
     inv_dt = 1.0 / dt if dt > 0.0 else 0.0
     measure = has_prev and dt > 0.0
-    for b in range(b0, b1):
+    J16 = numba.uint64(world.shape[1] * 16)  # elements from one body's matrices to the next's
+    for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
+        if b + PREFETCH < b1:  # the foot matrices of a body a few ahead (both cache lines of each)
+            for f in range(F):
+                at = (b + numba.uint64(PREFETCH)) * J16 + numba.uint64(joints[f] * 16)
+                prefetch(world, at)
+                prefetch(world, at + 11)
         h = rhead[b]
         if tilted:
             hs, hc = math.sin(0.5 * h), math.cos(0.5 * h)
@@ -236,8 +316,8 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
         r03 = rpos[b, 0]
         r13 = rpos[b, 1] + rlift[b]
         r23 = rpos[b, 2]
-        for f in range(F):
-            j = joints[f]
+        for f in range(numba.uint64(F)):
+            j = numba.uint64(joints[f])
             w00, w01, w02, w03 = world[b, j, 0, 0], world[b, j, 0, 1], world[b, j, 0, 2], world[b, j, 0, 3]
             w10, w11, w12, w13 = world[b, j, 1, 0], world[b, j, 1, 1], world[b, j, 1, 2], world[b, j, 1, 3]
             w20, w21, w22, w23 = world[b, j, 2, 0], world[b, j, 2, 1], world[b, j, 2, 2], world[b, j, 2, 3]
@@ -275,14 +355,12 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             mz = 0.0
             if measure:
                 mx = lx - (prev[b, f, 1, 0] if toe else prev[b, f, 0, 0])
-                mz = lz - (prev[b, f, 1, 2] if toe else prev[b, f, 0, 2])
+                mz = lz - (prev[b, f, 1, 1] if toe else prev[b, f, 0, 1])
             v = math.sqrt(mx * mx + mz * mz) * inv_dt
-            prev[b, f, 0, 0] = ax
-            prev[b, f, 0, 1] = ay
-            prev[b, f, 0, 2] = az
+            prev[b, f, 0, 0] = ax  # the horizontal coordinates only: all a speed needs
+            prev[b, f, 0, 1] = az
             prev[b, f, 1, 0] = bx
-            prev[b, f, 1, 1] = by
-            prev[b, f, 1, 2] = bz
+            prev[b, f, 1, 1] = bz
             lowest[b, f, 0] = lx
             lowest[b, f, 1] = ly
             lowest[b, f, 2] = lz
