@@ -48,7 +48,9 @@ def live_gl_objects() -> int:
     kinds = tuple(getattr(moderngl, k) for k in ("Buffer", "Texture", "Program", "VertexArray", "Framebuffer",
                                                  "Renderbuffer", "Context"))
     invalid = moderngl.InvalidObject if hasattr(moderngl, "InvalidObject") else type(None)
-    return sum(1 for o in gc.get_objects() if isinstance(o, kinds) and not isinstance(o.mglo, invalid))
+    # by the object's own type: a weak proxy to a moderngl object passes isinstance() through its
+    # referent and raises ReferenceError once that is gone (seen in a whole-suite run)
+    return sum(1 for o in gc.get_objects() if issubclass(type(o), kinds) and not isinstance(o.mglo, invalid))
 
 
 def rss_bytes() -> int:
