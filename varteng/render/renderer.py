@@ -52,8 +52,8 @@ SELECT = (1.0, 0.55, 0.1)
 # side by side, 2026-12-15); the pixels differ from 48's by at most 1 of 255 on a few rim pixels
 FLOOR_SEGMENTS = 8
 #: a frame whose bodies make at least this many triangles is handed to the rasteriser in pieces
-#: (:attr:`Renderer.overlap`); below it the extra pieces cost llvmpipe more than they overlap (one
-#: body: ~0.2 ms CPU a frame). A frame's single instanced draw is split into pieces of about
+#: (:attr:`Renderer.overlap`); below it one piece (for one body a flush after the floor measured
+#: neutral: ×0.995 frames/s, IQR 0.98-1.03 in 40 pairs). A frame's single draw is split into pieces of about
 #: PIECE_TRIANGLES (2 to MAX_PIECES), nearer bodies first: 4 pieces for 1,000 bodies at the cheap
 #: level gave ~4 % more frames/s than 2 (20 alternating pairs, load 4-5; within the spread)
 SPLIT_TRIANGLES = 20_000
