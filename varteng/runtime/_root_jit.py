@@ -167,11 +167,18 @@ def _power(ex, ez, ep, m):
 
 @_fjit
 def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev,
-               pos, heading, lift, tilt, trig, b0, b1):
+               pos, heading, lift, tilt, trig, d, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
     ``L`` (B,); ``prev`` (B, 3) the trajectory sample at ``prev_L`` (updated to ``L``'s),
     ``pos`` (B, 3), ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place; ``trig``
-    (B, 3) the heading's cosine cache (:func:`_trig`). The channel's keys: ``times`` (K,), K >= 2."""
+    (B, 3) the heading's cosine cache (:func:`_trig`). The channel's keys: ``times`` (K,), K >= 2.
+
+    With ``d`` (B, 3) instead of (0, 3), one of several channels blended (:func:`blend_roots`):
+    the bodies do not move (``pos``, ``heading``, ``trig`` unused), ``d`` gets each body's
+    trajectory delta (dx, dz, dpsi) in its own frame and ``lift`` the channel's lift. (One loop
+    for both: the delta shared through a helper, called or inlined, made this kernel four times
+    slower, measured on a 10,000-body crowd.)"""
+    deltas = d.shape[0] > 0
     for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
         ka, _ = _split(prev_L[b], T, loop)
         kb, tb = _split(L[b], T, loop)
@@ -197,59 +204,21 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
         dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
         if dp != 0.0:  # into [-pi, pi) (a heading that does not turn: nothing to wrap)
             dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
-        h = heading[b]
-        if h == 0.0:
-            pos[b, 0] += dx
-            pos[b, 2] += dz
+        if deltas:
+            d[b, 0] = dx
+            d[b, 1] = dz
+            d[b, 2] = dp
         else:
-            c, s = _trig(h, trig, b)
-            pos[b, 0] += c * dx + s * dz
-            pos[b, 2] += c * dz - s * dx
-        if dp != 0.0:
-            heading[b] = h + dp
-        lift[b] = sy
-        prev[b, 0] = sx
-        prev[b, 1] = sz
-        prev[b, 2] = sp
-        prev_L[b] = L[b]
-
-
-@_fjit
-def track_deltas(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev, tilt,
-                 d, lift, b0, b1):
-    """One of several root channels blended (:func:`blend_roots`): bodies b0:b1's trajectory
-    deltas ``d`` (B, 3) and lifts ``lift`` (B,) from ``prev_L`` to ``L``, the arguments as
-    :func:`step_track`'s. Its loop is step_track's up to the move, written out again: shared
-    through a helper (called or inlined), step_track ran four times slower (measured on a
-    10,000-body crowd; the cause not pinned down)."""
-    for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
-        ka, _ = _split(prev_L[b], T, loop)
-        kb, tb = _split(L[b], T, loop)
-        i, u = _segment(times, inv_dt, inv_step, tb)
-        j = i + 1
-        sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
-        sy = pos_keys[i, 1] + u * (pos_keys[j, 1] - pos_keys[i, 1])
-        sz = pos_keys[i, 2] + u * (pos_keys[j, 2] - pos_keys[i, 2])
-        if rotates:
-            sp, tx, ty, tz, tw = _slerp_tilt(rot_keys, i, u)
-            tilt[b, 0] = tx
-            tilt[b, 1] = ty
-            tilt[b, 2] = tz
-            tilt[b, 3] = tw
-        else:
-            sp = 0.0
-        # d = prev^-1 (G^m) cur
-        ix, iz, ip = _inverse(prev[b, 0], prev[b, 1], prev[b, 2])
-        m = kb - ka
-        if m != 0.0:
-            gx, gz, gp = _power(step3[0], step3[1], step3[2], m)
-            ix, iz, ip = _compose(ix, iz, ip, gx, gz, gp)
-        dx, dz, dp = _compose(ix, iz, ip, sx, sz, sp)
-        if dp != 0.0:  # into [-pi, pi) (a heading that does not turn: nothing to wrap)
-            dp = (dp + math.pi) - 2.0 * math.pi * math.floor((dp + math.pi) / (2.0 * math.pi)) - math.pi
-        d[b, 0] = dx
-        d[b, 1] = dz
-        d[b, 2] = dp
+            h = heading[b]
+            if h == 0.0:
+                pos[b, 0] += dx
+                pos[b, 2] += dz
+            else:
+                c, s = _trig(h, trig, b)
+                pos[b, 0] += c * dx + s * dz
+                pos[b, 2] += c * dz - s * dx
+            if dp != 0.0:
+                heading[b] = h + dp
         lift[b] = sy
         prev[b, 0] = sx
         prev[b, 1] = sz
@@ -259,12 +228,12 @@ def track_deltas(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, 
 
 @_fjit
 def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, b1):
-    """Blend A root channels' deltas (RootStage.step with several writers, no tilt) and move
-    bodies b0:b1: in blend order each channel ``a`` takes ``min(weights[a], what is left)`` of a
-    body that has started it (``L[a, b] >= 0``), the trajectory moves by the weighted sum of the
-    deltas ``d`` (A, B, 3) (linear in position and in the heading's shortest-arc change), the
-    lift is the weighted sum of ``lifts`` (A, B) plus what is left times the held ``lift_state``
-    (B,), which takes the lift where nothing is left."""
+    """Blend A root channels' deltas (:func:`step_track` with ``d``; RootStage.step with several
+    writers, no tilt) and move bodies b0:b1: in blend order each channel ``a`` takes
+    ``min(weights[a], what is left)`` of a body that has started it (``L[a, b] >= 0``), the
+    trajectory moves by the weighted sum of the deltas ``d`` (A, B, 3) (linear in position and
+    in the heading's shortest-arc change), the lift is the weighted sum of ``lifts`` (A, B) plus
+    what is left times the held ``lift_state`` (B,), which takes the lift where nothing is left."""
     A = weights.shape[0]
     for b in range(numba.uint64(b0), numba.uint64(b1)):
         rem = 1.0

@@ -646,8 +646,8 @@ class RootStage:
             weights[a] = min(h.blend_weight(tick), 1.0)
             L[a] = h.body_times(tick)
             args.append((*track.track.kernel_keys(), False, _root_jit.LOOP_CODES[track.loop], track.length,
-                         np.asarray(track.loop_step, dtype=np.float64), L[a], st.prev_L, st.prev, no_tilt, d[a],
-                         lifts[a]))
+                         np.asarray(track.loop_step, dtype=np.float64), L[a], st.prev_L, st.prev, self.pos,
+                         self.heading, lifts[a], no_tilt, self._trig, d[a]))
         blend = (weights, L, d, lifts, self.pos, self.heading, self.lift, self.lift_state, self._trig)
         return BlendJob(self, handles, [st for _, st, _ in calls], args, blend)
 
@@ -728,7 +728,7 @@ class RootStage:
             self._trig = np.full((self.bodies, 3), np.nan)  # no heading's cosine known yet
         return (st, (*track.track.kernel_keys(), track.rotates, _root_jit.LOOP_CODES[track.loop], track.length,
                      np.asarray(track.loop_step, dtype=np.float64), np.ascontiguousarray(L),
-                     st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt, self._trig))
+                     st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt, self._trig, _NO_DELTAS))
 
     def _finish_jit(self, st: _HandleRoot) -> None:
         """What the kernel leaves to do once every chunk has run."""
@@ -849,6 +849,10 @@ class RootJob:
             self.stage._finish_jit(self.st)  # noqa: SLF001
 
 
+#: step_track's delta array when it moves the bodies itself
+_NO_DELTAS = np.zeros((0, 3))
+
+
 def _identity_quats(n: int) -> np.ndarray:
     q = np.zeros((n, 4))
     q[:, 3] = 1.0
@@ -858,7 +862,7 @@ def _identity_quats(n: int) -> np.ndarray:
 class BlendJob(RootJob):
     """The root stage of several actions applying their root channels (a crossfade) in the numba
     kernels, for bodies in chunks (:meth:`RootStage.job`): per chunk each channel's deltas
-    (:func:`~varteng.runtime._root_jit.track_deltas`), then their blend
+    (:func:`~varteng.runtime._root_jit.step_track` given a delta array), then their blend
     (:func:`~varteng.runtime._root_jit.blend_roots`)."""
 
     __slots__ = ("states", "calls", "blend", "deltas")
@@ -870,7 +874,7 @@ class BlendJob(RootJob):
         self.states = states
         self.calls = calls
         self.blend = blend
-        self.deltas: Any = _root_jit.track_deltas
+        self.deltas: Any = _root_jit.step_track  # with a (B, 3) delta array: the deltas only
         self.kernel = _root_jit.blend_roots
 
     def run(self, b0: int, b1: int) -> None:
