@@ -155,9 +155,43 @@ def _targets_in(sections: list[tuple[str, str]]) -> str:
             + (f"; missed: {', '.join(missed)}." if missed else "."))
 
 
+def _pieces(text: str, provenance: bool = True) -> tuple[list[str], list[str], list[str]]:
+    """A section's text (its heading line first) as (lines before its first table, the table,
+    the lines after it); ``provenance`` False leaves the run's ``_Measured ..._`` line out."""
+    lines = text.rstrip("\n").split("\n")[1:]
+    rows = [i for i, line in enumerate(lines) if line.startswith("|")]
+    if not rows:
+        return lines, [], []
+    a = rows[0]
+    b = a
+    while b < len(lines) and lines[b].startswith("|"):
+        b += 1
+    before = [line for line in lines[:a]
+              if provenance or not (line.startswith("_Measured ") and line.endswith("._"))]
+    return before, lines[a:b], lines[b:]
+
+
+def _with_notes(new: str, old: str) -> str:
+    """Section ``new`` (as this run wrote it) with the notes written by hand around the table of
+    ``old`` (the same section before): paragraphs before the table and everything after it. The
+    notes say when they were measured; the table and its ``_Measured ..._`` line are this run's."""
+    o_before, o_table, o_after = _pieces(old, provenance=False)
+    if not o_table:  # not a section this writes (no table): nothing of it to keep
+        return new
+    n_before, n_table, n_after = _pieces(new)
+    heading = new.split("\n", 1)[0]
+    keep_before = "\n".join(o_before).strip("\n")
+    keep_after = "\n".join(o_after).strip("\n")
+    parts = ["\n".join(n_before).strip("\n")] + ([keep_before] if keep_before else [])
+    parts += ["\n".join(n_table)] + ([keep_after] if keep_after else [])
+    parts += [x for x in ("\n".join(n_after).strip("\n"),) if x]
+    return heading + "\n\n" + "\n\n".join(p for p in parts if p) + "\n"
+
+
 def merge(old: str, res: dict) -> str:
-    """``old`` (a RESULTS.md) with the sections of ``res`` replaced or appended; every other
-    section kept as it was; the Targets line recounted over the whole file."""
+    """``old`` (a RESULTS.md) with the sections of ``res`` replaced (their hand-written notes
+    kept: :func:`_with_notes`) or appended; every other section kept as it was; the Targets line
+    recounted over the whole file."""
     head, old_sections = _split(old)
     _, new_sections = _split(markdown(res))
     fresh = {h: t for h, t in new_sections if h != TARGETS}
@@ -165,7 +199,7 @@ def merge(old: str, res: dict) -> str:
     for h, t in old_sections:
         if h == TARGETS:
             continue
-        merged.append((h, fresh.pop(h, t)))
+        merged.append((h, _with_notes(fresh.pop(h), t) if h in fresh else t))
     merged += list(fresh.items())
     body = [t.rstrip("\n") for _, t in merged]
     out = head.rstrip("\n") + "\n\n## " + "\n\n## ".join(body)

@@ -175,3 +175,20 @@ def test_cli_bench_render_writes_the_render_digest(tmp_path):
     assert figs["render.1000.ratio"]["target"] == ">= 0.9" and figs["render.1000.ratio"]["status"] == "ok"
     assert figs["render.capture.fps"]["status"] == "ok" and d["capture_fps"] > 0
     assert "renderer ÷ floor" in r.stdout
+
+
+def test_merge_keeps_the_notes_written_around_a_replaced_table():
+    """A section that ran gets this run's table and ``_Measured`` line; the paragraphs its authors
+    wrote before and after the old table stay (they say when they were measured)."""
+    old = ("# varteng benchmark results\n\nintro\n\n## Forward kinematics\n\n_Measured 2026-01-01 00:00 UTC._\n\n"
+           "_Note before, 09:00 UTC: a quiet run gave 1 ms._\n\n"
+           "| figure | median | min – max | target | |\n|---|---:|---:|---|---|\n"
+           "| FK alone, 10,000 | 9 ms | 8 – 10 | ≤ 5 ms | **missed** |\n\n"
+           "Where the time goes (by hand):\n\n| pass | ms |\n|---|---:|\n| write-out | 2 |\n\n"
+           "## Targets\n\n0 of 1 targeted figures met.\n")
+    md = fmt.merge(old, _results())
+    sec = md.split("## Forward kinematics")[1].split("## Targets")[0]
+    assert "2026-01-01" not in sec and sec.count("_Measured ") == 1  # this run's provenance only
+    assert "| 9 ms" not in sec and "4.00 ms" in sec  # the table is this run's
+    assert "_Note before, 09:00 UTC" in sec and "Where the time goes (by hand)" in sec and "| write-out | 2 |" in sec
+    assert sec.index("_Measured ") < sec.index("_Note before") < sec.index("4.00 ms") < sec.index("Where the time")
