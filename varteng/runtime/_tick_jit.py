@@ -46,7 +46,7 @@ import numba
 import numpy as np
 
 from ..jitnote import install as _note_compiles
-from ..scene._jit_helpers import ease, exact, loop_time, segment, unit_clip
+from ..scene._jit_helpers import ease, exact, loop_time, segment_last, segment_step, unit_clip
 from .keyframe.clip import Packed
 
 _note_compiles()  # the first compile in a fresh install says so on stderr
@@ -77,6 +77,9 @@ class Mix:
     column starts in ``wide`` (-1: none). ``packed``: every action's groups in a row
     (:meth:`Packed.concatenate`).
 
+    ``eased`` (G,) bool: whether a group has a segment with a sine ease term (its ``E(u)``
+    coefficients are not all zero); the kernel computes ``E(u)`` only for those.
+
     ``wide`` is the kernel's working form of a one-group clip (the walk): its table (S, 5, Cg)
     spread to (S, 5, D), zero outside its columns, so that its values for a body are one
     contiguous loop over the pose row (the scatter of a group's channels costs about twice as
@@ -91,6 +94,7 @@ class Mix:
     mode: np.ndarray
     reference: np.ndarray
     packed: Packed
+    eased: np.ndarray
 
 
 def _offsets(sizes) -> np.ndarray:
@@ -101,6 +105,11 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
     """The :class:`Mix` of keyframe ``clips`` (override actions' first, ``n_over`` of them) for a
     skeleton of ``D`` DOFs."""
     pks = [c.packed for c in clips]
+    eased = []
+    for p in pks:
+        for g in range(p.delay.size):
+            S = int(p.soff[g + 1] - p.soff[g])
+            eased.append(bool(np.any(p.table[p.toff[g]:p.toff[g + 1]].reshape(S, 5, -1)[:, 4, :] != 0.0)))
     reference = np.zeros((len(clips), D))
     wofs = np.full(len(clips), -1, dtype=np.int64)
     wide = []
@@ -117,7 +126,8 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
     return Mix(clips, n_over, _offsets([p.delay.size for p in pks]), wofs,
                np.ascontiguousarray(np.concatenate(wide) if wide else np.zeros(0)),
                np.array([c.length for c in clips], dtype=np.float64),
-               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks))
+               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks),
+               np.array(eased, dtype=np.bool_))
 
 
 def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool, out: np.ndarray) -> None:
@@ -135,17 +145,21 @@ def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool,
 
 
 def blend(mx: Mix, base: np.ndarray, off_row: np.ndarray, offsets: np.ndarray, wcol: np.ndarray,
-          state: np.ndarray, anim: np.ndarray, pose: np.ndarray, b0: int, b1: int) -> None:
+          state: np.ndarray, anim: np.ndarray, pose: np.ndarray, b0: int, b1: int, split: bool = True) -> None:
     """Bodies ``b0:b1``: sample every action of ``mx`` at its time ``base[a] - offsets[off_row[a], b]``
     (``base[a]`` for every body when ``off_row[a]`` is -1; (A,) float64, (R, B) float64, (A,)
     int64), blend them with the column weights ``wcol`` (A, D) float64 into ``state`` (B, D)
     float64 (the pose state), ``anim`` (B, D) float64 (the animated pose: the state array
     itself when every weight is 0 or 1 and no action is additive, as the two are then equal)
-    and ``pose`` (B, D) (float32 or float64). Runs without the GIL."""
+    and ``pose`` (B, D) (float32 or float64); ``split``: False when ``anim`` is ``state`` (a
+    loop that writes both through two names of one array would not vectorise). Runs without
+    the GIL."""
     pk = mx.packed
+    if not split and anim is not state:
+        raise ValueError("split=False: anim must be the state array itself")
     _blend(mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, pk.soff, pk.start, pk.t0, pk.inv_dt,
-           pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, pk.boff, pk.bez,
-           base, off_row, offsets, wcol, state, anim, pose, b0, b1)
+           pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, mx.eased, pk.boff, pk.bez,
+           base, off_row, offsets, wcol, state, anim, pose, b0, b1, split)
 
 
 @exact
@@ -182,55 +196,76 @@ def bezier_value(u, v0, v1, x1, y1, x2, y2):
 
 
 @_part
-def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, base, off_row,
-           offsets, tau, LIVE, SEG, UU, EE):
-    """The block's times inside action ``a``, its groups' segments and bases (SEG, UU, EE rows)."""
+def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, eased, base, off_row,
+           offsets, tau, tg, LO, LIVE, SEG, UU, EE):
+    """The block's times inside action ``a``, its groups' segments and bases (SEG, UU, EE rows;
+    ``E(u)`` only for a group with an ease term: the others' values never read it). Every loop
+    runs over the block's bodies (the segment search one step at a time for all of them), so
+    that each vectorises."""
     T = length[a]
     md = mode[a]
     r = off_row[a]
     b = base[a]
-    for i in range(n):
-        L = b - offsets[r, c0 + i] if r >= 0 else b
-        LIVE[a, i] = L >= 0.0 or r < 0
-        tau[i] = loop_time(L, T, md)
+    if r >= 0:
+        orow = offsets[r, c0:c0 + n]
+        for i in range(n):
+            L = b - orow[i]
+            LIVE[a, i] = L >= 0.0
+            tau[i] = loop_time(L, T, md)
+    else:  # every body at the same time
+        tb = loop_time(b, T, md)
+        for i in range(n):
+            LIVE[a, i] = True
+            tau[i] = tb
     for g in range(gofs[a], gofs[a + 1]):
         s0 = soff[g]
-        S = soff[g + 1] - s0
-        dl = delay[g]
-        fc = factor[g]
-        tm = timed[g]
+        if timed[g]:  # np.clip((tau - delay) * factor, 0, T)
+            dl = delay[g]
+            fc = factor[g]
+            for i in range(n):
+                x = (tau[i] - dl) * fc
+                x = 0.0 if x < 0.0 else x
+                tg[i] = T if x > T else x
+        else:
+            for i in range(n):
+                tg[i] = tau[i]
         for i in range(n):
-            tg = tau[i]
-            if tm:  # np.clip((tau - delay) * factor, 0, T)
-                tg = (tg - dl) * fc
-                tg = 0.0 if tg < 0.0 else tg
-                tg = T if tg > T else tg
-            lo = segment(start, s0, S, tg)
+            LO[i] = s0
+        m = soff[g + 1] - s0
+        while m > 1:
+            half = m >> 1
+            for i in range(n):
+                LO[i] = segment_step(start, LO[i], half, tg[i])
+            m -= half
+        for i in range(n):
+            lo = segment_last(start, LO[i], tg[i])
             SEG[g, i] = lo - s0
-            UU[g, i] = unit_clip((tg - t0[lo]) * inv_dt[lo])
-        for i in range(n):
-            EE[g, i] = ease(UU[g, i])
+            UU[g, i] = unit_clip((tg[i] - t0[lo]) * inv_dt[lo])
+        if eased[g]:
+            for i in range(n):
+                EE[g, i] = ease(UU[g, i])
 
 
 @_part
-def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
+def _values_wide(w0, g, i, wide, eased, SEG, UU, EE, val, D):
     """A one-group clip: every pose column in one contiguous loop (zero coefficients outside)."""
     u = UU[g, i]
     u2 = u * u
     u3 = u2 * u
-    e = EE[g, i]
     k0 = w0 + SEG[g, i] * 5 * D
     w_0 = wide[k0:k0 + D]
     w_1 = wide[k0 + D:k0 + 2 * D]
     w_2 = wide[k0 + 2 * D:k0 + 3 * D]
     w_3 = wide[k0 + 3 * D:k0 + 4 * D]
     w_4 = wide[k0 + 4 * D:k0 + 5 * D]
+    # (one loop: a second one without the ease term, chosen per body, made the mixes slower)
+    e = EE[g, i] if eased[g] else 0.0
     for d in range(D):
         val[d] = w_0[d] + u * w_1[d] + u2 * w_2[d] + u3 * w_3[d] + e * w_4[d]
 
 
 @_part
-def _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, val):
+def _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, val):
     """Group ``g``'s channels for body ``i`` of the block (one contiguous loop over them),
     scattered to their pose columns of ``val`` (D,)."""
     cb = coff[g]
@@ -238,7 +273,7 @@ def _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, val):
     u = UU[g, i]
     u2 = u * u
     u3 = u2 * u
-    e = EE[g, i]
+    e = EE[g, i] if eased[g] else 0.0  # (EE is not computed for a group without an ease term)
     k0 = toff[g] + SEG[g, i] * 5 * Cg
     # slices first: an index computed in the loop would be checked for wrap-around per element
     # (and the loop would not vectorise); a range index is known non-negative
@@ -296,6 +331,64 @@ def _take_next(acc, rem, wb, val, m):
 
 
 @_part
+def _settle(sb, ab, pb, acc, rem, m, split, to_pose):
+    """What the override actions took (``acc``) and what is left of each DOF (``rem``), with the
+    state's value for the rest: ``x = clip(acc + rem · state)`` into the animated pose, the
+    state (where nothing is left) and, ``to_pose``, the pose. Not ``split`` (the animated pose
+    is the state array, no additive action): the state and the pose get ``x`` (one name per
+    array: a store through two names of one array would keep the loop from vectorising)."""
+    if not split:
+        for k in range(m):
+            x = unit_clip(acc[k] + rem[k] * sb[k])
+            sb[k] = x
+            pb[k] = x
+    elif to_pose:
+        for k in range(m):
+            s = sb[k]
+            r = rem[k]
+            x = unit_clip(acc[k] + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            s = sb[k]
+            r = rem[k]
+            x = unit_clip(acc[k] + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+
+
+@_part
+def _only(sb, ab, pb, wb, val, m, split, to_pose):
+    """The one override action of a tick: :func:`_take_first` and :func:`_settle` in one loop
+    (``acc = w v`` where ``w > 0``, ``rem = 1 − w``), without the ``acc``/``rem`` rows."""
+    if not split:
+        for k in range(m):
+            w = wb[k]
+            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + (1.0 - w) * sb[k])
+            sb[k] = x
+            pb[k] = x
+    elif to_pose:
+        for k in range(m):
+            w = wb[k]
+            s = sb[k]
+            r = 1.0 - w
+            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            w = wb[k]
+            s = sb[k]
+            r = 1.0 - w
+            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+
+
+@_part
 def _add(ab, val, rb, wb, m):
     """An additive action: ``anim += w (v − reference)`` where its weight is not zero."""
     for k in range(m):
@@ -305,11 +398,13 @@ def _add(ab, val, rb, wb, m):
 
 @_jit_fma
 def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,  # noqa: C901
-           factor, timed, boff, bez, base, off_row, offsets, wcol, state, anim, pose, b0, b1):
+           factor, timed, eased, boff, bez, base, off_row, offsets, wcol, state, anim, pose, b0, b1, split):
     A = gofs.shape[0] - 1
     G = gofs[A]
     D = state.shape[1]
     tau = np.empty(NB)
+    tg = np.empty(NB)
+    LO = np.empty(NB, np.int64)
     LIVE = np.empty((max(A, 1), NB), np.bool_)
     SEG = np.empty((max(G, 1), NB), np.int64)
     UU = np.empty((max(G, 1), NB))
@@ -334,27 +429,20 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
         n = min(NB, b1 - c0)
         m = n * D
         for a in range(A):
-            _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, base, off_row,
-                   offsets, tau, LIVE, SEG, UU, EE)
+            _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, eased, base,
+                   off_row, offsets, tau, tg, LO, LIVE, SEG, UU, EE)
         sb = state[c0:c0 + n].ravel()
         ab = anim[c0:c0 + n].ravel()
         pb = pose[c0:c0 + n].ravel()
+        to_pose = A == n_over  # no additive action: the pose is written with the state
         for a in range(A + 1):
-            if a == n_over:
+            if a == n_over and n_over != 1:  # (one override action settles with its values)
                 # what is left of a DOF comes from the state; the state keeps a DOF's new value
                 # where the override actions covered it completely (``anim`` may be the state
-                # itself: the caller passes it when every DOF is taken in full or not at all)
+                # itself, not ``split``: every DOF is taken in full or not at all)
                 if n_over:
-                    to_pose = A == n_over  # no additive action: the pose is written here too
-                    for k in range(m):
-                        s = sb[k]
-                        r = REM[k]
-                        x = unit_clip(ACC[k] + r * s)
-                        sb[k] = x if r <= 0.0 else s
-                        ab[k] = x
-                        if to_pose:  # loop-invariant: compiled as two loops
-                            pb[k] = x
-                else:
+                    _settle(sb, ab, pb, ACC, REM, m, split, to_pose)
+                elif split:
                     for k in range(m):
                         ab[k] = sb[k]
             if a == A:
@@ -370,16 +458,24 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
             for i in range(n):
                 vrow = VAL[i * D:(i + 1) * D]
                 if w0 >= 0:
-                    _values_wide(w0, g0, i, wide, SEG, UU, EE, vrow, D)
+                    _values_wide(w0, g0, i, wide, eased, SEG, UU, EE, vrow, D)
                 else:
                     for g in range(g0, g1):
-                        _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, vrow)
+                        _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, vrow)
                 if bz:
                     _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
                 allive = allive and LIVE[a, i]
             if a < n_over:
                 # override actions, in priority order: each takes its weight of what is left
-                if allive:
+                if n_over == 1:  # the only one: taken and settled with the state at once
+                    if allive:
+                        _only(sb, ab, pb, WB[a], VAL, m, split, to_pose)
+                    else:
+                        for i in range(n):
+                            r0, r1 = i * D, (i + 1) * D
+                            _only(sb[r0:r1], ab[r0:r1], pb[r0:r1], WB[a, r0:r1] if LIVE[a, i] else ZERO[:D],
+                                  VAL[r0:r1], D, split, to_pose)
+                elif allive:
                     if a == 0:
                         _take_first(ACC, REM, WB[a], VAL, m)
                     else:
@@ -481,7 +577,7 @@ class Batch:
         an = anim() if split else state
         n = state.shape[0]
         if fk_chunk is None:
-            _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1))
+            _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1, split))
             return None, split
         ks: list[float] = []
         fs: list[float] = []
@@ -489,7 +585,7 @@ class Batch:
 
         def chunk(b0: int, b1: int) -> None:
             t0 = pc()
-            blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1)
+            blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1, split)
             t1 = pc()
             fk_chunk(b0, b1)
             ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)

@@ -25,6 +25,8 @@ import math
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.extending import intrinsic
 
 inline = numba.njit(inline="always", nogil=True, boundscheck=False, cache=True)
 #: a helper whose rounding matters: a call, so that the caller's ``fastmath`` never applies to it
@@ -189,23 +191,29 @@ def transform_point(a, x, y, z):
 
 # -- time --------------------------------------------------------------------------------------
 
-@exact
+@intrinsic
+def fma(typingctx, a, b, c):
+    """``a · b + c`` rounded once (LLVM's ``llvm.fma``: the CPU's fused multiply-add, or an exact
+    software one), for three floats of one type. A ``fastmath`` flag of the caller cannot
+    change it: it is fused already."""
+    if not (isinstance(a, types.Float) and a == b and b == c):
+        return None
+
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+
+    return a(a, b, c), codegen
+
+
+@inline
 def fmod_pos(t, T):
-    """``np.fmod(t, T)`` for t >= 0, T > 0, exactly as it (a remainder is representable), without
-    the libm loop: q = floor(t / T); ``q T`` as an exact sum ``p + e`` (Dekker's product with
-    Veltkamp's split), ``t - p`` exact (Sterbenz), so ``(t - p) - e`` is the remainder for q;
-    a q off by one is corrected by ± T, exactly for the same reason. Compiled apart, without
-    ``fastmath`` (inlined into a kernel that lets LLVM fuse multiply-adds, it would not be exact)."""
-    q = math.floor(t / T)
-    p = q * T
-    c = 134217729.0 * q
-    qh = c - (c - q)
-    ql = q - qh
-    c = 134217729.0 * T
-    th = c - (c - T)
-    tl = T - th
-    e = ((qh * th - p) + qh * tl + ql * th) + ql * tl
-    r = (t - p) - e
+    """``np.fmod(t, T)`` for t >= 0, T > 0 (float64), exactly as it, without the libm loop and
+    without branches (a loop over bodies vectorises): q = floor(t / T), the remainder
+    ``t - q T`` rounded once by :func:`fma` is exact (it is a multiple of T's last place below T
+    in size, so representable), and a q one too large (t / T rounded up to a whole number) gives
+    a negative remainder, corrected by + T, exactly for the same reason."""
+    q = np.floor(t / T)  # (a float: math.floor gives an integer)
+    r = fma(-q, T, t)
     r = r + T if r < 0.0 else r
     return r - T if r >= T else r
 
@@ -223,6 +231,20 @@ def loop_time(L, T, mode):
     if mode == PING_PONG:
         return T - abs(fmod_pos(t, 2.0 * T) - T)
     return T if t > T else t
+
+
+@inline
+def segment_step(start, lo, half, t):
+    """One step of :func:`segment`'s search for one time: a caller that searches for many times
+    at once runs each step over all of them (a loop over the times that vectorises, gathers of
+    ``start``), then :func:`segment_last`."""
+    return lo if t < start[lo + half] else lo + half
+
+
+@inline
+def segment_last(start, lo, t):
+    """The last step of :func:`segment` (after the steps of ``m = S, m - m // 2, ...`` down to 1)."""
+    return lo - 1 if t < start[lo] else lo
 
 
 @inline
