@@ -389,11 +389,61 @@ def _only(sb, ab, pb, wb, val, m, split, to_pose):
 
 
 @_part
-def _add(ab, val, rb, wb, m):
-    """An additive action: ``anim += w (v − reference)`` where its weight is not zero."""
-    for k in range(m):
-        w = wb[k]
-        ab[k] = ab[k] + (val[k] - rb[k]) * w if w != 0.0 else ab[k]
+def _last(sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
+    """The last of several override actions: :func:`_take_next` and :func:`_settle` in one loop."""
+    if not split:
+        for k in range(m):
+            w = wb[k]
+            r = rem[k]
+            take = w if w < r else r
+            t = acc[k] + take * val[k] if w > 0.0 else acc[k]
+            r = r - take if w > 0.0 else r
+            x = unit_clip(t + r * sb[k])
+            sb[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            w = wb[k]
+            r = rem[k]
+            take = w if w < r else r
+            t = acc[k] + take * val[k] if w > 0.0 else acc[k]
+            r = r - take if w > 0.0 else r
+            s = sb[k]
+            x = unit_clip(t + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+            if to_pose:
+                pb[k] = x
+
+
+@_part
+def _override(a, n_over, sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
+    """Override action ``a`` of ``n_over`` (priority order) takes its weight of what is left of
+    each DOF; the last one settles with the state (:func:`_settle`)."""
+    if n_over == 1:  # the only one: taken and settled with the state at once
+        _only(sb, ab, pb, wb, val, m, split, to_pose)
+    elif a == 0:
+        _take_first(acc, rem, wb, val, m)
+    elif a < n_over - 1:
+        _take_next(acc, rem, wb, val, m)
+    else:
+        _last(sb, ab, pb, acc, rem, wb, val, m, split, to_pose)
+
+
+@_part
+def _add(ab, pb, val, rb, wb, m, last):
+    """An additive action: ``anim += w (v − reference)`` where its weight is not zero; the
+    ``last`` one clamps the animated pose to [0, 1] and writes the pose."""
+    if last:
+        for k in range(m):
+            w = wb[k]
+            x = unit_clip(ab[k] + (val[k] - rb[k]) * w if w != 0.0 else ab[k])
+            ab[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            w = wb[k]
+            ab[k] = ab[k] + (val[k] - rb[k]) * w if w != 0.0 else ab[k]
 
 
 @_jit_fma
@@ -435,18 +485,13 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
         ab = anim[c0:c0 + n].ravel()
         pb = pose[c0:c0 + n].ravel()
         to_pose = A == n_over  # no additive action: the pose is written with the state
-        for a in range(A + 1):
-            if a == n_over and n_over != 1:  # (one override action settles with its values)
-                # what is left of a DOF comes from the state; the state keeps a DOF's new value
-                # where the override actions covered it completely (``anim`` may be the state
-                # itself, not ``split``: every DOF is taken in full or not at all)
-                if n_over:
-                    _settle(sb, ab, pb, ACC, REM, m, split, to_pose)
-                elif split:
-                    for k in range(m):
-                        ab[k] = sb[k]
-            if a == A:
-                break
+        if n_over == 0 and split:  # additive actions only: they add to the state
+            for k in range(m):
+                ab[k] = sb[k]
+        elif A == 0:  # no action at all: the pose is the state
+            for k in range(m):
+                pb[k] = sb[k]
+        for a in range(A):
             # the action's values for every body of the block (the parts are called here, not
             # through a function that calls them: nested inlining kept reference counting of
             # the rows in the loop)
@@ -466,47 +511,29 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
                     _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
                 allive = allive and LIVE[a, i]
             if a < n_over:
-                # override actions, in priority order: each takes its weight of what is left
-                if n_over == 1:  # the only one: taken and settled with the state at once
-                    if allive:
-                        _only(sb, ab, pb, WB[a], VAL, m, split, to_pose)
-                    else:
-                        for i in range(n):
-                            r0, r1 = i * D, (i + 1) * D
-                            _only(sb[r0:r1], ab[r0:r1], pb[r0:r1], WB[a, r0:r1] if LIVE[a, i] else ZERO[:D],
-                                  VAL[r0:r1], D, split, to_pose)
-                elif allive:
-                    if a == 0:
-                        _take_first(ACC, REM, WB[a], VAL, m)
-                    else:
-                        _take_next(ACC, REM, WB[a], VAL, m)
+                # override actions, in priority order: each takes its weight of what is left;
+                # what is left of a DOF then comes from the state, and the state keeps a DOF's
+                # new value where they covered it completely (``anim`` may be the state itself,
+                # not ``split``: every DOF is taken in full or not at all)
+                if allive:
+                    _override(a, n_over, sb, ab, pb, ACC, REM, WB[a], VAL, m, split, to_pose)
                 else:  # bodies that have not started take nothing
                     for i in range(n):
-                        wb = WB[a, i * D:(i + 1) * D] if LIVE[a, i] else ZERO[:D]
-                        ar = ACC[i * D:(i + 1) * D]
-                        rr = REM[i * D:(i + 1) * D]
-                        if a == 0:
-                            _take_first(ar, rr, wb, VAL[i * D:(i + 1) * D], D)
-                        else:
-                            _take_next(ar, rr, wb, VAL[i * D:(i + 1) * D], D)
+                        r0, r1 = i * D, (i + 1) * D
+                        _override(a, n_over, sb[r0:r1], ab[r0:r1], pb[r0:r1], ACC[r0:r1], REM[r0:r1],
+                                  WB[a, r0:r1] if LIVE[a, i] else ZERO[:D], VAL[r0:r1], D, split, to_pose)
             else:
-                # additive actions: weight × mask × (value − value at the start)
+                # additive actions: weight × mask × (value − value at the start), the last one
+                # clamping and writing the pose
                 rb = RB[a - n_over]
+                last = a == A - 1
                 if allive:
-                    _add(ab, VAL, rb, WB[a], m)
+                    _add(ab, pb, VAL, rb, WB[a], m, last)
                 else:
                     for i in range(n):
-                        if LIVE[a, i]:
-                            _add(ab[i * D:(i + 1) * D], VAL[i * D:(i + 1) * D], rb[i * D:(i + 1) * D],
-                                 WB[a, i * D:(i + 1) * D], D)
-        if A > n_over:
-            for k in range(m):
-                x = unit_clip(ab[k])
-                ab[k] = x
-                pb[k] = x
-        elif not n_over:  # no action at all: the pose is the state
-            for k in range(m):
-                pb[k] = ab[k]
+                        r0, r1 = i * D, (i + 1) * D
+                        _add(ab[r0:r1], pb[r0:r1], VAL[r0:r1], rb[r0:r1], WB[a, r0:r1] if LIVE[a, i] else ZERO[:D],
+                             D, last)
 
 
 class Batch:
