@@ -112,18 +112,20 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
             eased.append(bool(np.any(p.table[p.toff[g]:p.toff[g + 1]].reshape(S, 5, -1)[:, 4, :] != 0.0)))
     reference = np.zeros((len(clips), D))
     wofs = np.full(len(clips), -1, dtype=np.int64)
+    gofs = _offsets([p.delay.size for p in pks])
     wide = []
     at = 0
     for a, (c, p) in enumerate(zip(clips, pks, strict=True)):
         reference[a, c.dofs] = c.reference
         if p.delay.size == 1:
             S = int(p.soff[1])
-            w = np.zeros((S, 5, D))
-            w[:, :, p.cols] = p.table.reshape(S, 5, -1)
+            nb = 5 if eased[gofs[a]] else 4  # (no E(u) row when its coefficients are all zero)
+            w = np.zeros((S, nb, D))
+            w[:, :, p.cols] = p.table.reshape(S, 5, -1)[:, :nb]
             wofs[a] = at
             wide.append(w.ravel())
             at += w.size
-    return Mix(clips, n_over, _offsets([p.delay.size for p in pks]), wofs,
+    return Mix(clips, n_over, gofs, wofs,
                np.ascontiguousarray(np.concatenate(wide) if wide else np.zeros(0)),
                np.array([c.length for c in clips], dtype=np.float64),
                np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks),
@@ -247,8 +249,9 @@ def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor,
 
 
 @_part
-def _values_wide(w0, g, i, wide, eased, SEG, UU, EE, val, D):
-    """A one-group clip: every pose column in one contiguous loop (zero coefficients outside)."""
+def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
+    """A one-group clip with an ease term: every pose column in one contiguous loop (zero
+    coefficients outside), its table (S, 5, D)."""
     u = UU[g, i]
     u2 = u * u
     u3 = u2 * u
@@ -258,10 +261,23 @@ def _values_wide(w0, g, i, wide, eased, SEG, UU, EE, val, D):
     w_2 = wide[k0 + 2 * D:k0 + 3 * D]
     w_3 = wide[k0 + 3 * D:k0 + 4 * D]
     w_4 = wide[k0 + 4 * D:k0 + 5 * D]
-    # (one loop: a second one without the ease term, chosen per body, made the mixes slower)
-    e = EE[g, i] if eased[g] else 0.0
+    e = EE[g, i]
     for d in range(D):
         val[d] = w_0[d] + u * w_1[d] + u2 * w_2[d] + u3 * w_3[d] + e * w_4[d]
+
+
+@_part
+def _values_cubic(w0, g, i, wide, SEG, UU, val, D):
+    """A one-group clip without an ease term (a walk's: Catmull-Rom, Hermite, linear segments):
+    its table (S, 4, D), the cubic by Horner's rule."""
+    u = UU[g, i]
+    k0 = w0 + SEG[g, i] * 4 * D
+    w_0 = wide[k0:k0 + D]
+    w_1 = wide[k0 + D:k0 + 2 * D]
+    w_2 = wide[k0 + 2 * D:k0 + 3 * D]
+    w_3 = wide[k0 + 3 * D:k0 + 4 * D]
+    for d in range(D):
+        val[d] = w_0[d] + u * (w_1[d] + u * (w_2[d] + u * w_3[d]))
 
 
 @_part
@@ -500,16 +516,24 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
             g0 = gofs[a]
             g1 = gofs[a + 1]
             bz = boff[g1] > boff[g0]
-            for i in range(n):
-                vrow = VAL[i * D:(i + 1) * D]
-                if w0 >= 0:
-                    _values_wide(w0, g0, i, wide, eased, SEG, UU, EE, vrow, D)
-                else:
-                    for g in range(g0, g1):
-                        _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, vrow)
-                if bz:
-                    _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
-                allive = allive and LIVE[a, i]
+            if w0 >= 0 and not eased[g0] and not bz:  # (the kind of clip chosen once, not per body)
+                for i in range(n):
+                    _values_cubic(w0, g0, i, wide, SEG, UU, VAL[i * D:(i + 1) * D], D)
+                    allive = allive and LIVE[a, i]
+            else:
+                for i in range(n):
+                    vrow = VAL[i * D:(i + 1) * D]
+                    if w0 >= 0:
+                        if eased[g0]:
+                            _values_wide(w0, g0, i, wide, SEG, UU, EE, vrow, D)
+                        else:
+                            _values_cubic(w0, g0, i, wide, SEG, UU, vrow, D)
+                    else:
+                        for g in range(g0, g1):
+                            _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, vrow)
+                    if bz:
+                        _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
+                    allive = allive and LIVE[a, i]
             if a < n_over:
                 # override actions, in priority order: each takes its weight of what is left;
                 # what is left of a DOF then comes from the state, and the state keeps a DOF's
