@@ -1,6 +1,7 @@
 """The numba helpers shared by the FK, tick and CCD kernels (varteng.scene._jit_helpers) against
 their numpy references: sincos, the ease basis, the evoluta's Bézier, a DOF's rotation about its
-pivot, affine products, loop-mode time mapping and the segment search."""
+pivot, affine products, loop-mode time mapping (also as the tick kernel compiles it, inlined in a
+loop that fuses multiply-adds) and the segment search (also one step at a time for many times)."""
 
 import numba
 import numpy as np
@@ -34,6 +35,31 @@ def _loop_all(L, T, mode):
     for i in range(L.size):
         out[i] = H.loop_time(L[i], T, mode)
     return out
+
+
+@numba.njit(fastmath={"contract"})
+def _loop_all_fused(L, T, mode):
+    # as the tick kernel compiles it: inlined into a loop that lets LLVM fuse multiply-adds (and
+    # vectorise); the remainder must stay numpy's bit for bit
+    out = np.empty_like(L)
+    for i in range(L.size):
+        out[i] = H.loop_time(L[i], T, mode)
+    return out
+
+
+@numba.njit
+def _segment_steps(start, t):
+    # the tick kernel's search: each step for every time, then the last step
+    lo = np.zeros(t.size, np.int64)
+    m = start.size
+    while m > 1:
+        half = m >> 1
+        for i in range(t.size):
+            lo[i] = H.segment_step(start, lo[i], half, t[i])
+        m -= half
+    for i in range(t.size):
+        lo[i] = H.segment_last(start, lo[i], t[i])
+    return lo
 
 
 @numba.njit
@@ -93,6 +119,17 @@ def test_loop_time_matches_numpy(mode, T):
     L = np.concatenate([np.arange(-30, 2000) / 60.0, np.random.default_rng(1).uniform(0, 1e4, 3000)])
     code = {"once": H.ONCE, "repeat": H.REPEAT, "ping-pong": H.PING_PONG}[mode]
     np.testing.assert_array_equal(_loop_all(L, T, code), loop_time(L, T, mode))
+    np.testing.assert_array_equal(_loop_all_fused(L, T, code), loop_time(L, T, mode))
+
+
+def test_fmod_is_numpys_where_the_quotient_rounds_up():
+    # times just below a whole number of periods: t / T rounds up to that number, the remainder
+    # of the rounded quotient is negative and fmod_pos corrects it by one period (exactly)
+    rng = np.random.default_rng(5)
+    for T in (1.1, 1.0 / 3.0, 0.7, 1e-3, 12.345):
+        k = rng.integers(1, 10**6, 3000).astype(np.float64)
+        t = np.nextafter(k * T, 0.0)
+        np.testing.assert_array_equal(_loop_all_fused(t, T, H.REPEAT), np.fmod(t, T))
 
 
 def test_segment_is_searchsorted():
@@ -101,6 +138,7 @@ def test_segment_is_searchsorted():
         start = np.concatenate([[-np.inf], np.sort(rng.uniform(0, 2, S - 1))])
         t = np.concatenate([rng.uniform(-0.5, 2.5, 500), start[1:], [np.nan]])
         np.testing.assert_array_equal(_segment_all(start, t), np.searchsorted(start, t, side="right") - 1)
+        np.testing.assert_array_equal(_segment_steps(start, t), np.searchsorted(start, t, side="right") - 1)
 
 
 def test_dof_rotation_about_a_moving_pivot():

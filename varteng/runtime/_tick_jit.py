@@ -22,15 +22,19 @@ and its column weights ``wcol`` (A, n_dofs): for an override action ``min(weight
 
 The kernel, per block of :data:`NB` bodies: for every action the block's times inside the
 action (loop mode, then each group's time control), each group's segment by a branch-free
-binary search and its basis ``[1, u, u², u³, E(u)]``, all vectorised across the block; then
-per body, per action, each group's channels in one contiguous loop over its coefficients,
-scattered into the body's row of the block (a one-group clip: one loop over the whole row, its
-table spread to the pose columns in the :class:`Mix`; Bézier segments solved after them), and the block's
-rows blended in loops over the whole block into ``acc``/``rem`` (what the override actions
-took, what is left); the state, animated pose and pose are written once. When every weight is
-0 or 1 and no action is additive, the animated pose equals the state and is not kept apart (a
-walking crowd's memory). Bodies are independent: a large crowd is cut into chunks run on the
-FK threads (:func:`varteng.scene.fk.run_chunked`) without the GIL.
+binary search run one step at a time over the block and its basis ``[1, u, u², u³, E(u)]``
+(``E(u)`` only for a group with a sine ease term), every loop over the block's bodies so that
+it vectorises; then per body, per action, each group's channels in one contiguous loop over
+its coefficients, scattered into the body's row of the block (a one-group clip: one loop over
+the whole row, its table spread to the pose columns in the :class:`Mix`, without the ``E(u)``
+row when it has no ease term; every cubic by Horner's rule; Bézier segments solved after them), and the block's rows
+blended in loops over the whole block into ``acc``/``rem`` (what the override actions took,
+what is left). The last override action's loop also settles the state, animated pose and pose
+(the only one needs no ``acc``/``rem`` at all), the last additive action's loop clamps and
+writes the pose: each is written once. When every weight is 0 or 1 and no action is additive,
+the animated pose equals the state and is not kept apart (a walking crowd's memory). Bodies are
+independent: a large crowd is cut into chunks run on the FK threads
+(:func:`varteng.scene.fk.run_chunked`) without the GIL.
 
 ``VARTENG_NO_JIT=1`` (or numba missing) turns this path off with the FK kernel
 (:func:`varteng.scene.fk.jit_enabled` decides for both).
@@ -81,7 +85,8 @@ class Mix:
     coefficients are not all zero); the kernel computes ``E(u)`` only for those.
 
     ``wide`` is the kernel's working form of a one-group clip (the walk): its table (S, 5, Cg)
-    spread to (S, 5, D), zero outside its columns, so that its values for a body are one
+    spread to (S, 5, D), zero outside its columns ((S, 4, D) without the ``E(u)`` row when the
+    group has no ease term), so that its values for a body are one
     contiguous loop over the pose row (the scatter of a group's channels costs about twice as
     much). It lives as long as this mix (the set of clips playing), not in the clip."""
 
@@ -253,8 +258,6 @@ def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
     """A one-group clip with an ease term: every pose column in one contiguous loop (zero
     coefficients outside), its table (S, 5, D)."""
     u = UU[g, i]
-    u2 = u * u
-    u3 = u2 * u
     k0 = w0 + SEG[g, i] * 5 * D
     w_0 = wide[k0:k0 + D]
     w_1 = wide[k0 + D:k0 + 2 * D]
@@ -263,13 +266,15 @@ def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
     w_4 = wide[k0 + 4 * D:k0 + 5 * D]
     e = EE[g, i]
     for d in range(D):
-        val[d] = w_0[d] + u * w_1[d] + u2 * w_2[d] + u3 * w_3[d] + e * w_4[d]
+        val[d] = w_0[d] + u * (w_1[d] + u * (w_2[d] + u * w_3[d])) + e * w_4[d]
 
 
 @_part
 def _values_cubic(w0, g, i, wide, SEG, UU, val, D):
     """A one-group clip without an ease term (a walk's: Catmull-Rom, Hermite, linear segments):
-    its table (S, 4, D), the cubic by Horner's rule."""
+    its table (S, 4, D). (Every path evaluates the cubic by Horner's rule, in the same order of
+    operations, so that a clip's values do not depend on how its channels are grouped: an edit
+    that splits a group leaves the other channels' values bit for bit.)"""
     u = UU[g, i]
     k0 = w0 + SEG[g, i] * 4 * D
     w_0 = wide[k0:k0 + D]
@@ -287,8 +292,6 @@ def _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, val):
     cb = coff[g]
     Cg = coff[g + 1] - cb
     u = UU[g, i]
-    u2 = u * u
-    u3 = u2 * u
     e = EE[g, i] if eased[g] else 0.0  # (EE is not computed for a group without an ease term)
     k0 = toff[g] + SEG[g, i] * 5 * Cg
     # slices first: an index computed in the loop would be checked for wrap-around per element
@@ -300,7 +303,7 @@ def _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, val):
     t_4 = table[k0 + 4 * Cg:k0 + 5 * Cg]
     cc = cols[cb:cb + Cg]
     for c in range(Cg):
-        val[cc[c]] = t_0[c] + u * t_1[c] + u2 * t_2[c] + u3 * t_3[c] + e * t_4[c]
+        val[cc[c]] = t_0[c] + u * (t_1[c] + u * (t_2[c] + u * t_3[c])) + e * t_4[c]
 
 
 @_part
@@ -347,38 +350,13 @@ def _take_next(acc, rem, wb, val, m):
 
 
 @_part
-def _settle(sb, ab, pb, acc, rem, m, split, to_pose):
-    """What the override actions took (``acc``) and what is left of each DOF (``rem``), with the
-    state's value for the rest: ``x = clip(acc + rem · state)`` into the animated pose, the
-    state (where nothing is left) and, ``to_pose``, the pose. Not ``split`` (the animated pose
-    is the state array, no additive action): the state and the pose get ``x`` (one name per
-    array: a store through two names of one array would keep the loop from vectorising)."""
-    if not split:
-        for k in range(m):
-            x = unit_clip(acc[k] + rem[k] * sb[k])
-            sb[k] = x
-            pb[k] = x
-    elif to_pose:
-        for k in range(m):
-            s = sb[k]
-            r = rem[k]
-            x = unit_clip(acc[k] + r * s)
-            sb[k] = x if r <= 0.0 else s
-            ab[k] = x
-            pb[k] = x
-    else:
-        for k in range(m):
-            s = sb[k]
-            r = rem[k]
-            x = unit_clip(acc[k] + r * s)
-            sb[k] = x if r <= 0.0 else s
-            ab[k] = x
-
-
-@_part
 def _only(sb, ab, pb, wb, val, m, split, to_pose):
-    """The one override action of a tick: :func:`_take_first` and :func:`_settle` in one loop
-    (``acc = w v`` where ``w > 0``, ``rem = 1 − w``), without the ``acc``/``rem`` rows."""
+    """The one override action of a tick, taken and settled with the state in one loop: its
+    weight of each DOF (``w v`` where ``w > 0``), what is left (``1 − w``) from the state,
+    ``x = clip(w v + (1 − w) state)`` into the animated pose, the state (where nothing is left)
+    and, ``to_pose``, the pose. Not ``split`` (the animated pose is the state array and no
+    additive action follows): the state and the pose get ``x``, each through one name (a store
+    through two names of one array would keep the loop from vectorising)."""
     if not split:
         for k in range(m):
             w = wb[k]
@@ -406,7 +384,8 @@ def _only(sb, ab, pb, wb, val, m, split, to_pose):
 
 @_part
 def _last(sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
-    """The last of several override actions: :func:`_take_next` and :func:`_settle` in one loop."""
+    """The last of several override actions: :func:`_take_next`, then what they took
+    (``acc``) plus what is left (``rem``) of the state settled as in :func:`_only`, in one loop."""
     if not split:
         for k in range(m):
             w = wb[k]
@@ -435,7 +414,7 @@ def _last(sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
 @_part
 def _override(a, n_over, sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
     """Override action ``a`` of ``n_over`` (priority order) takes its weight of what is left of
-    each DOF; the last one settles with the state (:func:`_settle`)."""
+    each DOF; the last one settles with the state (:func:`_last`)."""
     if n_over == 1:  # the only one: taken and settled with the state at once
         _only(sb, ab, pb, wb, val, m, split, to_pose)
     elif a == 0:
