@@ -114,6 +114,13 @@ def test_png_encoder_round_trips_through_pillow(tmp_path):
         path.write_bytes(encode(image))
         np.testing.assert_array_equal(read(path), image)
         assert encode(np.ascontiguousarray(image)) == path.read_bytes()
+    # a 16-bit mask read back from GL whose ids fit a byte, written as 8-bit grey with no copy first
+    wide = grey8.astype(np.uint16)[::-1]
+    (tmp_path / "w.png").write_bytes(encode(wide, bits=8))
+    back = read(tmp_path / "w.png")
+    assert back.dtype == np.uint8
+    np.testing.assert_array_equal(back, wide)
+    assert encode(wide, bits=8) == encode(grey8[::-1])
     with pytest.raises(ValueError):
         encode(np.zeros((4, 4), np.float32))
 
@@ -164,6 +171,14 @@ def test_labels_agree_with_pixels(tmp_path):
         ids = {int(k): v for k, v in rec["mask_ids"].items()}
         assert set(np.unique(mask)) - {0} <= set(ids)
         assert ((mask > 0) == (depth > 0)).all()
+        # each body's box and area are those of its pixels in the mask
+        owner_of = np.full(max(ids) + 1, -1)
+        for k, (b, _) in ids.items():
+            owner_of[k] = b
+        for b, body in enumerate(rec["bodies"]):
+            ys, xs = np.nonzero(owner_of[mask] == b)
+            want = [int(xs.min()), int(ys.min()), int(np.ptp(xs)) + 1, int(np.ptp(ys)) + 1] if len(xs) else [0, 0, 0, 0]
+            assert body["bbox"] == want and body["area"] == len(xs), (rec["frame"], b)
         for b in range(len(kp)):
             for j, (u, v, vis) in enumerate(kp[b]):
                 if vis != 2:
@@ -191,6 +206,28 @@ def test_frames_depend_on_seed_and_index_only(reference):
     longer = spec.replace(frames=20)
     assert [frame_setup(longer, i) for i in range(spec.frames)] == forward  # --frames keeps the prefix
     assert frame_setup(spec.replace(seed=4), 0) != forward[0]
+
+
+def test_a_frame_alone_is_the_frame_of_the_shard(reference):
+    """The shards' frames (drawn in turn, the next one posed while the last is rasterised) are the
+    frames FrameRenderer.render gives one at a time, in any order: nothing carries over."""
+    from varteng.dataset.frames import FrameRenderer
+    from varteng.dataset.shards import dumps
+
+    spec_path, out = reference
+    spec = load_spec(spec_path)
+    recs = {r["frame"]: r for r in records(out)}
+    r = FrameRenderer(spec)
+    try:
+        for i in reversed(range(spec.frames)):
+            f = r.render(frame_setup(spec, i))
+            rec = recs[f.label["frame"]]
+            np.testing.assert_array_equal(f.rgb, read(rec["dir"] / f"{rec['frame']}.png"))
+            np.testing.assert_array_equal(f.depth, read(rec["dir"] / f"{rec['frame']}.depth.png"))
+            np.testing.assert_array_equal(f.mask, read(rec["dir"] / f"{rec['frame']}.mask.png"))
+            assert json.loads(dumps(f.label)) == {k: v for k, v in rec.items() if k != "dir"}
+    finally:
+        r.release()
 
 
 @pytest.mark.parametrize("n", [1, 2, 7, 64, 1000, 4097])

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -214,6 +215,7 @@ class FrameRenderer:
         self._views: dict[int, tuple] = {}
         self.timings: dict[str, float] = {}
         self.cpu_timings: dict[str, float] = {}
+        self._draw_time = (0.0, 0.0)
 
     def _view(self, i: int):
         got = self._views.get(i)
@@ -270,25 +272,64 @@ class FrameRenderer:
         and the image's read-back), ``labels`` (the id + depth target's read-back), ``keypoints``
         (projection, visibility, the label record); :attr:`cpu_timings` the CPU seconds of this
         thread in the same stages (llvmpipe rasterises on threads of its own)."""
+        pc, tc = time.perf_counter, time.thread_time
+        t0, c0 = pc(), tc()
+        posed = self._posed(setup)
+        t1, c1 = pc(), tc()
+        self._draw(posed)
+        frame = self._collect(posed)
+        self.timings["pose"], self.cpu_timings["pose"] = t1 - t0, c1 - c0
+        self.timings["rgb"] += self._draw_time[0]
+        self.cpu_timings["rgb"] += self._draw_time[1]
+        return frame
+
+    def frames(self, setups: Iterable[FrameSetup]) -> Iterator[Frame]:
+        """The frames of ``setups`` in order, each the same as :meth:`render` gives; the next
+        frame's bodies are posed while llvmpipe rasterises this one (handed to its threads with
+        ``glFlush`` before the read-backs, which wait for it)."""
+        it = iter(setups)
+        first = next(it, None)
+        posed = self._posed(first) if first is not None else None
+        while posed is not None:
+            self._draw(posed)
+            nxt = next(it, None)
+            following = self._posed(nxt) if nxt is not None else None  # meanwhile, llvmpipe rasterises
+            yield self._collect(posed)
+            posed = following
+
+    def _posed(self, setup: FrameSetup) -> tuple:
+        """The CPU half before the draw (no GL): each body's pose, and the camera."""
         from ..render import OrbitCamera
         from ..render.labels import fovy_for_focal
 
-        pc, tc = time.perf_counter, time.thread_time
-        t0, c0 = pc(), tc()
-        spec, info = self.spec, self.library.scenes[setup.scene]
-        r, key, fill = self._view(setup.scene)
-        sk = info.scene.skeleton
+        info = self.library.scenes[setup.scene]
         P, world, records = self._pose(setup, info)
         cam = OrbitCamera(target=np.asarray(setup.target, dtype=np.float64), azimuth=setup.azimuth,
                           elevation=setup.elevation, distance=setup.distance,
-                          fovy=fovy_for_focal(setup.focal_length, spec.camera.sensor_width, self.size))
-        t1, c1 = pc(), tc()
+                          fovy=fovy_for_focal(setup.focal_length, self.spec.camera.sensor_width, self.size))
+        return setup, info, P, world, records, cam
+
+    def _draw(self, posed: tuple) -> None:
+        """Draw a posed frame and hand it to the rasteriser (``glFlush``) without waiting for it."""
+        from ..render import glcalls
+
+        t, c = time.perf_counter(), time.thread_time()
+        setup, _, P, world, _, cam = posed
+        r, key, fill = self._view(setup.scene)
         self._light(setup, key, fill)
         r.lights_changed()  # the same two lights, new values
         r.background = setup.background
         r.set_placement(P)
         r.camera = cam
         r.draw(world, self.fbo)
+        glcalls.flush()
+        self._draw_time = (time.perf_counter() - t, time.thread_time() - c)
+
+    def _collect(self, posed: tuple) -> Frame:
+        """Read a drawn frame back (waiting for the rasteriser) and compute its labels."""
+        pc, tc = time.perf_counter, time.thread_time
+        t1, c1 = pc(), tc()
+        setup, info, P, world, records, cam = posed
         w, h = self.size
         fbo = self.fbo
         # RGB: Mesa's conversion from RGBA costs ~0.5 ms here, where taking 3 of 4 channels in the
@@ -296,15 +337,20 @@ class FrameRenderer:
         rgb = np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
         t2, c2 = pc(), tc()
         # the ids and depths as the 16-bit values the PNGs hold (no conversion), top row first
-        lab = np.frombuffer(fbo.read(components=2, dtype="u2", attachment=1), np.uint16).reshape(h, w, 2)[::-1]
+        raw = fbo.read(components=2, dtype="u2", attachment=1)
+        lab = np.frombuffer(raw, np.uint16).reshape(h, w, 2)[::-1]
         ids, depth = lab[..., 0], lab[..., 1]
+        # each pixel's id and depth as one 32-bit word, nonzero exactly where a body is (the body
+        # draw writes both, id >= 1; nothing else writes the target, cleared to 0): a contiguous
+        # array for the boxes' whole-image passes, where the strided ids cost twice as much
+        occupied = np.frombuffer(raw, np.uint32).reshape(h, w)[::-1]
         placed = np.matmul(P[:, None], world)
         t3, c3 = pc(), tc()
-        label = self._label(setup, sk, info, cam, P, placed, ids, depth, records)
+        label = self._label(setup, info.scene.skeleton, info, cam, P, placed, ids, depth, records, occupied)
         frame = Frame(rgb, depth, ids, label, self.mask_bits)
         t4, c4 = pc(), tc()
-        self.timings = {"pose": t1 - t0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
-        self.cpu_timings = {"pose": c1 - c0, "rgb": c2 - c1, "labels": c3 - c2, "keypoints": c4 - c3}
+        self.timings = {"pose": 0.0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
+        self.cpu_timings = {"pose": 0.0, "rgb": c2 - c1, "labels": c3 - c2, "keypoints": c4 - c3}
         return frame
 
     @staticmethod
@@ -318,7 +364,7 @@ class FrameRenderer:
         fill.intensity = 0.35 * setup.light_intensity
         fill.ambient_intensity = 0.0
 
-    def _label(self, setup, sk, info, cam, P, placed, ids, depth, records) -> dict[str, Any]:
+    def _label(self, setup, sk, info, cam, P, placed, ids, depth, records, occupied=None) -> dict[str, Any]:
         from ..render.labels import intrinsics, world_to_camera
 
         K = intrinsics(cam, self.size)
@@ -344,7 +390,7 @@ class FrameRenderer:
             "depth_scale": self.spec.depth_scale,
             "actions": records,
             "bodies": [{"root": root.tolist(), "heading": b.heading, "bbox": bb, "area": area}
-                       for b, root, (bb, area) in zip(setup.bodies, P, _boxes(ids, slots, n), strict=True)],
+                       for b, root, (bb, area) in zip(setup.bodies, P, _boxes(ids, slots, n, occupied), strict=True)],
             "scene": setup.scene,
             "camera": {"azimuth": setup.azimuth, "elevation": setup.elevation, "distance": setup.distance,
                        "focal_length": setup.focal_length, "target": list(setup.target)},
@@ -361,15 +407,17 @@ class FrameRenderer:
         self.ctx.release()
 
 
-def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
-    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count. One
-    whole-image pass (a row maximum) finds the rows any body covers; the rest looks only at that
-    band, then at the box of all bodies."""
+def _boxes(ids: np.ndarray, slots: int, n: int, occupied: np.ndarray | None = None) -> list[tuple[list[int], int]]:
+    """Per body: its visible pixels' box [x, y, width, height] (COCO's) and pixel count.
+    ``occupied`` (H, W), optional: any array nonzero exactly where ``ids`` is (a contiguous one is
+    cheaper to scan than strided ids). One whole-image pass (a row maximum) finds the rows any
+    body covers; the rest looks only at that band, then at the box of all bodies."""
+    occ = ids if occupied is None else occupied
     empty = ([0, 0, 0, 0], 0)
-    ys = np.flatnonzero(ids.max(1))
+    ys = np.flatnonzero(occ.max(1))
     if len(ys) == 0:
         return [empty] * n
-    band = ids[ys[0]:ys[-1] + 1]
+    band = occ[ys[0]:ys[-1] + 1]
     xs = np.flatnonzero(band.max(0))
     x0, y0 = int(xs[0]), int(ys[0])
     crop = band[:, x0:int(xs[-1]) + 1]
@@ -377,7 +425,7 @@ def _boxes(ids: np.ndarray, slots: int, n: int) -> list[tuple[list[int], int]]:
         return [([x0, y0, crop.shape[1], crop.shape[0]], int(np.count_nonzero(crop)))]
     lut = np.full(n * slots + 1, -1, np.int16)
     lut[1:] = np.repeat(np.arange(n, dtype=np.int16), slots)
-    body = lut[crop]
+    body = lut[ids[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]]]
     out = []
     for b in range(n):
         m = body == b
@@ -395,6 +443,6 @@ def write_frame(folder: Path, frame: Frame) -> None:
     from . import png
 
     stem = frame.label["frame"]
-    mask = frame.mask.astype(np.uint8) if frame.mask_bits == 8 else frame.mask
-    for suffix, image in ((".png", frame.rgb), (".depth.png", frame.depth), (".mask.png", mask)):
-        png.write(folder / f"{stem}{suffix}", image)
+    png.write(folder / f"{stem}.png", frame.rgb)
+    png.write(folder / f"{stem}.depth.png", frame.depth)
+    png.write(folder / f"{stem}.mask.png", frame.mask, bits=frame.mask_bits)

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import RenderError, VartengError
 from ..scene.model import Light, Scene, Transform
-from . import glmath
+from . import glcalls, glmath
 from .camera import MatrixCamera, OrbitCamera
 from .meshes import LODS, BodyMesh, build_body, world_points
 from .programs import load_program
@@ -46,7 +46,19 @@ BACKGROUND = (0.80, 0.83, 0.87)
 FLOOR = (0.66, 0.68, 0.70)
 FLOOR_LINE = (0.52, 0.54, 0.57)
 SELECT = (1.0, 0.55, 0.1)
-FLOOR_SEGMENTS = 48  # sides of the floor disc (its rim is the background colour: the polygon is invisible)
+# sides of the floor's polygon, drawn around the disc of radius 1 where the floor's fade reaches the
+# background (the polygon's corners are background: invisible). Few sides: llvmpipe spends per edge
+# crossing its tiles, and 8 sides cost ~1 ms less CPU a 640×480 frame than 48 (the dataset's frames,
+# side by side, 2026-12-15); the pixels differ from 48's by at most 1 of 255 on a few rim pixels
+FLOOR_SEGMENTS = 8
+#: a frame whose bodies make at least this many triangles is handed to the rasteriser in pieces
+#: (:attr:`Renderer.overlap`); below it one piece (for one body a flush after the floor measured
+#: neutral: ×0.995 frames/s, IQR 0.98-1.03 in 40 pairs). A frame's single draw is split into pieces of about
+#: PIECE_TRIANGLES (2 to MAX_PIECES), nearer bodies first: 4 pieces for 1,000 bodies at the cheap
+#: level gave ~4 % more frames/s than 2 (20 alternating pairs, load 4-5; within the spread)
+SPLIT_TRIANGLES = 20_000
+PIECE_TRIANGLES = 60_000
+MAX_PIECES = 4
 
 
 @dataclass
@@ -183,6 +195,12 @@ class Renderer:
         #: keep the finished floor in a layer of its own while the camera stays still (off: draw it
         #: every frame)
         self.cache_floor = True
+        #: hand the frame to the rasteriser in pieces (``glFlush`` after the floor and between the
+        #: bodies' draws, a single big draw split into 2-4): llvmpipe's rasteriser threads then shade
+        #: the floor and the nearer bodies while this thread runs the vertex shader of the rest
+        #: (llvmpipe runs vertex shading, triangle setup and binning on the calling thread and
+        #: rasterises only what was flushed). The image is the same; off: one piece.
+        self.overlap = True
         self._selected = -1
         self.selected_body = -1
         self.background = BACKGROUND
@@ -212,10 +230,16 @@ class Renderer:
             vbo = self._keep(ctx.buffer(m.interleaved().tobytes() or b"\0" * 40))
             ibo = self._keep(ctx.buffer(m.indices.astype(np.uint32).tobytes() or b"\0" * 12))
             self.mesh_buffers.append((vbo, ibo))
+        # per level, up to MAX_PIECES indirect draw commands (count, instances, first index, base
+        # vertex, base instance): runs of a level's instances, for a split draw (see overlap)
+        self._split_cmds = [self._keep(ctx.buffer(reserve=20 * MAX_PIECES)) for _ in self.meshes]
+        self._split_seen: list[tuple[int, int]] = [(-1, -1)] * len(self.meshes)
+        self._can_split = ctx.version_code >= 420  # indirect draws with a base instance: GL 4.2
         quad = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype=np.float32)
         self._quad = self._keep(ctx.buffer(quad.tobytes()))
         th = 2 * np.pi * np.arange(FLOOR_SEGMENTS + 1) / FLOOR_SEGMENTS
-        disc = np.concatenate([[[0.0, 0.0]], np.stack([np.cos(th), -np.sin(th)], 1)]).astype(np.float32)
+        rim = 1.0 / math.cos(math.pi / FLOOR_SEGMENTS)  # the polygon holds the unit disc
+        disc = np.concatenate([[[0.0, 0.0]], rim * np.stack([np.cos(th), -np.sin(th)], 1)]).astype(np.float32)
         self._disc = self._keep(ctx.buffer(disc.tobytes()))
         self._floor_vao = self._keep(ctx.vertex_array(self._progs["floor"], [(self._disc, "2f", "in_corner")]))
         self.floor_triangles = FLOOR_SEGMENTS
@@ -871,17 +895,49 @@ class Renderer:
             prog["u_sel_color"].value = SELECT
         if self.labels:
             prog["u_depth_unit"].value = float(self.depth_unit)
-        calls = tris = 0
-        for k, (inst, vao, n_tris, ids) in enumerate(zip(self._inst, vaos, self._mesh_tris, levels, strict=True)):
-            if len(ids) == 0 or n_tris == 0:
-                continue
+        draws = [k for k, (n_tris, ids) in enumerate(zip(self._mesh_tris, levels, strict=True))
+                 if len(ids) and n_tris]
+        total = sum(self._mesh_tris[k] * len(levels[k]) for k in draws)
+        overlap = self.overlap and total >= SPLIT_TRIANGLES
+        if overlap:
+            glcalls.flush()  # the floor (and shadows) to the rasteriser threads while the bodies are shaded
+        calls = 0
+        for i, k in enumerate(draws):
+            ids, vao, n_tris = levels[k], vaos[k], self._mesh_tris[k]
             b = ids.tobytes()
             if b != self._inst_ids[k]:
-                inst.write(b)
+                self._inst[k].write(b)
                 self._inst_ids[k] = b
-            vao.render(moderngl.TRIANGLES, instances=len(ids))
-            calls, tris = calls + 1, tris + n_tris * len(ids)
-        return calls, tris
+            pieces = 1  # several draws: the flushes between them give the pieces
+            if overlap and len(draws) == 1:
+                pieces = min(MAX_PIECES, len(ids), max(2, -(-n_tris * len(ids) // PIECE_TRIANGLES)))
+            if pieces > 1 and self._can_split:
+                # ids run front to back: the nearer bodies are rasterised while the farther ones go
+                # through the vertex shader
+                cmds = self._split_cmd(k, len(ids), pieces)
+                for p in range(pieces):
+                    if p:
+                        glcalls.flush()
+                    vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=p)
+                calls += pieces
+            else:
+                vao.render(moderngl.TRIANGLES, instances=len(ids))
+                calls += 1
+            if overlap and i < len(draws) - 1:
+                glcalls.flush()
+        return calls, total
+
+    def _split_cmd(self, level: int, n: int, pieces: int) -> moderngl.Buffer:
+        """``pieces`` indirect draw commands (index count, instances, first index, base vertex, base
+        instance) of ``level`` for ``n`` instances, consecutive runs of them of about equal size."""
+        buf = self._split_cmds[level]
+        if self._split_seen[level] != (n, pieces):
+            edges = (np.arange(pieces + 1) * n) // pieces
+            cmd = np.zeros((pieces, 5), np.uint32)
+            cmd[:, 0], cmd[:, 1], cmd[:, 4] = 3 * self._mesh_tris[level], np.diff(edges), edges[:-1]
+            buf.write(cmd.tobytes())
+            self._split_seen[level] = (n, pieces)
+        return buf
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
         """World positions (n, J, 3) of every joint's pivot (its first DOF's centre) in ``placed``."""
