@@ -22,15 +22,19 @@ and its column weights ``wcol`` (A, n_dofs): for an override action ``min(weight
 
 The kernel, per block of :data:`NB` bodies: for every action the block's times inside the
 action (loop mode, then each group's time control), each group's segment by a branch-free
-binary search and its basis ``[1, u, u², u³, E(u)]``, all vectorised across the block; then
-per body, per action, each group's channels in one contiguous loop over its coefficients,
-scattered into the body's row of the block (a one-group clip: one loop over the whole row, its
-table spread to the pose columns in the :class:`Mix`; Bézier segments solved after them), and the block's
-rows blended in loops over the whole block into ``acc``/``rem`` (what the override actions
-took, what is left); the state, animated pose and pose are written once. When every weight is
-0 or 1 and no action is additive, the animated pose equals the state and is not kept apart (a
-walking crowd's memory). Bodies are independent: a large crowd is cut into chunks run on the
-FK threads (:func:`varteng.scene.fk.run_chunked`) without the GIL.
+binary search run one step at a time over the block and its basis ``[1, u, u², u³, E(u)]``
+(``E(u)`` only for a group with a sine ease term), every loop over the block's bodies so that
+it vectorises; then per body, per action, each group's channels in one contiguous loop over
+its coefficients, scattered into the body's row of the block (a one-group clip: one loop over
+the whole row, its table spread to the pose columns in the :class:`Mix`, without the ``E(u)``
+row when it has no ease term; every cubic by Horner's rule; Bézier segments solved after them), and the block's rows
+blended in loops over the whole block into ``acc``/``rem`` (what the override actions took,
+what is left). The last override action's loop also settles the state, animated pose and pose
+(the only one needs no ``acc``/``rem`` at all), the last additive action's loop clamps and
+writes the pose: each is written once. When every weight is 0 or 1 and no action is additive,
+the animated pose equals the state and is not kept apart (a walking crowd's memory). Bodies are
+independent: a large crowd is cut into chunks run on the FK threads
+(:func:`varteng.scene.fk.run_chunked`) without the GIL.
 
 ``VARTENG_NO_JIT=1`` (or numba missing) turns this path off with the FK kernel
 (:func:`varteng.scene.fk.jit_enabled` decides for both).
@@ -46,7 +50,7 @@ import numba
 import numpy as np
 
 from ..jitnote import install as _note_compiles
-from ..scene._jit_helpers import ease, exact, loop_time, segment, unit_clip
+from ..scene._jit_helpers import ease, exact, loop_time, segment_last, segment_step, unit_clip
 from .keyframe.clip import Packed
 
 _note_compiles()  # the first compile in a fresh install says so on stderr
@@ -77,8 +81,12 @@ class Mix:
     column starts in ``wide`` (-1: none). ``packed``: every action's groups in a row
     (:meth:`Packed.concatenate`).
 
+    ``eased`` (G,) bool: whether a group has a segment with a sine ease term (its ``E(u)``
+    coefficients are not all zero); the kernel computes ``E(u)`` only for those.
+
     ``wide`` is the kernel's working form of a one-group clip (the walk): its table (S, 5, Cg)
-    spread to (S, 5, D), zero outside its columns, so that its values for a body are one
+    spread to (S, 5, D), zero outside its columns ((S, 4, D) without the ``E(u)`` row when the
+    group has no ease term), so that its values for a body are one
     contiguous loop over the pose row (the scatter of a group's channels costs about twice as
     much). It lives as long as this mix (the set of clips playing), not in the clip."""
 
@@ -91,6 +99,7 @@ class Mix:
     mode: np.ndarray
     reference: np.ndarray
     packed: Packed
+    eased: np.ndarray
 
 
 def _offsets(sizes) -> np.ndarray:
@@ -101,23 +110,31 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
     """The :class:`Mix` of keyframe ``clips`` (override actions' first, ``n_over`` of them) for a
     skeleton of ``D`` DOFs."""
     pks = [c.packed for c in clips]
+    eased = []
+    for p in pks:
+        for g in range(p.delay.size):
+            S = int(p.soff[g + 1] - p.soff[g])
+            eased.append(bool(np.any(p.table[p.toff[g]:p.toff[g + 1]].reshape(S, 5, -1)[:, 4, :] != 0.0)))
     reference = np.zeros((len(clips), D))
     wofs = np.full(len(clips), -1, dtype=np.int64)
+    gofs = _offsets([p.delay.size for p in pks])
     wide = []
     at = 0
     for a, (c, p) in enumerate(zip(clips, pks, strict=True)):
         reference[a, c.dofs] = c.reference
         if p.delay.size == 1:
             S = int(p.soff[1])
-            w = np.zeros((S, 5, D))
-            w[:, :, p.cols] = p.table.reshape(S, 5, -1)
+            nb = 5 if eased[gofs[a]] else 4  # (no E(u) row when its coefficients are all zero)
+            w = np.zeros((S, nb, D))
+            w[:, :, p.cols] = p.table.reshape(S, 5, -1)[:, :nb]
             wofs[a] = at
             wide.append(w.ravel())
             at += w.size
-    return Mix(clips, n_over, _offsets([p.delay.size for p in pks]), wofs,
+    return Mix(clips, n_over, gofs, wofs,
                np.ascontiguousarray(np.concatenate(wide) if wide else np.zeros(0)),
                np.array([c.length for c in clips], dtype=np.float64),
-               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks))
+               np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks),
+               np.array(eased, dtype=np.bool_))
 
 
 def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool, out: np.ndarray) -> None:
@@ -135,17 +152,21 @@ def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool,
 
 
 def blend(mx: Mix, base: np.ndarray, off_row: np.ndarray, offsets: np.ndarray, wcol: np.ndarray,
-          state: np.ndarray, anim: np.ndarray, pose: np.ndarray, b0: int, b1: int) -> None:
+          state: np.ndarray, anim: np.ndarray, pose: np.ndarray, b0: int, b1: int, split: bool = True) -> None:
     """Bodies ``b0:b1``: sample every action of ``mx`` at its time ``base[a] - offsets[off_row[a], b]``
     (``base[a]`` for every body when ``off_row[a]`` is -1; (A,) float64, (R, B) float64, (A,)
     int64), blend them with the column weights ``wcol`` (A, D) float64 into ``state`` (B, D)
     float64 (the pose state), ``anim`` (B, D) float64 (the animated pose: the state array
     itself when every weight is 0 or 1 and no action is additive, as the two are then equal)
-    and ``pose`` (B, D) (float32 or float64). Runs without the GIL."""
+    and ``pose`` (B, D) (float32 or float64); ``split``: False when ``anim`` is ``state`` (a
+    loop that writes both through two names of one array would not vectorise). Runs without
+    the GIL."""
     pk = mx.packed
+    if not split and anim is not state:
+        raise ValueError("split=False: anim must be the state array itself")
     _blend(mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, pk.soff, pk.start, pk.t0, pk.inv_dt,
-           pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, pk.boff, pk.bez,
-           base, off_row, offsets, wcol, state, anim, pose, b0, b1)
+           pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, mx.eased, pk.boff, pk.bez,
+           base, off_row, offsets, wcol, state, anim, pose, b0, b1, split)
 
 
 @exact
@@ -182,63 +203,96 @@ def bezier_value(u, v0, v1, x1, y1, x2, y2):
 
 
 @_part
-def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, base, off_row,
-           offsets, tau, LIVE, SEG, UU, EE):
-    """The block's times inside action ``a``, its groups' segments and bases (SEG, UU, EE rows)."""
+def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, eased, base, off_row,
+           offsets, tau, tg, LO, LIVE, SEG, UU, EE):
+    """The block's times inside action ``a``, its groups' segments and bases (SEG, UU, EE rows;
+    ``E(u)`` only for a group with an ease term: the others' values never read it). Every loop
+    runs over the block's bodies (the segment search one step at a time for all of them), so
+    that each vectorises."""
     T = length[a]
     md = mode[a]
     r = off_row[a]
     b = base[a]
-    for i in range(n):
-        L = b - offsets[r, c0 + i] if r >= 0 else b
-        LIVE[a, i] = L >= 0.0 or r < 0
-        tau[i] = loop_time(L, T, md)
+    if r >= 0:
+        orow = offsets[r, c0:c0 + n]
+        for i in range(n):
+            L = b - orow[i]
+            LIVE[a, i] = L >= 0.0
+            tau[i] = loop_time(L, T, md)
+    else:  # every body at the same time
+        tb = loop_time(b, T, md)
+        for i in range(n):
+            LIVE[a, i] = True
+            tau[i] = tb
     for g in range(gofs[a], gofs[a + 1]):
         s0 = soff[g]
-        S = soff[g + 1] - s0
-        dl = delay[g]
-        fc = factor[g]
-        tm = timed[g]
+        if timed[g]:  # np.clip((tau - delay) * factor, 0, T)
+            dl = delay[g]
+            fc = factor[g]
+            for i in range(n):
+                x = (tau[i] - dl) * fc
+                x = 0.0 if x < 0.0 else x
+                tg[i] = T if x > T else x
+        else:
+            for i in range(n):
+                tg[i] = tau[i]
         for i in range(n):
-            tg = tau[i]
-            if tm:  # np.clip((tau - delay) * factor, 0, T)
-                tg = (tg - dl) * fc
-                tg = 0.0 if tg < 0.0 else tg
-                tg = T if tg > T else tg
-            lo = segment(start, s0, S, tg)
+            LO[i] = s0
+        m = soff[g + 1] - s0
+        while m > 1:
+            half = m >> 1
+            for i in range(n):
+                LO[i] = segment_step(start, LO[i], half, tg[i])
+            m -= half
+        for i in range(n):
+            lo = segment_last(start, LO[i], tg[i])
             SEG[g, i] = lo - s0
-            UU[g, i] = unit_clip((tg - t0[lo]) * inv_dt[lo])
-        for i in range(n):
-            EE[g, i] = ease(UU[g, i])
+            UU[g, i] = unit_clip((tg[i] - t0[lo]) * inv_dt[lo])
+        if eased[g]:
+            for i in range(n):
+                EE[g, i] = ease(UU[g, i])
 
 
 @_part
 def _values_wide(w0, g, i, wide, SEG, UU, EE, val, D):
-    """A one-group clip: every pose column in one contiguous loop (zero coefficients outside)."""
+    """A one-group clip with an ease term: every pose column in one contiguous loop (zero
+    coefficients outside), its table (S, 5, D)."""
     u = UU[g, i]
-    u2 = u * u
-    u3 = u2 * u
-    e = EE[g, i]
     k0 = w0 + SEG[g, i] * 5 * D
     w_0 = wide[k0:k0 + D]
     w_1 = wide[k0 + D:k0 + 2 * D]
     w_2 = wide[k0 + 2 * D:k0 + 3 * D]
     w_3 = wide[k0 + 3 * D:k0 + 4 * D]
     w_4 = wide[k0 + 4 * D:k0 + 5 * D]
+    e = EE[g, i]
     for d in range(D):
-        val[d] = w_0[d] + u * w_1[d] + u2 * w_2[d] + u3 * w_3[d] + e * w_4[d]
+        val[d] = w_0[d] + u * (w_1[d] + u * (w_2[d] + u * w_3[d])) + e * w_4[d]
 
 
 @_part
-def _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, val):
+def _values_cubic(w0, g, i, wide, SEG, UU, val, D):
+    """A one-group clip without an ease term (a walk's: Catmull-Rom, Hermite, linear segments):
+    its table (S, 4, D). (Every path evaluates the cubic by Horner's rule, in the same order of
+    operations, so that a clip's values do not depend on how its channels are grouped: an edit
+    that splits a group leaves the other channels' values bit for bit.)"""
+    u = UU[g, i]
+    k0 = w0 + SEG[g, i] * 4 * D
+    w_0 = wide[k0:k0 + D]
+    w_1 = wide[k0 + D:k0 + 2 * D]
+    w_2 = wide[k0 + 2 * D:k0 + 3 * D]
+    w_3 = wide[k0 + 3 * D:k0 + 4 * D]
+    for d in range(D):
+        val[d] = w_0[d] + u * (w_1[d] + u * (w_2[d] + u * w_3[d]))
+
+
+@_part
+def _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, val):
     """Group ``g``'s channels for body ``i`` of the block (one contiguous loop over them),
     scattered to their pose columns of ``val`` (D,)."""
     cb = coff[g]
     Cg = coff[g + 1] - cb
     u = UU[g, i]
-    u2 = u * u
-    u3 = u2 * u
-    e = EE[g, i]
+    e = EE[g, i] if eased[g] else 0.0  # (EE is not computed for a group without an ease term)
     k0 = toff[g] + SEG[g, i] * 5 * Cg
     # slices first: an index computed in the loop would be checked for wrap-around per element
     # (and the loop would not vectorise); a range index is known non-negative
@@ -249,7 +303,7 @@ def _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, val):
     t_4 = table[k0 + 4 * Cg:k0 + 5 * Cg]
     cc = cols[cb:cb + Cg]
     for c in range(Cg):
-        val[cc[c]] = t_0[c] + u * t_1[c] + u2 * t_2[c] + u3 * t_3[c] + e * t_4[c]
+        val[cc[c]] = t_0[c] + u * (t_1[c] + u * (t_2[c] + u * t_3[c])) + e * t_4[c]
 
 
 @_part
@@ -296,20 +350,106 @@ def _take_next(acc, rem, wb, val, m):
 
 
 @_part
-def _add(ab, val, rb, wb, m):
-    """An additive action: ``anim += w (v − reference)`` where its weight is not zero."""
-    for k in range(m):
-        w = wb[k]
-        ab[k] = ab[k] + (val[k] - rb[k]) * w if w != 0.0 else ab[k]
+def _only(sb, ab, pb, wb, val, m, split, to_pose):
+    """The one override action of a tick, taken and settled with the state in one loop: its
+    weight of each DOF (``w v`` where ``w > 0``), what is left (``1 − w``) from the state,
+    ``x = clip(w v + (1 − w) state)`` into the animated pose, the state (where nothing is left)
+    and, ``to_pose``, the pose. Not ``split`` (the animated pose is the state array and no
+    additive action follows): the state and the pose get ``x``, each through one name (a store
+    through two names of one array would keep the loop from vectorising)."""
+    if not split:
+        for k in range(m):
+            w = wb[k]
+            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + (1.0 - w) * sb[k])
+            sb[k] = x
+            pb[k] = x
+    elif to_pose:
+        for k in range(m):
+            w = wb[k]
+            s = sb[k]
+            r = 1.0 - w
+            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            w = wb[k]
+            s = sb[k]
+            r = 1.0 - w
+            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+
+
+@_part
+def _last(sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
+    """The last of several override actions: :func:`_take_next`, then what they took
+    (``acc``) plus what is left (``rem``) of the state settled as in :func:`_only`, in one loop."""
+    if not split:
+        for k in range(m):
+            w = wb[k]
+            r = rem[k]
+            take = w if w < r else r
+            t = acc[k] + take * val[k] if w > 0.0 else acc[k]
+            r = r - take if w > 0.0 else r
+            x = unit_clip(t + r * sb[k])
+            sb[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            w = wb[k]
+            r = rem[k]
+            take = w if w < r else r
+            t = acc[k] + take * val[k] if w > 0.0 else acc[k]
+            r = r - take if w > 0.0 else r
+            s = sb[k]
+            x = unit_clip(t + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+            if to_pose:
+                pb[k] = x
+
+
+@_part
+def _override(a, n_over, sb, ab, pb, acc, rem, wb, val, m, split, to_pose):
+    """Override action ``a`` of ``n_over`` (priority order) takes its weight of what is left of
+    each DOF; the last one settles with the state (:func:`_last`)."""
+    if n_over == 1:  # the only one: taken and settled with the state at once
+        _only(sb, ab, pb, wb, val, m, split, to_pose)
+    elif a == 0:
+        _take_first(acc, rem, wb, val, m)
+    elif a < n_over - 1:
+        _take_next(acc, rem, wb, val, m)
+    else:
+        _last(sb, ab, pb, acc, rem, wb, val, m, split, to_pose)
+
+
+@_part
+def _add(ab, pb, val, rb, wb, m, last):
+    """An additive action: ``anim += w (v − reference)`` where its weight is not zero; the
+    ``last`` one clamps the animated pose to [0, 1] and writes the pose."""
+    if last:
+        for k in range(m):
+            w = wb[k]
+            x = unit_clip(ab[k] + (val[k] - rb[k]) * w if w != 0.0 else ab[k])
+            ab[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            w = wb[k]
+            ab[k] = ab[k] + (val[k] - rb[k]) * w if w != 0.0 else ab[k]
 
 
 @_jit_fma
 def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,  # noqa: C901
-           factor, timed, boff, bez, base, off_row, offsets, wcol, state, anim, pose, b0, b1):
+           factor, timed, eased, boff, bez, base, off_row, offsets, wcol, state, anim, pose, b0, b1, split):
     A = gofs.shape[0] - 1
     G = gofs[A]
     D = state.shape[1]
     tau = np.empty(NB)
+    tg = np.empty(NB)
+    LO = np.empty(NB, np.int64)
     LIVE = np.empty((max(A, 1), NB), np.bool_)
     SEG = np.empty((max(G, 1), NB), np.int64)
     UU = np.empty((max(G, 1), NB))
@@ -334,31 +474,19 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
         n = min(NB, b1 - c0)
         m = n * D
         for a in range(A):
-            _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, base, off_row,
-                   offsets, tau, LIVE, SEG, UU, EE)
+            _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor, timed, eased, base,
+                   off_row, offsets, tau, tg, LO, LIVE, SEG, UU, EE)
         sb = state[c0:c0 + n].ravel()
         ab = anim[c0:c0 + n].ravel()
         pb = pose[c0:c0 + n].ravel()
-        for a in range(A + 1):
-            if a == n_over:
-                # what is left of a DOF comes from the state; the state keeps a DOF's new value
-                # where the override actions covered it completely (``anim`` may be the state
-                # itself: the caller passes it when every DOF is taken in full or not at all)
-                if n_over:
-                    to_pose = A == n_over  # no additive action: the pose is written here too
-                    for k in range(m):
-                        s = sb[k]
-                        r = REM[k]
-                        x = unit_clip(ACC[k] + r * s)
-                        sb[k] = x if r <= 0.0 else s
-                        ab[k] = x
-                        if to_pose:  # loop-invariant: compiled as two loops
-                            pb[k] = x
-                else:
-                    for k in range(m):
-                        ab[k] = sb[k]
-            if a == A:
-                break
+        to_pose = A == n_over  # no additive action: the pose is written with the state
+        if n_over == 0 and split:  # additive actions only: they add to the state
+            for k in range(m):
+                ab[k] = sb[k]
+        elif A == 0:  # no action at all: the pose is the state
+            for k in range(m):
+                pb[k] = sb[k]
+        for a in range(A):
             # the action's values for every body of the block (the parts are called here, not
             # through a function that calls them: nested inlining kept reference counting of
             # the rows in the loop)
@@ -367,50 +495,48 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
             g0 = gofs[a]
             g1 = gofs[a + 1]
             bz = boff[g1] > boff[g0]
-            for i in range(n):
-                vrow = VAL[i * D:(i + 1) * D]
-                if w0 >= 0:
-                    _values_wide(w0, g0, i, wide, SEG, UU, EE, vrow, D)
-                else:
-                    for g in range(g0, g1):
-                        _values_group(g, i, toff, table, coff, cols, SEG, UU, EE, vrow)
-                if bz:
-                    _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
-                allive = allive and LIVE[a, i]
-            if a < n_over:
-                # override actions, in priority order: each takes its weight of what is left
-                if allive:
-                    if a == 0:
-                        _take_first(ACC, REM, WB[a], VAL, m)
+            if w0 >= 0 and not eased[g0] and not bz:  # (the kind of clip chosen once, not per body)
+                for i in range(n):
+                    _values_cubic(w0, g0, i, wide, SEG, UU, VAL[i * D:(i + 1) * D], D)
+                    allive = allive and LIVE[a, i]
+            else:
+                for i in range(n):
+                    vrow = VAL[i * D:(i + 1) * D]
+                    if w0 >= 0:
+                        if eased[g0]:
+                            _values_wide(w0, g0, i, wide, SEG, UU, EE, vrow, D)
+                        else:
+                            _values_cubic(w0, g0, i, wide, SEG, UU, vrow, D)
                     else:
-                        _take_next(ACC, REM, WB[a], VAL, m)
+                        for g in range(g0, g1):
+                            _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, vrow)
+                    if bz:
+                        _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
+                    allive = allive and LIVE[a, i]
+            if a < n_over:
+                # override actions, in priority order: each takes its weight of what is left;
+                # what is left of a DOF then comes from the state, and the state keeps a DOF's
+                # new value where they covered it completely (``anim`` may be the state itself,
+                # not ``split``: every DOF is taken in full or not at all)
+                if allive:
+                    _override(a, n_over, sb, ab, pb, ACC, REM, WB[a], VAL, m, split, to_pose)
                 else:  # bodies that have not started take nothing
                     for i in range(n):
-                        wb = WB[a, i * D:(i + 1) * D] if LIVE[a, i] else ZERO[:D]
-                        ar = ACC[i * D:(i + 1) * D]
-                        rr = REM[i * D:(i + 1) * D]
-                        if a == 0:
-                            _take_first(ar, rr, wb, VAL[i * D:(i + 1) * D], D)
-                        else:
-                            _take_next(ar, rr, wb, VAL[i * D:(i + 1) * D], D)
+                        r0, r1 = i * D, (i + 1) * D
+                        _override(a, n_over, sb[r0:r1], ab[r0:r1], pb[r0:r1], ACC[r0:r1], REM[r0:r1],
+                                  WB[a, r0:r1] if LIVE[a, i] else ZERO[:D], VAL[r0:r1], D, split, to_pose)
             else:
-                # additive actions: weight × mask × (value − value at the start)
+                # additive actions: weight × mask × (value − value at the start), the last one
+                # clamping and writing the pose
                 rb = RB[a - n_over]
+                last = a == A - 1
                 if allive:
-                    _add(ab, VAL, rb, WB[a], m)
+                    _add(ab, pb, VAL, rb, WB[a], m, last)
                 else:
                     for i in range(n):
-                        if LIVE[a, i]:
-                            _add(ab[i * D:(i + 1) * D], VAL[i * D:(i + 1) * D], rb[i * D:(i + 1) * D],
-                                 WB[a, i * D:(i + 1) * D], D)
-        if A > n_over:
-            for k in range(m):
-                x = unit_clip(ab[k])
-                ab[k] = x
-                pb[k] = x
-        elif not n_over:  # no action at all: the pose is the state
-            for k in range(m):
-                pb[k] = ab[k]
+                        r0, r1 = i * D, (i + 1) * D
+                        _add(ab[r0:r1], pb[r0:r1], VAL[r0:r1], rb[r0:r1], WB[a, r0:r1] if LIVE[a, i] else ZERO[:D],
+                             D, last)
 
 
 class Batch:
@@ -481,7 +607,7 @@ class Batch:
         an = anim() if split else state
         n = state.shape[0]
         if fk_chunk is None:
-            _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1))
+            _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1, split))
             return None, split
         ks: list[float] = []
         fs: list[float] = []
@@ -489,7 +615,7 @@ class Batch:
 
         def chunk(b0: int, b1: int) -> None:
             t0 = pc()
-            blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1)
+            blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1, split)
             t1 = pc()
             fk_chunk(b0, b1)
             ks.append(t1 - t0)  # list.append is atomic under the GIL (the threads share them)
