@@ -41,8 +41,12 @@ if TYPE_CHECKING:
 BLOCK = 512
 #: a JIT call with at least this many bodies is split across threads (see :func:`threads`)
 PARALLEL_MIN = 2048
-#: a threaded call is cut into this many chunks per thread, shared out as threads become free
-CHUNKS_PER_THREAD = 4
+#: a threaded call is cut into this many chunks per thread, shared out as threads become free.
+#: Each chunk costs kernel calls and a hand-over: measured on the 10,000-body walk (two threads,
+#: free cores, 2026-12-15, interleaved), 4 chunks a thread took 17 % more CPU than one thread and
+#: gave 1.57x, 2 chunks 8 % and 1.68x, 1 chunk 7 % and 1.70x; 2 keeps a thread the OS delays
+#: from holding the call up by more than a quarter of it.
+CHUNKS_PER_THREAD = 2
 
 
 class FKPlan:
