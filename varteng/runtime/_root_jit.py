@@ -249,6 +249,8 @@ def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, 
             dp += take * d[a, b, 2]
             la += take * lifts[a, b]
             rem = rem - take
+        # the move of step_track's own branch, written out here too: a shared helper for it (tried
+        # twice, as a call and inlined in numba's IR) measured slower in the root crossfade
         h = heading[b]
         if h == 0.0:
             pos[b, 0] += dx

@@ -363,15 +363,6 @@ def _only(sb, ab, pb, wb, val, m, split, to_pose):
             x = unit_clip((w * val[k] if w > 0.0 else 0.0) + (1.0 - w) * sb[k])
             sb[k] = x
             pb[k] = x
-    elif to_pose:
-        for k in range(m):
-            w = wb[k]
-            s = sb[k]
-            r = 1.0 - w
-            x = unit_clip((w * val[k] if w > 0.0 else 0.0) + r * s)
-            sb[k] = x if r <= 0.0 else s
-            ab[k] = x
-            pb[k] = x
     else:
         for k in range(m):
             w = wb[k]
@@ -380,6 +371,8 @@ def _only(sb, ab, pb, wb, val, m, split, to_pose):
             x = unit_clip((w * val[k] if w > 0.0 else 0.0) + r * s)
             sb[k] = x if r <= 0.0 else s
             ab[k] = x
+            if to_pose:  # loop-invariant: compiled as two loops (as in _last)
+                pb[k] = x
 
 
 @_part
