@@ -264,6 +264,28 @@ def test_two_workers_match_one_even_when_one_is_killed(reference, tmp_path):
     assert not list(out.glob(".shard-*"))
 
 
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
+                    reason="needs CPU affinity and 2 cores")
+def test_a_worker_sizes_llvmpipe_to_the_cores_it_may_use():
+    """llvmpipe's threads follow the cores a worker may run on (its CPU affinity, e.g. taskset),
+    not the machine's: one core is 0 threads (rasterise in the worker's thread), and a user's own
+    LP_NUM_THREADS wins."""
+    code = ("import os, sys; from varteng.dataset.backends import share_cores; "
+            "os.sched_setaffinity(0, set(sorted(os.sched_getaffinity(0))[:int(sys.argv[1])])); "
+            "share_cores(int(sys.argv[2])); print(os.environ['LP_NUM_THREADS'])")
+    env = {k: v for k, v in os.environ.items() if k != "LP_NUM_THREADS"}
+
+    def threads(cores: int, workers: int, **extra) -> str:
+        got = subprocess.run([sys.executable, "-c", code, str(cores), str(workers)], env={**env, **extra},
+                             capture_output=True, text=True, timeout=60, check=True)
+        return got.stdout.strip()
+
+    assert threads(1, 1) == "0"
+    assert threads(2, 1) == "2"
+    assert threads(2, 2) == "0"
+    assert threads(1, 1, LP_NUM_THREADS="3") == "3"
+
+
 def test_interrupted_run_resumes_to_the_same_output(reference, tmp_path):
     spec, ref = reference
     out = tmp_path / "resumed"

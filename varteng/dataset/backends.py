@@ -49,16 +49,33 @@ def run_inline(spec: Spec, out: Path, shards: list[int], progress: Progress = _n
 
 
 # -- local processes ------------------------------------------------------------------------------
-def share_cores(workers: int) -> None:
-    """Before a worker's EGL context exists: let llvmpipe (Mesa's CPU rasteriser) use this
-    worker's share of the cores, so N workers do not run N × cores rendering threads (a user's
-    own ``LP_NUM_THREADS`` wins). A share of one core is 0 threads: llvmpipe then rasterises in
-    the worker's own thread, which waits for it anyway, with no hand-over to a thread of its own
-    (2 workers on 2 cores, five runs of each side by side at load 3-6: ~1 ms less CPU a frame,
-    in 4 of the 5; the pixels are the same with any number of threads)."""
+def usable_cores() -> list[int]:
+    """The cores this process may run on (its CPU affinity: ``taskset``, a container's cpuset),
+    in order; every core where the platform cannot tell."""
     import os
 
-    share = (os.cpu_count() or 1) // max(1, workers)
+    try:
+        return sorted(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not Linux
+        return list(range(os.cpu_count() or 1))
+
+
+def share_cores(workers: int) -> None:
+    """Before a worker's EGL context exists: let llvmpipe (Mesa's CPU rasteriser) use this
+    worker's share of the cores this process may use (:func:`usable_cores`: a worker started
+    under ``taskset -c 0`` has one), so N workers do not run N × cores rendering threads (a
+    user's own ``LP_NUM_THREADS`` wins). A share of one core is 0 threads: llvmpipe then
+    rasterises in the worker's own thread, which waits for it anyway, with no hand-over to a
+    thread of its own (2 workers on 2 cores, five runs of each side by side at load 3-6: ~1 ms
+    less CPU a frame, in 4 of the 5; the pixels are the same with any number of threads).
+
+    Workers are not pinned to cores: two workers each pinned to a core of its own against the
+    same two unpinned, four interleaved pairs at load 2.4-2.8 (2026-12-15), were 0.78-1.10× as
+    fast (slower in 3 of 4); on a machine shared with other work a pinned worker cannot leave a
+    busy core."""
+    import os
+
+    share = len(usable_cores()) // max(1, workers)
     os.environ.setdefault("LP_NUM_THREADS", str(share if share > 1 else 0))
 
 
@@ -89,7 +106,8 @@ def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, resu
 
 class _Pool:
     """Worker processes, each with its own task queue (so the coordinator knows which shard a
-    dead worker held), and one result queue."""
+    dead worker held), and one result queue. Each worker has a slot 0..n-1, its EGL device on GPU
+    machines; a replacement takes the dead worker's (not a device beyond the n first)."""
 
     def __init__(self, spec: Spec, out: Path, n: int, gpus_per_worker: float):
         import multiprocessing as mp
@@ -99,6 +117,7 @@ class _Pool:
         self.results = self.mp.Queue()
         self.n = n
         self.procs: dict[int, tuple] = {}
+        self.slots: dict[int, int] = {}
         self.started = 0
         for _ in range(n):
             self.start()
@@ -106,9 +125,13 @@ class _Pool:
     def start(self) -> int:
         wid = self.started
         self.started += 1
-        device = wid if self.gpus > 0 else None
+        taken = {self.slots[w] for w in self.procs}
+        slot = min(set(range(self.n)) - taken)
+        self.slots[wid] = slot
+        device = slot if self.gpus > 0 else None
         tasks = self.mp.Queue()
-        p = self.mp.Process(target=_worker_main, args=(wid, self.spec, self.out, device, tasks, self.results, self.n),
+        p = self.mp.Process(target=_worker_main,
+                            args=(wid, self.spec, self.out, device, tasks, self.results, self.n),
                             name=f"varteng-dataset-{wid}", daemon=True)
         p.start()
         self.procs[wid] = (p, tasks)

@@ -246,7 +246,10 @@ class FrameRenderer:
         roots, worlds, records = [], [], []
         for b, body in enumerate(setup.bodies):
             seed = int(np.random.SeedSequence([spec.seed, 3, setup.index, b]).generate_state(1)[0])
-            p = Player(info.scene, rate=spec.rate, seed=seed)
+            # the runtime's numpy stages (its tested reference): for one body the JIT tick's set-up
+            # (its clip mix, rebuilt for every new player) costs more than it saves (pose 1.60 →
+            # 1.41 ms of CPU a frame, 4 interleaved rounds of 200 frames, 2026-12-15)
+            p = Player(info.scene, rate=spec.rate, seed=seed, jit=False)
             p.set_root((body.position[0], 0.0, body.position[1]), yaw=body.heading)
             rec = []
             played = False
