@@ -120,6 +120,39 @@ def test_the_cached_floor_is_the_drawn_floor(surf, human):
     r.release()
 
 
+@pytest.mark.parametrize("depth", ["texture", "none"])
+def test_the_cached_floor_fills_a_hosts_depth_buffer_or_none(surf, human, depth):
+    """The layer's copy brings the far plane into a host's depth texture (a body drawn twice in
+    the same pose must not fail its own depth test) and leaves a framebuffer without depth alone."""
+    ctx = surf.ctx
+    color = ctx.renderbuffer(SIZE, 4)
+    att = ctx.depth_texture(SIZE) if depth == "texture" else None
+    fbo = ctx.framebuffer([color], att)
+    sk = human.skeleton
+    pose = sk.rest_pose()
+    pose[sk.dof_by_name("R_armJoint.FLEX")] = 0.7
+    w = sk.forward(pose)
+    r = Renderer(ctx, human)
+    try:
+        direct = []
+        for _ in range(3):  # drawn, cached, copied
+            st = r.draw(w, fbo)
+            direct.append(np.frombuffer(fbo.read(components=3), np.uint8))
+        assert st.floor_cached
+        r.cache_floor = False
+        r.draw(w, fbo)
+        drawn = np.frombuffer(fbo.read(components=3), np.uint8)
+        assert not r.stats.floor_cached
+        for img in direct:
+            np.testing.assert_array_equal(img, drawn)
+    finally:
+        r.release()
+        fbo.release()
+        color.release()
+        if att is not None:
+            att.release()
+
+
 def test_a_body_walking_away_by_its_root_stays_drawn_on_a_floor(surf, human):
     """Root motion moves the world matrices, not the placement: culling, the shadow and the
     floor follow the body, and a following camera keeps it in the picture."""

@@ -6,8 +6,8 @@ this order (:meth:`Renderer.draw`):
 
 1. **floor**: the background and a world-space grid on a disc that fades into the background,
    drawn as a polygon under what the camera sees; while the camera and the view size stay the same
-   the finished floor is kept in a layer of its own and copied in (one memory copy instead of a
-   shaded pass);
+   the finished floor is kept in a layer of its own and copied in, with a depth buffer at the
+   far plane (one memory copy instead of a shaded pass and a depth clear);
 2. **shadows**: a soft blob under every body (instanced), blended over the floor;
 3. **bodies**: one instanced draw per level of detail, nearest bodies first; all joint matrices
    of all bodies go up as one RGBA32F texture per frame (with ``labels=True``, the same draw
@@ -286,6 +286,7 @@ class Renderer:
         self._light_key: object = None
         self._floor_layer: moderngl.Framebuffer | None = None
         self._floor_layer_rb: moderngl.Renderbuffer | None = None
+        self._floor_layer_depth: moderngl.Renderbuffer | None = None
         self._floor_key: tuple | None = None
         self._floor_seen: tuple | None = None
         self._floor_centre: np.ndarray | None = None
@@ -399,7 +400,7 @@ class Renderer:
             o.release()
         self._objs = []
         self._inst = []
-        self._floor_layer = self._floor_layer_rb = None
+        self._floor_layer = self._floor_layer_rb = self._floor_layer_depth = None
 
     def pick(self, x: float, y: float, size: tuple[int, int]) -> int | None:
         """The joint of body 0 under pixel (``x``, ``y``) (from the top-left corner) of the last
@@ -638,8 +639,10 @@ class Renderer:
         self._tex.write(self._staging_flat)  # (slot J, the fixed root frame, is written by set_placement)
         if J:
             # GL layout: st[:, 0, c] is column c of the placed root matrix M, so [p, 1] @ st[:, 0] is
-            # M @ [p, 1]: both points of every body in one call
-            np.matmul(self._root_probe, st[:, 0], out=self._probed)
+            # M @ [p, 1]: both points of every body in one call. einsum, not matmul: matmul hands
+            # these tiny products to OpenBLAS's gemm, which cost the one-body frame ~0.3 ms of wall
+            # time on llvmpipe (10 %; interleaved per-frame timings, 2026-12-15) for ~3 µs of its own
+            np.einsum("pk,nkc->npc", self._root_probe, st[:, 0], out=self._probed)
             self._root_centres[:] = self._probed[:, 0, :3]
             # to 0.1 mm: float noise in a still root's matrix must not count as a moved shadow
             np.round(self._probed[:, 1, :3], 4, out=self._shadow_centres)
@@ -806,29 +809,47 @@ class Renderer:
             self._floor_key = key
             fbo.use()
             fbo.viewport = vp_rect
+        # colour and depth (the layer's is all at the far plane) in one blit: llvmpipe copies both
+        # on this thread, cheaper than its clear of the depth tiles on the rasteriser threads
+        # (1 body: ~2 % of the frame, interleaved per-frame timings, 2026-12-15)
+        target = self._cache_target
+        checked = target is not None and target[3]
+        if not checked:
+            _ = self.ctx.error  # forget an earlier error: the next one is the copy's
         self.ctx.copy_framebuffer(fbo, self._floor_layer)
-        fbo.color_mask = (False, False, False, False)
-        fbo.clear(depth=1.0)
-        fbo.color_mask = (True, True, True, True)
-        fbo.use()  # moderngl applies the colour mask when the framebuffer is bound
+        if not checked:  # the first copy into this target
+            if self.ctx.error != "GL_NO_ERROR":  # a depth buffer the blit cannot copy into: no layer
+                self._cache_target = (fbo, vp_rect, False, True)
+                self._floor_seen = None
+                self._draw_floor(fbo, vp_rect, u, clear)
+                return False
+            self._cache_target = (fbo, vp_rect, True, True)
         return True
 
     def _cacheable(self, fbo, vp_rect) -> bool:
         """Whether the floor layer can be copied into ``fbo`` at ``vp_rect``: all of a single-sampled
-        RGBA8 framebuffer (asked once per framebuffer and viewport)."""
+        RGBA8 framebuffer with no depth buffer or a single-sampled one of moderngl's (24-bit) depth
+        format, the layer's (asked once per framebuffer and viewport; the first copy checks that
+        the driver took the depth buffer)."""
         if self._cache_target is not None and self._cache_target[0] is fbo and self._cache_target[1] == vp_rect:
             return self._cache_target[2]
         atts = fbo.color_attachments or ()
+        depth = fbo.depth_attachment
         ok = (vp_rect[:2] == (0, 0) and tuple(fbo.size) == tuple(vp_rect[2:]) and not fbo.samples
-              and len(atts) == 1 and getattr(atts[0], "components", 0) == 4 and getattr(atts[0], "dtype", "") == "f1")
-        self._cache_target = (fbo, vp_rect, ok)
+              and len(atts) == 1 and getattr(atts[0], "components", 0) == 4 and getattr(atts[0], "dtype", "") == "f1"
+              and (depth is None or (getattr(depth, "depth", False) and not getattr(depth, "samples", 1)
+                                     and tuple(depth.size) == tuple(fbo.size))))
+        # (framebuffer, viewport, cacheable, a copy into it was checked)
+        self._cache_target = (fbo, vp_rect, ok, False)
         return ok
 
     def _layer(self, size) -> moderngl.Framebuffer:
         if self._floor_layer is None or tuple(self._floor_layer.size) != tuple(size):
-            self._drop(self._floor_layer, self._floor_layer_rb)
+            self._drop(self._floor_layer, self._floor_layer_rb, self._floor_layer_depth)
             self._floor_layer_rb = self._keep(self.ctx.renderbuffer(size, 4))
-            self._floor_layer = self._keep(self.ctx.framebuffer([self._floor_layer_rb]))
+            # kept at the far plane: the floor and the shadows do not write depth
+            self._floor_layer_depth = self._keep(self.ctx.depth_renderbuffer(size))
+            self._floor_layer = self._keep(self.ctx.framebuffer([self._floor_layer_rb], self._floor_layer_depth))
         return self._floor_layer
 
     def _draw_floor(self, fbo, vp_rect, u, clear: bool) -> None:
