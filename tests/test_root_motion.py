@@ -305,6 +305,75 @@ def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene
     np.testing.assert_allclose(ca.lowest, cb.lowest, atol=1e-6)
 
 
+def test_root_and_contact_kernels_give_the_same_bits_on_one_and_two_threads(scene, monkeypatch):
+    """Bodies are independent and each chunk's root and contact work runs on the thread of its
+    FK: one FK thread and two give the same roots, contacts and foot events, bit for bit (the
+    events' bodies in the same order though two threads list their changes chunk by chunk)."""
+    from varteng.scene import fk
+
+    def crowd(threads):
+        _kernels(monkeypatch, True)
+        monkeypatch.setattr(fk, "CHUNKS_PER_THREAD", 3)  # chunks of unequal counts per thread
+        fk.set_threads(threads)
+        n = 170
+        rng = np.random.default_rng(12)
+        p = varteng.Player(scene, rate=60, bodies=n)
+        p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+        p.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n), speed=rng.uniform(0.8, 1.2, n))
+        c = p.track_contacts()
+        out, events = [], []
+        for i in range(70):
+            if i == 35:
+                p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
+            p.step()
+            out.append(np.concatenate([p.root.reshape(-1), c.lowest.reshape(-1), c.slip.reshape(-1),
+                                       c.down.reshape(-1)]))
+            events += [(e.tick, e.kind, e.name, tuple(e.detail.bodies), e.detail.positions.tobytes())
+                       for e in p.poll_events() if e.kind.startswith("foot")]
+        return np.array(out), events, p.jit_ticks
+
+    try:
+        a, ea, ja = crowd(1)
+        b, eb, jb = crowd(2)
+    finally:
+        fk.reset_threads()
+    assert ja == jb == 70
+    np.testing.assert_array_equal(a, b)
+    assert ea == eb and len(ea) > 20
+
+
+def test_the_root_kernel_takes_each_body_s_time_from_the_action_clock_bit_for_bit():
+    """step_track computes every body's action time itself from the clock (the ticking thread no
+    longer does): the same bits as ActionTime.times (with per-body speeds within an ulp of the
+    larger term: the kernel may fuse their multiply and add); and it keeps the held lift and
+    clears ``fresh`` as the stage did after it."""
+    from varteng.runtime import _root_jit
+    from varteng.runtime.timing import ActionTime
+
+    rng = np.random.default_rng(5)
+    B = 300
+    track = rt.TrajectoryTrack(rt.RootTrack([rt.RootKey(0.0, (0.0, 0.01, 0.0)), rt.RootKey(1.1, (0.0, 0.03, 1.4))],
+                                            1.1), "repeat")
+    for scales in (None, rng.uniform(0.0, 3.0, B)):
+        at = ActionTime(7, 0.37, 1.3, 60.0, rng.uniform(-2.0, 0.5, B), scales=scales)
+        for tick in (7, 8, 311, 10**6 + 3):
+            pos, heading, lift, lift_state = np.zeros((B, 3)), np.zeros(B), np.zeros(B), np.full(B, 9.0)
+            fresh = np.ones(B, dtype=bool)
+            prev_L = np.zeros(B)
+            clock = (np.array(at.clock(tick)), at.offsets, np.zeros(0) if scales is None else scales)
+            _root_jit.step_track(*track.track.kernel_keys(), False, 1, track.length, track.loop_step, *clock,
+                                 prev_L, np.zeros((B, 3)), pos, heading, lift, lift_state, np.zeros((0, 4)),
+                                 np.zeros((0, 4)), fresh, np.full((B, 3), np.nan), np.zeros((0, 3)), 0, B)
+            if scales is None:
+                np.testing.assert_array_equal(prev_L, at.times(tick))
+            else:  # one rounding fewer: at most an ulp of the larger term apart
+                base, anchor, elapsed = at.clock(tick)
+                terms = np.abs(anchor - at.offsets) + np.abs(elapsed * scales)
+                assert np.all(np.abs(prev_L - at.times(tick)) <= np.spacing(terms))
+            np.testing.assert_array_equal(lift_state, lift)
+            assert not fresh.any()
+
+
 def _tilting(scene, turn=40.0, length=1.1, keys=23):
     """A walk whose root channel travels, turns ``turn`` degrees a loop and rocks its pitch and
     roll (a root that tilts)."""

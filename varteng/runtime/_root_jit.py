@@ -165,23 +165,41 @@ def _power(ex, ez, ep, m):
     return s.real, s.imag, m * ep
 
 
+@_jit
+def body_time(clock, offsets, scales, b):
+    """Body b's action time (s) as :meth:`ActionTime.times <varteng.runtime.timing.ActionTime.times>`
+    computes it, from ``clock`` (3,) = :meth:`ActionTime.clock` (base, anchor, elapsed),
+    ``offsets`` (B,) and ``scales`` (B,) or (0,) for none: the same operations in the same
+    order, so the same bits without scales; with them, inlined into :func:`step_track` (which
+    may fuse the multiply and the add), within an ulp of the larger term."""
+    if scales.shape[0] == 0:
+        return clock[0] - offsets[b]
+    return (clock[1] - offsets[b]) + clock[2] * scales[b]
+
+
 @_fjit
-def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, L, prev_L, prev,
-               pos, heading, lift, tilt, trig, d, b0, b1):
+def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, clock, offsets, scales,
+               prev_L, prev, pos, heading, lift, lift_state, tilt, tilt_state, fresh, trig, d, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
-    ``L`` (B,); ``prev`` (B, 3) the trajectory sample at ``prev_L`` (updated to ``L``'s),
-    ``pos`` (B, 3), ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place; ``trig``
+    this tick's (B,), each body's computed from the action clock (:func:`body_time`: ``clock``
+    (3,), ``offsets`` (B,), ``scales`` (B,) or (0,)) and written to ``prev_L``; ``prev`` (B, 3)
+    the trajectory sample at ``prev_L`` (updated to the new time's), ``pos`` (B, 3),
+    ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place, and what the stage holds
+    once the channel has all of the root: ``lift_state`` (B,) ← the lift, ``tilt_state`` (B, 4)
+    ← the tilt (or (0, 4): none kept), ``fresh`` (B,) ← False (the body has moved); ``trig``
     (B, 3) the heading's cosine cache (:func:`_trig`). The channel's keys: ``times`` (K,), K >= 2.
 
     With ``d`` (B, 3) instead of (0, 3), one of several channels blended (:func:`blend_roots`):
-    the bodies do not move (``pos``, ``heading``, ``trig`` unused), ``d`` gets each body's
-    trajectory delta (dx, dz, dpsi) in its own frame and ``lift`` the channel's lift. (One loop
-    for both: the delta shared through a helper, called or inlined, made this kernel four times
-    slower, measured on a 10,000-body crowd.)"""
+    the bodies do not move (``pos``, ``heading``, ``trig``, ``lift_state``, ``tilt_state`` and
+    ``fresh`` unused), ``d`` gets each body's trajectory delta (dx, dz, dpsi) in its own frame and
+    ``lift`` the channel's lift. (One loop for both: the delta shared through a helper, called or
+    inlined, made this kernel four times slower, measured on a 10,000-body crowd.)"""
     deltas = d.shape[0] > 0
+    held_tilt = tilt_state.shape[0] > 0 and not deltas
     for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
+        Lb = body_time(clock, offsets, scales, b)
         ka, _ = _split(prev_L[b], T, loop)
-        kb, tb = _split(L[b], T, loop)
+        kb, tb = _split(Lb, T, loop)
         i, u = _segment(times, inv_dt, inv_step, tb)
         j = i + 1
         sx = pos_keys[i, 0] + u * (pos_keys[j, 0] - pos_keys[i, 0])
@@ -219,11 +237,18 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
                 pos[b, 2] += c * dz - s * dx
             if dp != 0.0:
                 heading[b] = h + dp
+            lift_state[b] = sy
+            fresh[b] = False
+            if held_tilt:
+                tilt_state[b, 0] = tilt[b, 0]
+                tilt_state[b, 1] = tilt[b, 1]
+                tilt_state[b, 2] = tilt[b, 2]
+                tilt_state[b, 3] = tilt[b, 3]
         lift[b] = sy
         prev[b, 0] = sx
         prev[b, 1] = sz
         prev[b, 2] = sp
-        prev_L[b] = L[b]
+        prev_L[b] = Lb
 
 
 @_fjit
@@ -269,14 +294,18 @@ def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, 
 
 
 @_fjit
-def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,
-                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, b0, b1):
+def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,  # noqa: C901 - a flat numba loop
+                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, found, runs,
+                  b0, b1):
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
     ``prev`` (B, F, 2, 2) holds the last points' x and z (read, then overwritten), ``change``
     (B, F) int8 gets +1 (came down), -1 (lifted) or 0, ``low_out`` (B, F) int8 0 (heel) or 1
-    (toe); ``trig`` (B, 3) the heading's cosine cache (:func:`_trig`). Scalars only in the loop
+    (toe); ``trig`` (B, 3) the heading's cosine cache (:func:`_trig`). The chunk's changes are
+    listed for :func:`chunk_changes`: ``found`` (B F,) int64 gets the flat indices ``b F + f``
+    of the feet that changed, from ``b0 F`` on, and ``runs`` (B, 2) int64 at row ``b0`` how many
+    and where the next chunk starts (``b1``). Scalars only in the loop
     (no views, no scratch); which of heel and toe is lower and whether the foot is down are
     selections of values computed both ways. ``world`` must be C-contiguous (the prefetch of
     the foot matrices :data:`PREFETCH` bodies ahead indexes it flat)."""
@@ -285,6 +314,8 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
     inv_dt = 1.0 / dt if dt > 0.0 else 0.0
     measure = has_prev and dt > 0.0
     J16 = numba.uint64(world.shape[1] * 16)  # elements from one body's matrices to the next's
+    first = numba.int64(b0) * F  # this chunk's part of ``found``
+    n_found = 0
     for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
         if b + PREFETCH < b1:  # the foot matrices of a body a few ahead (both cache lines of each)
             for f in range(F):
@@ -368,11 +399,17 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
                 anchor[b, f, 2] = lz
                 slip[b, f, 0] = 0.0
                 slip[b, f, 2] = 0.0
-            change[b, f] = (1 if came else 0) - (1 if was & (not now) else 0)
+            ch = (1 if came else 0) - (1 if was & (not now) else 0)
+            change[b, f] = ch
+            if ch != 0:  # a few feet a tick
+                found[first + n_found] = numba.int64(b) * F + numba.int64(f)
+                n_found += 1
             low_out[b, f] = 1 if toe else 0
             down[b, f] = now
             height[b, f] = hgt
             speed[b, f] = v
+    runs[b0, 0] = n_found
+    runs[b0, 1] = b1
 
 
 @_jit
@@ -530,6 +567,33 @@ def _dof_centre(d, p, centre, has_evo, evo, out):
 
 
 @_jit
+def _grouped(change, lowest, found, n):
+    """The feet ``found[:n]`` (flat indices ``b F + f`` in increasing order) grouped per foot and
+    kind: (bodies, positions, starts) as :func:`foot_changes` returns them."""
+    F = change.shape[1]
+    starts = np.zeros(2 * F + 1, np.int64)
+    for i in range(n):
+        k = found[i]
+        starts[2 * (k % F) + (1 if change[k // F, k % F] > 0 else 2)] += 1
+    for g in range(2 * F):
+        starts[g + 1] += starts[g]
+    bodies = np.empty(n, np.int64)
+    positions = np.empty((n, 3))
+    fill = starts[:2 * F].copy()
+    for i in range(n):
+        k = found[i]
+        b, f = k // F, k % F
+        g = 2 * f + (0 if change[b, f] > 0 else 1)
+        r = fill[g]
+        bodies[r] = b
+        positions[r, 0] = lowest[b, f, 0]
+        positions[r, 1] = lowest[b, f, 1]
+        positions[r, 2] = lowest[b, f, 2]
+        fill[g] = r + 1
+    return bodies, positions, starts
+
+
+@_jit
 def foot_changes(change, lowest, found):
     """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64, their
     ``positions`` (n, 3) (``lowest[body, foot]``) and ``starts`` (2F + 1,), so that
@@ -543,23 +607,26 @@ def foot_changes(change, lowest, found):
     for k in range(B * F):  # the few that changed, without a branch per foot
         found[n] = k
         n += flat[k] != 0
-    starts = np.zeros(2 * F + 1, np.int64)
-    for i in range(n):
-        k = found[i]
-        starts[2 * (k % F) + (1 if flat[k] > 0 else 2)] += 1
-    for g in range(2 * F):
-        starts[g + 1] += starts[g]
-    bodies = np.empty(n, np.int64)
-    positions = np.empty((n, 3))
-    fill = starts[:2 * F].copy()
-    for i in range(n):
-        k = found[i]
-        b, f = k // F, k % F
-        g = 2 * f + (0 if flat[k] > 0 else 1)
-        r = fill[g]
-        bodies[r] = b
-        positions[r, 0] = lowest[b, f, 0]
-        positions[r, 1] = lowest[b, f, 1]
-        positions[r, 2] = lowest[b, f, 2]
-        fill[g] = r + 1
-    return bodies, positions, starts
+    return _grouped(change, lowest, found, n)
+
+
+@_jit
+def chunk_changes(change, lowest, found, runs):
+    """:func:`foot_changes` from the lists :func:`sole_contacts` made chunk by chunk (``found``
+    (B F,) and ``runs`` (B, 2), changed in place), without a pass over every foot: the chunks
+    are followed from body 0 (each row ``runs[b0]`` names the next chunk's first body), their
+    lists moved together in order. Every body must have been in a chunk of this tick."""
+    B, F = change.shape
+    n = 0
+    b = 0
+    while b < B:
+        m = runs[b, 0]
+        at = b * F
+        for i in range(m):  # n <= at: moving down in order overwrites only entries already moved
+            found[n + i] = found[at + i]
+        n += m
+        nxt = runs[b, 1]
+        if nxt <= b:
+            raise ValueError("chunk_changes: the chunks' lists do not cover every body")
+        b = nxt
+    return _grouped(change, lowest, found, n)

@@ -174,6 +174,7 @@ class FootContacts:
         self._prev_points: np.ndarray | None = None  # (B, F, 2, 2): the last sole points' x and z
         self._trig = np.full((self.bodies, 3), np.nan)  # the kernel's cache of each heading's cosine and sine
         self._scratch: np.ndarray | None = None  # foot_changes' scratch
+        self._runs: np.ndarray | None = None  # the kernel's per-chunk lists of changes (chunk_changes)
         self._has_prev = False
         self.tick = -1  # the tick of the last update
 
@@ -210,19 +211,35 @@ class FootContacts:
         if self._prev_points is None:
             self._prev_points = np.zeros((self.bodies, self.feet.count, 2, 2))
             self._has_prev = False
+        if self._scratch is None:
+            self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
+        if self._runs is None:
+            self._runs = np.zeros((self.bodies, 2), dtype=np.int64)
         pos, heading, lift, tilt = roots
         return ContactJob(self, (
             w, self.feet.joints, self.feet.points, pos, heading, lift,
             np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
             self._prev_points, float(player.dt), self.floor, self.down_height, self.up_height, self.down_speed,
             self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest, self.change,
-            self.low, self._trig))
+            self.low, self._trig, self._scratch, self._runs))
 
     def finished(self, player) -> None:
-        """After a :class:`ContactJob` has run on every body: post the events."""
+        """After a :class:`ContactJob` has run on every body: post the events (from the lists of
+        changes its chunks made: no pass over every foot in the ticking thread)."""
+        from . import _root_jit
+
         self.tick = player.tick
         self._has_prev = True
-        self.post(player)
+        self._post_grouped(player, _root_jit.chunk_changes(self.change, self.lowest, self._scratch, self._runs))
+
+    def _post_grouped(self, player, grouped: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
+        found, where, starts = grouped
+        cuts = starts.tolist()
+        for f in range(self.feet.count):
+            for g, kind in ((2 * f, "foot_down"), (2 * f + 1, "foot_up")):
+                a, b = cuts[g], cuts[g + 1]
+                if b > a:
+                    player.post_event(kind, None, self.feet.names[f], Contact(f, found[a:b], where[a:b]))
 
     def post(self, player) -> None:
         """Post this tick's ``foot_down`` / ``foot_up`` events from :attr:`change`: one per foot
@@ -232,13 +249,7 @@ class FootContacts:
 
             if self._scratch is None:
                 self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
-            found, where, starts = _root_jit.foot_changes(self.change, self.lowest, self._scratch)
-            cuts = starts.tolist()
-            for f in range(self.feet.count):
-                for g, kind in ((2 * f, "foot_down"), (2 * f + 1, "foot_up")):
-                    a, b = cuts[g], cuts[g + 1]
-                    if b > a:
-                        player.post_event(kind, None, self.feet.names[f], Contact(f, found[a:b], where[a:b]))
+            self._post_grouped(player, _root_jit.foot_changes(self.change, self.lowest, self._scratch))
             return
         flat = np.flatnonzero(self.change.reshape(-1))  # the few (body, foot) that changed
         if not flat.size:

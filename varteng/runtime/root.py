@@ -477,7 +477,7 @@ JIT_MIN_BODIES = 64
 class _HandleRoot:
     """What the root stage keeps of one playing action between ticks."""
 
-    __slots__ = ("key", "track", "prev_L", "prev", "epoch", "lift", "tilt")
+    __slots__ = ("key", "track", "prev_L", "prev", "epoch", "lift", "tilt", "latest")
 
     def __init__(self) -> None:
         self.key: tuple | None = None
@@ -487,6 +487,7 @@ class _HandleRoot:
         self.epoch = -1
         self.lift: np.ndarray | None = None
         self.tilt: np.ndarray | None = None
+        self.latest: tuple | None = None  # (offsets array, its largest value): which body starts last
 
 
 def track_of(action) -> TrajectoryTrack | None:
@@ -641,13 +642,14 @@ class RootStage:
         d, lifts, L = self._blend
         weights = np.empty(A)
         args = []
-        no_tilt = np.zeros((0, 4))
         for a, (h, st, track) in enumerate(calls):
             weights[a] = min(h.blend_weight(tick), 1.0)
-            L[a] = h.body_times(tick)
+            at = h.action_time
+            L[a] = at.times(tick)  # (blend_roots: which bodies have started it)
             args.append((*track.track.kernel_keys(), False, _root_jit.LOOP_CODES[track.loop], track.length,
-                         np.asarray(track.loop_step, dtype=np.float64), L[a], st.prev_L, st.prev, self.pos,
-                         self.heading, lifts[a], no_tilt, self._trig, d[a]))
+                         np.asarray(track.loop_step, dtype=np.float64), *_clock_args(at, tick), st.prev_L,
+                         st.prev, self.pos, self.heading, lifts[a], self.lift_state, _NO_TILT, _NO_TILT,
+                         self.fresh, self._trig, d[a]))
         blend = (weights, L, d, lifts, self.pos, self.heading, self.lift, self.lift_state, self._trig)
         return BlendJob(self, handles, [st for _, st, _ in calls], args, blend)
 
@@ -711,8 +713,7 @@ class RootStage:
         track = track_of(h.action)
         if st is None or track is None or st.key != (id(track), h.epoch) or st.prev_L is None:
             return None
-        L = h.body_times(tick)
-        if not (L >= 0.0).all():
+        if not _all_started(st, h.action_time, tick):
             return None
         from ..scene import fk
 
@@ -723,20 +724,21 @@ class RootStage:
         if track.rotates and self.tilt is None:
             self.tilt = _identity_quats(self.bodies)
             self.tilt_state = self.tilt.copy()
-        tilt = self.tilt if self.tilt is not None else np.zeros((0, 4))
+        tilt = self.tilt if self.tilt is not None else _NO_TILT
+        held = self.tilt_state if self.tilt is not None and self.tilt_state is not None else _NO_TILT
         if self._trig is None:
             self._trig = np.full((self.bodies, 3), np.nan)  # no heading's cosine known yet
+        # every body's action time, the held lift and tilt and the fresh flags are the kernel's
+        # work too (in the chunks, on the FK threads): little is left to the ticking thread
         return (st, (*track.track.kernel_keys(), track.rotates, _root_jit.LOOP_CODES[track.loop], track.length,
-                     np.asarray(track.loop_step, dtype=np.float64), np.ascontiguousarray(L),
-                     st.prev_L, st.prev, self.pos, self.heading, self.lift, tilt, self._trig, _NO_DELTAS))
+                     np.asarray(track.loop_step, dtype=np.float64), *_clock_args(h.action_time, tick),
+                     st.prev_L, st.prev, self.pos, self.heading, self.lift, self.lift_state, tilt, held,
+                     self.fresh, self._trig, _NO_DELTAS))
 
     def _finish_jit(self, st: _HandleRoot) -> None:
-        """What the kernel leaves to do once every chunk has run."""
+        """What the kernel leaves to do once every chunk has run (it has set the held lift and
+        tilt and cleared ``fresh`` itself)."""
         st.lift = st.tilt = None  # the bodies' own lift and tilt are this tick's
-        self.lift_state[:] = self.lift
-        if self.tilt is not None and self.tilt_state is not None:
-            self.tilt_state[:] = self.tilt
-        self.fresh[:] = False
         self._changed()
 
     def _handle_delta(self, h, st: _HandleRoot, L: np.ndarray, move: bool):
@@ -851,6 +853,34 @@ class RootJob:
 
 #: step_track's delta array when it moves the bodies itself
 _NO_DELTAS = np.zeros((0, 3))
+#: no tilt (step_track's tilt or held tilt), no per-body speed scales
+_NO_TILT = np.zeros((0, 4))
+_NO_SCALES = np.zeros(0)
+
+
+def _clock_args(at, tick: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """step_track's ``clock`` (3,), ``offsets`` (B,) and ``scales`` (B,) or (0,) of the action
+    clock ``at`` (:class:`~varteng.runtime.timing.ActionTime`) at ``tick``."""
+    scales = _NO_SCALES if at.scales is None else np.ascontiguousarray(at.scales, dtype=np.float64)
+    return np.array(at.clock(tick)), np.ascontiguousarray(at.offsets, dtype=np.float64), scales
+
+
+def _all_started(st: _HandleRoot, at, tick: int) -> bool:
+    """Whether every body's action time at ``tick`` is >= 0 (``(at.times(tick) >= 0).all()``)
+    without computing them all: the body that lags most (its offset the largest, kept per
+    offsets array in ``st``) decides, subtraction being monotonic; with per-body speeds that
+    suffices when it has started at the anchor (times only grow since), else every time is
+    computed."""
+    off = at.offsets
+    if st.latest is None or st.latest[0] is not off:
+        st.latest = (off, float(off.max()) if off.size else -math.inf)
+    base, anchor, elapsed = at.clock(tick)
+    latest = st.latest[1]
+    if at.scales is None:
+        return base - latest >= 0.0
+    if anchor - latest >= 0.0 and elapsed >= 0.0:
+        return True
+    return bool((at.times(tick) >= 0.0).all())
 
 
 def _identity_quats(n: int) -> np.ndarray:

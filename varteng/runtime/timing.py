@@ -57,6 +57,12 @@ class ActionTime:
         """Seconds of action time at a scale of 1 since the anchor (0 while paused)."""
         return 0.0 if self.paused else (tick - self.anchor_tick) / self.tick_rate * self.rate
 
+    def clock(self, tick: int) -> tuple[float, float, float]:
+        """(:meth:`base`, ``anchor``, the action time elapsed at a scale of 1 since the anchor) at
+        ``tick``, s: what a kernel needs to compute every body's :meth:`times` itself, as
+        ``base - offsets[b]`` (no scales) or ``(anchor - offsets[b]) + elapsed × scales[b]``."""
+        return self.base(tick), self.anchor, self._elapsed(tick)
+
     def body0(self, tick: int) -> float:
         """Body 0's action time (s) at ``tick``."""
         if self.scales is None:
