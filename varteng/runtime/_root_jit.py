@@ -295,17 +295,19 @@ def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, 
 
 @_fjit
 def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,  # noqa: C901 - a flat numba loop
-                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, found, runs,
-                  b0, b1):
+                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, found, where,
+                  runs, b0, b1):
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
     (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
     ``prev`` (B, F, 2, 2) holds the last points' x and z (read, then overwritten), ``change``
     (B, F) int8 gets +1 (came down), -1 (lifted) or 0, ``low_out`` (B, F) int8 0 (heel) or 1
     (toe); ``trig`` (B, 3) the heading's cosine cache (:func:`_trig`). The chunk's changes are
-    listed for :func:`chunk_changes`: ``found`` (B F,) int64 gets the flat indices ``b F + f``
-    of the feet that changed, from ``b0 F`` on, and ``runs`` (B, 2) int64 at row ``b0`` how many
-    and where the next chunk starts (``b1``). Scalars only in the loop
+    listed for :func:`chunk_changes`, from index ``b0 F`` on: ``found`` (B F,) int64 gets the
+    code ``b · 2³² + 2 f + lifted`` of each foot that changed and ``where`` (B F, 3) its lowest
+    sole point, and ``runs`` (B, 2) int64 at row ``b0`` how many and where the next chunk starts
+    (``b1``): the events are then made without reading the crowd's arrays again. Scalars only
+    in the loop
     (no views, no scratch); which of heel and toe is lower and whether the foot is down are
     selections of values computed both ways. ``world`` must be C-contiguous (the prefetch of
     the foot matrices :data:`PREFETCH` bodies ahead indexes it flat)."""
@@ -402,7 +404,11 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             ch = (1 if came else 0) - (1 if was & (not now) else 0)
             change[b, f] = ch
             if ch != 0:  # a few feet a tick
-                found[first + n_found] = numba.int64(b) * F + numba.int64(f)
+                at = first + n_found
+                found[at] = (numba.int64(b) << 32) | (2 * numba.int64(f) + (1 if ch < 0 else 0))
+                where[at, 0] = lx
+                where[at, 1] = ly
+                where[at, 2] = lz
                 n_found += 1
             low_out[b, f] = 1 if toe else 0
             down[b, f] = now
@@ -567,28 +573,27 @@ def _dof_centre(d, p, centre, has_evo, evo, out):
 
 
 @_jit
-def _grouped(change, lowest, found, n):
-    """The feet ``found[:n]`` (flat indices ``b F + f`` in increasing order) grouped per foot and
-    kind: (bodies, positions, starts) as :func:`foot_changes` returns them."""
-    F = change.shape[1]
+def _grouped(codes, where, n, F):
+    """The feet that changed, ``codes[:n]`` (``b · 2³² + g``, g = 2 f + lifted: no division to
+    take them apart; in increasing order) with their lowest sole points ``where[:n]``, grouped
+    per foot and kind: (bodies, positions, starts) as :func:`foot_changes` returns them."""
     starts = np.zeros(2 * F + 1, np.int64)
+    low = (1 << 32) - 1
     for i in range(n):
-        k = found[i]
-        starts[2 * (k % F) + (1 if change[k // F, k % F] > 0 else 2)] += 1
+        starts[(codes[i] & low) + 1] += 1
     for g in range(2 * F):
         starts[g + 1] += starts[g]
     bodies = np.empty(n, np.int64)
     positions = np.empty((n, 3))
     fill = starts[:2 * F].copy()
     for i in range(n):
-        k = found[i]
-        b, f = k // F, k % F
-        g = 2 * f + (0 if change[b, f] > 0 else 1)
+        c = codes[i]
+        g = c & low
         r = fill[g]
-        bodies[r] = b
-        positions[r, 0] = lowest[b, f, 0]
-        positions[r, 1] = lowest[b, f, 1]
-        positions[r, 2] = lowest[b, f, 2]
+        bodies[r] = c >> 32
+        positions[r, 0] = where[i, 0]
+        positions[r, 1] = where[i, 1]
+        positions[r, 2] = where[i, 2]
         fill[g] = r + 1
     return bodies, positions, starts
 
@@ -607,16 +612,25 @@ def foot_changes(change, lowest, found):
     for k in range(B * F):  # the few that changed, without a branch per foot
         found[n] = k
         n += flat[k] != 0
-    return _grouped(change, lowest, found, n)
+    where = np.empty((n, 3))
+    for i in range(n):
+        k = found[i]
+        b, f = k // F, k % F
+        found[i] = (b << 32) | (2 * f + (1 if flat[k] < 0 else 0))
+        where[i, 0] = lowest[b, f, 0]
+        where[i, 1] = lowest[b, f, 1]
+        where[i, 2] = lowest[b, f, 2]
+    return _grouped(found, where, n, F)
 
 
 @_jit
-def chunk_changes(change, lowest, found, runs):
+def chunk_changes(found, where, runs, F):
     """:func:`foot_changes` from the lists :func:`sole_contacts` made chunk by chunk (``found``
-    (B F,) and ``runs`` (B, 2), changed in place), without a pass over every foot: the chunks
-    are followed from body 0 (each row ``runs[b0]`` names the next chunk's first body), their
-    lists moved together in order. Every body must have been in a chunk of this tick."""
-    B, F = change.shape
+    (B F,), ``where`` (B F, 3) and ``runs`` (B, 2), changed in place), without a pass over every
+    foot: the chunks are followed from body 0 (each row ``runs[b0]`` names the next chunk's
+    first body), their lists moved together in order. Every body must have been in a chunk of
+    this tick."""
+    B = runs.shape[0]
     n = 0
     b = 0
     while b < B:
@@ -624,9 +638,12 @@ def chunk_changes(change, lowest, found, runs):
         at = b * F
         for i in range(m):  # n <= at: moving down in order overwrites only entries already moved
             found[n + i] = found[at + i]
+            where[n + i, 0] = where[at + i, 0]
+            where[n + i, 1] = where[at + i, 1]
+            where[n + i, 2] = where[at + i, 2]
         n += m
         nxt = runs[b, 1]
         if nxt <= b:
             raise ValueError("chunk_changes: the chunks' lists do not cover every body")
         b = nxt
-    return _grouped(change, lowest, found, n)
+    return _grouped(found, where, n, F)

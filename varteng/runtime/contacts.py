@@ -175,6 +175,7 @@ class FootContacts:
         self._trig = np.full((self.bodies, 3), np.nan)  # the kernel's cache of each heading's cosine and sine
         self._scratch: np.ndarray | None = None  # foot_changes' scratch
         self._runs: np.ndarray | None = None  # the kernel's per-chunk lists of changes (chunk_changes)
+        self._where: np.ndarray | None = None  # and their sole points
         self._has_prev = False
         self.tick = -1  # the tick of the last update
 
@@ -215,13 +216,14 @@ class FootContacts:
             self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
         if self._runs is None:
             self._runs = np.zeros((self.bodies, 2), dtype=np.int64)
+            self._where = np.zeros((self.change.size, 3))
         pos, heading, lift, tilt = roots
         return ContactJob(self, (
             w, self.feet.joints, self.feet.points, pos, heading, lift,
             np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
             self._prev_points, float(player.dt), self.floor, self.down_height, self.up_height, self.down_speed,
             self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest, self.change,
-            self.low, self._trig, self._scratch, self._runs))
+            self.low, self._trig, self._scratch, self._where, self._runs))
 
     def finished(self, player) -> None:
         """After a :class:`ContactJob` has run on every body: post the events (from the lists of
@@ -230,7 +232,7 @@ class FootContacts:
 
         self.tick = player.tick
         self._has_prev = True
-        self._post_grouped(player, _root_jit.chunk_changes(self.change, self.lowest, self._scratch, self._runs))
+        self._post_grouped(player, _root_jit.chunk_changes(self._scratch, self._where, self._runs, self.feet.count))
 
     def _post_grouped(self, player, grouped: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
         found, where, starts = grouped
