@@ -276,17 +276,20 @@ def _kernels(monkeypatch, jit: bool) -> None:
 
 def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene, monkeypatch):
     """The fused pass (root stage and contact update on each chunk of bodies right after its FK,
-    on two threads) gives the numpy stages' roots, contacts and foot events."""
+    on two threads) gives the numpy stages' roots, contacts and foot events, across loops and a
+    seek."""
     def crowd(jit):
         _kernels(monkeypatch, jit)
         n = 150
         rng = np.random.default_rng(8)
         p = varteng.Player(scene, rate=60, bodies=n, jit=None if jit else False)
         p.set_root(rng.uniform(-3, 3, (n, 3)) * [1, 0, 1], yaw=rng.uniform(-180, 180, n))
-        p.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n), speed=rng.uniform(0.8, 1.2, n))
+        h = p.play(varteng.walk_action(scene), offset=-rng.uniform(0, 1.1, n), speed=rng.uniform(0.8, 1.2, n))
         c = p.track_contacts()
         roots, downs, events = [], [], []
-        for _ in range(80):
+        for i in range(80):
+            if i == 45:  # a seek: one tick of the numpy stage, then the kernel again (its loop counts anew)
+                h.seek(0.7)
             p.step()
             roots.append(p.root.copy())
             downs.append(c.down.copy())
@@ -362,8 +365,9 @@ def test_the_root_kernel_takes_each_body_s_time_from_the_action_clock_bit_for_bi
             prev_L = np.zeros(B)
             clock = (np.array(at.clock(tick)), at.offsets, np.zeros(0) if scales is None else scales)
             _root_jit.step_track(*track.track.kernel_keys(), False, 1, track.length, track.loop_step, *clock,
-                                 prev_L, np.zeros((B, 3)), pos, heading, lift, lift_state, np.zeros((0, 4)),
-                                 np.zeros((0, 4)), fresh, np.full((B, 3), np.nan), np.zeros((0, 3)), 0, B)
+                                 prev_L, np.full(B, np.nan), np.zeros((B, 3)), pos, heading, lift, lift_state,
+                                 np.zeros((0, 4)), np.zeros((0, 4)), fresh, np.full((B, 3), np.nan), np.zeros((0, 3)),
+                                 0, B)
             if scales is None:
                 np.testing.assert_array_equal(prev_L, at.times(tick))
             else:  # one rounding fewer: at most an ulp of the larger term apart

@@ -179,10 +179,12 @@ def body_time(clock, offsets, scales, b):
 
 @_fjit
 def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, step3, clock, offsets, scales,
-               prev_L, prev, pos, heading, lift, lift_state, tilt, tilt_state, fresh, trig, d, b0, b1):
+               prev_L, prev_k, prev, pos, heading, lift, lift_state, tilt, tilt_state, fresh, trig, d, b0, b1):
     """Move bodies b0:b1 by one root channel at full weight from action times ``prev_L`` to
     this tick's (B,), each body's computed from the action clock (:func:`body_time`: ``clock``
-    (3,), ``offsets`` (B,), ``scales`` (B,) or (0,)) and written to ``prev_L``; ``prev`` (B, 3)
+    (3,), ``offsets`` (B,), ``scales`` (B,) or (0,)) and written to ``prev_L``, the loops it has
+    completed to ``prev_k`` (B,) (read back next tick instead of splitting ``prev_L`` again: a
+    division saved; NaN: not known, split it); ``prev`` (B, 3)
     the trajectory sample at ``prev_L`` (updated to the new time's), ``pos`` (B, 3),
     ``heading`` (B,), ``lift`` (B,), ``tilt`` (B, 4) updated in place, and what the stage holds
     once the channel has all of the root: ``lift_state`` (B,) ← the lift, ``tilt_state`` (B, 4)
@@ -198,7 +200,9 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
     held_tilt = tilt_state.shape[0] > 0 and not deltas
     for b in range(numba.uint64(b0), numba.uint64(b1)):  # unsigned: no negative-index wrap per access
         Lb = body_time(clock, offsets, scales, b)
-        ka, _ = _split(prev_L[b], T, loop)
+        ka = prev_k[b]
+        if ka != ka:  # NaN: the numpy stage moved prev_L last
+            ka, _ = _split(prev_L[b], T, loop)
         kb, tb = _split(Lb, T, loop)
         i, u = _segment(times, inv_dt, inv_step, tb)
         j = i + 1
@@ -249,6 +253,7 @@ def step_track(times, pos_keys, rot_keys, inv_dt, inv_step, rotates, loop, T, st
         prev[b, 1] = sz
         prev[b, 2] = sp
         prev_L[b] = Lb
+        prev_k[b] = kb
 
 
 @_fjit
@@ -395,21 +400,20 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             # slip += the motion while the foot stays down (numpy's ``slip += where(stay, moved, 0)``)
             slip[b, f, 0] += mx if stay else 0.0
             slip[b, f, 2] += mz if stay else 0.0
-            if came:  # a few feet a tick: a branch guessed right, and the other anchors left clean
-                anchor[b, f, 0] = lx
-                anchor[b, f, 1] = ly
-                anchor[b, f, 2] = lz
-                slip[b, f, 0] = 0.0
-                slip[b, f, 2] = 0.0
-            ch = (1 if came else 0) - (1 if was & (not now) else 0)
-            change[b, f] = ch
-            if ch != 0:  # a few feet a tick
+            change[b, f] = (1 if came else 0) - (1 if was & (not now) else 0)
+            if now != was:  # a few feet a tick (one branch for all that a change writes)
                 at = first + n_found
-                found[at] = (numba.int64(b) << 32) | (2 * numba.int64(f) + (1 if ch < 0 else 0))
+                found[at] = (numba.int64(b) << 32) | (2 * numba.int64(f) + (1 if was else 0))
                 where[at, 0] = lx
                 where[at, 1] = ly
                 where[at, 2] = lz
                 n_found += 1
+                if came:  # the other anchors left clean
+                    anchor[b, f, 0] = lx
+                    anchor[b, f, 1] = ly
+                    anchor[b, f, 2] = lz
+                    slip[b, f, 0] = 0.0
+                    slip[b, f, 2] = 0.0
             low_out[b, f] = 1 if toe else 0
             down[b, f] = now
             height[b, f] = hgt

@@ -477,12 +477,13 @@ JIT_MIN_BODIES = 64
 class _HandleRoot:
     """What the root stage keeps of one playing action between ticks."""
 
-    __slots__ = ("key", "track", "prev_L", "prev", "epoch", "lift", "tilt", "latest")
+    __slots__ = ("key", "track", "prev_L", "prev_k", "prev", "epoch", "lift", "tilt", "latest")
 
     def __init__(self) -> None:
         self.key: tuple | None = None
         self.track: TrajectoryTrack | None = None
         self.prev_L: np.ndarray | None = None
+        self.prev_k: np.ndarray | None = None  # the kernel's loops completed at prev_L (None: not known)
         self.prev: np.ndarray | None = None
         self.epoch = -1
         self.lift: np.ndarray | None = None
@@ -648,8 +649,8 @@ class RootStage:
             L[a] = at.times(tick)  # (blend_roots: which bodies have started it)
             args.append((*track.track.kernel_keys(), False, _root_jit.LOOP_CODES[track.loop], track.length,
                          np.asarray(track.loop_step, dtype=np.float64), *_clock_args(at, tick), st.prev_L,
-                         st.prev, self.pos, self.heading, lifts[a], self.lift_state, _NO_TILT, _NO_TILT,
-                         self.fresh, self._trig, d[a]))
+                         _loops_of(st), st.prev, self.pos, self.heading, lifts[a], self.lift_state, _NO_TILT,
+                         _NO_TILT, self.fresh, self._trig, d[a]))
         blend = (weights, L, d, lifts, self.pos, self.heading, self.lift, self.lift_state, self._trig)
         return BlendJob(self, handles, [st for _, st, _ in calls], args, blend)
 
@@ -732,8 +733,8 @@ class RootStage:
         # work too (in the chunks, on the FK threads): little is left to the ticking thread
         return (st, (*track.track.kernel_keys(), track.rotates, _root_jit.LOOP_CODES[track.loop], track.length,
                      np.asarray(track.loop_step, dtype=np.float64), *_clock_args(h.action_time, tick),
-                     st.prev_L, st.prev, self.pos, self.heading, self.lift, self.lift_state, tilt, held,
-                     self.fresh, self._trig, _NO_DELTAS))
+                     st.prev_L, _loops_of(st), st.prev, self.pos, self.heading, self.lift, self.lift_state, tilt,
+                     held, self.fresh, self._trig, _NO_DELTAS))
 
     def _finish_jit(self, st: _HandleRoot) -> None:
         """What the kernel leaves to do once every chunk has run (it has set the held lift and
@@ -757,12 +758,12 @@ class RootStage:
             cur, lift, tilt = track.sample(track.split_time(L)[1])
             if first and self.fresh.any():
                 self._absorb(track.motion(L))
-            st.prev_L, st.prev, st.lift, st.tilt = L.copy(), cur, lift, tilt
+            st.prev_L, st.prev, st.lift, st.tilt, st.prev_k = L.copy(), cur, lift, tilt, None
             return None, lift, tilt
         if not move:
             return None, st.lift, st.tilt
         d, cur, lift, tilt = track.delta(st.prev_L, L, st.prev)
-        st.prev_L, st.prev, st.lift, st.tilt = L.copy(), cur, lift, tilt
+        st.prev_L, st.prev, st.lift, st.tilt, st.prev_k = L.copy(), cur, lift, tilt, None
         return d, lift, tilt
 
     def _extract_delta(self, h, st: _HandleRoot, move: bool):
@@ -863,6 +864,15 @@ def _clock_args(at, tick: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     clock ``at`` (:class:`~varteng.runtime.timing.ActionTime`) at ``tick``."""
     scales = _NO_SCALES if at.scales is None else np.ascontiguousarray(at.scales, dtype=np.float64)
     return np.array(at.clock(tick)), np.ascontiguousarray(at.offsets, dtype=np.float64), scales
+
+
+def _loops_of(st: _HandleRoot) -> np.ndarray:
+    """step_track's ``prev_k``: the loops completed at ``st.prev_L`` as the kernel left them, or
+    NaN (not known: the kernel splits ``prev_L`` itself) after the numpy stage moved it."""
+    if st.prev_k is None:
+        assert st.prev_L is not None
+        st.prev_k = np.full(st.prev_L.shape, np.nan)
+    return st.prev_k
 
 
 def _all_started(st: _HandleRoot, at, tick: int) -> bool:
