@@ -204,7 +204,7 @@ def run(sec: Section) -> None:
     sec.add("dataset.inline.cpu", "  its CPU time a frame, all threads (2 free cores: up to 2000 / this fps)", "ms",
             value=cpu * 1e3, note="steadier than frames/s on a busy machine")
     _inline(sec, sec.runs(60, 24))
-    _pairs(sec, frames, shard, sec.runs(2, 1))
+    _pairs(sec, frames, shard, sec.runs(3, 1))
 
 
 def _pairs(sec: Section, frames: int, shard: int, repeats: int) -> None:
@@ -257,20 +257,22 @@ def _report(sec: Section, runs: dict, with_ray: bool) -> None:
     def ratio(a: list, b: list, i: int = 0) -> list[float]:
         return [y[i] / x[i] for x, y in zip(a, b, strict=True)]
 
+    one_core = ("local", 1, "core") in runs
     for n in (1, 2):
         s = "s" if n > 1 else ""
         local = runs["local", n, ""]
         where = " (free to use both cores)" if n == 1 else " (one core's share each)"
         rows(f"dataset.local.{n}", f"local processes, {n} worker{s}{where}", local, "workers'" if n > 1 else "worker's")
+        if n == 1 and one_core:
+            rows("dataset.local.1.core", "local processes, 1 worker on one core (llvmpipe in its own thread)",
+                 runs["local", 1, "core"], "worker's")
         if with_ray:
             rows(f"dataset.ray.{n}", f"Ray, {n} actor{s}, each run right after a local one", runs["ray", n, ""], None)
             fig(f"dataset.ray.{n}.overhead", f"  Ray overhead per frame vs local processes ({n} worker{s})", "%",
                 [(a[0] / b[0] - 1.0) * 100.0 for a, b in zip(local, runs["ray", n, ""], strict=True)],
                 target="<= 10")
-    if ("local", 1, "core") in runs:
+    if one_core:
         one, two = runs["local", 1, "core"], runs["local", 2, ""]
-        rows("dataset.local.1.core", "local processes, 1 worker on one core (llvmpipe in its own thread)", one,
-             "worker's")
         fig("dataset.local.speedup", "2 workers / 1 worker on one core: the same CPU share a worker", "x",
             ratio(one, two), target=">= 1.7", note="needs both cores free")
         fig("dataset.local.speedup.cpu", "  the same from CPU time a frame: 2 × one-core worker's / 2 workers'", "x",
