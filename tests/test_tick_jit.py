@@ -347,18 +347,55 @@ def test_fused_pass_times_its_stages(scene):
     np.testing.assert_allclose(p.local_world, scene.skeleton.forward(p.pose), rtol=0, atol=1e-6)
 
 
+def eased_walk(scene):
+    """The walk eased (one group of 16 channels with a sine ease term): a clip the kernel blends
+    whole-row with the ``E(u)`` row, as it does the walk without it."""
+    w = varteng.walk_action(scene)
+    w.set_interpolation("ease-in_ease-out")
+    return w
+
+
+def test_wide_and_narrow_clips_in_every_order(scene):
+    # the kernel blends a clip of one group covering many DOFs whole-row (the walk, eased or
+    # not) and every other clip channel by channel: mixed in every order of the blend (first,
+    # middle, last override action; additive after a wide or a narrow one), with bodies that
+    # have not started yet, equal to the numpy path
+    from varteng.runtime import _tick_jit
+
+    sk = scene.skeleton
+    D = sk.n_dofs
+    assert _tick_jit.is_wide(varteng.walk_action(scene).compile(sk).packed, D)
+    assert _tick_jit.is_wide(eased_walk(scene).compile(sk).packed, D)
+    for narrow in (arm_action(sk), bezier_action(sk), every_kind_action(sk, "repeat"),
+                   varteng.load_action(EXAMPLES / "wave.xml", scene)):
+        assert not _tick_jit.is_wide(narrow.compile(sk).packed, D)
+    mixes = [("walk", "arm", "eased"), ("arm", "walk"), ("wave", "bez", "walk", "arm"), ("eased", "every")]
+    for over in mixes:
+        for additive in ((), ("wave",), ("walk", "arm"), ("arm", "eased")):
+            pr = Pair(scene, rate=30, bodies=5)
+            for i, name in enumerate(over + additive):
+                for p in (pr.fast, pr.ref):
+                    act = {"walk": varteng.walk_action(scene), "eased": eased_walk(scene), "arm": arm_action(sk),
+                           "bez": bezier_action(sk), "every": every_kind_action(sk, "repeat"),
+                           "wave": varteng.load_action(EXAMPLES / "wave.xml", scene)}[name]
+                    p.play(act, weight=(0.45, 0.7, 1.0, 0.3)[i % 4], layer="additive" if i >= len(over) else "override",
+                           offset=np.array([0.0, -0.4, 0.2, -1.1, 0.5]) * (i % 3))
+            pr.step(12)
+            assert pr.fast.jit_ticks == 12
+
+
 def _pool(scene):
     sk = scene.skeleton
     wave = varteng.load_action(EXAMPLES / "wave.xml", scene)  # several groups, TCB, a delay, once
     return [varteng.walk_action(scene), every_kind_action(sk, "ping-pong"), bezier_action(sk), arm_action(sk),
-            wave, every_kind_action(sk, "once")]
+            wave, every_kind_action(sk, "once"), eased_walk(scene)]
 
 
 MASKS = [None, ["R_armJoint", "R_forearmJoint"], {"R_armJoint": 0.5, "headJoint.FLEX": 1.0, "L_thighJoint": 2.0},
          {"chestJoint": 0.0}]
 
 _action = st.fixed_dictionaries({
-    "clip": st.integers(0, 5),
+    "clip": st.integers(0, 6),
     "weight": st.sampled_from([0.0, 0.3, 0.5, 1.0, 1.4]),
     "priority": st.integers(0, 3),
     "layer": st.sampled_from(["override", "override", "additive"]),

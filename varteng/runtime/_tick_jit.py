@@ -20,20 +20,25 @@ and its column weights ``wcol`` (A, n_dofs): for an override action ``min(weight
 1)``, for an additive one ``weight × fade × mask``, zero outside the clip's columns
 (:func:`column_weights`).
 
-The kernel, per block of :data:`NB` bodies: for every action the block's times inside the
-action (loop mode, then each group's time control), each group's segment by a branch-free
-binary search run one step at a time over the block and its basis ``[1, u, u², u³, E(u)]``
-(``E(u)`` only for a group with a sine ease term), every loop over the block's bodies so that
-it vectorises; then per body, per action, each group's channels in one contiguous loop over
-its coefficients, scattered into the body's row of the block (a one-group clip: one loop over
-the whole row, its table spread to the pose columns in the :class:`Mix`, without the ``E(u)``
-row when it has no ease term; every cubic by Horner's rule; Bézier segments solved after them), and the block's rows
-blended in loops over the whole block into ``acc``/``rem`` (what the override actions took,
-what is left). The last override action's loop also settles the state, animated pose and pose
-(the only one needs no ``acc``/``rem`` at all), the last additive action's loop clamps and
-writes the pose: each is written once. When every weight is 0 or 1 and no action is additive,
-the animated pose equals the state and is not kept apart (a walking crowd's memory). Bodies are
-independent: a large crowd is cut into chunks run on the FK threads
+The kernel, per block of :data:`NB` bodies: for every action the block's times inside the action
+(loop mode, then each group's time control), each group's segment by a branch-free binary search
+run one step at a time over the block and its basis ``[1, u, u², u³, E(u)]`` (``E(u)`` only for
+a group with a sine ease term), in loops over the block's bodies (those of arithmetic vectorise;
+the search's loads of segment starts stay scalar, LLVM emits no gathers here, but the steps of
+different bodies overlap). Then per action, by its kind (:func:`is_wide`): a *wide* clip (one
+group over more than a quarter of the pose columns, no Bézier segment: the walk) gets its values
+per body in one contiguous loop over the pose row (its table spread to the pose columns in the
+:class:`Mix`, without the ``E(u)`` row when it has no ease term) and is blended in loops over
+the whole block into ``acc``/``rem`` (what the override actions took, what is left); a *narrow*
+clip (a masked wave of a few DOFs, any clip of several groups) is valued and blended channel by
+channel over the block's bodies, touching only its columns (its cost goes with the channels it
+has, not with the pose's width). Every cubic is evaluated by Horner's rule in one order of
+operations (a clip's values do not depend on its grouping or kind). The last override action's
+loop also settles the state, animated pose and pose (the only one needs no ``acc``/``rem`` at
+all); a wide last additive action's loop clamps and writes the pose, after a narrow one the
+additive columns are clamped and written: each is written once. When every weight is 0 or 1 and
+no action is additive, the animated pose equals the state and is not kept apart (a walking
+crowd's memory). Bodies are independent: a large crowd is cut into chunks run on the FK threads
 (:func:`varteng.scene.fk.run_chunked`) without the GIL.
 
 ``VARTENG_NO_JIT=1`` (or numba missing) turns this path off with the FK kernel
@@ -84,11 +89,15 @@ class Mix:
     ``eased`` (G,) bool: whether a group has a segment with a sine ease term (its ``E(u)``
     coefficients are not all zero); the kernel computes ``E(u)`` only for those.
 
-    ``wide`` is the kernel's working form of a one-group clip (the walk): its table (S, 5, Cg)
-    spread to (S, 5, D), zero outside its columns ((S, 4, D) without the ``E(u)`` row when the
-    group has no ease term), so that its values for a body are one
-    contiguous loop over the pose row (the scatter of a group's channels costs about twice as
-    much). It lives as long as this mix (the set of clips playing), not in the clip."""
+    ``wide`` is the kernel's working form of a clip of one group that covers more than a
+    quarter of the pose columns and has no Bézier segment (:func:`is_wide`; the walk): its table
+    (S, 5, Cg) spread to (S, 5, D), zero outside its columns ((S, 4, D) without the ``E(u)`` row
+    when the group has no ease term), so that its values for a body are one contiguous loop
+    over the pose row, and its blend loops run over the whole block. Every other clip is
+    *narrow* (``wofs[a]`` -1): its values and its blend run channel by channel over the
+    block's bodies, touching only its columns. ``wide`` lives as long as this mix (the set of
+    clips playing), not in the clip. ``add_cols``: the pose columns of the additive actions (the
+    columns a narrow last additive action clamps and writes to the pose)."""
 
     clips: tuple
     n_over: int
@@ -100,6 +109,15 @@ class Mix:
     reference: np.ndarray
     packed: Packed
     eased: np.ndarray
+    add_cols: np.ndarray
+
+
+def is_wide(packed: Packed, D: int) -> bool:
+    """Whether the kernel blends a clip whole-row (:class:`Mix`): one group covering more than a
+    quarter of the ``D`` pose columns, without Bézier segments. A narrow clip (a masked wave of
+    a few DOFs, a clip of several groups) costs per channel it has; a wide one per pose column,
+    in loops over the whole row that vectorise (about four columns for the cost of one channel)."""
+    return packed.delay.size == 1 and 4 * packed.cols.size > D and packed.boff[-1] == 0
 
 
 def _offsets(sizes) -> np.ndarray:
@@ -122,7 +140,7 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
     at = 0
     for a, (c, p) in enumerate(zip(clips, pks, strict=True)):
         reference[a, c.dofs] = c.reference
-        if p.delay.size == 1:
+        if is_wide(p, D):
             S = int(p.soff[1])
             nb = 5 if eased[gofs[a]] else 4  # (no E(u) row when its coefficients are all zero)
             w = np.zeros((S, nb, D))
@@ -130,11 +148,12 @@ def mix(clips: tuple, n_over: int, D: int) -> Mix:
             wofs[a] = at
             wide.append(w.ravel())
             at += w.size
+    add_cols = np.unique(np.concatenate([c.dofs for c in clips[n_over:]] + [np.zeros(0, np.int64)]))
     return Mix(clips, n_over, gofs, wofs,
                np.ascontiguousarray(np.concatenate(wide) if wide else np.zeros(0)),
                np.array([c.length for c in clips], dtype=np.float64),
                np.array([LOOP_CODES[c.loop] for c in clips], dtype=np.int64), reference, Packed.concatenate(pks),
-               np.array(eased, dtype=np.bool_))
+               np.array(eased, dtype=np.bool_), add_cols.astype(np.int64))
 
 
 def column_weights(clip, weight: float, mask: np.ndarray | None, additive: bool, out: np.ndarray) -> None:
@@ -166,7 +185,7 @@ def blend(mx: Mix, base: np.ndarray, off_row: np.ndarray, offsets: np.ndarray, w
         raise ValueError("split=False: anim must be the state array itself")
     _blend(mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, pk.soff, pk.start, pk.t0, pk.inv_dt,
            pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, mx.eased, pk.boff, pk.bez,
-           base, off_row, offsets, wcol, state, anim, pose, b0, b1, split)
+           mx.add_cols, base, off_row, offsets, wcol, state, anim, pose, b0, b1, split)
 
 
 @exact
@@ -207,8 +226,8 @@ def _times(a, c0, n, gofs, length, mode, soff, start, t0, inv_dt, delay, factor,
            offsets, tau, tg, LO, LIVE, SEG, UU, EE):
     """The block's times inside action ``a``, its groups' segments and bases (SEG, UU, EE rows;
     ``E(u)`` only for a group with an ease term: the others' values never read it). Every loop
-    runs over the block's bodies (the segment search one step at a time for all of them), so
-    that each vectorises."""
+    runs over the block's bodies (the segment search one step at a time for all of them: 2.5×
+    faster than a search per body, measured on the walk and the wave)."""
     T = length[a]
     md = mode[a]
     r = off_row[a]
@@ -286,47 +305,85 @@ def _values_cubic(w0, g, i, wide, SEG, UU, val, D):
 
 
 @_part
-def _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, val):
-    """Group ``g``'s channels for body ``i`` of the block (one contiguous loop over them),
-    scattered to their pose columns of ``val`` (D,)."""
-    cb = coff[g]
-    Cg = coff[g + 1] - cb
-    u = UU[g, i]
-    e = EE[g, i] if eased[g] else 0.0  # (EE is not computed for a group without an ease term)
-    k0 = toff[g] + SEG[g, i] * 5 * Cg
-    # slices first: an index computed in the loop would be checked for wrap-around per element
-    # (and the loop would not vectorise); a range index is known non-negative
-    t_0 = table[k0:k0 + Cg]
-    t_1 = table[k0 + Cg:k0 + 2 * Cg]
-    t_2 = table[k0 + 2 * Cg:k0 + 3 * Cg]
-    t_3 = table[k0 + 3 * Cg:k0 + 4 * Cg]
-    t_4 = table[k0 + 4 * Cg:k0 + 5 * Cg]
-    cc = cols[cb:cb + Cg]
-    for c in range(Cg):
-        val[cc[c]] = t_0[c] + u * (t_1[c] + u * (t_2[c] + u * t_3[c])) + e * t_4[c]
+def _narrow(a, n, add, g0, g1, toff, table, coff, cols, eased, boff, bez, SEG, UU, EE, LIVE, wcol, reference,
+            ACC, REM, ab, D):
+    """A narrow action ``a`` (groups ``g0:g1``), channel by channel over the block's bodies: each
+    channel's value (the polynomial of its group's segment, by Horner's rule in the order of
+    the wide path's; a Bézier segment solved instead) blended into its column of the block's
+    rows at once: an override action takes ``min(w, what is left)`` into ``ACC``/``REM``, an
+    additive one (``add``) adds ``w (v − reference)`` to the animated pose ``ab``. ``w`` is the
+    column's weight (0 for a body not started); a channel of weight 0 is skipped."""
+    for g in range(g0, g1):
+        cb = coff[g]
+        Cg = coff[g + 1] - cb
+        tb = toff[g]
+        st = 5 * Cg
+        ez = eased[g]
+        z0 = boff[g]
+        bz = boff[g + 1] > z0
+        for c in range(Cg):
+            col = cols[cb + c]
+            w = wcol[a, col]
+            if w == 0.0:
+                continue
+            ref = reference[a, col]
+            for i in range(n):
+                seg = SEG[g, i]
+                u = UU[g, i]
+                e = EE[g, i] if ez else 0.0  # (EE is not computed for a group without an ease term)
+                k = tb + seg * st + c
+                v = table[k] + u * (table[k + Cg] + u * (table[k + 2 * Cg] + u * table[k + 3 * Cg])) \
+                    + e * table[k + 4 * Cg]
+                if bz:
+                    z = z0 + seg * 4 * Cg + c
+                    x1 = bez[z]
+                    if x1 == x1:  # not NaN: this segment of the channel is Bézier
+                        c0 = table[k]
+                        v = bezier_value(u, c0, c0 + table[k + Cg], x1, bez[z + Cg], bez[z + 2 * Cg], bez[z + 3 * Cg])
+                wi = w if LIVE[a, i] else 0.0
+                q = i * D + col
+                if add:
+                    ab[q] = ab[q] + (v - ref) * wi if wi != 0.0 else ab[q]
+                else:
+                    r = REM[q]
+                    take = wi if wi < r else r
+                    ACC[q] = ACC[q] + take * v if wi > 0.0 else ACC[q]
+                    REM[q] = r - take if wi > 0.0 else r
 
 
 @_part
-def _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, val):
-    """The Bézier segments of groups ``g0:g1`` replace their channels' values (a group with any
-    keeps inner control points (S, 4, Cg) for all its channels, NaN rows where a segment is not
-    Bézier)."""
-    for g in range(g0, g1):
-        if boff[g + 1] == boff[g]:
-            continue
-        cb = coff[g]
-        Cg = coff[g + 1] - cb
-        seg = SEG[g, i]
-        u = UU[g, i]
-        z0 = boff[g] + seg * 4 * Cg
-        for c in range(Cg):
-            x1 = bez[z0 + c]
-            if x1 != x1:  # NaN: this segment of the channel is not Bézier
-                continue
-            k = toff[g] + seg * 5 * Cg + c
-            c0 = table[k]
-            val[cols[cb + c]] = bezier_value(u, c0, c0 + table[k + Cg], x1, bez[z0 + Cg + c],
-                                             bez[z0 + 2 * Cg + c], bez[z0 + 3 * Cg + c])
+def _settle(sb, ab, pb, acc, rem, m, split, to_pose):
+    """After a narrow last override action: what the override actions took (``acc``) plus what
+    is left (``rem``) of the state, clamped, into the animated pose, the state (where nothing
+    is left; every DOF when not ``split``) and, ``to_pose``, the pose (as :func:`_last`)."""
+    if not split:
+        for k in range(m):
+            x = unit_clip(acc[k] + rem[k] * sb[k])
+            sb[k] = x
+            pb[k] = x
+    else:
+        for k in range(m):
+            r = rem[k]
+            s = sb[k]
+            x = unit_clip(acc[k] + r * s)
+            sb[k] = x if r <= 0.0 else s
+            ab[k] = x
+            if to_pose:
+                pb[k] = x
+
+
+@_part
+def _clamp_cols(ab, pb, add_cols, n, D):
+    """After a narrow last additive action: the animated pose clamped to [0, 1] and written to
+    the pose in the additive actions' columns (every other column holds the override stage's
+    value, in [0, 1] and written to the pose already)."""
+    for j in range(add_cols.size):
+        col = add_cols[j]
+        for i in range(n):
+            q = i * D + col
+            x = unit_clip(ab[q])
+            ab[q] = x
+            pb[q] = x
 
 
 @_part
@@ -436,7 +493,7 @@ def _add(ab, pb, val, rb, wb, m, last):
 
 @_jit_fma
 def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols, delay,  # noqa: C901
-           factor, timed, eased, boff, bez, base, off_row, offsets, wcol, state, anim, pose, b0, b1, split):
+           factor, timed, eased, boff, bez, add_cols, base, off_row, offsets, wcol, state, anim, pose, b0, b1, split):
     A = gofs.shape[0] - 1
     G = gofs[A]
     D = state.shape[1]
@@ -447,22 +504,28 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
     SEG = np.empty((max(G, 1), NB), np.int64)
     UU = np.empty((max(G, 1), NB))
     EE = np.empty((max(G, 1), NB))
-    # the block's rows (NB · D, body-major): values of one action, what the override actions took
-    # and what is left; every blend loop runs over a whole block (one long loop, not one per body).
-    # A column outside an action's channels keeps a value of another action, taken with weight 0
+    # the block's rows (NB · D, body-major): values of one wide action, what the override actions
+    # took and what is left; every blend loop of a wide action runs over a whole block (one long
+    # loop, not one per body). A column outside a wide action's channels keeps a value of
+    # another action, taken with weight 0
     VAL = np.zeros(NB * D)
     ACC = np.empty(NB * D)
     REM = np.empty(NB * D)
-    # per action its column weights (and an additive one's reference) repeated for every body
+    # per wide action its column weights (and an additive one's reference) repeated for every body
     WB = np.empty((max(A, 1), NB * D))
     RB = np.empty((max(A - n_over, 1), NB * D))
     ZERO = np.zeros(NB * D)
     for a in range(A):
+        if wofs[a] < 0:
+            continue
         for i in range(NB):
             for d in range(D):
                 WB[a, i * D + d] = wcol[a, d]
                 if a >= n_over:
                     RB[a - n_over, i * D + d] = reference[a, d]
+    # the override stage writes the pose unless the last action is a wide additive one (whose
+    # loop clamps and writes every column); after a narrow one only its columns are clamped
+    to_pose = A == n_over or wofs[A - 1] < 0
     for c0 in range(b0, b1, NB):
         n = min(NB, b1 - c0)
         m = n * D
@@ -472,39 +535,46 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
         sb = state[c0:c0 + n].ravel()
         ab = anim[c0:c0 + n].ravel()
         pb = pose[c0:c0 + n].ravel()
-        to_pose = A == n_over  # no additive action: the pose is written with the state
         if n_over == 0 and split:  # additive actions only: they add to the state
             for k in range(m):
                 ab[k] = sb[k]
+                if to_pose:
+                    pb[k] = sb[k]
         elif A == 0:  # no action at all: the pose is the state
             for k in range(m):
                 pb[k] = sb[k]
         for a in range(A):
-            # the action's values for every body of the block (the parts are called here, not
-            # through a function that calls them: nested inlining kept reference counting of
-            # the rows in the loop)
-            allive = True
-            w0 = wofs[a]
             g0 = gofs[a]
             g1 = gofs[a + 1]
-            bz = boff[g1] > boff[g0]
-            if w0 >= 0 and not eased[g0] and not bz:  # (the kind of clip chosen once, not per body)
+            w0 = wofs[a]
+            if w0 < 0:
+                # a narrow action: channel by channel, only its columns (the parts are called
+                # here, not through a function that calls them: nested inlining kept reference
+                # counting of the rows in the loop)
+                if a < n_over:
+                    if a == 0:  # nothing taken yet, everything left
+                        for k in range(m):
+                            ACC[k] = 0.0
+                            REM[k] = 1.0
+                    _narrow(a, n, False, g0, g1, toff, table, coff, cols, eased, boff, bez, SEG, UU, EE, LIVE, wcol,
+                            reference, ACC, REM, ab, D)
+                    if a == n_over - 1:
+                        _settle(sb, ab, pb, ACC, REM, m, split, to_pose)
+                else:
+                    _narrow(a, n, True, g0, g1, toff, table, coff, cols, eased, boff, bez, SEG, UU, EE, LIVE, wcol,
+                            reference, ACC, REM, ab, D)
+                    if a == A - 1:
+                        _clamp_cols(ab, pb, add_cols, n, D)
+                continue
+            # a wide action's values for every body of the block
+            allive = True
+            if eased[g0]:  # (the kind of clip chosen once, not per body)
                 for i in range(n):
-                    _values_cubic(w0, g0, i, wide, SEG, UU, VAL[i * D:(i + 1) * D], D)
+                    _values_wide(w0, g0, i, wide, SEG, UU, EE, VAL[i * D:(i + 1) * D], D)
                     allive = allive and LIVE[a, i]
             else:
                 for i in range(n):
-                    vrow = VAL[i * D:(i + 1) * D]
-                    if w0 >= 0:
-                        if eased[g0]:
-                            _values_wide(w0, g0, i, wide, SEG, UU, EE, vrow, D)
-                        else:
-                            _values_cubic(w0, g0, i, wide, SEG, UU, vrow, D)
-                    else:
-                        for g in range(g0, g1):
-                            _values_group(g, i, toff, table, coff, cols, eased, SEG, UU, EE, vrow)
-                    if bz:
-                        _values_bezier(g0, g1, i, toff, table, coff, cols, boff, bez, SEG, UU, vrow)
+                    _values_cubic(w0, g0, i, wide, SEG, UU, VAL[i * D:(i + 1) * D], D)
                     allive = allive and LIVE[a, i]
             if a < n_over:
                 # override actions, in priority order: each takes its weight of what is left;
