@@ -291,7 +291,9 @@ class Renderer:
         self._floor_seen: tuple | None = None
         self._floor_centre: np.ndarray | None = None
         self._floor_u: tuple | None = None  # (root centres' bytes, the floor's uniform) last computed
-        self._cache_target: tuple | None = None  # (framebuffer, viewport, whether the layer fits it)
+        # the last two targets (a host drawing into two framebuffers in turn, as the editor and
+        # Offscreen.stream do): [framebuffer, viewport, whether the layer fits it, a copy checked]
+        self._cache_targets: list[list] = []
         self._centres_key = b""
         self.set_placement(grid_placement(1))
         self._body_variant((self._rigid, False))  # the usual variant now: the first frame compiles nothing
@@ -401,6 +403,7 @@ class Renderer:
         self._objs = []
         self._inst = []
         self._floor_layer = self._floor_layer_rb = self._floor_layer_depth = None
+        self._cache_targets = []
 
     def pick(self, x: float, y: float, size: tuple[int, int]) -> int | None:
         """The joint of body 0 under pixel (``x``, ``y``) (from the top-left corner) of the last
@@ -812,18 +815,17 @@ class Renderer:
         # colour and depth (the layer's is all at the far plane) in one blit: llvmpipe copies both
         # on this thread, cheaper than its clear of the depth tiles on the rasteriser threads
         # (1 body: ~2 % of the frame, interleaved per-frame timings, 2026-12-15)
-        target = self._cache_target
-        checked = target is not None and target[3]
-        if not checked:
+        target = self._cache_targets[-1]  # this framebuffer's (_cacheable)
+        if not target[3]:
             _ = self.ctx.error  # forget an earlier error: the next one is the copy's
         self.ctx.copy_framebuffer(fbo, self._floor_layer)
-        if not checked:  # the first copy into this target
+        if not target[3]:  # the first copy into this target
+            target[3] = True
             if self.ctx.error != "GL_NO_ERROR":  # a depth buffer the blit cannot copy into: no layer
-                self._cache_target = (fbo, vp_rect, False, True)
+                target[2] = False
                 self._floor_seen = None
                 self._draw_floor(fbo, vp_rect, u, clear)
                 return False
-            self._cache_target = (fbo, vp_rect, True, True)
         return True
 
     def _cacheable(self, fbo, vp_rect) -> bool:
@@ -831,16 +833,18 @@ class Renderer:
         RGBA8 framebuffer with no depth buffer or a single-sampled one of moderngl's (24-bit) depth
         format, the layer's (asked once per framebuffer and viewport; the first copy checks that
         the driver took the depth buffer)."""
-        if self._cache_target is not None and self._cache_target[0] is fbo and self._cache_target[1] == vp_rect:
-            return self._cache_target[2]
+        for i, t in enumerate(self._cache_targets):
+            if t[0] is fbo and t[1] == vp_rect:
+                if i != len(self._cache_targets) - 1:
+                    self._cache_targets.append(self._cache_targets.pop(i))  # the latest last
+                return t[2]
         atts = fbo.color_attachments or ()
         depth = fbo.depth_attachment
         ok = (vp_rect[:2] == (0, 0) and tuple(fbo.size) == tuple(vp_rect[2:]) and not fbo.samples
               and len(atts) == 1 and getattr(atts[0], "components", 0) == 4 and getattr(atts[0], "dtype", "") == "f1"
               and (depth is None or (getattr(depth, "depth", False) and not getattr(depth, "samples", 1)
                                      and tuple(depth.size) == tuple(fbo.size))))
-        # (framebuffer, viewport, cacheable, a copy into it was checked)
-        self._cache_target = (fbo, vp_rect, ok, False)
+        self._cache_targets = [*self._cache_targets[-1:], [fbo, vp_rect, ok, False]]
         return ok
 
     def _layer(self, size) -> moderngl.Framebuffer:
