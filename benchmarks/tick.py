@@ -259,19 +259,32 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
         fk.set_threads(n)
         for _ in range(5):
             p.tick_once()
-    got: dict[int, list[tuple[float, float, float]]] = {1: [], 2: []}
-    for _ in range(sec.runs(60, 8)):
+    got: dict[int, list[tuple[float, float, float, float]]] = {1: [], 2: []}
+    # Each round ticks once on one thread, then once on two: the two ticks of a round see the
+    # same moment of the machine, and the pool's worker has slept for a tick before it is woken,
+    # as between the ticks of a 60 Hz loop. 200 rounds (60 until 2026-12-15): a round's ratio
+    # spreads widely (another process taking the second core for a moment ruins it), and the
+    # median of 60 moved by ±0.1-0.2 between runs of one code (a bootstrap of one run's 200
+    # rounds at load 3.6-5: standard deviation of the median 0.09 with 60 rounds, 0.05 with
+    # 200). The figure is still the median of the per-round ratios; the time is ~3 s.
+    for _ in range(sec.runs(200, 8)):
         for n in (1, 2):
             fk.set_threads(n)
             got[n].append(_threaded_tick(fk, p))
-    one = np.array(got[1])  # per round: wall, CPU of every thread, CPU inside the chunks
+    one = np.array(got[1])  # per round: wall, CPU of every thread, CPU inside the chunks, worker's delay
     two = np.array(got[2])
     sec.add("tick.10000.total.2threads", "tick, 10,000 humanoids walking: total on two threads", "ms",
             summarise(two[:, 0]), 1e3)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    speedup = one[:, 0] / two[:, 0]
+    q1, q3 = np.percentile(speedup, [25, 75])
+    woke = two[np.isfinite(two[:, 3]), 3]
+    delay = float(np.median(woke)) * 1e3 if woke.size else float("nan")
     sec.add("tick.threads_speedup", "  speed-up of the second thread (one-thread tick ÷ two-thread tick)", "×",
-            summarise(one[:, 0] / two[:, 0]), target=">= 1.6",
-            note=f"wall time, rounds alternating one and two threads; needs the second core free; "
+            summarise(speedup), target=">= 1.6",
+            note=f"wall time, median of {len(speedup)} rounds each ticking once on one thread, then once on two "
+                 f"(quartiles {q1:.2f}–{q3:.2f}); the worker's first chunk starts "
+                 f"{delay:.2f} ms after the call (waking it); needs the second core free; "
                  f"{os.cpu_count()} cores, load average {load:.1f} (default threads: {threads})")
     # the same from CPU times, which the machine's load moves far less: the one-thread tick's CPU
     # over what the two-thread tick would take with a core per thread, its serial part (outside
@@ -297,9 +310,10 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
             note="adds each body's root transform and the world matrices composed with it (Player.world)")
 
 
-def _threaded_tick(fk, p) -> tuple[float, float, float]:
+def _threaded_tick(fk, p) -> tuple[float, float, float, float]:
     """One tick of ``p``: (wall s, CPU s of all the FK threads and the calling one, CPU s spent inside
-    the chunks of the fused pass on all of them). The chunks are timed by wrapping
+    the chunks of the fused pass on all of them, s from the chunked call to the first chunk a pool
+    thread starts (NaN: none)). The chunks are timed by wrapping
     :func:`varteng.scene.fk.run_chunked`'s chunk function for this call (each thread's
     ``time.thread_time``); the pool's threads' CPU clocks are read around the tick."""
     import threading
@@ -308,10 +322,16 @@ def _threaded_tick(fk, p) -> tuple[float, float, float]:
     clocks = [clock_of(t.ident) for t in threading.enumerate()
               if clock_of is not None and t.name.startswith("varteng-fk") and t.ident is not None]
     inside: list[float] = []
+    woke: list[float] = []
     run = fk.run_chunked
+    caller = threading.get_ident()
 
     def timed(B, fn):
+        t_call = time.perf_counter()
+
         def chunk(b0, b1):
+            if threading.get_ident() != caller:
+                woke.append(time.perf_counter() - t_call)
             c = time.thread_time()
             fn(b0, b1)
             inside.append(time.thread_time() - c)  # list.append is atomic under the GIL
@@ -327,7 +347,7 @@ def _threaded_tick(fk, p) -> tuple[float, float, float]:
         cpu = time.thread_time() - c0 + sum(time.clock_gettime(c) - k for c, k in zip(clocks, k0, strict=True))
     finally:
         fk.run_chunked = run
-    return wall, cpu, sum(inside)
+    return wall, cpu, sum(inside), min(woke) if woke else float("nan")
 
 
 def _crowd_memory(varteng, scene, n: int, root_motion: str) -> int:

@@ -606,13 +606,18 @@ class Batch:
     """A player's tick through the kernel: orders its actions (override by priority, then the
     order of starts; additive after them in the order of starts), keeps the :class:`Mix` and the
     stacked offsets while the clips and offsets stay the same, and runs :func:`blend` chunk by
-    chunk on the FK threads, each chunk's FK right after it when ``fk_chunk`` is given."""
+    chunk on the FK threads, each chunk's FK right after it when ``fk_chunk`` is given. The
+    column weights, their offsets rows and whether the animated pose splits from the state are
+    kept too while the mix, weights and masks stay the same (a walk at full weight computes them
+    once): the tick's serial part is what a second thread cannot share."""
 
     def __init__(self, n_dofs: int):
         self.D = n_dofs
         self._mix: Mix | None = None
         self._offs: tuple = ()
         self._offsets = np.zeros((1, 1))
+        self._wkey: tuple | None = None
+        self._weights: tuple = ()  # (off_row, wcol, split) for _wkey
 
     def _mix_for(self, clips: tuple, n_over: int) -> Mix:
         mx = self._mix
@@ -632,6 +637,27 @@ class Batch:
                 self._offsets = np.ascontiguousarray(np.stack(offs)) if offs else np.zeros((1, 1))
         return self._offsets
 
+    def _column_weights(self, order: list, n_over: int) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(off_row (A,), wcol (A, D), split) of the ordered tracks (:func:`blend`'s arguments)."""
+        A = len(order)
+        off_row = np.full(A, -1, dtype=np.int64)
+        wcol = np.empty((A, self.D))
+        r = 0
+        for a, t in enumerate(order):
+            if t.offsets is not None:
+                off_row[a] = r
+                r += 1
+            mask = None
+            if t.mask is not None:  # the clip's column order → pose columns
+                mask = np.zeros(self.D)
+                mask[t.clip.dofs] = t.mask
+            column_weights(t.clip, t.weight, mask, t.layer == "additive", wcol[a])
+        # the animated pose is the state unless some DOF is shared out (a weight strictly
+        # between 0 and 1: what is left comes from the state, which keeps its old value) or an
+        # additive action adds to it (state values are always in [0, 1])
+        split = A > n_over or not bool(((wcol == 0.0) | (wcol == 1.0)).all())
+        return off_row, wcol, split
+
     def run(self, tracks: list, state: np.ndarray, pose: np.ndarray, anim: Callable[[], np.ndarray],
             fk_chunk=None) -> tuple[float | None, bool]:
         """Blend ``tracks`` (:class:`varteng.runtime.stages.Track`, keyframe clips) into
@@ -646,27 +672,18 @@ class Batch:
         live = [t for t in tracks if t.weight > 0.0]
         over = sorted((t for t in live if t.layer != "additive"), key=lambda t: (-t.priority, t.order))
         order = over + [t for t in live if t.layer == "additive"]
-        A = len(order)
         mx = self._mix_for(tuple(t.clip for t in order), len(over))
         offsets = self._rows([t.offsets for t in order if t.offsets is not None])
-        off_row = np.full(A, -1, dtype=np.int64)
-        base = np.empty(A)
-        wcol = np.empty((A, self.D))
-        r = 0
-        for a, t in enumerate(order):
-            base[a] = t.base
-            if t.offsets is not None:
-                off_row[a] = r
-                r += 1
-            mask = None
-            if t.mask is not None:  # the clip's column order → pose columns
-                mask = np.zeros(self.D)
-                mask[t.clip.dofs] = t.mask
-            column_weights(t.clip, t.weight, mask, t.layer == "additive", wcol[a])
-        # the animated pose is the state unless some DOF is shared out (a weight strictly
-        # between 0 and 1: what is left comes from the state, which keeps its old value) or an
-        # additive action adds to it (state values are always in [0, 1])
-        split = A > len(over) or not bool(np.all((wcol == 0.0) | (wcol == 1.0)))
+        # what the column weights depend on besides the mix (a mask array is the handle's, kept
+        # per clip: the same array while it is the same mask)
+        now = [(t.weight, t.mask, t.offsets is None) for t in order]
+        old = self._wkey
+        if old is None or old[0] is not mx or any(
+                x[0] != y[0] or x[1] is not y[1] or x[2] != y[2] for x, y in zip(now, old[1], strict=True)):
+            self._weights = self._column_weights(order, len(over))
+            self._wkey = (mx, now)
+        off_row, wcol, split = self._weights
+        base = np.array([t.base for t in order], dtype=np.float64)
         an = anim() if split else state
         n = state.shape[0]
         if fk_chunk is None:

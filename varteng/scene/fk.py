@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import itertools
 import os
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -233,9 +233,12 @@ def jit_chunk(sk: Skeleton, pose: np.ndarray, out: np.ndarray, rows_set: bool = 
     if (pose.ndim != 2 or pose.shape[1] != D or not pose.flags.c_contiguous or out.dtype != dtype
             or out.shape != (pose.shape[0], J, 4, 4) or not out.flags.c_contiguous or J == 0):
         return None
-    A = plan.arrays(dtype)
-    kernel = _jit_state["kernel"]
-    return lambda b0, b1: _run_jit(plan, A, pose[b0:b1], out[b0:b1], dtype, kernel, rows_set)
+    # the kernel's arguments built once for every chunk (a threaded tick calls it per chunk)
+    args = _plan_arguments(plan, plan.arrays(dtype))
+    kernel: Any = _jit_state["kernel"]
+    flat = out.reshape(out.shape[0], -1)
+    one = dtype(1.0)
+    return lambda b0, b1: kernel(pose[b0:b1], *args, flat[b0:b1], one, rows_set)
 
 
 def run_chunked(B: int, fn) -> None:
