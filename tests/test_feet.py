@@ -63,6 +63,25 @@ def test_the_built_in_walk_travels_at_a_walking_speed_with_its_pelvis_bobbing(sc
     assert varteng.walk_action(scene, root=False).root == []
 
 
+def test_the_built_in_walk_never_moves_back_and_each_stance_is_one_contact(scene):
+    """The swing foot clears the stance foot, so the root extracted from the legs follows one
+    stance foot at a time: it goes forward at every tick, and each foot comes down once a cycle
+    (a swing foot grazing the floor made the body lurch back and split each stance in two)."""
+    p = varteng.Player(scene, rate=60)
+    p.play(varteng.walk_action(scene))
+    p.track_contacts()
+    p.step(66)                                  # past the first cycle's start
+    p.poll_events()
+    z = []
+    for _ in range(66 * 3):
+        p.step()
+        z.append(p.root[2, 3])
+    assert np.diff(z).min() > 0.0
+    ev = [e for e in p.poll_events() if e.kind == "foot_down"]
+    for name in ("L_footJoint", "R_footJoint"):
+        assert sum(e.name == name for e in ev) == 3
+
+
 def test_planted_feet_do_not_skate_and_stay_out_of_the_floor(scene):
     p = varteng.Player(scene, rate=60)
     p.play(varteng.walk_action(scene), plant_feet=True)
@@ -98,7 +117,10 @@ def test_extracted_root_motion_follows_the_stance_foot(scene):
     p.track_contacts()
     P, D, R = run(p, 66 * 3)
     speed = (R[-1, 0, 2, 3] - R[-67, 0, 2, 3]) / 1.1
-    assert 1.1 <= speed <= 1.4
+    keyed = varteng.walk_action(scene).root[-1].position[2] / 1.1  # extracted at 3 mm softness
+    # the extractor's default soft minimum (1 cm) shares double support between the feet, so it
+    # goes a little slower than the keyed root (measured 0.85x), never faster
+    assert 0.8 * keyed <= speed <= 1.02 * keyed and speed > 1.0
     lowest = P[..., 1].reshape(len(P), -1).min(axis=1)
     np.testing.assert_allclose(lowest, 0.0, atol=1e-9)  # the lowest sole is on the floor
     assert max(slides(P, D)[2:]) < 0.02

@@ -8,15 +8,15 @@
   <marker name="right_heel_strike" time="0"/>
   <marker name="left_heel_strike" time="0.55"/>
   <frame time="0">
-    <root y="-0.019713222"/>
+    <root y="0.001265933"/>
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.3933333333333333"/>
+      <dof dofID="FLEX" position="0.3133333333333334"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.11333333333333334"/>
+      <dof dofID="FLEX" position="0.14"/>
     </joint>
     <joint joint_name="R_legJoint">
-      <dof dofID="FLEX" position="0.028571428571428574"/>
+      <dof dofID="FLEX" position="0.05"/>
     </joint>
     <joint joint_name="L_legJoint">
       <dof dofID="FLEX" position="0.21428571428571427"/>
@@ -53,32 +53,32 @@
     </joint>
   </frame>
   <frame time="0.025">
-    <root y="-0.037960769" z="0.044707923"/>
+    <root y="-0.014208234" z="0.040598862"/>
   </frame>
   <frame time="0.05">
-    <root y="-0.059507246" z="0.08469006"/>
+    <root y="-0.012820378" z="0.060237372"/>
   </frame>
   <frame time="0.075">
-    <root y="-0.050189651" z="0.128299844"/>
+    <root y="-0.010731635" z="0.097280938"/>
   </frame>
   <frame time="0.1">
-    <root y="-0.03959732" z="0.177904323"/>
+    <root y="-0.005263999" z="0.140880899"/>
   </frame>
   <frame time="0.125">
-    <root y="-0.03158215" z="0.2240935"/>
+    <root y="0.007430667" z="0.179478853"/>
   </frame>
   <frame time="0.1375">
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.35232828269945005"/>
+      <dof dofID="FLEX" position="0.2879492543695008"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.15433838396721666"/>
+      <dof dofID="FLEX" position="0.16538407896383253"/>
     </joint>
     <joint joint_name="R_legJoint">
       <dof dofID="FLEX" position="0.10714285714285714"/>
     </joint>
     <joint joint_name="L_legJoint">
-      <dof dofID="FLEX" position="0.3928571428571429"/>
+      <dof dofID="FLEX" position="0.42857142857142855"/>
     </joint>
     <joint joint_name="R_footJoint">
       <dof dofID="FLEX" position="0.6307692307692307"/>
@@ -112,39 +112,39 @@
     </joint>
   </frame>
   <frame time="0.15">
-    <root y="-0.025050878" z="0.259803982"/>
+    <root y="0.012758706" z="0.202895032"/>
   </frame>
   <frame time="0.175">
-    <root y="-0.018157281" z="0.292376838"/>
+    <root y="0.014276093" z="0.220683496"/>
   </frame>
   <frame time="0.2">
-    <root y="-0.011265481" z="0.324286852"/>
+    <root y="0.013567785" z="0.236406083"/>
   </frame>
   <frame time="0.225">
-    <root y="-0.005091702" z="0.356206249"/>
+    <root y="0.011564965" z="0.251339969"/>
   </frame>
   <frame time="0.25">
-    <root y="-0.000308156" z="0.388732707"/>
+    <root y="0.009252897" z="0.266679973"/>
   </frame>
   <frame time="0.275">
-    <root y="0.002512151" z="0.422409096"/>
+    <root y="0.007709222" z="0.283503087"/>
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.25333333333333335"/>
+      <dof dofID="FLEX" position="0.22666666666666668"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.25333333333333335"/>
+      <dof dofID="FLEX" position="0.22666666666666668"/>
     </joint>
     <joint joint_name="R_legJoint">
       <dof dofID="FLEX" position="0.07142857142857142"/>
     </joint>
     <joint joint_name="L_legJoint">
-      <dof dofID="FLEX" position="0.41428571428571437"/>
+      <dof dofID="FLEX" position="0.44285714285714284"/>
     </joint>
     <joint joint_name="R_footJoint">
       <dof dofID="FLEX" position="0.7538461538461538"/>
     </joint>
     <joint joint_name="L_footJoint">
-      <dof dofID="FLEX" position="0.6923076923076923"/>
+      <dof dofID="FLEX" position="0.8461538461538461"/>
     </joint>
     <joint joint_name="R_armJoint">
       <dof dofID="FLEX" position="0.22727272727272727"/>
@@ -172,38 +172,38 @@
     </joint>
   </frame>
   <frame time="0.3">
-    <root y="0.003996699" z="0.455431401"/>
+    <root y="0.005651827" z="0.299246387"/>
   </frame>
   <frame time="0.325">
-    <root y="0.00463509" z="0.480747503"/>
+    <root y="0.002128489" z="0.312851675"/>
   </frame>
   <frame time="0.35">
-    <root y="0.010494195" z="0.414204618"/>
+    <root y="0.002376307" z="0.327452598"/>
   </frame>
   <frame time="0.375">
-    <root y="0.004353671" z="0.323193453"/>
+    <root y="0.001055945" z="0.346136515"/>
   </frame>
   <frame time="0.4">
-    <root y="0.000445082" z="0.329692873"/>
+    <root y="-0.000738784" z="0.37199318"/>
   </frame>
   <frame time="0.4125">
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.1543383839672167"/>
+      <dof dofID="FLEX" position="0.16538407896383256"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.35232828269945"/>
+      <dof dofID="FLEX" position="0.2879492543695008"/>
     </joint>
     <joint joint_name="R_legJoint">
       <dof dofID="FLEX" position="0.042857142857142864"/>
     </joint>
     <joint joint_name="L_legJoint">
-      <dof dofID="FLEX" position="0.17857142857142858"/>
+      <dof dofID="FLEX" position="0.41428571428571437"/>
     </joint>
     <joint joint_name="R_footJoint">
       <dof dofID="FLEX" position="0.8307692307692307"/>
     </joint>
     <joint joint_name="L_footJoint">
-      <dof dofID="FLEX" position="0.7230769230769231"/>
+      <dof dofID="FLEX" position="0.8769230769230769"/>
     </joint>
     <joint joint_name="R_armJoint">
       <dof dofID="FLEX" position="0.26584218806472076"/>
@@ -231,33 +231,33 @@
     </joint>
   </frame>
   <frame time="0.425">
-    <root y="0.005704602" z="0.378667846"/>
+    <root y="0.005310548" z="0.408688103"/>
   </frame>
   <frame time="0.45">
-    <root y="0.011528758" z="0.440587089"/>
+    <root y="0.01359765" z="0.458705012"/>
   </frame>
   <frame time="0.475">
-    <root y="0.013383847" z="0.511074814"/>
+    <root y="0.019778779" z="0.518365376"/>
   </frame>
   <frame time="0.5">
-    <root y="0.008327467" z="0.583612247"/>
+    <root y="0.020356334" z="0.583173681"/>
   </frame>
   <frame time="0.525">
-    <root y="-0.003724315" z="0.65078739"/>
+    <root y="0.013835513" z="0.647149176"/>
   </frame>
   <frame time="0.55">
-    <root y="-0.019713222" z="0.705167953"/>
+    <root y="0.001265933" z="0.703368306"/>
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.11333333333333334"/>
+      <dof dofID="FLEX" position="0.14"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.3933333333333333"/>
+      <dof dofID="FLEX" position="0.3133333333333334"/>
     </joint>
     <joint joint_name="R_legJoint">
       <dof dofID="FLEX" position="0.21428571428571427"/>
     </joint>
     <joint joint_name="L_legJoint">
-      <dof dofID="FLEX" position="0.028571428571428574"/>
+      <dof dofID="FLEX" position="0.05"/>
     </joint>
     <joint joint_name="R_footJoint">
       <dof dofID="FLEX" position="0.6153846153846153"/>
@@ -291,29 +291,29 @@
     </joint>
   </frame>
   <frame time="0.575">
-    <root y="-0.037960769" z="0.749875877"/>
+    <root y="-0.014208234" z="0.743967168"/>
   </frame>
   <frame time="0.6">
-    <root y="-0.059507246" z="0.789858014"/>
+    <root y="-0.012820378" z="0.763605677"/>
   </frame>
   <frame time="0.625">
-    <root y="-0.050189651" z="0.833467798"/>
+    <root y="-0.010731635" z="0.800649244"/>
   </frame>
   <frame time="0.65">
-    <root y="-0.03959732" z="0.883072276"/>
+    <root y="-0.005263999" z="0.844249205"/>
   </frame>
   <frame time="0.675">
-    <root y="-0.03158215" z="0.929261454"/>
+    <root y="0.007430667" z="0.882847159"/>
   </frame>
   <frame time="0.6875">
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.15433838396721666"/>
+      <dof dofID="FLEX" position="0.16538407896383253"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.35232828269945005"/>
+      <dof dofID="FLEX" position="0.2879492543695008"/>
     </joint>
     <joint joint_name="R_legJoint">
-      <dof dofID="FLEX" position="0.3928571428571429"/>
+      <dof dofID="FLEX" position="0.42857142857142855"/>
     </joint>
     <joint joint_name="L_legJoint">
       <dof dofID="FLEX" position="0.10714285714285714"/>
@@ -350,36 +350,36 @@
     </joint>
   </frame>
   <frame time="0.7">
-    <root y="-0.025050878" z="0.964971936"/>
+    <root y="0.012758706" z="0.906263338"/>
   </frame>
   <frame time="0.725">
-    <root y="-0.018157281" z="0.997544791"/>
+    <root y="0.014276093" z="0.924051802"/>
   </frame>
   <frame time="0.75">
-    <root y="-0.011265481" z="1.029454806"/>
+    <root y="0.013567785" z="0.939774389"/>
   </frame>
   <frame time="0.775">
-    <root y="-0.005091702" z="1.061374202"/>
+    <root y="0.011564965" z="0.954708275"/>
   </frame>
   <frame time="0.8">
-    <root y="-0.000308156" z="1.09390066"/>
+    <root y="0.009252897" z="0.970048279"/>
   </frame>
   <frame time="0.825">
-    <root y="0.002512151" z="1.12757705"/>
+    <root y="0.007709222" z="0.986871393"/>
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.25333333333333335"/>
+      <dof dofID="FLEX" position="0.22666666666666668"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.25333333333333335"/>
+      <dof dofID="FLEX" position="0.22666666666666668"/>
     </joint>
     <joint joint_name="R_legJoint">
-      <dof dofID="FLEX" position="0.41428571428571437"/>
+      <dof dofID="FLEX" position="0.44285714285714284"/>
     </joint>
     <joint joint_name="L_legJoint">
       <dof dofID="FLEX" position="0.07142857142857142"/>
     </joint>
     <joint joint_name="R_footJoint">
-      <dof dofID="FLEX" position="0.6923076923076923"/>
+      <dof dofID="FLEX" position="0.8461538461538461"/>
     </joint>
     <joint joint_name="L_footJoint">
       <dof dofID="FLEX" position="0.7538461538461538"/>
@@ -410,35 +410,35 @@
     </joint>
   </frame>
   <frame time="0.85">
-    <root y="0.003996699" z="1.160599354"/>
+    <root y="0.005651827" z="1.002614693"/>
   </frame>
   <frame time="0.875">
-    <root y="0.00463509" z="1.185915457"/>
+    <root y="0.002128489" z="1.016219981"/>
   </frame>
   <frame time="0.9">
-    <root y="0.010494195" z="1.119372571"/>
+    <root y="0.002376307" z="1.030820904"/>
   </frame>
   <frame time="0.925">
-    <root y="0.004353671" z="1.028361407"/>
+    <root y="0.001055945" z="1.049504821"/>
   </frame>
   <frame time="0.95">
-    <root y="0.000445082" z="1.034860826"/>
+    <root y="-0.000738784" z="1.075361486"/>
   </frame>
   <frame time="0.9625">
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.35232828269945"/>
+      <dof dofID="FLEX" position="0.2879492543695008"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.1543383839672167"/>
+      <dof dofID="FLEX" position="0.16538407896383256"/>
     </joint>
     <joint joint_name="R_legJoint">
-      <dof dofID="FLEX" position="0.17857142857142858"/>
+      <dof dofID="FLEX" position="0.41428571428571437"/>
     </joint>
     <joint joint_name="L_legJoint">
       <dof dofID="FLEX" position="0.042857142857142864"/>
     </joint>
     <joint joint_name="R_footJoint">
-      <dof dofID="FLEX" position="0.7230769230769231"/>
+      <dof dofID="FLEX" position="0.8769230769230769"/>
     </joint>
     <joint joint_name="L_footJoint">
       <dof dofID="FLEX" position="0.8307692307692307"/>
@@ -469,30 +469,30 @@
     </joint>
   </frame>
   <frame time="0.975">
-    <root y="0.005704602" z="1.083835799"/>
+    <root y="0.005310548" z="1.112056409"/>
   </frame>
   <frame time="1">
-    <root y="0.011528758" z="1.145755043"/>
+    <root y="0.01359765" z="1.162073318"/>
   </frame>
   <frame time="1.025">
-    <root y="0.013383847" z="1.216242767"/>
+    <root y="0.019778779" z="1.221733682"/>
   </frame>
   <frame time="1.05">
-    <root y="0.008327467" z="1.2887802"/>
+    <root y="0.020356334" z="1.286541987"/>
   </frame>
   <frame time="1.075">
-    <root y="-0.003724315" z="1.355955343"/>
+    <root y="0.013835513" z="1.350517482"/>
   </frame>
   <frame time="1.1">
-    <root y="-0.019713222" z="1.410335907"/>
+    <root y="0.001265933" z="1.406736612"/>
     <joint joint_name="R_thighJoint">
-      <dof dofID="FLEX" position="0.3933333333333333"/>
+      <dof dofID="FLEX" position="0.3133333333333334"/>
     </joint>
     <joint joint_name="L_thighJoint">
-      <dof dofID="FLEX" position="0.11333333333333334"/>
+      <dof dofID="FLEX" position="0.14"/>
     </joint>
     <joint joint_name="R_legJoint">
-      <dof dofID="FLEX" position="0.028571428571428574"/>
+      <dof dofID="FLEX" position="0.05"/>
     </joint>
     <joint joint_name="L_legJoint">
       <dof dofID="FLEX" position="0.21428571428571427"/>

@@ -7,8 +7,11 @@ strike; the left leg is the same curve half a cycle later. The humanoid's axes m
 angle the anatomical motion named (tools/make_humanoid.py): thigh FLEX swings the leg forward,
 knee (leg) FLEX bends it back, foot FLEX lifts the toes, arm FLEX swings the arm forward.
 
-- thighs: +29° at heel strike to -13° at push-off; knees: a small bend on loading, ~58° in swing;
-  ankles: plantar flexion at push-off, lifted toes in late stance;
+- thighs: +17° at heel strike to -9° at push-off; knees: a small bend on loading, 58–62° through
+  swing; ankles: plantar flexion at push-off, lifted toes in late stance and in swing. The swing
+  foot clears the stance foot by at least 1.7 cm until it comes down (its knee stays bent and its
+  toes up through mid-swing), so the root extracted below follows one stance foot at a time and
+  never moves back, and each stance is one foot contact;
 - arms counter-swing (±12°): each arm is forward when the opposite thigh is (so arm FLEX is
   opposite to the same-side thigh's), elbows bent 15–25°;
 - the chest twists ±4° with the arms, the belly sways ±2° over the stance leg, and the head
@@ -55,9 +58,9 @@ def _half(v: list[float]) -> list[float]:
 
 
 # degrees at phases 0, 1/8, ..., 7/8 of the cycle (right side; the left is _half of it)
-_THIGH = [8 + 21 * c for c in _c]
-_KNEE = [4.0, 15.0, 10.0, 6.0, 30.0, 55.0, 58.0, 25.0]
-_FOOT = [0.0, -4.0, 4.0, 9.0, -5.0, -15.0, 0.0, 2.0]
+_THIGH = [4 + 13 * c for c in _c]
+_KNEE = [7.0, 15.0, 10.0, 6.0, 30.0, 60.0, 62.0, 58.0]
+_FOOT = [0.0, -4.0, 4.0, 9.0, -5.0, -15.0, 10.0, 12.0]
 _ARM_R = [-12 * c for c in _c]
 _FOREARM_R = [20 + 5 * (-c) for c in _c]
 
