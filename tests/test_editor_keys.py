@@ -54,7 +54,9 @@ def test_every_grid_time_is_written_with_at_most_six_decimals(k):
 def test_the_example_walk_file_has_short_times_and_is_the_built_in_walk(scene):
     text = WALK.read_text()
     times = _frame_times(text)
-    assert len(times) == 49
+    walk = varteng.walk_action(scene)
+    keyed = {k.time for c in walk.channels.values() for k in c.keys} | {k.time for k in walk.root}
+    assert len(times) == len(keyed) == 137  # 9 phase keys and 133 root keys, 5 at the same times
     for s in times:
         assert s == repr(snap_time(float(s))).removesuffix(".0"), s
     for t in DEAD:

@@ -82,6 +82,18 @@ def test_the_built_in_walk_never_moves_back_and_each_stance_is_one_contact(scene
         assert sum(e.name == name for e in ev) == 3
 
 
+def test_root_motion_alone_keeps_the_stance_foot_within_5_mm(scene):
+    """The walk's root channel is the motion extracted from its legs, keyed densely enough that a
+    stance foot slides under 5 mm without planting (it slid 16 mm with a key every 25 ms)."""
+    p = varteng.Player(scene, rate=60)
+    p.play(varteng.walk_action(scene))
+    p.track_contacts()
+    P, D, _ = run(p, 66 * 4)
+    s = slides(P, D)[2:]
+    assert len(s) >= 5 and max(s) <= 0.005
+    assert P[..., 1].min() >= -0.005
+
+
 def test_planted_feet_do_not_skate_and_stay_out_of_the_floor(scene):
     p = varteng.Player(scene, rate=60)
     p.play(varteng.walk_action(scene), plant_feet=True)
