@@ -42,7 +42,9 @@ from .root import RootKey
 
 CYCLE = 1.1  # seconds
 PHASES = 8
-ROOT_KEYS = 132  # root keys a cycle (8.3 ms apart: 44 keys, 25 ms apart, let a planted foot slide 16 mm), plus the one closing it
+# root keys a cycle (8.3 ms apart; 44 keys, 25 ms apart, let a stance foot slide 16 mm), plus the one
+# closing it
+ROOT_KEYS = 132
 _ROOT_RATE = 480  # Hz at which the root motion is extracted from the legs
 _SOFTNESS = 0.003  # m: the extractor's soft minimum over the soles (the hand-over between feet)
 
