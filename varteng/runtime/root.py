@@ -273,11 +273,15 @@ class RootTrack:
         self.inv_dt = np.zeros(K)
         self.inv_dt[:-1] = np.where(dt > 0, 1.0 / np.where(dt > 0, dt, 1.0), 0.0)
         self._identity_rotation = bool(np.all(np.abs(q[:, :3]) == 0.0))
-        # keys evenly spaced from their first time (the kernel then finds a segment without search)
+        # keys evenly spaced from their first time (the kernel then finds a segment without search:
+        # its estimate floor((t - t0) / h) is stepped by one to the segment a search would find, so
+        # keys off the even grid by far less than a step qualify too: e.g. 1.1 s / 132 snapped to
+        # the 1e-6 s grid, 8,333 or 8,334 us apart)
         self.inv_step = 0.0
         if K > 2 and dt.min() > 0:
             h = (self.times[-1] - self.times[0]) / (K - 1)
-            if np.allclose(dt, h, rtol=1e-12, atol=0.0):
+            even = self.times[0] + np.arange(K) * h
+            if np.abs(self.times - even).max() <= 1e-3 * h:
                 self.inv_step = 1.0 / h
         self.start = self.sample(np.zeros(1))
         self.end = self.sample(np.full(1, self.length))
