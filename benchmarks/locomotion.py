@@ -157,6 +157,6 @@ def run(sec: Section) -> None:
         what = "planted feet (FootLock)" if plant else "root motion alone"
         sec.add(f"locomotion.skate.{'planted' if plant else 'raw'}",
                 f"foot skate of the built-in walk, {what}: largest slide per stance", "mm", value=worst * 1e3,
-                target="<= 5" if plant else None, mean_mm=mean * 1e3, under_floor_mm=under * 1e3)
+                target="<= 5", mean_mm=mean * 1e3, under_floor_mm=under * 1e3)
         sec.add(f"locomotion.under.{'planted' if plant else 'raw'}",
                 f"deepest sole under the floor, {what}", "mm", value=under * 1e3, target="<= 5")
