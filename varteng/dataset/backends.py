@@ -9,7 +9,10 @@ whichever backend and however many workers rendered it.
 
 - :func:`run_inline`: this process (``workers=1``), the reference.
 - :func:`run_processes`: ``workers`` processes started with ``multiprocessing``'s *spawn*
-  method (a fresh interpreter each: no GL state or threads inherited through fork).
+  method (a fresh interpreter each: no GL state or threads inherited through fork). Each worker
+  reports on a pipe of its own: a worker killed while it writes can then break only its own
+  pipe, never the lock of a queue the others share (a SIGKILL taken while holding a shared
+  ``multiprocessing.Queue``'s write lock left every other worker blocked on it for ever).
 - :func:`run_ray`: one Ray actor per worker (``pip install 'varteng[ray]'``), on a running
   cluster (``address``) or a local one; ``gpus_per_worker`` > 0 reserves GPUs for each actor and
   opens the EGL device Ray assigns it (untested here: this machine has no GPU).
@@ -17,7 +20,6 @@ whichever backend and however many workers rendered it.
 
 from __future__ import annotations
 
-import queue
 import shutil
 import traceback
 from collections import deque
@@ -81,40 +83,41 @@ def share_cores(workers: int) -> None:
 
 def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, results, workers: int = 1) -> None:
     """A worker process: one FrameRenderer (one EGL context) for its life, shards from ``tasks``
-    until a None arrives; every frame and every finished shard reported on ``results``."""
+    until a None arrives; every frame and every finished shard sent on ``results`` (the write end
+    of this worker's own pipe)."""
     from .frames import FrameRenderer
 
     share_cores(workers)
     try:
         r = FrameRenderer(spec, device)
     except Exception as e:  # noqa: BLE001 - reported to the coordinator, which ends the run
-        results.put(("error", wid, None, str(e)))
+        results.send(("error", wid, None, str(e)))
         return
     while True:
         k = tasks.get()
         if k is None:
             break
         try:
-            n = render_shard(spec, k, Path(out), r, on_frame=lambda k=k: results.put(("frame", wid, k, 1)))
-            results.put(("done", wid, k, n))
+            n = render_shard(spec, k, Path(out), r, on_frame=lambda k=k: results.send(("frame", wid, k, 1)))
+            results.send(("done", wid, k, n))
         except VartengError as e:
-            results.put(("error", wid, k, str(e)))
+            results.send(("error", wid, k, str(e)))
         except Exception:  # noqa: BLE001
-            results.put(("error", wid, k, traceback.format_exc()))
+            results.send(("error", wid, k, traceback.format_exc()))
     r.release()
 
 
 class _Pool:
     """Worker processes, each with its own task queue (so the coordinator knows which shard a
-    dead worker held), and one result queue. Each worker has a slot 0..n-1, its EGL device on GPU
-    machines; a replacement takes the dead worker's (not a device beyond the n first)."""
+    dead worker held) and its own result pipe (``procs[wid]`` = (process, tasks, read end)).
+    Each worker has a slot 0..n-1, its EGL device on GPU machines; a replacement takes the dead
+    worker's (not a device beyond the n first)."""
 
     def __init__(self, spec: Spec, out: Path, n: int, gpus_per_worker: float):
         import multiprocessing as mp
 
         self.mp = mp.get_context("spawn")
         self.spec, self.out, self.gpus = spec, str(out), gpus_per_worker
-        self.results = self.mp.Queue()
         self.n = n
         self.procs: dict[int, tuple] = {}
         self.slots: dict[int, int] = {}
@@ -130,28 +133,47 @@ class _Pool:
         self.slots[wid] = slot
         device = slot if self.gpus > 0 else None
         tasks = self.mp.Queue()
+        reader, writer = self.mp.Pipe(duplex=False)
         p = self.mp.Process(target=_worker_main,
-                            args=(wid, self.spec, self.out, device, tasks, self.results, self.n),
+                            args=(wid, self.spec, self.out, device, tasks, writer, self.n),
                             name=f"varteng-dataset-{wid}", daemon=True)
         p.start()
-        self.procs[wid] = (p, tasks)
+        writer.close()  # the worker's copy is the only one: its death reads as the pipe's end
+        self.procs[wid] = (p, tasks, reader)
         return wid
+
+    def messages(self, timeout: float) -> list[tuple]:
+        """What the workers sent, waiting up to ``timeout`` s for the first message. A pipe that
+        ended or broke (its worker died, maybe mid-message) is closed and left to
+        :func:`_replace_dead`."""
+        from multiprocessing.connection import wait
+
+        open_ = {r: wid for wid, (_, _, r) in self.procs.items() if not r.closed}
+        got = []
+        for r in wait(list(open_), timeout=timeout):
+            try:
+                while r.poll():
+                    got.append(r.recv())
+            except Exception:  # noqa: BLE001 - the end, or a message cut off by its writer's death
+                r.close()
+        return got
 
     def pids(self) -> list[int]:
         return [p.pid for p, _ in self.procs.values() if p.pid is not None]
 
     def stop(self, wait: bool) -> None:
-        for p, tasks in self.procs.values():
+        for p, tasks, _ in self.procs.values():
             if p.is_alive():
                 if wait:
                     tasks.put(None)
                 else:
                     p.terminate()
-        for p, _ in self.procs.values():
+        for p, _, reader in self.procs.values():
             p.join(timeout=10 if wait else 2)
             if p.is_alive():
                 p.kill()
                 p.join(timeout=2)
+            reader.close()
         self.procs.clear()
 
 
@@ -174,19 +196,16 @@ def run_processes(spec: Spec, out: Path, shards: list[int], workers: int, progre
                     k = pending.popleft()
                     busy[wid] = k
                     pool.procs[wid][1].put(k)
-            try:
-                kind, wid, k, value = pool.results.get(timeout=0.2)
-            except queue.Empty:
-                kind = None
-            if kind == "frame":
-                partial[k] = partial.get(k, 0) + 1
-                progress(1)
-            elif kind == "done":
-                busy.pop(wid, None)
-                partial.pop(k, None)
-            elif kind == "error":
-                where = f"shard {k}: " if k is not None else ""
-                raise VartengError(f"dataset worker failed: {where}{value}")
+            for kind, wid, k, value in pool.messages(timeout=0.2):
+                if kind == "frame":
+                    partial[k] = partial.get(k, 0) + 1
+                    progress(1)
+                elif kind == "done":
+                    busy.pop(wid, None)
+                    partial.pop(k, None)
+                elif kind == "error":
+                    where = f"shard {k}: " if k is not None else ""
+                    raise VartengError(f"dataset worker failed: {where}{value}")
             _replace_dead(pool, busy, pending, partial, attempts, progress)
         ok = True
     finally:
@@ -194,10 +213,11 @@ def run_processes(spec: Spec, out: Path, shards: list[int], workers: int, progre
 
 
 def _replace_dead(pool: _Pool, busy: dict, pending: deque, partial: dict, attempts: dict, progress: Progress) -> None:
-    for wid, (p, _) in list(pool.procs.items()):
+    for wid, (p, _, reader) in list(pool.procs.items()):
         if p.is_alive():
             continue
         p.join(timeout=1)
+        reader.close()
         del pool.procs[wid]
         for tmp in Path(pool.out).glob(f".shard-*.tmp-{p.pid}-*"):  # what it left part-way
             shutil.rmtree(tmp, ignore_errors=True)
