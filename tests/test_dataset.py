@@ -264,6 +264,18 @@ def test_two_workers_match_one_even_when_one_is_killed(reference, tmp_path):
     assert not list(out.glob(".shard-*"))
 
 
+def test_local_workers_report_their_process_ids(reference, tmp_path):
+    """run_processes hands its workers' process ids to on_start (the benchmark reads their CPU
+    time through them) and renders every shard."""
+    from varteng.dataset.backends import run_processes
+
+    spec = load_spec(reference[0])
+    pids: list[int] = []
+    run_processes(spec, tmp_path, list(range(spec.n_shards)), 2, on_start=pids.extend)
+    assert len(pids) == 2 and len(set(pids)) == 2 and all(p > 0 for p in pids)
+    assert len(list(tmp_path.glob("shard-*"))) == spec.n_shards
+
+
 @pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
                     reason="needs CPU affinity and 2 cores")
 def test_a_worker_sizes_llvmpipe_to_the_cores_it_may_use():

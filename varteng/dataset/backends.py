@@ -159,7 +159,7 @@ class _Pool:
         return got
 
     def pids(self) -> list[int]:
-        return [p.pid for p, _ in self.procs.values() if p.pid is not None]
+        return [p.pid for p, _, _ in self.procs.values() if p.pid is not None]
 
     def stop(self, wait: bool) -> None:
         for p, tasks, _ in self.procs.values():
