@@ -283,7 +283,7 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
     sec.add("tick.threads_speedup", "  speed-up of the second thread (one-thread tick ÷ two-thread tick)", "×",
             summarise(speedup), target=">= 1.6",
             note=f"wall time, median of {len(speedup)} rounds each ticking once on one thread, then once on two "
-                 f"(quartiles {q1:.2f}–{q3:.2f}); the worker's first chunk starts "
+                 f"(quartiles {q1:.2f}–{q3:.2f}); the pool thread starts on the pass "
                  f"{delay:.2f} ms after the call (waking it); needs the second core free; "
                  f"{os.cpu_count()} cores, load average {load:.1f} (default threads: {threads})")
     # the same from CPU times, which the machine's load moves far less: the one-thread tick's CPU
@@ -312,10 +312,13 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
 
 def _threaded_tick(fk, p) -> tuple[float, float, float, float]:
     """One tick of ``p``: (wall s, CPU s of all the FK threads and the calling one, CPU s spent inside
-    the chunks of the fused pass on all of them, s from the chunked call to the first chunk a pool
-    thread starts (NaN: none)). The chunks are timed by wrapping
-    :func:`varteng.scene.fk.run_chunked`'s chunk function for this call (each thread's
-    ``time.thread_time``); the pool's threads' CPU clocks are read around the tick."""
+    the chunks of the fused pass on all of them, s from the threaded call to the moment a pool
+    thread starts on it (NaN: none)). The threaded pass runs through
+    :func:`varteng.scene.fk.run_on_threads` (each thread takes its chunks in the kernel) or, with
+    a root stage fused into its chunks, :func:`varteng.scene.fk.run_chunked`: the function it
+    hands each thread, or each chunk, is timed by wrapping the call for this tick (each thread's
+    ``time.thread_time``); the pool's threads' CPU clocks are read around the tick, after the
+    pool's task has returned."""
     import threading
 
     clock_of = getattr(time, "pthread_getcpuclockid", None)  # POSIX; elsewhere the pool's CPU is not counted
@@ -323,7 +326,8 @@ def _threaded_tick(fk, p) -> tuple[float, float, float, float]:
               if clock_of is not None and t.name.startswith("varteng-fk") and t.ident is not None]
     inside: list[float] = []
     woke: list[float] = []
-    run = fk.run_chunked
+    started = [0]
+    run, run_threads = fk.run_chunked, fk.run_on_threads
     caller = threading.get_ident()
 
     def timed(B, fn):
@@ -337,16 +341,34 @@ def _threaded_tick(fk, p) -> tuple[float, float, float, float]:
             inside.append(time.thread_time() - c)  # list.append is atomic under the GIL
         run(B, chunk)
 
-    fk.run_chunked = timed
+    def timed_threads(B, work):
+        t_call = time.perf_counter()
+
+        def each(main):
+            if threading.get_ident() != caller:
+                woke.append(time.perf_counter() - t_call)
+            started[0] += 1
+            c = time.thread_time()
+            r = work(main)
+            inside.append(time.thread_time() - c)
+            return r
+        run_threads(B, each)
+
+    fk.run_chunked, fk.run_on_threads = timed, timed_threads
     try:
         k0 = [time.clock_gettime(c) for c in clocks]
         c0 = time.thread_time()
         t0 = time.perf_counter()
         p.tick_once()
         wall = time.perf_counter() - t0
-        cpu = time.thread_time() - c0 + sum(time.clock_gettime(c) - k for c, k in zip(clocks, k0, strict=True))
+        c1 = time.thread_time()
+        for _ in range(1000):  # a pool thread may still be returning (run_on_threads does not wait)
+            if len(inside) >= started[0]:
+                break
+            time.sleep(0.0005)
+        cpu = c1 - c0 + sum(time.clock_gettime(c) - k for c, k in zip(clocks, k0, strict=True))
     finally:
-        fk.run_chunked = run
+        fk.run_chunked, fk.run_on_threads = run, run_threads
     return wall, cpu, sum(inside), min(woke) if woke else float("nan")
 
 

@@ -92,6 +92,37 @@ def test_walk_crowd_random_phases(scene, dtype):
     assert np.ptp(pr.fast.state[:, sk.dof_index("R_thighJoint", "FLEX")]) > 0.1
 
 
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_threaded_pass_equals_one_thread_and_numpy(scene, dtype):
+    # in place (no root stage in the chunks): on two threads the kernel takes its chunks itself
+    # (fk.run_on_threads); a walk, then a crossfade into a second walk under way, 3000 bodies
+    from varteng.scene import fk
+
+    n = 3000
+    pr = Pair(scene, rate=60, bodies=n, dtype=dtype)
+    one = varteng.Player(scene, rate=60, bodies=n, dtype=dtype)
+    ph = phases(n, seed=3)
+    h, g = pr.play(varteng.walk_action(scene), offset=-ph, root_motion="in_place")
+    k = one.play(varteng.walk_action(scene), offset=-ph, root_motion="in_place")
+    before = fk.threads()
+    try:
+        for t in range(30):
+            if t == 10:
+                for p, a in ((pr.fast, h), (pr.ref, g), (one, k)):
+                    p.crossfade(a, varteng.walk_action(scene), seconds=2.0, speed=1.3, offset=-ph[::-1].copy(),
+                                root_motion="in_place")
+            fk.set_threads(2)
+            pr.step()
+            fk.set_threads(1)
+            one.tick_once()
+            np.testing.assert_array_equal(pr.fast.world, one.world)
+            np.testing.assert_array_equal(pr.fast.state, one.state)
+            np.testing.assert_array_equal(pr.fast.animated, one.animated)
+    finally:
+        fk.set_threads(before)
+    assert pr.fast.jit_ticks == 30
+
+
 def test_single_body_and_events(scene):
     pr = Pair(scene, rate=60)
     w = varteng.walk_action(scene)

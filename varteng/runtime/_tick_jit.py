@@ -39,7 +39,12 @@ all); a wide last additive action's loop clamps and writes the pose, after a nar
 additive columns are clamped and written: each is written once. When every weight is 0 or 1 and
 no action is additive, the animated pose equals the state and is not kept apart (a walking
 crowd's memory). Bodies are independent: a large crowd is cut into chunks run on the FK threads
-(:func:`varteng.scene.fk.run_chunked`) without the GIL.
+without the GIL. With the FK after each chunk and nothing else (no root stage fused in), each
+thread runs :func:`blend_fk` once (:func:`varteng.scene.fk.run_on_threads`) and takes its
+chunks, shrinking ones, from an atomic counter: no Python, GIL or hand-over between chunks, so
+chunks can be short at the end and a thread woken late (~0.15-0.2 ms on a virtual machine)
+costs half that; else the chunks are Python calls shared out by
+:func:`varteng.scene.fk.run_chunked`.
 
 ``VARTENG_NO_JIT=1`` (or numba missing) turns this path off with the FK kernel
 (:func:`varteng.scene.fk.jit_enabled` decides for both).
@@ -55,7 +60,18 @@ import numba
 import numpy as np
 
 from ..jitnote import install as _note_compiles
-from ..scene._jit_helpers import ease, exact, loop_time, segment_last, segment_step, unit_clip
+from ..scene._fk_jit import forward
+from ..scene._jit_helpers import (
+    atomic_add,
+    atomic_load,
+    ease,
+    exact,
+    loop_time,
+    segment_last,
+    segment_step,
+    spin_pause,
+    unit_clip,
+)
 from .keyframe.clip import Packed
 
 _note_compiles()  # the first compile in a fresh install says so on stderr
@@ -74,6 +90,13 @@ LAYER_CODES = {"override": 0, "additive": 1}
 
 #: bodies per block: the block's times, segments and bases stay in L1
 NB = 64
+#: rounds of the CPU's spin hint (~0.02-0.05 µs each) that the calling thread of a threaded
+#: pass (:func:`blend_fk`) waits at most, without the GIL, for the other threads' last chunks
+#: (a chunk is at most a few ms) before it sleeps until they return
+WAIT_SPINS = 200_000
+#: rounds another thread of the pass spins after its last chunk, so that the calling thread,
+#: which stops waiting at once, takes the GIL first (~10-25 µs)
+LINGER_SPINS = 500
 
 
 @dataclass(eq=False)
@@ -602,6 +625,45 @@ def _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, i
                              D, last)
 
 
+@_jit_fma
+def blend_fk(claim, cuts, main, spins, n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, inv_dt,
+             toff, table, coff, cols, delay, factor, timed, eased, boff, bez, add_cols, base, off_row, offsets, wcol,
+             state, anim, pose, split, lo, span, mod_d, mod_rel, mod_lo, mod_hi, evo_row, evo_ctrl, centre, axis, RA,
+             RC, RS, U, V, akind, asign, pivot, jdofs, ndof, offset, off_rot, parent, flat, one, rows_set):
+    """One thread's share of a threaded tick, without the GIL: chunks ``cuts[k]:cuts[k + 1]`` taken
+    one at a time from the counter ``claim[0]`` (an atomic add: every thread gets different
+    ones, until none is left), each blended (:func:`_blend`) and its FK run
+    (:func:`varteng.scene._fk_jit.forward`, the FK plan's arguments, ``flat`` the (B, J · 16)
+    world rows) while its poses are in cache; ``claim[1]`` counts the chunks done. The calling
+    (``main``) thread then waits, spinning for at most ``spins`` rounds of the CPU's spin hint,
+    until every chunk is done, and returns whether they are; another thread spins ``spins``
+    rounds after its last chunk, so that the main thread takes the GIL back first (a thread
+    that waits for the GIL sleeps, and on a virtual machine a sleeping core takes 0.05-0.2 ms
+    to wake)."""
+    n_chunks = cuts.shape[0] - 1
+    while True:
+        k = atomic_add(claim, 0, 1)
+        if k >= n_chunks:
+            break
+        b0 = cuts[k]
+        b1 = cuts[k + 1]
+        _blend(n_over, gofs, wofs, wide, length, mode, reference, soff, start, t0, inv_dt, toff, table, coff, cols,
+               delay, factor, timed, eased, boff, bez, add_cols, base, off_row, offsets, wcol, state, anim, pose, b0,
+               b1, split)
+        forward(pose[b0:b1], lo, span, mod_d, mod_rel, mod_lo, mod_hi, evo_row, evo_ctrl, centre, axis, RA, RC, RS,
+                U, V, akind, asign, pivot, jdofs, ndof, offset, off_rot, parent, flat[b0:b1], one, rows_set)
+        atomic_add(claim, 1, 1)
+    if main:
+        for _ in range(spins):
+            if atomic_load(claim, 1) >= n_chunks:
+                return True
+            spin_pause()
+        return atomic_load(claim, 1) >= n_chunks
+    for _ in range(spins):
+        spin_pause()
+    return True
+
+
 class Batch:
     """A player's tick through the kernel: orders its actions (override by priority, then the
     order of starts; additive after them in the order of starts), keeps the :class:`Mix` and the
@@ -618,6 +680,8 @@ class Batch:
         self._offsets = np.zeros((1, 1))
         self._wkey: tuple | None = None
         self._weights: tuple = ()  # (off_row, wcol, split) for _wkey
+        self._share = 0.2  # of the threads' time spent blending, last measured (a walk's: ~0.2)
+        self._cuts: dict[tuple[int, int], np.ndarray] = {}
 
     def _mix_for(self, clips: tuple, n_over: int) -> Mix:
         mx = self._mix
@@ -659,14 +723,17 @@ class Batch:
         return off_row, wcol, split
 
     def run(self, tracks: list, state: np.ndarray, pose: np.ndarray, anim: Callable[[], np.ndarray],
-            fk_chunk=None) -> tuple[float | None, bool]:
+            fk_chunk=None, fk_fused: tuple | None = None) -> tuple[float | None, bool]:
         """Blend ``tracks`` (:class:`varteng.runtime.stages.Track`, keyframe clips) into
         ``state``/``pose`` (B, D) for every body, and into the animated pose ``anim()`` (B, D)
         float64 when it differs from the state (an additive action, or a weight or mask that
         takes part of a DOF); with ``fk_chunk(b0, b1)`` (:func:`varteng.scene.fk.jit_chunk`)
-        each chunk's FK runs after it. Returns the share of the threads' time spent blending
-        (None without ``fk_chunk``) and whether the animated pose was written (else it equals
-        the state)."""
+        each chunk's FK runs after it. With ``fk_fused`` too (:func:`varteng.scene.fk.jit_fused`,
+        the same FK) a call on several threads runs as :func:`blend_fk` on each, which takes its
+        chunks itself (shrinking ones, :func:`varteng.scene.fk.guided_cuts`): no Python and no GIL
+        between the chunks. Returns the share of the threads' time spent blending (None without
+        ``fk_chunk``; on several threads the share last measured on one) and whether the animated
+        pose was written (else it equals the state)."""
         from ..scene import fk as _fk
 
         live = [t for t in tracks if t.weight > 0.0]
@@ -689,6 +756,10 @@ class Batch:
         if fk_chunk is None:
             _fk.run_chunked(n, lambda b0, b1: blend(mx, base, off_row, offsets, wcol, state, an, pose, b0, b1, split))
             return None, split
+        threads = _fk.threads() if n >= _fk.PARALLEL_MIN else 1
+        if fk_fused is not None and threads > 1:
+            self._fused(mx, base, off_row, offsets, wcol, state, an, pose, split, fk_fused, n, threads)
+            return self._share, split
         ks: list[float] = []
         fs: list[float] = []
         pc = time.perf_counter
@@ -703,4 +774,26 @@ class Batch:
 
         _fk.run_chunked(n, chunk)
         k, f = sum(ks), sum(fs)
-        return (k / (k + f) if k + f > 0 else 0.5), split
+        self._share = k / (k + f) if k + f > 0 else 0.5
+        return self._share, split
+
+    def _fused(self, mx: Mix, base, off_row, offsets, wcol, state, anim, pose, split: bool, fk_fused: tuple,
+               n: int, threads: int) -> None:
+        """The threaded pass: :func:`blend_fk` on every FK thread (:func:`varteng.scene.fk.run_on_threads`)."""
+        from ..scene import fk as _fk
+
+        cuts = self._cuts.get((n, threads))
+        if cuts is None:
+            cuts = self._cuts[(n, threads)] = _fk.guided_cuts(n, threads)
+        claim = np.zeros(2, dtype=np.int64)
+        pk = mx.packed
+        fargs, flat, one, rows_set = fk_fused
+        args = (mx.n_over, mx.gofs, mx.wofs, mx.wide, mx.length, mx.mode, mx.reference, pk.soff, pk.start, pk.t0,
+                pk.inv_dt, pk.toff, pk.table, pk.coff, pk.cols, pk.delay, pk.factor, pk.timed, mx.eased, pk.boff,
+                pk.bez, mx.add_cols, base, off_row, offsets, wcol, state, anim, pose, split, *fargs, flat, one,
+                rows_set)
+
+        def work(main: bool) -> bool:
+            return blend_fk(claim, cuts, main, WAIT_SPINS if main else LINGER_SPINS, *args)
+
+        _fk.run_on_threads(n, work)

@@ -431,6 +431,7 @@ class Player:
         self._watchers: list = []
         self.jit_ticks = 0  # ticks the tick kernel served (varteng.runtime._tick_jit)
         self._kernel_batch: Any = None  # the kernel's arrays kept between ticks (_tick_jit.Batch)
+        self._fk_calls: tuple = ()  # (pose, world, FK plan, chunk function, fused FK arguments) for those
         self._root = RootStage(bodies)  # per-body root transforms (varteng.runtime.root)
         self._placed: tuple | None = None  # (key, world with the roots applied)
         self._world_version = 0  # bumped by every evaluation (the key of _placed)
@@ -915,14 +916,24 @@ class Player:
         blending (else None: neither FK nor ``after`` ran)."""
         if self._kernel_batch is None:
             self._kernel_batch = kern.Batch(self.skeleton.n_dofs)
-        fkc = _fk.jit_chunk(self.skeleton, self._pose, self._world, rows_set=True) if fk else None
+        fkc = fused = None
+        if fk:  # (built once for the pose and world arrays: part of the tick's serial work)
+            got = self._fk_calls
+            sk = self.skeleton
+            if not got or got[0] is not self._pose or got[1] is not self._world or got[2] is not sk.plan:
+                got = self._fk_calls = (self._pose, self._world, sk.plan,
+                                        _fk.jit_chunk(sk, self._pose, self._world, rows_set=True),
+                                        _fk.jit_fused(sk, self._pose, self._world, rows_set=True))
+            fkc = got[3]
         if fkc is not None and after is not None:
             fk_chunk = fkc
 
             def fkc(b0: int, b1: int) -> None:
                 fk_chunk(b0, b1)
                 after(b0, b1)
-        share, split = self._kernel_batch.run(tracks, self._state, self._pose, self._anim_array, fkc)
+        elif fkc is not None:  # on several threads the kernel takes its chunks itself
+            fused = self._fk_calls[4]
+        share, split = self._kernel_batch.run(tracks, self._state, self._pose, self._anim_array, fkc, fused)
         self._anim_is_state = not split
         return share
 

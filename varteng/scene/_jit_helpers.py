@@ -291,3 +291,131 @@ def prefetch(typingctx, arr, i):
         return context.get_dummy_value()
 
     return types.void(arr, i), codegen
+
+
+# the masks of an 8 × 8 transpose of float32 rows (unpack, shuffle, 128-bit halves), each a
+# shuffle that x86 does in one instruction
+_LO, _HI = (0, 8, 1, 9, 4, 12, 5, 13), (2, 10, 3, 11, 6, 14, 7, 15)
+_PAIR_LO, _PAIR_HI = (0, 1, 8, 9, 4, 5, 12, 13), (2, 3, 10, 11, 6, 7, 14, 15)
+_HALF_LO, _HALF_HI = (0, 1, 2, 3, 8, 9, 10, 11), (4, 5, 6, 7, 12, 13, 14, 15)
+
+
+@intrinsic
+def transpose_12x8(typingctx, src, s0, stride, dst, d0, dstride):
+    """Eight bodies' 12 values from rows to bodies: ``dst.flat[d0 + b·dstride + k] =
+    src.flat[s0 + k·stride + b]`` for k < 12, b < 8 (``src`` and ``dst`` C-contiguous arrays of
+    one float dtype, flat indices). The FK's store of a block's 3×4 matrices (12 rows of bodies)
+    into the (B, J, 4, 4) result. In float32: 12 vector loads, an 8 × 8 and a 4 × 8 transpose in
+    register shuffles (LLVM's ``shufflevector``, one x86 instruction each), 16 vector stores,
+    where a loop moves element by element (LLVM does not vectorise a store of 12 of every 16);
+    in float64 element by element. The caller keeps the indices in bounds (no checks)."""
+    ok = (isinstance(src, types.Array) and isinstance(dst, types.Array) and src.dtype == dst.dtype
+          and src.dtype in (types.float32, types.float64) and src.layout == "C" and dst.layout == "C"
+          and all(isinstance(x, types.Integer) for x in (s0, stride, d0, dstride)))
+    if not ok:
+        return None
+
+    def codegen(context, builder, sig, args):
+        i64 = ir.IntType(64)
+        sa = context.make_array(sig.args[0])(context, builder, args[0])
+        da = context.make_array(sig.args[3])(context, builder, args[3])
+        s0_, st_, d0_, dst_ = (context.cast(builder, args[k], sig.args[k], types.int64) for k in (1, 2, 4, 5))
+        if sig.args[0].dtype != types.float32:  # float64: element by element
+            for k in range(12):
+                for b in range(8):
+                    at = builder.add(s0_, builder.add(builder.mul(st_, i64(k)), i64(b)))
+                    x = builder.load(builder.gep(sa.data, [at]))
+                    at = builder.add(builder.add(d0_, builder.mul(dst_, i64(b))), i64(k))
+                    builder.store(x, builder.gep(da.data, [at]))
+            return context.get_dummy_value()
+        f32 = ir.FloatType()
+        v8, v4 = ir.VectorType(f32, 8), ir.VectorType(f32, 4)
+
+        def mask(m):
+            return ir.Constant(ir.VectorType(ir.IntType(32), len(m)), [ir.Constant(ir.IntType(32), x) for x in m])
+
+        def shuf(a, b, m):
+            return builder.shuffle_vector(a, b, mask(m))
+
+        rows = []
+        for k in range(12):
+            at = builder.add(s0_, builder.mul(st_, i64(k)))
+            ptr = builder.bitcast(builder.gep(sa.data, [at]), v8.as_pointer())
+            rows.append(builder.load(ptr, align=4))
+        r = rows
+        t = [shuf(r[2 * i], r[2 * i + 1], m) for i in range(4) for m in (_LO, _HI)]     # t0..t7
+        tt = [shuf(t[a], t[a + 2], m) for a in (0, 1, 4, 5) for m in (_PAIR_LO, _PAIR_HI)]
+        # tt: (t0,t2) lo, hi, (t1,t3) lo, hi, (t4,t6) lo, hi, (t5,t7) lo, hi → body b in 0..3 low
+        # halves, b + 4 high halves
+        cols = [None] * 8
+        for b in range(4):
+            lo, hi = tt[b], tt[4 + b]
+            cols[b] = shuf(lo, hi, _HALF_LO)
+            cols[b + 4] = shuf(lo, hi, _HALF_HI)
+        u = [shuf(r[8], r[9], _LO), shuf(r[8], r[9], _HI), shuf(r[10], r[11], _LO), shuf(r[10], r[11], _HI)]
+        uu = [shuf(u[0], u[2], _PAIR_LO), shuf(u[0], u[2], _PAIR_HI), shuf(u[1], u[3], _PAIR_LO),
+              shuf(u[1], u[3], _PAIR_HI)]
+        undef = ir.Constant(v8, ir.Undefined)
+        for b in range(8):
+            q = uu[b % 4]
+            tail = shuf(q, undef, (0, 1, 2, 3) if b < 4 else (4, 5, 6, 7))
+            at = builder.add(d0_, builder.mul(dst_, i64(b)))
+            p0 = builder.gep(da.data, [at])
+            builder.store(cols[b], builder.bitcast(p0, v8.as_pointer()), align=4)
+            p1 = builder.gep(da.data, [builder.add(at, i64(8))])
+            builder.store(tail, builder.bitcast(p1, v4.as_pointer()), align=4)
+        return context.get_dummy_value()
+
+    return types.void(src, s0, stride, dst, d0, dstride), codegen
+
+
+# -- threads ------------------------------------------------------------------------------------
+
+@intrinsic
+def atomic_load(typingctx, arr, i):
+    """Element ``i`` of the contiguous int64 array ``arr``, read as one atomic (sequentially
+    consistent) load: a loop that waits for another thread's store sees it (a plain load could be
+    hoisted out of the loop)."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64 and isinstance(i, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ary = context.make_array(sig.args[0])(context, builder, args[0])
+        ptr = builder.gep(ary.data, [args[1]])
+        return builder.load_atomic(ptr, "seq_cst", 8)
+
+    return types.int64(arr, i), codegen
+
+
+@intrinsic
+def spin_pause(typingctx):
+    """A hint to the CPU that this is a spin-wait loop (x86 ``pause``: the core backs off,
+    leaving resources to a sibling thread); nothing on other architectures."""
+    def codegen(context, builder, sig, args):
+        import platform
+
+        if platform.machine().lower() in ("x86_64", "amd64", "i386", "i686"):
+            fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.VoidType(), []),
+                                                "llvm.x86.sse2.pause")
+            builder.call(fn, [])
+        return context.get_dummy_value()
+
+    return types.void(), codegen
+
+
+@intrinsic
+def atomic_add(typingctx, arr, i, v):
+    """``arr[i] += v`` as one atomic (sequentially consistent) read-modify-write of the int64
+    array ``arr``; returns the value before. Threads that take chunks of work by
+    ``atomic_add(counter, 0, 1)`` each get a different chunk."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64 and isinstance(i, types.Integer)
+            and isinstance(v, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ary = context.make_array(sig.args[0])(context, builder, args[0])
+        ptr = builder.gep(ary.data, [args[1]])
+        val = context.cast(builder, args[2], sig.args[2], types.int64)
+        return builder.atomic_rmw("add", ptr, val, "seq_cst")
+
+    return types.int64(arr, i, v), codegen

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import itertools
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -239,6 +240,71 @@ def jit_chunk(sk: Skeleton, pose: np.ndarray, out: np.ndarray, rows_set: bool = 
     flat = out.reshape(out.shape[0], -1)
     one = dtype(1.0)
     return lambda b0, b1: kernel(pose[b0:b1], *args, flat[b0:b1], one, rows_set)
+
+
+def jit_fused(sk: Skeleton, pose: np.ndarray, out: np.ndarray, rows_set: bool = False) -> tuple | None:
+    """For a numba kernel that runs the FK itself chunk by chunk (the tick's threaded pass,
+    :func:`varteng.runtime._tick_jit.blend_fk`): ``(arguments, flat, one, rows_set)``, the plan's
+    23 arrays that :func:`varteng.scene._fk_jit.forward` takes between the pose and the result
+    in ``pose``'s dtype, ``out`` as its (B, J · 16) rows, 1 in that dtype and ``rows_set`` (see
+    :func:`forward`); the kernel passes ``pose[b0:b1]``, the arrays, ``flat[b0:b1]``, ``one`` and
+    ``rows_set``. None when the JIT is off or the arrays do not fit (as :func:`jit_chunk`)."""
+    if not jit_enabled():
+        return None
+    plan: FKPlan = sk.plan
+    D, J = plan.n_dofs, plan.n_joints
+    dtype = np.float32 if pose.dtype == np.float32 else np.float64
+    if (pose.ndim != 2 or pose.shape[1] != D or not pose.flags.c_contiguous or out.dtype != dtype
+            or out.shape != (pose.shape[0], J, 4, 4) or not out.flags.c_contiguous or J == 0):
+        return None
+    return _plan_arguments(plan, plan.arrays(dtype)), out.reshape(out.shape[0], -1), dtype(1.0), rows_set
+
+
+def run_on_threads(B: int, work: Callable[[bool], bool]) -> None:
+    """Run ``work(True)`` in the calling thread and ``work(False)`` on :func:`threads` - 1 pool
+    threads at once (one thread below :data:`PARALLEL_MIN` bodies), for a nogil kernel that
+    shares ``B`` bodies out among the threads itself (chunks taken from an atomic counter:
+    :func:`varteng.runtime._tick_jit.blend_fk`). ``work(True)`` returns True when every thread's
+    work is done (it waited for them without the GIL); the pool's tasks are then not waited
+    for (they only return: waiting for one would put this thread to sleep until that task has
+    the GIL), and an error of theirs is raised by a later call. Else this waits for them."""
+    n = threads() if B >= PARALLEL_MIN else 1
+    late: list = []
+    before: Any = _jit_state.pop("late", ())
+    for f in before:  # (a task still returning needs the GIL: not waited for)
+        if not f.done():
+            late.append(f)
+        else:
+            f.result()  # its error, if any
+    if n <= 1:
+        work(True)
+    else:
+        pool = _pool()
+        futs = [pool.submit(work, False) for _ in range(n - 1)]
+        if work(True):
+            late.extend(futs)
+        else:
+            for f in futs:
+                f.result()
+    if late:
+        _jit_state["late"] = late
+
+
+def guided_cuts(B: int, n_threads: int, smallest: int = 256) -> np.ndarray:
+    """Chunk boundaries (int64, from 0 to ``B``) for threads that take chunks as they become
+    free: each chunk ``1 / (2 · n_threads)`` of the bodies left, at least ``smallest`` (no
+    sliver of less than half that at the end). The first chunks are large (few kernel calls),
+    the last ones short, so that the threads end within a short chunk of each other even when
+    one starts late (a thread woken from idle on a virtual machine: ~0.15-0.2 ms)."""
+    cuts = [0]
+    left = B
+    while left > 0:
+        size = min(left, max(smallest, -(-left // (2 * n_threads))))
+        if left - size < smallest // 2:
+            size = left
+        cuts.append(cuts[-1] + size)
+        left -= size
+    return np.asarray(cuts, dtype=np.int64)
 
 
 def run_chunked(B: int, fn) -> None:
