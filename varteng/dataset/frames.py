@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterable, Iterator
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +28,7 @@ from .spec import Spec, spec_error
 MIN_PART_RADIUS = 0.02  # metres: the radius of a joint without shapes of its own
 SLANT = 1.5  # a ray through a pivot leaves a cylinder seen at a slant up to ~this many radii away
 LIMB_MARGIN = 1.25  # limbs reach beyond the rest pose's bounding sphere by up to this factor
+POSE_AHEAD = 2  # frames posed ahead by FrameRenderer.frames' posing thread
 
 
 class _Compiled:
@@ -145,19 +148,29 @@ class Library:
                              "camera.look_at_jitter); keep the distance above that")
 
 
-@dataclass
 class Frame:
     """One rendered frame: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) uint16 (units of
     ``depth_scale`` metres, 0 where no body is), ``mask`` (H, W) uint16 ids, ``label`` the JSON
     record of ``labels.jsonl``, ``mask_bits`` the bits of its mask PNG (8 when the spec's ids
     fit, :attr:`Library.mask_bits`). The images are read-only views of what was read back (top
-    row first); copy one to change it."""
+    row first); copy one to change it.
 
-    rgb: np.ndarray
-    depth: np.ndarray
-    mask: np.ndarray
-    label: dict[str, Any]
-    mask_bits: int = 16
+    ``label`` may be given as a function of no arguments that computes the record: it is then
+    called once, by the first to read :attr:`label` (:meth:`FrameRenderer.frames` leaves the
+    labels to the threads that write the files)."""
+
+    __slots__ = ("rgb", "depth", "mask", "_label", "mask_bits")
+
+    def __init__(self, rgb: np.ndarray, depth: np.ndarray, mask: np.ndarray,
+                 label: dict[str, Any] | Callable[[], dict[str, Any]], mask_bits: int = 16):
+        self.rgb, self.depth, self.mask, self.mask_bits = rgb, depth, mask, mask_bits
+        self._label = label
+
+    @property
+    def label(self) -> dict[str, Any]:
+        if callable(self._label):
+            self._label = self._label()
+        return self._label
 
 
 def keypoints(K: np.ndarray, joints_camera: np.ndarray, depth: np.ndarray, tolerance: np.ndarray,
@@ -280,25 +293,41 @@ class FrameRenderer:
         posed = self._posed(setup)
         t1, c1 = pc(), tc()
         self._draw(posed)
-        frame = self._collect(posed)
+        frame = self._collect(posed, lazy=False)
         self.timings["pose"], self.cpu_timings["pose"] = t1 - t0, c1 - c0
         self.timings["rgb"] += self._draw_time[0]
         self.cpu_timings["rgb"] += self._draw_time[1]
         return frame
 
     def frames(self, setups: Iterable[FrameSetup]) -> Iterator[Frame]:
-        """The frames of ``setups`` in order, each the same as :meth:`render` gives; the next
-        frame's bodies are posed while llvmpipe rasterises this one (handed to its threads with
-        ``glFlush`` before the read-backs, which wait for it)."""
+        """The frames of ``setups`` in order, each the same as :meth:`render` gives.
+
+        Three threads share a frame's work. A thread of this generator poses the bodies of the
+        next :data:`POSE_AHEAD` frames (players, FK: no GL); this thread draws a frame, hands it
+        to llvmpipe (``glFlush``) and waits for the rasteriser with Python's lock released
+        (``glFinish`` through ctypes; moderngl's read-back waits holding it), so that the posing
+        thread and the caller's threads run meanwhile; and each frame's labels (keypoints,
+        boxes, the record) are computed by whoever first reads its :attr:`Frame.label` (the
+        file writers of :func:`~varteng.dataset.shards.render_shard`). Nothing a frame computes
+        depends on another frame or on which thread computes it."""
+        from concurrent.futures import ThreadPoolExecutor
+
+        from ..render import glcalls
+
+        finish = glcalls.function("glFinish", [])
         it = iter(setups)
-        first = next(it, None)
-        posed = self._posed(first) if first is not None else None
-        while posed is not None:
-            self._draw(posed)
-            nxt = next(it, None)
-            following = self._posed(nxt) if nxt is not None else None  # meanwhile, llvmpipe rasterises
-            yield self._collect(posed)
-            posed = following
+        pool = ThreadPoolExecutor(1, thread_name_prefix="varteng-pose")
+        try:
+            ahead: deque = deque(pool.submit(self._posed, s) for s in _take(it, POSE_AHEAD))
+            while ahead:
+                posed = ahead.popleft().result()
+                ahead.extend(pool.submit(self._posed, s) for s in _take(it, 1))
+                self._draw(posed)
+                if finish is not None:
+                    finish()  # the rasteriser's wait, the interpreter's lock released
+                yield self._collect(posed)
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
 
     def _posed(self, setup: FrameSetup) -> tuple:
         """The CPU half before the draw (no GL): each body's pose, and the camera."""
@@ -328,8 +357,9 @@ class FrameRenderer:
         glcalls.flush()
         self._draw_time = (time.perf_counter() - t, time.thread_time() - c)
 
-    def _collect(self, posed: tuple) -> Frame:
-        """Read a drawn frame back (waiting for the rasteriser) and compute its labels."""
+    def _collect(self, posed: tuple, lazy: bool = True) -> Frame:
+        """Read a drawn frame back (waiting for the rasteriser) and compute its labels (``lazy``:
+        when :attr:`Frame.label` is first read; else now, timed in :attr:`timings`)."""
         pc, tc = time.perf_counter, time.thread_time
         t1, c1 = pc(), tc()
         setup, info, P, world, records, cam = posed
@@ -347,10 +377,9 @@ class FrameRenderer:
         # draw writes both, id >= 1; nothing else writes the target, cleared to 0): a contiguous
         # array for the boxes' whole-image passes, where the strided ids cost twice as much
         occupied = np.frombuffer(raw, np.uint32).reshape(h, w)[::-1]
-        placed = np.matmul(P[:, None], world)
         t3, c3 = pc(), tc()
-        label = self._label(setup, info.scene.skeleton, info, cam, P, placed, ids, depth, records, occupied)
-        frame = Frame(rgb, depth, ids, label, self.mask_bits)
+        make = partial(self._label, setup, info, cam, P, world, ids, depth, records, occupied)
+        frame = Frame(rgb, depth, ids, make if lazy else make(), self.mask_bits)
         t4, c4 = pc(), tc()
         self.timings = {"pose": 0.0, "rgb": t2 - t1, "labels": t3 - t2, "keypoints": t4 - t3}
         self.cpu_timings = {"pose": 0.0, "rgb": c2 - c1, "labels": c3 - c2, "keypoints": c4 - c3}
@@ -367,9 +396,11 @@ class FrameRenderer:
         fill.intensity = 0.35 * setup.light_intensity
         fill.ambient_intensity = 0.0
 
-    def _label(self, setup, sk, info, cam, P, placed, ids, depth, records, occupied=None) -> dict[str, Any]:
+    def _label(self, setup, info, cam, P, world, ids, depth, records, occupied=None) -> dict[str, Any]:
         from ..render.labels import intrinsics, world_to_camera
 
+        sk = info.scene.skeleton
+        placed = np.matmul(P[:, None], world)
         K = intrinsics(cam, self.size)
         w2c = world_to_camera(cam)
         jw = sk.joint_positions(placed)
@@ -408,6 +439,17 @@ class FrameRenderer:
             o.release()
         self._objs = []
         self.ctx.release()
+
+
+def _take(it: Iterator, n: int) -> list:
+    """Up to ``n`` next items of ``it``."""
+    out = []
+    for _ in range(n):
+        item = next(it, None)
+        if item is None:
+            break
+        out.append(item)
+    return out
 
 
 def _boxes(ids: np.ndarray, slots: int, n: int, occupied: np.ndarray | None = None) -> list[tuple[list[int], int]]:

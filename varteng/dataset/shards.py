@@ -43,12 +43,18 @@ def render_shard(spec: Spec, k: int, out: Path, renderer, on_frame=None) -> int:
     :class:`~varteng.dataset.frames.FrameRenderer`); returns the frames rendered (0 when the shard
     is already complete). ``on_frame()`` is called after each frame (progress).
 
-    The PNGs of a frame are encoded and written by :data:`WRITERS` threads while the next frame
-    renders (zlib lets go of the GIL), at most :data:`IN_FLIGHT` frames behind."""
+    :data:`WRITERS` threads compute each frame's labels and JSON line and encode and write its
+    PNGs while the next frame renders (ISA-L's deflate lets go of the GIL), at most
+    :data:`IN_FLIGHT` frames behind; the lines are kept in frame order."""
     from concurrent.futures import ThreadPoolExecutor
 
     from .draws import frame_setup
     from .frames import write_frame
+
+    def write(frame) -> str:
+        line = dumps(frame.label) + "\n"  # the labels are computed here (Frame.label)
+        write_frame(tmp, frame)
+        return line
 
     final = out / shard_name(k)
     if final.is_dir():
@@ -60,14 +66,13 @@ def render_shard(spec: Spec, k: int, out: Path, renderer, on_frame=None) -> int:
         with ThreadPoolExecutor(WRITERS, thread_name_prefix="varteng-png") as pool:
             pending: deque = deque()
             for frame in renderer.frames(frame_setup(spec, i) for i in spec.shard_range(k)):
-                pending.append(pool.submit(write_frame, tmp, frame))
-                lines.append(dumps(frame.label) + "\n")
+                pending.append(pool.submit(write, frame))
                 while len(pending) > IN_FLIGHT or (pending and pending[0].done()):
-                    pending.popleft().result()
+                    lines.append(pending.popleft().result())
                     if on_frame is not None:
                         on_frame()
             while pending:
-                pending.popleft().result()
+                lines.append(pending.popleft().result())
                 if on_frame is not None:
                     on_frame()
         (tmp / "labels.jsonl").write_text("".join(lines), encoding="utf-8")
