@@ -2,9 +2,11 @@
 (RGB, id + depth target, keypoints with visibility, three PNGs and the JSON record a frame).
 
 - one worker: frames/s of the whole frame (render + labels + files), in this process, and its CPU
-  time a frame (every thread: the PNG writers' and llvmpipe's rasteriser threads' included);
+  time a frame (every thread: the posing thread's and the label + PNG writers' included; llvmpipe
+  rasterises in the drawing thread, ``varteng.dataset.backends.share_cores``);
 - the cost of each pass, one after another in this thread: CPU time (the figure the load moves
-  least; the rasteriser threads' time during the draw has a row of its own), wall time in the note;
+  least; rasteriser threads' time, if ``LP_NUM_THREADS`` gives llvmpipe any, has a row of its
+  own), wall time in the note;
 - local processes: steady frames/s with 1 and 2 workers (the start-up of the workers, a spawn
   and an EGL context each, left out: the rate from a quarter of the frames done to the end) and
   the workers' CPU time a frame (from /proc: Linux);
@@ -16,9 +18,9 @@
   the worker's own thread, as each of two workers' does on 2 cores) against two workers; its
   CPU-time form, 2 × the one-core worker's CPU a frame ÷ the two workers', is what two free
   cores would give. Plainly: two workers against one worker free to use both cores, which
-  already keeps ~1.4-1.8 cores busy (llvmpipe's 2 rasteriser threads, 2 PNG writer threads),
-  so on 2 cores this ratio is about (2 ÷ cores one worker keeps busy) × (one worker's CPU a
-  frame ÷ two workers') and cannot reach 1.7.
+  already keeps ~1.3-1.6 cores busy (the drawing thread, which rasterises, beside the posing and
+  the label + PNG threads), so on 2 cores this ratio is about (2 ÷ cores one worker keeps busy)
+  × (one worker's CPU a frame ÷ two workers') and cannot reach 1.7.
 
 The machine's load moves every figure here: each throughput row notes the 1-minute load average
 at its end; two workers can only beat one by 1.7× when both cores are free.
@@ -48,8 +50,10 @@ SPEC = {
 STAGES = {
     "setup": "frame set-up (draws from the seed)",
     "pose": "pose (players + FK)",
-    "rgb": "one draw, image + labels (2 targets); image read-back",
-    "raster": "  llvmpipe's rasteriser threads during that draw",
+    "draw": "draw calls, image + labels in one draw (2 targets): vertex shading, binning",
+    "raster": "rasterising: glFlush + glFinish (llvmpipe in this thread, LP_NUM_THREADS=0)",
+    "threads": "  llvmpipe's rasteriser threads during the frame (0 unless LP_NUM_THREADS > 0)",
+    "rgb": "image read-back",
     "labels": "labels (ids + depth, 16-bit) read-back",
     "keypoints": "keypoints, visibility, boxes, record",
     "png_rgb": "PNG: RGB",
@@ -122,8 +126,8 @@ def _inline(sec: Section, frames: int) -> None:
             for k, v in r.timings.items():
                 wall[k].append(v)
                 cpu[k].append(r.cpu_timings[k])
-            cpu["raster"].append(max(p2 - p1 - (c2 - c1), 0.0))
-            wall["raster"].append(0.0)
+            cpu["threads"].append(max(p2 - p1 - (c2 - c1), 0.0))
+            wall["threads"].append(0.0)
             steps = zip(stamps, stamps[1:], strict=False)
             for k, (a, b) in zip(("png_rgb", "png_depth", "png_mask", "json"), steps, strict=True):
                 cpu[k].append(b[0] - a[0])
@@ -137,7 +141,7 @@ def _inline(sec: Section, frames: int) -> None:
     f.min, f.max, f.runs = seq.min, seq.max, seq.runs
     sec.add("dataset.sequential.cpu", "  their CPU time a frame, all threads", "ms", summarise(total_cpu), scale=1e3)
     for k, label in STAGES.items():
-        note = "" if k == "raster" else f"wall {summarise(wall[k]).median * 1e3:.2f} ms"
+        note = "" if k == "threads" else f"wall {summarise(wall[k]).median * 1e3:.2f} ms"
         sec.add(f"dataset.stage.{k}", f"  CPU a frame: {label}", "ms", summarise(cpu[k]), scale=1e3, note=note)
 
 
@@ -189,9 +193,10 @@ def _backend(kind: str, workers: int, frames: int, shard_frames: int,
 
 def run(sec: Section) -> None:
     try:
-        import varteng.dataset  # noqa: F401
+        from varteng.dataset.backends import share_cores
         from varteng.render.context import create_egl_context
 
+        share_cores(1)  # llvmpipe as run_inline sizes it (Mesa reads it at this process's first context)
         create_egl_context().release()
     except Exception as e:  # noqa: BLE001 - no EGL or no dataset module: say so
         sec.missing("dataset.inline.fps", "one worker: frames/s", "fps", f"not available ({e})",
@@ -199,8 +204,9 @@ def run(sec: Section) -> None:
         return
     frames, shard = sec.runs(240, 96), sec.runs(24, 12)
     inline, cpu, load = _backend("inline", 1, frames, shard)
-    sec.add("dataset.inline.fps", "one worker (this process, PNGs written by 2 threads): frames/s, all labels",
-            "fps", value=inline, target=f">= {TARGET_FPS:g}", note=load)
+    sec.add("dataset.inline.fps",
+            "one worker (this process: a posing thread, 2 label + PNG threads): frames/s, all labels", "fps",
+            value=inline, target=f">= {TARGET_FPS:g}", note=load)
     sec.add("dataset.inline.cpu", "  its CPU time a frame, all threads (2 free cores: up to 2000 / this fps)", "ms",
             value=cpu * 1e3, note="steadier than frames/s on a busy machine")
     _inline(sec, sec.runs(60, 24))

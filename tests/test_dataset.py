@@ -280,8 +280,8 @@ def test_local_workers_report_their_process_ids(reference, tmp_path):
                     reason="needs CPU affinity and 2 cores")
 def test_a_worker_sizes_llvmpipe_to_the_cores_it_may_use():
     """llvmpipe's threads follow the cores a worker may run on (its CPU affinity, e.g. taskset),
-    not the machine's: one core is 0 threads (rasterise in the worker's thread), and a user's own
-    LP_NUM_THREADS wins."""
+    not the machine's: up to two cores are 0 threads (rasterise in the worker's drawing thread,
+    its other threads use the second core), and a user's own LP_NUM_THREADS wins."""
     code = ("import os, sys; from varteng.dataset.backends import share_cores; "
             "os.sched_setaffinity(0, set(sorted(os.sched_getaffinity(0))[:int(sys.argv[1])])); "
             "share_cores(int(sys.argv[2])); print(os.environ['LP_NUM_THREADS'])")
@@ -293,8 +293,10 @@ def test_a_worker_sizes_llvmpipe_to_the_cores_it_may_use():
         return got.stdout.strip()
 
     assert threads(1, 1) == "0"
-    assert threads(2, 1) == "2"
+    assert threads(2, 1) == "0"
     assert threads(2, 2) == "0"
+    if len(os.sched_getaffinity(0)) >= 6:
+        assert threads(6, 2) == "3"
     assert threads(1, 1, LP_NUM_THREADS="3") == "3"
 
 

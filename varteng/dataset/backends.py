@@ -31,6 +31,7 @@ from .shards import render_shard
 from .spec import Spec
 
 MAX_ATTEMPTS = 3
+OWN_THREAD_CORES = 2  # a worker with up to this many cores rasterises in its own thread (share_cores)
 Progress = Callable[[int], None]
 
 
@@ -39,9 +40,12 @@ def _noop(n: int) -> None:
 
 
 def run_inline(spec: Spec, out: Path, shards: list[int], progress: Progress = _noop, library=None) -> None:
-    """Render ``shards`` of ``spec`` into ``out`` in this process."""
+    """Render ``shards`` of ``spec`` into ``out`` in this process (llvmpipe sized by
+    :func:`share_cores` as for one worker, where this process has not opened EGL before: Mesa
+    reads ``LP_NUM_THREADS`` once a process)."""
     from .frames import FrameRenderer
 
+    share_cores(1)
     r = FrameRenderer(spec, library=library)
     try:
         for k in shards:
@@ -66,10 +70,18 @@ def share_cores(workers: int) -> None:
     """Before a worker's EGL context exists: let llvmpipe (Mesa's CPU rasteriser) use this
     worker's share of the cores this process may use (:func:`usable_cores`: a worker started
     under ``taskset -c 0`` has one), so N workers do not run N × cores rendering threads (a
-    user's own ``LP_NUM_THREADS`` wins). A share of one core is 0 threads: llvmpipe then
-    rasterises in the worker's own thread, which waits for it anyway, with no hand-over to a
-    thread of its own (2 workers on 2 cores, five runs of each side by side at load 3-6: ~1 ms
-    less CPU a frame, in 4 of the 5; the pixels are the same with any number of threads).
+    user's own ``LP_NUM_THREADS`` wins). A share of up to :data:`OWN_THREAD_CORES` cores is 0
+    threads: llvmpipe then rasterises in the worker's drawing thread, with the interpreter's
+    lock released (``glFlush`` through ctypes), while the worker's other threads pose the next
+    frames and encode the last ones' files on the other core
+    (:meth:`~varteng.dataset.frames.FrameRenderer.frames`); a hand-over to rasteriser threads
+    costs CPU (one worker on 2 cores, 0 against 2 threads, 360 frames a run in separate
+    processes, interleaved, 2026-12-15 at load 2.9-3.3: 16.3-22.5 against 16.9-23.1 ms of CPU
+    a frame, lower in 7 of 7 pairs, frames/s higher in 5 of 7: 92.4 / 95.1 against 73.2 /
+    73.2 frames/s in the two rounds the machine gave it most). 2 workers on 2 cores: ~1 ms less
+    CPU a frame than 1 thread each (five runs side by side at load 3-6, in 4 of the 5). The
+    pixels are the same with any number of threads. A larger share keeps its cores as threads
+    (not measured here: 2 cores).
 
     Workers are not pinned to cores: two workers each pinned to a core of its own against the
     same two unpinned, four interleaved pairs at load 2.4-2.8 (2026-12-15), were 0.78-1.10× as
@@ -78,7 +90,7 @@ def share_cores(workers: int) -> None:
     import os
 
     share = len(usable_cores()) // max(1, workers)
-    os.environ.setdefault("LP_NUM_THREADS", str(share if share > 1 else 0))
+    os.environ.setdefault("LP_NUM_THREADS", str(share if share > OWN_THREAD_CORES else 0))
 
 
 def _worker_main(wid: int, spec: Spec, out: str, device: int | None, tasks, results, workers: int = 1) -> None:

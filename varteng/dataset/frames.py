@@ -228,7 +228,10 @@ class FrameRenderer:
         self._views: dict[int, tuple] = {}
         self.timings: dict[str, float] = {}
         self.cpu_timings: dict[str, float] = {}
-        self._draw_time = (0.0, 0.0)
+        self._draw_time = (0.0, 0.0, 0.0, 0.0)  # wall, CPU: the draw calls; wall, CPU: the raster wait
+        from ..render import glcalls
+
+        self._finish = glcalls.function("glFinish", [])
 
     def _view(self, i: int):
         got = self._views.get(i)
@@ -284,10 +287,12 @@ class FrameRenderer:
 
     def render(self, setup: FrameSetup) -> Frame:
         """Draw ``setup`` and compute its labels. :attr:`timings` then holds the seconds of each
-        stage of this frame: ``pose`` (players, FK), ``rgb`` (the one draw of image and labels,
-        and the image's read-back), ``labels`` (the id + depth target's read-back), ``keypoints``
-        (projection, visibility, the label record); :attr:`cpu_timings` the CPU seconds of this
-        thread in the same stages (llvmpipe rasterises on threads of its own)."""
+        stage of this frame: ``pose`` (players, FK), ``draw`` (the draw calls of the one draw of
+        image and labels: vertex shading and binning), ``raster`` (``glFlush`` and ``glFinish``:
+        llvmpipe rasterises in this thread with ``LP_NUM_THREADS=0``, else this thread waits for
+        its threads), ``rgb`` (the image's read-back), ``labels`` (the id + depth target's
+        read-back), ``keypoints`` (projection, visibility, the label record);
+        :attr:`cpu_timings` the CPU seconds of this thread in the same stages."""
         pc, tc = time.perf_counter, time.thread_time
         t0, c0 = pc(), tc()
         posed = self._posed(setup)
@@ -295,8 +300,9 @@ class FrameRenderer:
         self._draw(posed)
         frame = self._collect(posed, lazy=False)
         self.timings["pose"], self.cpu_timings["pose"] = t1 - t0, c1 - c0
-        self.timings["rgb"] += self._draw_time[0]
-        self.cpu_timings["rgb"] += self._draw_time[1]
+        d = self._draw_time
+        self.timings["draw"], self.cpu_timings["draw"] = d[0], d[1]
+        self.timings["raster"], self.cpu_timings["raster"] = d[2], d[3]
         return frame
 
     def frames(self, setups: Iterable[FrameSetup]) -> Iterator[Frame]:
@@ -312,9 +318,6 @@ class FrameRenderer:
         depends on another frame or on which thread computes it."""
         from concurrent.futures import ThreadPoolExecutor
 
-        from ..render import glcalls
-
-        finish = glcalls.function("glFinish", [])
         it = iter(setups)
         pool = ThreadPoolExecutor(1, thread_name_prefix="varteng-pose")
         try:
@@ -323,8 +326,6 @@ class FrameRenderer:
                 posed = ahead.popleft().result()
                 ahead.extend(pool.submit(self._posed, s) for s in _take(it, 1))
                 self._draw(posed)
-                if finish is not None:
-                    finish()  # the rasteriser's wait, the interpreter's lock released
                 yield self._collect(posed)
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
@@ -342,10 +343,13 @@ class FrameRenderer:
         return setup, info, P, world, records, cam
 
     def _draw(self, posed: tuple) -> None:
-        """Draw a posed frame and hand it to the rasteriser (``glFlush``) without waiting for it."""
+        """Draw a posed frame, hand it to the rasteriser (``glFlush``) and wait for it
+        (``glFinish``), both through ctypes, which releases the interpreter's lock meanwhile
+        (moderngl's read-back would wait holding it)."""
         from ..render import glcalls
 
-        t, c = time.perf_counter(), time.thread_time()
+        pc, tc = time.perf_counter, time.thread_time
+        t, c = pc(), tc()
         setup, _, P, world, _, cam = posed
         r, key, fill = self._view(setup.scene)
         self._light(setup, key, fill)
@@ -354,8 +358,11 @@ class FrameRenderer:
         r.set_placement(P)
         r.camera = cam
         r.draw(world, self.fbo)
+        t1, c1 = pc(), tc()
         glcalls.flush()
-        self._draw_time = (time.perf_counter() - t, time.thread_time() - c)
+        if self._finish is not None:
+            self._finish()
+        self._draw_time = (t1 - t, c1 - c, pc() - t1, tc() - c1)
 
     def _collect(self, posed: tuple, lazy: bool = True) -> Frame:
         """Read a drawn frame back (waiting for the rasteriser) and compute its labels (``lazy``:
