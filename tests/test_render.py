@@ -305,11 +305,12 @@ def test_any_number_of_bodies_takes_at_most_ten_draw_calls(surf, human, n):
     r.release()
 
 
-@pytest.mark.parametrize("n", [100, 1000])
-def test_a_big_frame_handed_over_in_pieces_is_the_same_image(human, n):
-    """Renderer.overlap flushes after the floor and between the bodies' draws, splitting a single
-    big draw into pieces (nearer bodies first): the pixels are those of the frame drawn in one piece."""
-    with Offscreen((320, 240)) as s:
+@pytest.mark.parametrize(("n", "size"), [(100, (320, 240)), (1000, (320, 240)), (100, (640, 480))])
+def test_a_big_frame_handed_over_in_pieces_is_the_same_image(human, n, size):
+    """Renderer.overlap flushes after the floor and between pieces of about equal triangles (nearer
+    bodies first), a draw split by instances where a cut falls inside it: the pixels are those of
+    the frame drawn in one piece."""
+    with Offscreen(size) as s:
         r = Renderer(s.ctx, human)
         world = human.skeleton.forward(np.tile(human.skeleton.rest_pose(), (n, 1)))
         frames, stats = {}, {}
@@ -322,7 +323,10 @@ def test_a_big_frame_handed_over_in_pieces_is_the_same_image(human, n):
         assert background_mask(frames[True]).mean() > 0.1  # bodies and floor were drawn
         single = sum(1 for k in stats[True].lod if k) == 1  # one draw: split into 2-4 pieces
         assert stats[True].draw_calls > stats[False].draw_calls if single else \
-            stats[True].draw_calls == stats[False].draw_calls
+            stats[True].draw_calls >= stats[False].draw_calls
+        if size == (640, 480):  # 100 bodies at two levels, the first draw ~90 % of the triangles: cut inside it
+            assert sum(1 for k in stats[True].lod if k) == 2
+            assert stats[True].draw_calls == stats[False].draw_calls + 1
         assert stats[True].draw_calls <= 10
         assert stats[True].triangles == stats[False].triangles
         r.release()

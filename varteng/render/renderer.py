@@ -53,9 +53,14 @@ SELECT = (1.0, 0.55, 0.1)
 FLOOR_SEGMENTS = 8
 #: a frame whose bodies make at least this many triangles is handed to the rasteriser in pieces
 #: (:attr:`Renderer.overlap`); below it one piece (for one body a flush after the floor measured
-#: neutral: ×0.995 frames/s, IQR 0.98-1.03 in 40 pairs). A frame's single draw is split into pieces of about
-#: PIECE_TRIANGLES (2 to MAX_PIECES), nearer bodies first: 4 pieces for 1,000 bodies at the cheap
-#: level gave ~4 % more frames/s than 2 (20 alternating pairs, load 4-5; within the spread)
+#: neutral: ×0.995 frames/s, IQR 0.98-1.03 in 40 pairs). The frame's draws, one level after the
+#: other, are cut into pieces of about PIECE_TRIANGLES (2 to MAX_PIECES), nearer bodies first, a cut
+#: inside a draw splitting it by instances: 4 pieces for 1,000 bodies at the cheap level gave ~4 %
+#: more frames/s than 2 (20 alternating pairs, load 4-5; within the spread). At 100 bodies (58 at
+#: the middle level, 74k triangles, then 42 at the cheap one, 9k) cutting between the two draws gave
+#: the rasteriser nearly all the work at once and measured no better than no pieces at all (×0.99
+#: of it); cut at half the triangles, inside the first draw, 1.01-1.11 × the former (3 interleaved
+#: runs of 8 blocks of 5 frames, load 2.6-2.9, 2026-12-15)
 SPLIT_TRIANGLES = 20_000
 PIECE_TRIANGLES = 60_000
 MAX_PIECES = 4
@@ -195,8 +200,9 @@ class Renderer:
         #: keep the finished floor in a layer of its own while the camera stays still (off: draw it
         #: every frame)
         self.cache_floor = True
-        #: hand the frame to the rasteriser in pieces (``glFlush`` after the floor and between the
-        #: bodies' draws, a single big draw split into 2-4): llvmpipe's rasteriser threads then shade
+        #: hand the frame to the rasteriser in pieces (``glFlush`` after the floor and between 2-4
+        #: pieces of about equal triangles, a draw split by instances where a cut falls inside it):
+        #: llvmpipe's rasteriser threads then shade
         #: the floor and the nearer bodies while this thread runs the vertex shader of the rest
         #: (llvmpipe runs vertex shading, triangle setup and binning on the calling thread and
         #: rasterises only what was flushed). The image is the same; off: one piece.
@@ -233,7 +239,7 @@ class Renderer:
         # per level, up to MAX_PIECES indirect draw commands (count, instances, first index, base
         # vertex, base instance): runs of a level's instances, for a split draw (see overlap)
         self._split_cmds = [self._keep(ctx.buffer(reserve=20 * MAX_PIECES)) for _ in self.meshes]
-        self._split_seen: list[tuple[int, int]] = [(-1, -1)] * len(self.meshes)
+        self._split_seen: list[tuple[int, ...]] = [()] * len(self.meshes)
         self._can_split = ctx.version_code >= 420  # indirect draws with a base instance: GL 4.2
         quad = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype=np.float32)
         self._quad = self._keep(ctx.buffer(quad.tobytes()))
@@ -924,44 +930,68 @@ class Renderer:
                  if len(ids) and n_tris]
         total = sum(self._mesh_tris[k] * len(levels[k]) for k in draws)
         overlap = self.overlap and total >= SPLIT_TRIANGLES
+        edges = self._piece_edges(draws, levels, total) if overlap else {}
         if overlap:
             glcalls.flush()  # the floor (and shadows) to the rasteriser threads while the bodies are shaded
         calls = 0
-        for i, k in enumerate(draws):
-            ids, vao, n_tris = levels[k], vaos[k], self._mesh_tris[k]
+        for k in draws:
+            ids, vao = levels[k], vaos[k]
             b = ids.tobytes()
             if b != self._inst_ids[k]:
                 self._inst[k].write(b)
                 self._inst_ids[k] = b
-            pieces = 1  # several draws: the flushes between them give the pieces
-            if overlap and len(draws) == 1:
-                pieces = min(MAX_PIECES, len(ids), max(2, -(-n_tris * len(ids) // PIECE_TRIANGLES)))
-            if pieces > 1 and self._can_split:
+            flush_before, cuts = edges.get(k, (False, (0, len(ids))))
+            if flush_before:
+                glcalls.flush()  # a piece ends with the draw before
+            if len(cuts) > 2 and self._can_split:
                 # ids run front to back: the nearer bodies are rasterised while the farther ones go
                 # through the vertex shader
-                cmds = self._split_cmd(k, len(ids), pieces)
-                for p in range(pieces):
+                cmds = self._split_cmd(k, cuts)
+                for p in range(len(cuts) - 1):
                     if p:
                         glcalls.flush()
                     vao.render_indirect(cmds, moderngl.TRIANGLES, count=1, first=p)
-                calls += pieces
+                calls += len(cuts) - 1
             else:
                 vao.render(moderngl.TRIANGLES, instances=len(ids))
                 calls += 1
-            if overlap and i < len(draws) - 1:
-                glcalls.flush()
         return calls, total
 
-    def _split_cmd(self, level: int, n: int, pieces: int) -> moderngl.Buffer:
-        """``pieces`` indirect draw commands (index count, instances, first index, base vertex, base
-        instance) of ``level`` for ``n`` instances, consecutive runs of them of about equal size."""
+    def _piece_edges(self, draws: list[int], levels, total: int) -> dict[int, tuple[bool, tuple[int, ...]]]:
+        """Where the frame's pieces (:attr:`overlap`) begin: per level drawn, whether a piece begins
+        with it (a flush before its draw) and its instance edges (0, ..., n). The frame, its levels'
+        draws one after the other, is cut into 2 to MAX_PIECES pieces of about equal triangles
+        (about PIECE_TRIANGLES each), a cut inside a level's draw splitting it at the nearest
+        instance: at 100 bodies (58 at the middle level, 42 at the cheap one, 2026-12-15) the first
+        piece is then 32 of the 58 instead of all of them, so that the rasteriser threads and this
+        thread get about half the work each."""
+        pieces = min(MAX_PIECES, max(2, -(-total // PIECE_TRIANGLES)))
+        cuts: set[tuple[int, int]] = set()  # (position in draws, instance): a piece begins there
+        start = 0
+        for i, k in enumerate(draws):
+            n, t = len(levels[k]), self._mesh_tris[k]
+            for p in range(1, pieces):
+                b = total * p / pieces
+                if start <= b < start + n * t:
+                    c = min(max(round((b - start) / t), 0), n)
+                    cuts.add((i, c) if c < n else (i + 1, 0))
+            start += n * t
+        out = {}
+        for i, k in enumerate(draws):
+            inner = sorted(c for j, c in cuts if j == i and 0 < c)
+            out[k] = (i > 0 and (i, 0) in cuts, (0, *inner, len(levels[k])))
+        return out
+
+    def _split_cmd(self, level: int, edges: tuple[int, ...]) -> moderngl.Buffer:
+        """Indirect draw commands (index count, instances, first index, base vertex, base instance)
+        of ``level``, one a run of its instances between consecutive ``edges``."""
         buf = self._split_cmds[level]
-        if self._split_seen[level] != (n, pieces):
-            edges = (np.arange(pieces + 1) * n) // pieces
-            cmd = np.zeros((pieces, 5), np.uint32)
-            cmd[:, 0], cmd[:, 1], cmd[:, 4] = 3 * self._mesh_tris[level], np.diff(edges), edges[:-1]
+        if self._split_seen[level] != edges:
+            e = np.asarray(edges)
+            cmd = np.zeros((len(e) - 1, 5), np.uint32)
+            cmd[:, 0], cmd[:, 1], cmd[:, 4] = 3 * self._mesh_tris[level], np.diff(e), e[:-1]
             buf.write(cmd.tobytes())
-            self._split_seen[level] = (n, pieces)
+            self._split_seen[level] = edges
         return buf
 
     def joint_pivots(self, placed: np.ndarray) -> np.ndarray:
