@@ -37,6 +37,14 @@ import numba
 import numpy as np
 
 from ..scene._jit_helpers import prefetch
+from .contacts import CHANGE as _CHANGE
+from .contacts import DOWN as _DOWN
+from .contacts import HEIGHT as _HEIGHT
+from .contacts import LOW as _LOW
+from .contacts import LOWEST as _LOWEST
+from .contacts import PREV as _PREV
+from .contacts import SLIP as _SLIP
+from .contacts import SPEED as _SPEED
 
 _jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 #: the per-body arithmetic of the root and contact kernels may fuse a multiply and an add (one
@@ -299,23 +307,26 @@ def blend_roots(weights, L, d, lifts, pos, heading, lift, lift_state, trig, b0, 
 
 
 @_fjit
-def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev, dt, floor, down_h, up_h,  # noqa: C901 - a flat numba loop
-                  down_v, up_v, down, anchor, slip, height, speed, lowest, change, low_out, trig, found, where,
-                  runs, b0, b1):
+def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, dt, floor, down_h, up_h,  # noqa: C901 - a flat numba loop
+                  down_v, up_v, state, flags, anchor, trig, found, where, runs, b0, b1):
     """Sole points of bodies b0:b1 — ``root[b] @ world[b, joints[f]] @ pts[f, k]``, the root
     given as the root stage keeps it: ``rpos`` (B, 3), ``rhead`` (B,), ``rlift`` (B,), ``rtilt``
-    (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update):
-    ``prev`` (B, F, 2, 2) holds the last points' x and z (read, then overwritten), ``change``
-    (B, F) int8 gets +1 (came down), -1 (lifted) or 0, ``low_out`` (B, F) int8 0 (heel) or 1
-    (toe); ``trig`` (B, 3) the heading's cosine cache (:func:`_trig`). The chunk's changes are
-    listed for :func:`chunk_changes`, from index ``b0 F`` on: ``found`` (B F,) int64 gets the
-    code ``b · 2³² + 2 f + lifted`` of each foot that changed and ``where`` (B F, 3) its lowest
-    sole point, and ``runs`` (B, 2) int64 at row ``b0`` how many and where the next chunk starts
-    (``b1``): the events are then made without reading the crowd's arrays again. Scalars only
-    in the loop
-    (no views, no scratch); which of heel and toe is lower and whether the foot is down are
-    selections of values computed both ways. ``world`` must be C-contiguous (the prefetch of
-    the foot matrices :data:`PREFETCH` bodies ahead indexes it flat)."""
+    (B, 4) or (0, 4) for none (root_matrices) — and the contact update (FootContacts.update) of
+    each foot's two records (:data:`varteng.runtime.contacts.STATE`): ``state`` (B, F, 12)
+    float64 holds the last points' x and z (read, then overwritten), the lowest sole point, the
+    slip, height and speed; ``flags`` (B, F, 4) int8 whether the foot is down, its change (+1
+    came down, -1 lifted, 0) and which point is lowest (0 heel, 1 toe); ``anchor`` (B, F, 3) is
+    written where a foot comes down; ``trig`` (B, 3) the heading's cosine cache (:func:`_trig`).
+    The chunk's changes are listed for :func:`chunk_changes`, from index ``b0 F`` on: ``found``
+    (B F,) int64 gets the code ``b · 2³² + 2 f + lifted`` of each foot that changed and
+    ``where`` (B F, 3) its lowest sole point, and ``runs`` (B, 2) int64 at row ``b0`` how many
+    and where the next chunk starts (``b1``): the events are then made without reading the
+    crowd's arrays again. Scalars only in the loop (no views, no scratch); which of heel and toe
+    is lower and whether the foot is down are selections of values computed both ways. A
+    foot's loads and stores go to its two records, not to eight arrays (fewer pointers to keep:
+    0.88x the time with one array each, measured on a 10,000-body crowd). ``world`` must be
+    C-contiguous (the prefetch of the foot matrices :data:`PREFETCH` bodies ahead indexes it
+    flat)."""
     F = joints.shape[0]
     tilted = rtilt.shape[0] > 0
     inv_dt = 1.0 / dt if dt > 0.0 else 0.0
@@ -383,24 +394,24 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
             mx = 0.0
             mz = 0.0
             if measure:
-                mx = lx - (prev[b, f, 1, 0] if toe else prev[b, f, 0, 0])
-                mz = lz - (prev[b, f, 1, 1] if toe else prev[b, f, 0, 1])
+                mx = lx - (state[b, f, _PREV + 2] if toe else state[b, f, _PREV])
+                mz = lz - (state[b, f, _PREV + 3] if toe else state[b, f, _PREV + 1])
             v = math.sqrt(mx * mx + mz * mz) * inv_dt
-            prev[b, f, 0, 0] = ax  # the horizontal coordinates only: all a speed needs
-            prev[b, f, 0, 1] = az
-            prev[b, f, 1, 0] = bx
-            prev[b, f, 1, 1] = bz
-            lowest[b, f, 0] = lx
-            lowest[b, f, 1] = ly
-            lowest[b, f, 2] = lz
-            was = down[b, f]
+            state[b, f, _PREV] = ax  # the horizontal coordinates only: all a speed needs
+            state[b, f, _PREV + 1] = az
+            state[b, f, _PREV + 2] = bx
+            state[b, f, _PREV + 3] = bz
+            state[b, f, _LOWEST] = lx
+            state[b, f, _LOWEST + 1] = ly
+            state[b, f, _LOWEST + 2] = lz
+            was = flags[b, f, _DOWN] != 0
             now = (hgt <= (up_h if was else down_h)) & (v <= (up_v if was else down_v))
             came = now & (not was)
             stay = now & was
             # slip += the motion while the foot stays down (numpy's ``slip += where(stay, moved, 0)``)
-            slip[b, f, 0] += mx if stay else 0.0
-            slip[b, f, 2] += mz if stay else 0.0
-            change[b, f] = (1 if came else 0) - (1 if was & (not now) else 0)
+            state[b, f, _SLIP] += mx if stay else 0.0
+            state[b, f, _SLIP + 2] += mz if stay else 0.0
+            flags[b, f, _CHANGE] = (1 if came else 0) - (1 if was & (not now) else 0)
             if now != was:  # a few feet a tick (one branch for all that a change writes)
                 at = first + n_found
                 found[at] = (numba.int64(b) << 32) | (2 * numba.int64(f) + (1 if was else 0))
@@ -412,12 +423,12 @@ def sole_contacts(world, joints, pts, rpos, rhead, rlift, rtilt, has_prev, prev,
                     anchor[b, f, 0] = lx
                     anchor[b, f, 1] = ly
                     anchor[b, f, 2] = lz
-                    slip[b, f, 0] = 0.0
-                    slip[b, f, 2] = 0.0
-            low_out[b, f] = 1 if toe else 0
-            down[b, f] = now
-            height[b, f] = hgt
-            speed[b, f] = v
+                    state[b, f, _SLIP] = 0.0
+                    state[b, f, _SLIP + 2] = 0.0
+            flags[b, f, _LOW] = 1 if toe else 0
+            flags[b, f, _DOWN] = 1 if now else 0
+            state[b, f, _HEIGHT] = hgt
+            state[b, f, _SPEED] = v
     runs[b0, 0] = n_found
     runs[b0, 1] = b1
 
@@ -603,27 +614,28 @@ def _grouped(codes, where, n, F):
 
 
 @_jit
-def foot_changes(change, lowest, found):
+def foot_changes(flags, state, found):
     """The (body, foot) pairs whose contact changed, grouped: ``bodies`` (n,) int64, their
-    ``positions`` (n, 3) (``lowest[body, foot]``) and ``starts`` (2F + 1,), so that
-    ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot f came down (``change`` +1)
-    and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f lifted (-1), each in
-    increasing order (what FootContacts.post finds with numpy). ``found`` (B F + 1,) int64 is
-    scratch kept by the caller (a new one each tick would be fresh pages of memory each tick)."""
-    B, F = change.shape
-    flat = change.reshape(B * F)
+    ``positions`` (n, 3) (the lowest sole point of ``state``) and ``starts`` (2F + 1,), so that
+    ``bodies[starts[2f]:starts[2f + 1]]`` are the bodies whose foot f came down (the change of
+    ``flags`` +1) and ``bodies[starts[2f + 1]:starts[2f + 2]]`` those whose foot f lifted (-1),
+    each in increasing order (what FootContacts.post finds with numpy); ``flags`` and ``state``
+    are a FootContacts' two records per foot (:func:`sole_contacts`). ``found`` (B F + 1,) int64
+    is scratch kept by the caller (a new one each tick would be fresh pages of memory each tick)."""
+    B, F = flags.shape[0], flags.shape[1]
     n = 0
-    for k in range(B * F):  # the few that changed, without a branch per foot
-        found[n] = k
-        n += flat[k] != 0
+    for b in range(B):  # the few that changed, without a branch per foot
+        for f in range(F):
+            found[n] = b * F + f
+            n += flags[b, f, _CHANGE] != 0
     where = np.empty((n, 3))
     for i in range(n):
         k = found[i]
         b, f = k // F, k % F
-        found[i] = (b << 32) | (2 * f + (1 if flat[k] < 0 else 0))
-        where[i, 0] = lowest[b, f, 0]
-        where[i, 1] = lowest[b, f, 1]
-        where[i, 2] = lowest[b, f, 2]
+        found[i] = (b << 32) | (2 * f + (1 if flags[b, f, _CHANGE] < 0 else 0))
+        where[i, 0] = state[b, f, _LOWEST]
+        where[i, 1] = state[b, f, _LOWEST + 1]
+        where[i, 2] = state[b, f, _LOWEST + 2]
     return _grouped(found, where, n, F)
 
 

@@ -35,6 +35,13 @@ from ..errors import VartengError
 #: from this many bodies the contact update runs the numba kernel (when the JIT is on)
 JIT_MIN_BODIES = 64
 
+#: a foot's float64 record (``FootContacts._state``, (B, F, STATE)): where each value starts —
+#: the last heel and toe x, z (4), the lowest sole point (3), the slip (3), height, speed
+PREV, LOWEST, SLIP, HEIGHT, SPEED, STATE = 0, 4, 7, 10, 11, 12
+#: its int8 record (``FootContacts._flags``, (B, F, 4)): down (0/1), change (+1, -1, 0), which
+#: sole point is lowest (0 the heel, 1 the toe), one byte unused
+DOWN, CHANGE, LOW = 0, 1, 2
+
 
 def _geometry_box(sk, j: int) -> tuple[np.ndarray, np.ndarray] | None:
     """Bounding box (lo, hi) (3,) in the rest model of the spheres and cylinders of joint j."""
@@ -163,15 +170,21 @@ class FootContacts:
         self.floor = float(floor)
         self.down_height, self.up_height = float(down_height), float(up_height)
         self.down_speed, self.up_speed = float(down_speed), float(up_speed)
-        self.down = np.zeros((self.bodies, F), dtype=bool)
+        # what a tick reads and writes of a foot, side by side in two records per foot (the
+        # kernel's loads and stores go to one place per foot, not to eight arrays): ``_state``
+        # (B, F, STATE) float64 and ``_flags`` (B, F, 4) int8; the attributes are views of them
+        self._state = np.zeros((self.bodies, F, STATE))
+        self._flags = np.zeros((self.bodies, F, 4), dtype=np.int8)
+        self._prev_points = self._state[..., PREV:PREV + 4].reshape(self.bodies, F, 2, 2)  # last x, z of heel, toe
+        self.lowest = self._state[..., LOWEST:LOWEST + 3]
+        self.slip = self._state[..., SLIP:SLIP + 3]
+        self.height = self._state[..., HEIGHT]
+        self.height[:] = np.inf
+        self.speed = self._state[..., SPEED]
+        self.down = self._flags[..., DOWN].view(np.bool_)
+        self.change = self._flags[..., CHANGE]
+        self.low = self._flags[..., LOW]  # 0: the heel is lowest, 1: the toe
         self.anchor = np.zeros((self.bodies, F, 3))
-        self.height = np.full((self.bodies, F), np.inf)
-        self.speed = np.zeros((self.bodies, F))
-        self.lowest = np.zeros((self.bodies, F, 3))
-        self.slip = np.zeros((self.bodies, F, 3))
-        self.change = np.zeros((self.bodies, F), dtype=np.int8)
-        self.low = np.zeros((self.bodies, F), dtype=np.int8)  # 0: the heel is lowest, 1: the toe
-        self._prev_points: np.ndarray | None = None  # (B, F, 2, 2): the last sole points' x and z
         self._trig = np.full((self.bodies, 3), np.nan)  # the kernel's cache of each heading's cosine and sine
         self._scratch: np.ndarray | None = None  # foot_changes' scratch
         self._runs: np.ndarray | None = None  # the kernel's per-chunk lists of changes (chunk_changes)
@@ -209,9 +222,6 @@ class FootContacts:
         w = np.asarray(world)
         if w.ndim != 4 or w.shape[0] != self.bodies or not w.flags.c_contiguous:
             return None
-        if self._prev_points is None:
-            self._prev_points = np.zeros((self.bodies, self.feet.count, 2, 2))
-            self._has_prev = False
         if self._scratch is None:
             self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
         if self._runs is None:
@@ -220,10 +230,9 @@ class FootContacts:
         pos, heading, lift, tilt = roots
         return ContactJob(self, (
             w, self.feet.joints, self.feet.points, pos, heading, lift,
-            np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev,
-            self._prev_points, float(player.dt), self.floor, self.down_height, self.up_height, self.down_speed,
-            self.up_speed, self.down, self.anchor, self.slip, self.height, self.speed, self.lowest, self.change,
-            self.low, self._trig, self._scratch, self._where, self._runs))
+            np.zeros((0, 4)) if tilt is None else np.ascontiguousarray(tilt), self._has_prev, float(player.dt),
+            self.floor, self.down_height, self.up_height, self.down_speed, self.up_speed, self._state, self._flags,
+            self.anchor, self._trig, self._scratch, self._where, self._runs))
 
     def finished(self, player) -> None:
         """After a :class:`ContactJob` has run on every body: post the events (from the lists of
@@ -251,7 +260,7 @@ class FootContacts:
 
             if self._scratch is None:
                 self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
-            self._post_grouped(player, _root_jit.foot_changes(self.change, self.lowest, self._scratch))
+            self._post_grouped(player, _root_jit.foot_changes(self._flags, self._state, self._scratch))
             return
         flat = np.flatnonzero(self.change.reshape(-1))  # the few (body, foot) that changed
         if not flat.size:
@@ -286,7 +295,7 @@ class FootContacts:
             # the same material point's motion (the lowest now), not a jump from heel to toe
             moved = np.take_along_axis(points[..., ::2] - prev, sel[..., :2], axis=2)[:, :, 0]   # (B, F, 2): x, z
             speed = np.hypot(moved[..., 0], moved[..., 1]) / dt
-        self._prev_points = np.array(points[..., ::2], dtype=np.float64)
+        self._prev_points[...] = points[..., ::2]
         self._has_prev = True
         self.lowest[:] = np.take_along_axis(points, sel, axis=2)[:, :, 0]
         was = self.down
