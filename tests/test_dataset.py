@@ -321,6 +321,31 @@ def test_interrupted_run_resumes_to_the_same_output(reference, tmp_path):
     assert (out / "shard-00000" / "labels.jsonl").stat().st_mtime_ns == first  # never rendered twice
 
 
+def test_an_error_mid_run_keeps_finished_shards_and_leaves_no_partial_one(reference, tmp_path):
+    """One worker renders its shards as one stream (the next shard starts while the last one's
+    files are written): an error part-way through the second shard keeps the first, whole, and
+    removes the second's temporary folder; a resumed run then gives the reference bytes."""
+    from varteng.dataset.backends import run_inline
+    from varteng.dataset.shards import prepare_folder
+
+    spec_path, ref = reference
+    spec = load_spec(spec_path)
+    out = tmp_path / "broken"
+    todo = prepare_folder(spec, out, resume=False)
+    seen = []
+
+    def progress(n: int) -> None:
+        seen.append(n)
+        if len(seen) == spec.shard_frames + 2:
+            raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        run_inline(spec, out, todo, progress)
+    assert sorted(p.name for p in out.iterdir() if p.name.startswith(("shard-", ".shard-"))) == ["shard-00000"]
+    assert render(spec_path, out, resume=True) == out
+    assert tree(out) == tree(ref)
+
+
 # -- bad specs ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("change, key", [
     (('name = "rest"', 'name = "run"'), "actions[2].name"),

@@ -27,7 +27,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import VartengError
-from .shards import render_shard
+from .shards import render_shard, render_shards
 from .spec import Spec
 
 MAX_ATTEMPTS = 3
@@ -48,8 +48,7 @@ def run_inline(spec: Spec, out: Path, shards: list[int], progress: Progress = _n
     share_cores(1)
     r = FrameRenderer(spec, library=library)
     try:
-        for k in shards:
-            render_shard(spec, k, out, r, on_frame=lambda: progress(1))
+        render_shards(spec, shards, out, r, on_frame=lambda: progress(1))
     finally:
         r.release()
 

@@ -41,52 +41,109 @@ def dumps(obj) -> str:
 def render_shard(spec: Spec, k: int, out: Path, renderer, on_frame=None) -> int:
     """Render shard ``k`` of ``spec`` into ``out`` with ``renderer`` (a
     :class:`~varteng.dataset.frames.FrameRenderer`); returns the frames rendered (0 when the shard
-    is already complete). ``on_frame()`` is called after each frame (progress).
+    is already complete). ``on_frame()`` is called after each frame (progress). One shard of
+    :func:`render_shards`."""
+    done: list[int] = []
+    render_shards(spec, [k], out, renderer, on_frame, lambda _k, n: done.append(n))
+    return done[0] if done else 0
+
+
+def render_shards(spec: Spec, shards, out: Path, renderer, on_frame=None, on_shard=None) -> None:
+    """Render ``shards`` of ``spec`` (in order) into ``out`` with ``renderer`` (a
+    :class:`~varteng.dataset.frames.FrameRenderer`) as one stream of frames: the next shard's
+    first frames render while the last one's files are still being written, instead of every
+    shard waiting for its own files (with 24-frame shards ~5-30 % of one worker's time).
+    ``on_frame()`` is called after each frame is written (progress), ``on_shard(k, n)`` when
+    shard ``k`` is complete (renamed into place) with the frames rendered for it (0: it was
+    complete already, or another worker completed it meanwhile).
 
     :data:`WRITERS` threads compute each frame's labels and JSON line and encode and write its
-    PNGs while the next frame renders (ISA-L's deflate lets go of the GIL), at most
-    :data:`IN_FLIGHT` frames behind; the lines are kept in frame order."""
+    PNGs while the next frames render (ISA-L's deflate lets go of the GIL), at most
+    :data:`IN_FLIGHT` frames behind; the lines are kept in frame order. A shard is written to a
+    temporary folder and renamed when whole; on an error every unfinished shard's temporary
+    folder is removed."""
     from concurrent.futures import ThreadPoolExecutor
 
     from .draws import frame_setup
     from .frames import write_frame
 
-    def write(frame) -> str:
+    todo = []
+    for k in shards:
+        if not (out / shard_name(k)).is_dir():
+            todo.append(k)
+        elif on_shard is not None:
+            on_shard(k, 0)
+    if not todo:
+        return
+    book = _Shards(spec, out, todo, on_frame, on_shard)
+
+    def write(where: Path, frame) -> str:
         line = dumps(frame.label) + "\n"  # the labels are computed here (Frame.label)
-        write_frame(tmp, frame)
+        write_frame(where, frame)
         return line
 
-    final = out / shard_name(k)
-    if final.is_dir():
-        return 0
-    tmp = out / f".{shard_name(k)}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-    tmp.mkdir(parents=True)
+    owner = [k for k in todo for _ in spec.shard_range(k)]
+    setups = (frame_setup(spec, i) for k in todo for i in spec.shard_range(k))
     try:
-        lines = []
         with ThreadPoolExecutor(WRITERS, thread_name_prefix="varteng-png") as pool:
             pending: deque = deque()
-            for frame in renderer.frames(frame_setup(spec, i) for i in spec.shard_range(k)):
-                pending.append(pool.submit(write, frame))
-                while len(pending) > IN_FLIGHT or (pending and pending[0].done()):
-                    lines.append(pending.popleft().result())
-                    if on_frame is not None:
-                        on_frame()
+            for k, frame in zip(owner, renderer.frames(setups), strict=True):
+                pending.append((k, pool.submit(write, book.folder(k), frame)))
+                while len(pending) > IN_FLIGHT or (pending and pending[0][1].done()):
+                    book.written(*pending.popleft())
             while pending:
-                lines.append(pending.popleft().result())
-                if on_frame is not None:
-                    on_frame()
-        (tmp / "labels.jsonl").write_text("".join(lines), encoding="utf-8")
-        try:
-            os.rename(tmp, final)
-        except OSError:
-            if not final.is_dir():
-                raise
-            shutil.rmtree(tmp, ignore_errors=True)  # finished by another worker meanwhile
-            return 0
+                book.written(*pending.popleft())
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        book.discard()
         raise
-    return len(spec.shard_range(k))
+
+
+class _Shards:
+    """The shards of a :func:`render_shards` run in progress: each one's temporary folder (made
+    at its first frame), its JSON lines so far and its frames still to write."""
+
+    def __init__(self, spec: Spec, out: Path, todo: list[int], on_frame, on_shard):
+        self.out, self.on_frame, self.on_shard = out, on_frame, on_shard
+        self.tmps: dict[int, Path] = {}
+        self.lines: dict[int, list[str]] = {}
+        self.left = {k: len(spec.shard_range(k)) for k in todo}
+
+    def folder(self, k: int) -> Path:
+        if k not in self.tmps:
+            self.tmps[k] = self.out / f".{shard_name(k)}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+            self.tmps[k].mkdir(parents=True)
+            self.lines[k] = []
+        return self.tmps[k]
+
+    def written(self, k: int, future) -> None:
+        """A frame of shard ``k`` is written (``future``: its writer's, giving its JSON line)."""
+        self.lines[k].append(future.result())
+        self.left[k] -= 1
+        if self.on_frame is not None:
+            self.on_frame()
+        if self.left[k] == 0:
+            n = _finish_shard(self.out, k, self.tmps.pop(k), self.lines.pop(k))
+            if self.on_shard is not None:
+                self.on_shard(k, n)
+
+    def discard(self) -> None:
+        for tmp in self.tmps.values():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _finish_shard(out: Path, k: int, tmp: Path, lines: list[str]) -> int:
+    """Write a whole shard's ``labels.jsonl`` and rename its folder into place; the frames it
+    holds, or 0 when another worker completed the shard meanwhile (``tmp`` is then removed)."""
+    (tmp / "labels.jsonl").write_text("".join(lines), encoding="utf-8")
+    final = out / shard_name(k)
+    try:
+        os.rename(tmp, final)
+    except OSError:
+        if not final.is_dir():
+            raise
+        shutil.rmtree(tmp, ignore_errors=True)  # finished by another worker meanwhile
+        return 0
+    return len(lines)
 
 
 def prepare_folder(spec: Spec, out: Path, resume: bool) -> list[int]:
