@@ -326,7 +326,7 @@ def test_a_big_frame_handed_over_in_pieces_is_the_same_image(human, n, size):
             stats[True].draw_calls >= stats[False].draw_calls
         if size == (640, 480):  # 100 bodies at two levels, the first draw ~90 % of the triangles: cut inside it
             assert sum(1 for k in stats[True].lod if k) == 2
-            assert stats[True].draw_calls == stats[False].draw_calls + 1
+            assert stats[True].draw_calls > stats[False].draw_calls
         assert stats[True].draw_calls <= 10
         assert stats[True].triangles == stats[False].triangles
         r.release()

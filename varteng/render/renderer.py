@@ -60,9 +60,10 @@ FLOOR_SEGMENTS = 8
 #: the middle level, 74k triangles, then 42 at the cheap one, 9k) cutting between the two draws gave
 #: the rasteriser nearly all the work at once and measured no better than no pieces at all (×0.99
 #: of it); cut at half the triangles, inside the first draw, 1.01-1.11 × the former (3 interleaved
-#: runs of 8 blocks of 5 frames, load 2.6-2.9, 2026-12-15)
+#: runs of 8 blocks of 5 frames, load 2.6-2.9, 2026-12-15), and into 4 pieces 0.98-0.99 of the time
+#: of 2 (3 more runs, load 2.6-3.1)
 SPLIT_TRIANGLES = 20_000
-PIECE_TRIANGLES = 60_000
+PIECE_TRIANGLES = 20_000
 MAX_PIECES = 4
 
 
@@ -963,8 +964,8 @@ class Renderer:
         draws one after the other, is cut into 2 to MAX_PIECES pieces of about equal triangles
         (about PIECE_TRIANGLES each), a cut inside a level's draw splitting it at the nearest
         instance: at 100 bodies (58 at the middle level, 42 at the cheap one, 2026-12-15) the first
-        piece is then 32 of the 58 instead of all of them, so that the rasteriser threads and this
-        thread get about half the work each."""
+        piece is then 16 of the 58 instead of all of them, and the rasteriser threads shade each
+        piece while this thread runs the vertex shader of the next."""
         pieces = min(MAX_PIECES, max(2, -(-total // PIECE_TRIANGLES)))
         cuts: set[tuple[int, int]] = set()  # (position in draws, instance): a piece begins there
         start = 0
