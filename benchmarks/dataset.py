@@ -1,9 +1,10 @@
 """Labelled dataset rendering (``varteng.dataset``): 640×480, one humanoid walking, every label
 (RGB, id + depth target, keypoints with visibility, three PNGs and the JSON record a frame).
 
-- one worker: frames/s of the whole frame (render + labels + files), in this process, and its CPU
-  time a frame (every thread: the posing thread's and the label + PNG writers' included; llvmpipe
-  rasterises in the drawing thread, ``varteng.dataset.backends.share_cores``);
+- one worker: frames/s of the whole frame (render + labels + files), in this process (the median of
+  three runs), and its CPU time a frame (every thread: the posing thread's and the label + PNG
+  writers' included; llvmpipe rasterises in the drawing thread,
+  ``varteng.dataset.backends.share_cores``);
 - the cost of each pass, one after another in this thread: CPU time (the figure the load moves
   least; rasteriser threads' time, if ``LP_NUM_THREADS`` gives llvmpipe any, has a row of its
   own), wall time in the note;
@@ -203,12 +204,13 @@ def run(sec: Section) -> None:
                     target=f">= {TARGET_FPS:g}")
         return
     frames, shard = sec.runs(240, 96), sec.runs(24, 12)
-    inline, cpu, load = _backend("inline", 1, frames, shard)
+    # three runs, one after another (the load moves a single run's frames/s by a third)
+    runs = [_backend("inline", 1, frames, shard) for _ in range(sec.runs(3, 1))]
     sec.add("dataset.inline.fps",
             "one worker (this process: a posing thread, 2 label + PNG threads): frames/s, all labels", "fps",
-            value=inline, target=f">= {TARGET_FPS:g}", note=load)
+            summarise(r[0] for r in runs), target=f">= {TARGET_FPS:g}", note=", ".join(r[2] for r in runs))
     sec.add("dataset.inline.cpu", "  its CPU time a frame, all threads (2 free cores: up to 2000 / this fps)", "ms",
-            value=cpu * 1e3, note="steadier than frames/s on a busy machine")
+            summarise(r[1] for r in runs), scale=1e3, note="steadier than frames/s on a busy machine")
     _inline(sec, sec.runs(60, 24))
     _pairs(sec, frames, shard, sec.runs(3, 1))
 
