@@ -31,6 +31,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import VartengError
+from ..scene import fk
+from .root import _kernels, root_matrices
 
 #: from this many bodies the contact update runs the numba kernel (when the JIT is on)
 JIT_MIN_BODIES = 64
@@ -201,13 +203,9 @@ class FootContacts:
             return
         job = self.job(player, world, roots)
         if job is not None:
-            from ..scene import fk
-
             fk.run_chunked(self.bodies, job.run)  # on the FK threads from fk.PARALLEL_MIN bodies
             job.finish(player)
             return
-        from .root import root_matrices
-
         w = np.asarray(world).reshape(-1, *np.shape(world)[-3:])
         self.update(self.feet.points_in(w, root_matrices(*roots)), player.dt, player.tick)
         self.post(player)
@@ -237,8 +235,7 @@ class FootContacts:
     def finished(self, player) -> None:
         """After a :class:`ContactJob` has run on every body: post the events (from the lists of
         changes its chunks made: no pass over every foot in the ticking thread)."""
-        from . import _root_jit
-
+        _root_jit = _kernels()
         self.tick = player.tick
         self._has_prev = True
         self._post_grouped(player, _root_jit.chunk_changes(self._scratch, self._where, self._runs, self.feet.count))
@@ -256,7 +253,7 @@ class FootContacts:
         """Post this tick's ``foot_down`` / ``foot_up`` events from :attr:`change`: one per foot
         and kind, for all its bodies at once."""
         if self.bodies >= JIT_MIN_BODIES and _jit_on():  # one pass of a kernel over a crowd's feet
-            from . import _root_jit
+            _root_jit = _kernels()
 
             if self._scratch is None:
                 self._scratch = np.empty(self.change.size + 1, dtype=np.int64)
@@ -324,7 +321,7 @@ class ContactJob:
     __slots__ = ("contacts", "args", "kernel")
 
     def __init__(self, contacts: FootContacts, args: tuple):
-        from . import _root_jit
+        _root_jit = _kernels()
 
         self.contacts = contacts
         self.args = args
@@ -338,8 +335,6 @@ class ContactJob:
 
 
 def _jit_on() -> bool:
-    from ..scene import fk
-
     return fk.jit_enabled()
 
 

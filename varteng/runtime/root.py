@@ -22,6 +22,7 @@ vectors. A rotation is the quaternion ``q`` with ``v' = q v q*``.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -31,6 +32,7 @@ import numpy as np
 
 from ..errors import VartengError
 from ..limits import MAX_COORD, snap_time
+from ..scene import fk
 
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 
@@ -481,7 +483,7 @@ JIT_MIN_BODIES = 64
 class _HandleRoot:
     """What the root stage keeps of one playing action between ticks."""
 
-    __slots__ = ("key", "track", "prev_L", "prev_k", "prev", "epoch", "lift", "tilt", "latest")
+    __slots__ = ("key", "track", "prev_L", "prev_k", "prev", "epoch", "lift", "tilt", "latest", "args")
 
     def __init__(self) -> None:
         self.key: tuple | None = None
@@ -493,6 +495,7 @@ class _HandleRoot:
         self.lift: np.ndarray | None = None
         self.tilt: np.ndarray | None = None
         self.latest: tuple | None = None  # (offsets array, its largest value): which body starts last
+        self.args: tuple | None = None  # the kernel's arguments as last built (RootStage._jit_args)
 
 
 def track_of(action) -> TrajectoryTrack | None:
@@ -625,11 +628,10 @@ class RootStage:
         rotates, or a tilt held), extracted root motion, or an action's first tick."""
         if self.bodies < JIT_MIN_BODIES or self.tilt is not None or self.tilt_state is not None:
             return None
-        from ..scene import fk
 
         if not fk.jit_enabled():
             return None
-        from . import _root_jit
+        _root_jit = _kernels()
 
         A, B = len(writers), self.bodies
         calls = []
@@ -664,7 +666,6 @@ class RootStage:
         if move:
             job = self.job(handles, tick)
             if job is not None:
-                from ..scene import fk
 
                 if job.kernel is not None:  # on the FK threads from fk.PARALLEL_MIN bodies
                     fk.run_chunked(self.bodies, job.run)
@@ -720,11 +721,10 @@ class RootStage:
             return None
         if not _all_started(st, h.action_time, tick):
             return None
-        from ..scene import fk
 
         if not fk.jit_enabled():
             return None
-        from . import _root_jit
+        _root_jit = _kernels()
 
         if track.rotates and self.tilt is None:
             self.tilt = _identity_quats(self.bodies)
@@ -734,11 +734,22 @@ class RootStage:
         if self._trig is None:
             self._trig = np.full((self.bodies, 3), np.nan)  # no heading's cosine known yet
         # every body's action time, the held lift and tilt and the fresh flags are the kernel's
-        # work too (in the chunks, on the FK threads): little is left to the ticking thread
-        return (st, (*track.track.kernel_keys(), track.rotates, _root_jit.LOOP_CODES[track.loop], track.length,
-                     np.asarray(track.loop_step, dtype=np.float64), *_clock_args(h.action_time, tick),
-                     st.prev_L, _loops_of(st), st.prev, self.pos, self.heading, self.lift, self.lift_state, tilt,
-                     held, self.fresh, self._trig, _NO_DELTAS))
+        # work too (in the chunks, on the FK threads): little is left to the ticking thread; the
+        # arguments are kept while they are the same arrays, only the clock written each tick
+        at = h.action_time
+        key = (track, at.offsets, at.scales, st.prev_L, st.prev_k, st.prev, tilt, held, self._trig)
+        kept = st.args
+        if kept is not None and all(a is b for a, b in zip(kept[0], key, strict=True)):
+            clock = kept[2]
+            clock[0], clock[1], clock[2] = at.clock(tick)
+            return st, kept[1]
+        clock, offsets, scales = _clock_args(at, tick)
+        args = (*track.track.kernel_keys(), track.rotates, _root_jit.LOOP_CODES[track.loop], track.length,
+                np.asarray(track.loop_step, dtype=np.float64), clock, offsets, scales, st.prev_L, _loops_of(st),
+                st.prev, self.pos, self.heading, self.lift, self.lift_state, tilt, held, self.fresh, self._trig,
+                _NO_DELTAS)
+        st.args = ((track, at.offsets, at.scales, st.prev_L, st.prev_k, st.prev, tilt, held, self._trig), args, clock)
+        return st, args
 
     def _finish_jit(self, st: _HandleRoot) -> None:
         """What the kernel leaves to do once every chunk has run (it has set the held lift and
@@ -829,6 +840,16 @@ class RootStage:
         self._changed()
 
 
+@functools.cache
+def _kernels():
+    """The numba kernels' module (:mod:`varteng.runtime._root_jit`), imported at the first
+    kernel tick (importing varteng stays fast) and kept: an import statement costs microseconds
+    of the ticking thread every tick."""
+    from . import _root_jit
+
+    return _root_jit
+
+
 class RootJob:
     """One tick's root stage in the numba kernel, for bodies in chunks (:meth:`RootStage.job`):
     :meth:`run` ``(b0, b1)`` from any thread (it releases the GIL; chunks must not overlap), then
@@ -842,7 +863,7 @@ class RootJob:
         self.st, self.args = jit if jit is not None else (None, None)
         self.kernel: Any = None
         if jit is not None:
-            from . import _root_jit
+            _root_jit = _kernels()
 
             self.kernel = _root_jit.step_track
 
@@ -913,7 +934,7 @@ class BlendJob(RootJob):
 
     def __init__(self, stage: RootStage, handles, states: list, calls: list, blend: tuple):
         super().__init__(stage, handles, None)
-        from . import _root_jit
+        _root_jit = _kernels()
 
         self.states = states
         self.calls = calls
