@@ -280,8 +280,8 @@ def test_local_workers_report_their_process_ids(reference, tmp_path):
                     reason="needs CPU affinity and 2 cores")
 def test_a_worker_sizes_llvmpipe_to_the_cores_it_may_use():
     """llvmpipe's threads follow the cores a worker may run on (its CPU affinity, e.g. taskset),
-    not the machine's: one core is 0 threads (rasterise in the worker's thread), and a user's own
-    LP_NUM_THREADS wins."""
+    not the machine's: up to two cores are 0 threads (rasterise in the worker's drawing thread,
+    its other threads use the second core), and a user's own LP_NUM_THREADS wins."""
     code = ("import os, sys; from varteng.dataset.backends import share_cores; "
             "os.sched_setaffinity(0, set(sorted(os.sched_getaffinity(0))[:int(sys.argv[1])])); "
             "share_cores(int(sys.argv[2])); print(os.environ['LP_NUM_THREADS'])")
@@ -293,8 +293,10 @@ def test_a_worker_sizes_llvmpipe_to_the_cores_it_may_use():
         return got.stdout.strip()
 
     assert threads(1, 1) == "0"
-    assert threads(2, 1) == "2"
+    assert threads(2, 1) == "0"
     assert threads(2, 2) == "0"
+    if len(os.sched_getaffinity(0)) >= 6:
+        assert threads(6, 2) == "3"
     assert threads(1, 1, LP_NUM_THREADS="3") == "3"
 
 
@@ -317,6 +319,31 @@ def test_interrupted_run_resumes_to_the_same_output(reference, tmp_path):
     assert done.returncode == 0, done.stderr
     assert tree(out) == tree(ref)
     assert (out / "shard-00000" / "labels.jsonl").stat().st_mtime_ns == first  # never rendered twice
+
+
+def test_an_error_mid_run_keeps_finished_shards_and_leaves_no_partial_one(reference, tmp_path):
+    """One worker renders its shards as one stream (the next shard starts while the last one's
+    files are written): an error part-way through the second shard keeps the first, whole, and
+    removes the second's temporary folder; a resumed run then gives the reference bytes."""
+    from varteng.dataset.backends import run_inline
+    from varteng.dataset.shards import prepare_folder
+
+    spec_path, ref = reference
+    spec = load_spec(spec_path)
+    out = tmp_path / "broken"
+    todo = prepare_folder(spec, out, resume=False)
+    seen = []
+
+    def progress(n: int) -> None:
+        seen.append(n)
+        if len(seen) == spec.shard_frames + 2:
+            raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        run_inline(spec, out, todo, progress)
+    assert sorted(p.name for p in out.iterdir() if p.name.startswith(("shard-", ".shard-"))) == ["shard-00000"]
+    assert render(spec_path, out, resume=True) == out
+    assert tree(out) == tree(ref)
 
 
 # -- bad specs ------------------------------------------------------------------------------------
