@@ -92,8 +92,10 @@ LAYER_CODES = {"override": 0, "additive": 1}
 NB = 64
 #: rounds of the CPU's spin hint (~0.02-0.05 µs each) that the calling thread of a threaded
 #: pass (:func:`blend_fk`) waits at most, without the GIL, for the other threads' last chunks
-#: (a chunk is at most a few ms) before it sleeps until they return
-WAIT_SPINS = 200_000
+#: before it sleeps until they return: 0.3-0.7 ms, about the last chunks' length (a longer wait
+#: means the other thread was put off its core, and spinning then only keeps the core from
+#: whatever delays it)
+WAIT_SPINS = 15_000
 #: rounds another thread of the pass spins after its last chunk, so that the calling thread,
 #: which stops waiting at once, takes the GIL first (~10-25 µs)
 LINGER_SPINS = 500

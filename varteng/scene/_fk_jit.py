@@ -36,6 +36,7 @@ from ._jit_helpers import (
     pivot_uv,
     sincos,
     sincos_f32,
+    transpose_8x8,
     transpose_12x8,
     turn,
 )
@@ -85,9 +86,10 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
     P = np.empty((6, NB), dt)
     T = np.empty(NB, np.float32)              # a DOF's float32 angles
     short = out.itemsize == 4
+    TQ = np.empty(D * NB, pose.dtype)       # the block's positions as read, DOF rows
     for b0 in range(0, B, NB):
         n = min(NB, B - b0)
-        _load(Q, pose, b0, n)
+        _load(Q, TQ, pose, b0, n)
         if mod_d.shape[0]:
             _modifiers(Q, X, mod_d, mod_o, mod_lo, mod_hi, lo, span, n)
         for d in range(D):
@@ -145,17 +147,26 @@ def forward(pose: np.ndarray, lo: np.ndarray, span: np.ndarray, mod_d: np.ndarra
 
 
 @_jit
-def _load(Q, pose, b0, n):
-    """The block's positions clipped to [0, 1], transposed into DOF rows of ``Q``: DOF by DOF,
-    so that the writes run along a row (body by body, the D rows written NB apart fall into a
-    few L1 sets and evict each other: about 40 % slower)."""
+def _load(Q, TQ, pose, b0, n):
+    """The block's positions clipped to [0, 1], transposed into DOF rows of ``Q`` (float64):
+    eight bodies by eight DOFs at a time by :func:`.transpose_8x8` into ``TQ`` (the pose's
+    dtype; register shuffles in float32: the FK 0.95x the time of the element-by-element
+    transpose), the rest (the last DOFs, the last bodies) element by element, then clipped row
+    by row. (Body by body, the D rows written NB apart fall into a few L1 sets and evict each
+    other: about 40 % slower.)"""
     D = pose.shape[1]
-    pb = pose[b0:b0 + n]
+    d8 = D - D % 8
+    i8 = n - n % 8
+    for i in range(0, i8, 8):
+        for d in range(0, d8, 8):
+            transpose_8x8(pose, (b0 + i) * D + d, D, TQ, d * NB + i, NB)
     for d in range(D):
-        q = Q[d * NB:d * NB + n]
+        for i in range(0 if d >= d8 else i8, n):
+            TQ[d * NB + i] = pose[b0 + i, d]
+    for d in range(D):
         for i in range(n):
-            v = np.float64(pb[i, d])
-            q[i] = min(max(v, 0.0), 1.0)
+            v = np.float64(TQ[d * NB + i])
+            Q[d * NB + i] = min(max(v, 0.0), 1.0)
 
 
 @_jit

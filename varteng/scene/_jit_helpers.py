@@ -419,3 +419,53 @@ def atomic_add(typingctx, arr, i, v):
         return builder.atomic_rmw("add", ptr, val, "seq_cst")
 
     return types.int64(arr, i, v), codegen
+
+
+@intrinsic
+def transpose_8x8(typingctx, src, s0, stride, dst, d0, dstride):
+    """``dst.flat[d0 + k·dstride + b] = src.flat[s0 + b·stride + k]`` for k, b < 8: eight bodies'
+    rows of eight values (a pose's DOFs) to eight rows of bodies (``src`` and ``dst``
+    C-contiguous arrays of one float dtype, flat indices). In float32: 8 vector loads, an 8 × 8
+    transpose in register shuffles, 8 vector stores; in float64 element by element. The caller
+    keeps the indices in bounds (no checks)."""
+    ok = (isinstance(src, types.Array) and isinstance(dst, types.Array) and src.dtype == dst.dtype
+          and src.dtype in (types.float32, types.float64) and src.layout == "C" and dst.layout == "C"
+          and all(isinstance(x, types.Integer) for x in (s0, stride, d0, dstride)))
+    if not ok:
+        return None
+
+    def codegen(context, builder, sig, args):
+        i64 = ir.IntType(64)
+        sa = context.make_array(sig.args[0])(context, builder, args[0])
+        da = context.make_array(sig.args[3])(context, builder, args[3])
+        s0_, st_, d0_, dst_ = (context.cast(builder, args[k], sig.args[k], types.int64) for k in (1, 2, 4, 5))
+        if sig.args[0].dtype != types.float32:
+            for b in range(8):
+                for k in range(8):
+                    x = builder.load(builder.gep(sa.data, [builder.add(builder.add(s0_, builder.mul(st_, i64(b))),
+                                                                       i64(k))]))
+                    builder.store(x, builder.gep(da.data, [builder.add(builder.add(d0_, builder.mul(dst_, i64(k))),
+                                                                       i64(b))]))
+            return context.get_dummy_value()
+        v8 = ir.VectorType(ir.FloatType(), 8)
+
+        def mask(m):
+            return ir.Constant(ir.VectorType(ir.IntType(32), len(m)), [ir.Constant(ir.IntType(32), x) for x in m])
+
+        def shuf(a, b, m):
+            return builder.shuffle_vector(a, b, mask(m))
+
+        r = []
+        for b in range(8):
+            ptr = builder.gep(sa.data, [builder.add(s0_, builder.mul(st_, i64(b)))])
+            r.append(builder.load(builder.bitcast(ptr, v8.as_pointer()), align=4))
+        t = [shuf(r[2 * i], r[2 * i + 1], m) for i in range(4) for m in (_LO, _HI)]
+        tt = [shuf(t[a], t[a + 2], m) for a in (0, 1, 4, 5) for m in (_PAIR_LO, _PAIR_HI)]
+        for k in range(4):
+            lo, hi = tt[k], tt[4 + k]
+            for kk, m in ((k, _HALF_LO), (k + 4, _HALF_HI)):
+                ptr = builder.gep(da.data, [builder.add(d0_, builder.mul(dst_, i64(kk)))])
+                builder.store(shuf(lo, hi, m), builder.bitcast(ptr, v8.as_pointer()), align=4)
+        return context.get_dummy_value()
+
+    return types.void(src, s0, stride, dst, d0, dstride), codegen
