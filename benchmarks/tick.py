@@ -297,7 +297,15 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
                  f"{np.median(serial / two[:, 1]) * 100:.0f} % of the two-thread tick's")
     sec.add("tick.threads_cpu_ratio", "  CPU time of the two-thread tick (both threads) ÷ the one-thread tick's",
             "×", summarise(two[:, 1] / one[:, 1]),
-            note="the cost of threading itself (more chunks to dispatch, the pool's hand-over; 1 is none)")
+            note="the cost of threading itself (chunks, the hand-over, the calling thread's wait for the other's "
+                 "last chunk, spun without the GIL; 1 is none)")
+    ceiling = _core_ceiling(fk, scene, sec.runs(50, 6))
+    if ceiling.size:
+        sec.add("tick.threads_ceiling", "  the machine in the same run: two FK kernels on two threads at once ÷ one "
+                "after the other", "×", summarise(ceiling),
+                note="two 512-body batches (in L2), ten calls each, one thread then a thread each: what the second "
+                     "core gives work with no GIL, hand-over or serial part (2: a free core); a second-thread "
+                     "figure near this one is the machine's, not the tick's")
     # memory of a walking crowd per body: what the player allocates for it, traced by numpy
     n = 10_000
     used = _crowd_memory(varteng, scene, n, IN_PLACE)
@@ -308,6 +316,43 @@ def _threads_and_memory(varteng, scene, sec: Section, threads: int) -> None:
     sec.add("tick.memory_per_body.root", "the same with root motion applied (the walk travels)", "KB",
             value=used / n / 1024,
             note="adds each body's root transform and the world matrices composed with it (Player.world)")
+
+
+def _core_ceiling(fk, scene, rounds: int) -> np.ndarray:
+    """Per round: the wall time of two FK batches (512 float32 bodies each, in L2, ten kernel
+    calls each) run one after the other on this thread ÷ the same two run at once, one on a new
+    thread (empty without the JIT)."""
+    import threading
+
+    sk = scene.skeleton
+    rng = np.random.default_rng(5)
+    fns = []
+    for _ in range(2):
+        pose = rng.random((512, sk.n_dofs)).astype(np.float32)
+        fns.append(fk.jit_chunk(sk, pose, np.zeros((512, sk.n_joints, 4, 4), np.float32)))
+    if fns[0] is None or fns[1] is None:
+        return np.zeros(0)
+
+    def calls(fn) -> None:
+        for _ in range(10):
+            fn(0, 512)
+
+    calls(fns[0])
+    calls(fns[1])
+    got = []
+    pc = time.perf_counter
+    for _ in range(rounds):
+        t0 = pc()
+        calls(fns[0])
+        calls(fns[1])
+        t1 = pc()
+        th = threading.Thread(target=calls, args=(fns[1],))
+        t2 = pc()
+        th.start()
+        calls(fns[0])
+        th.join()
+        got.append((t1 - t0) / (pc() - t2))
+    return np.array(got)
 
 
 def _threaded_tick(fk, p) -> tuple[float, float, float, float]:
