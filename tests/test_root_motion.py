@@ -275,8 +275,8 @@ def _kernels(monkeypatch, jit: bool) -> None:
 
 
 def test_root_and_contacts_in_the_kernels_chunks_equal_the_numpy_reference(scene, monkeypatch):
-    """The fused pass (root stage and contact update on each chunk of bodies right after its FK,
-    on two threads) gives the numpy stages' roots, contacts and foot events, across loops and a
+    """The fused pass (root stage and contact update on each chunk of bodies after its FK, on
+    two threads) gives the numpy stages' roots, contacts and foot events, across loops and a
     seek."""
     def crowd(jit):
         _kernels(monkeypatch, jit)

@@ -912,7 +912,8 @@ class Player:
                      ) -> float | None:
         """The tick kernel samples and blends ``tracks`` into the state, animated pose and pose;
         with ``fk``, it runs FK too, chunk by chunk (then ``after(b0, b1)`` on the chunk, its
-        share of the time counted as FK's), and returns the share of its time spent sampling and
+        share of the time counted as FK's; on several threads ``after`` runs in a second threaded
+        pass once every chunk's FK is done), and returns the share of its time spent sampling and
         blending (else None: neither FK nor ``after`` ran)."""
         if self._kernel_batch is None:
             self._kernel_batch = kern.Batch(self.skeleton.n_dofs)
@@ -925,15 +926,24 @@ class Player:
                                         _fk.jit_chunk(sk, self._pose, self._world, rows_set=True),
                                         _fk.jit_fused(sk, self._pose, self._world, rows_set=True))
             fkc = got[3]
-        if fkc is not None and after is not None:
+        n = self._state.shape[0]
+        threaded = fkc is not None and self._fk_calls[4] is not None and n >= _fk.PARALLEL_MIN and _fk.threads() > 1
+        if fkc is not None and after is not None and not threaded:
             fk_chunk = fkc
 
             def fkc(b0: int, b1: int) -> None:
                 fk_chunk(b0, b1)
                 after(b0, b1)
-        elif fkc is not None:  # on several threads the kernel takes its chunks itself
+        elif threaded:  # on several threads the kernel takes its chunks itself
             fused = self._fk_calls[4]
         share, split = self._kernel_batch.run(tracks, self._state, self._pose, self._anim_array, fkc, fused)
+        if threaded and after is not None:
+            # the root and contact kernels in a second threaded pass over the bodies, not inside
+            # blend_fk's chunks (that would give it their ~30 arguments too): they are bound by
+            # their instructions, not memory (a chunk's matrices out of cache cost them little),
+            # and the fused pass has no Python or GIL between its chunks (the old per-chunk
+            # callbacks made a two-thread tick with root motion 1.32-1.43x the plain one)
+            _fk.run_chunked(n, after)
         self._anim_is_state = not split
         return share
 
@@ -941,8 +951,9 @@ class Player:
         """(chunk function, root job, contact job or None): this tick's root stage and contact
         update (:meth:`RootStage.job <varteng.runtime.root.RootStage.job>`,
         :meth:`FootContacts.job <varteng.runtime.contacts.FootContacts.job>`) to run on each
-        chunk of bodies right after its FK (bodies are independent, the chunk's matrices are in
-        cache), or None when the root stage is not the kernel's case."""
+        chunk of bodies after its FK (bodies are independent; on one thread right after the
+        chunk's FK, its matrices in cache; on several in a pass of their own after the fused
+        blend and FK), or None when the root stage is not the kernel's case."""
         root = self._root.job(self._handles, tick)
         if root is None or (root.kernel is None and self._contacts is None):
             return None
