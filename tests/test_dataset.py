@@ -247,13 +247,15 @@ def test_two_workers_match_one_even_when_one_is_killed(reference, tmp_path):
     def killer():
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline and not killed:
+            # a worker is part-way through a shard while its temporary folder exists (made at
+            # its first frame, renamed once complete; waiting for a PNG in it could miss a
+            # shard written within a few ms)
             for tmp in out.glob(".shard-*.tmp-*") if out.exists() else []:
-                if any(tmp.glob("*.png")):  # a worker is part-way through a shard
-                    pid = int(tmp.name.split(".tmp-")[1].split("-")[0])
-                    os.kill(pid, signal.SIGKILL)
-                    killed.append(pid)
-                    return
-            time.sleep(0.02)
+                pid = int(tmp.name.split(".tmp-")[1].split("-")[0])
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+                return
+            time.sleep(0.002)
 
     t = threading.Thread(target=killer)
     t.start()

@@ -53,15 +53,17 @@ def test_ray_matches_inline_even_when_an_actor_dies(cluster, tmp_path):
     killed: list[int] = []
 
     def killer():
+        # an actor is mid-shard while the shard's temporary folder exists (made at its first
+        # frame, renamed when the shard is complete): a 2-frame shard of 128x96 frames may be
+        # written within a few ms of its first PNG, so waiting for a PNG missed it under load
         deadline = time.monotonic() + 180
         while time.monotonic() < deadline and not killed:
             for tmp in out.glob(".shard-*.tmp-*") if out.exists() else []:
-                if any(tmp.glob("*.png")):
-                    pid = int(tmp.name.split(".tmp-")[1].split("-")[0])
-                    os.kill(pid, signal.SIGKILL)
-                    killed.append(pid)
-                    return
-            time.sleep(0.01)
+                pid = int(tmp.name.split(".tmp-")[1].split("-")[0])
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+                return
+            time.sleep(0.002)
 
     t = threading.Thread(target=killer)
     t.start()
