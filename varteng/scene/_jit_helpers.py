@@ -300,6 +300,21 @@ _PAIR_LO, _PAIR_HI = (0, 1, 8, 9, 4, 5, 12, 13), (2, 3, 10, 11, 6, 7, 14, 15)
 _HALF_LO, _HALF_HI = (0, 1, 2, 3, 8, 9, 10, 11), (4, 5, 6, 7, 12, 13, 14, 15)
 
 
+def _transposable(src, s0, stride, dst, d0, dstride) -> bool:
+    """Whether the transposes below take these argument types: C-contiguous arrays of one float
+    dtype and integer flat indices."""
+    return (isinstance(src, types.Array) and isinstance(dst, types.Array) and src.dtype == dst.dtype
+            and src.dtype in (types.float32, types.float64) and src.layout == "C" and dst.layout == "C"
+            and all(isinstance(x, types.Integer) for x in (s0, stride, d0, dstride)))
+
+
+def _transpose_operands(context, builder, sig, args):
+    """A transpose's ``(src, dst)`` array structures and its four indices as int64 values."""
+    sa = context.make_array(sig.args[0])(context, builder, args[0])
+    da = context.make_array(sig.args[3])(context, builder, args[3])
+    return (sa, da, *(context.cast(builder, args[k], sig.args[k], types.int64) for k in (1, 2, 4, 5)))
+
+
 @intrinsic
 def transpose_12x8(typingctx, src, s0, stride, dst, d0, dstride):
     """Eight bodies' 12 values from rows to bodies: ``dst.flat[d0 + b·dstride + k] =
@@ -309,17 +324,12 @@ def transpose_12x8(typingctx, src, s0, stride, dst, d0, dstride):
     register shuffles (LLVM's ``shufflevector``, one x86 instruction each), 16 vector stores,
     where a loop moves element by element (LLVM does not vectorise a store of 12 of every 16);
     in float64 element by element. The caller keeps the indices in bounds (no checks)."""
-    ok = (isinstance(src, types.Array) and isinstance(dst, types.Array) and src.dtype == dst.dtype
-          and src.dtype in (types.float32, types.float64) and src.layout == "C" and dst.layout == "C"
-          and all(isinstance(x, types.Integer) for x in (s0, stride, d0, dstride)))
-    if not ok:
+    if not _transposable(src, s0, stride, dst, d0, dstride):
         return None
 
     def codegen(context, builder, sig, args):
         i64 = ir.IntType(64)
-        sa = context.make_array(sig.args[0])(context, builder, args[0])
-        da = context.make_array(sig.args[3])(context, builder, args[3])
-        s0_, st_, d0_, dst_ = (context.cast(builder, args[k], sig.args[k], types.int64) for k in (1, 2, 4, 5))
+        sa, da, s0_, st_, d0_, dst_ = _transpose_operands(context, builder, sig, args)
         if sig.args[0].dtype != types.float32:  # float64: element by element
             for k in range(12):
                 for b in range(8):
@@ -428,17 +438,12 @@ def transpose_8x8(typingctx, src, s0, stride, dst, d0, dstride):
     C-contiguous arrays of one float dtype, flat indices). In float32: 8 vector loads, an 8 × 8
     transpose in register shuffles, 8 vector stores; in float64 element by element. The caller
     keeps the indices in bounds (no checks)."""
-    ok = (isinstance(src, types.Array) and isinstance(dst, types.Array) and src.dtype == dst.dtype
-          and src.dtype in (types.float32, types.float64) and src.layout == "C" and dst.layout == "C"
-          and all(isinstance(x, types.Integer) for x in (s0, stride, d0, dstride)))
-    if not ok:
+    if not _transposable(src, s0, stride, dst, d0, dstride):
         return None
 
     def codegen(context, builder, sig, args):
         i64 = ir.IntType(64)
-        sa = context.make_array(sig.args[0])(context, builder, args[0])
-        da = context.make_array(sig.args[3])(context, builder, args[3])
-        s0_, st_, d0_, dst_ = (context.cast(builder, args[k], sig.args[k], types.int64) for k in (1, 2, 4, 5))
+        sa, da, s0_, st_, d0_, dst_ = _transpose_operands(context, builder, sig, args)
         if sig.args[0].dtype != types.float32:
             for b in range(8):
                 for k in range(8):

@@ -226,19 +226,12 @@ def jit_chunk(sk: Skeleton, pose: np.ndarray, out: np.ndarray, rows_set: bool = 
     fills ``out[b0:b1]`` (B, J, 4, 4), C-contiguous, the pose's dtype) with the world matrices of
     ``pose[b0:b1]`` (B, D) through the JIT kernel, in the calling thread; None when the JIT is off
     or the arrays do not fit."""
-    if not jit_enabled():
-        return None
-    plan: FKPlan = sk.plan
-    D, J = plan.n_dofs, plan.n_joints
-    dtype = np.float32 if pose.dtype == np.float32 else np.float64
-    if (pose.ndim != 2 or pose.shape[1] != D or not pose.flags.c_contiguous or out.dtype != dtype
-            or out.shape != (pose.shape[0], J, 4, 4) or not out.flags.c_contiguous or J == 0):
-        return None
     # the kernel's arguments built once for every chunk (a threaded tick calls it per chunk)
-    args = _plan_arguments(plan, plan.arrays(dtype))
+    got = jit_fused(sk, pose, out, rows_set)
+    if got is None:
+        return None
+    args, flat, one, rows_set = got
     kernel: Any = _jit_state["kernel"]
-    flat = out.reshape(out.shape[0], -1)
-    one = dtype(1.0)
     return lambda b0, b1: kernel(pose[b0:b1], *args, flat[b0:b1], one, rows_set)
 
 
